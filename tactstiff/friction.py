@@ -1,0 +1,223 @@
+"""Friction-cone limits on the orientation of a grasped object (Sec. 2, eqs 1-2, Fig. 2).
+
+Geometry (Fig. 1), in the plane of the grasp:
+
+* two cylindrical fingertips of radius ``r_f`` whose centres lie on one horizontal line,
+  symmetric about the origin, at ``(-a, 0)`` and ``(+a, 0)``;
+* an object with two flat parallel faces a distance ``d`` apart, tilted by ``xi`` so that the
+  face normal is ``n = (cos xi, sin xi)`` (``xi`` measured from the horizontal, i.e. the
+  object's long axis is ``xi`` from vertical);
+* each tip touches its face where the face normal passes through the tip centre, so the
+  contacts are ``p1 = c1 + r_f n`` and ``p2 = c2 - r_f n``; the fingers close until the
+  faces are ``d`` apart, which fixes ``a``.
+
+The grasp force acts along the line ``p1 -> p2`` at angle ``phi`` below the horizontal
+(eq 2). It lies inside both friction cones (half-angle ``psi = atan(mu)``) when
+``psi >= phi + xi`` (eq 1). Assumptions: rigid bodies, planar quasi-static equilibrium,
+two-finger squeeze only (no gravity or external load), Coulomb friction with one ``mu`` at
+both contacts.
+
+The sympy derivation in :func:`derivation` is the single source of truth: the numeric
+functions below are ``lambdify``-ed from it on first use. Only the ratio ``r_f / d``
+matters, so the numeric API accepts any one length unit for ``width`` and ``tip_radius``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+
+import numpy as np
+import sympy as sp
+
+from . import validation as v
+
+
+@dataclass(frozen=True)
+class FrictionDerivation:
+    """Symbols and results of the Sec. 2 derivation (all sympy objects).
+
+    Attributes
+    ----------
+    xi, phi, mu, r_f, d, rho : sympy.Symbol
+        Object tilt, grasp-force angle, friction coefficient, tip radius, object width,
+        and the ratio ``rho = r_f / d``.
+    normal, tangent : sympy.Matrix
+        Unit face normal and tangent of the tilted object.
+    half_span : sympy.Expr
+        ``a``, half the distance between the tip centres when the faces are ``d`` apart.
+    contact_1, contact_2 : sympy.Matrix
+        Contact points on finger 1 (left) and finger 2 (right).
+    r12 : sympy.Expr
+        Distance between the contact points.
+    phi_eq2 : sympy.Expr
+        Grasp-force angle, eq 2: ``asin(2 r_f sin xi / r12)``.
+    tan_cone_angle : sympy.Expr
+        ``tan(phi + xi)``: the angle between the grasp line and the face normal, from the
+        components of ``p2 - p1`` along the face.
+    stability : sympy.Rel
+        Eq 1 in the form ``tan(psi) >= tan(phi + xi)``, i.e. ``mu >= ...``.
+    xi_max : sympy.Expr
+        Closed form of the limiting orientation ``xi_max(mu, d, r_f)``.
+    xi_max_ratio : sympy.Expr
+        The same in terms of ``rho = r_f / d`` (finite for ``d -> oo``).
+    mu_min_ratio : sympy.Expr
+        Smallest friction coefficient that holds a tilt ``xi`` (the inverse).
+    phi_ratio : sympy.Expr
+        Eq 2 in terms of ``rho``.
+    """
+
+    xi: sp.Symbol
+    phi: sp.Symbol
+    mu: sp.Symbol
+    r_f: sp.Symbol
+    d: sp.Symbol
+    rho: sp.Symbol
+    normal: sp.Matrix
+    tangent: sp.Matrix
+    half_span: sp.Expr
+    contact_1: sp.Matrix
+    contact_2: sp.Matrix
+    r12: sp.Expr
+    phi_eq2: sp.Expr
+    tan_cone_angle: sp.Expr
+    stability: sp.Rel
+    xi_max: sp.Expr
+    xi_max_ratio: sp.Expr
+    mu_min_ratio: sp.Expr
+    phi_ratio: sp.Expr
+
+
+@cache
+def derivation() -> FrictionDerivation:
+    """Derive contact points, eq 2, eq 1 and the limiting orientation symbolically.
+
+    Returns
+    -------
+    FrictionDerivation
+        The symbolic objects; cached, so the (sub-second) derivation runs once.
+    """
+    xi, phi, a = sp.symbols("xi phi a", real=True)
+    mu, r_f, d, rho = sp.symbols("mu r_f d rho", nonnegative=True)
+    n = sp.Matrix([sp.cos(xi), sp.sin(xi)])
+    t = sp.Matrix([-sp.sin(xi), sp.cos(xi)])
+    c1, c2 = sp.Matrix([-a, 0]), sp.Matrix([a, 0])
+    p1, p2 = c1 + r_f * n, c2 - r_f * n
+    # Fingers close until the faces, through p1 and p2 with normal n, are d apart.
+    half_span = sp.solve(sp.Eq(((p2 - p1).T * n)[0], d), a)[0]
+    p1, p2 = p1.subs(a, half_span), p2.subs(a, half_span)
+    r12_vec = p2 - p1
+    r12 = sp.sqrt(sp.trigsimp(sp.expand(r12_vec.dot(r12_vec))))
+    phi_eq2 = sp.asin(2 * r_f * sp.sin(xi) / r12)
+    # Angle between the grasp line and the face normal: tan = (along-face) / (normal) part.
+    tan_cone_angle = sp.simplify(-r12_vec.dot(t) / r12_vec.dot(n))
+    stability = sp.Ge(mu, tan_cone_angle)
+    tan_xi = sp.Symbol("T")
+    xi_max = sp.atan(sp.solve(sp.Eq(tan_cone_angle.subs(sp.tan(xi), tan_xi), mu), tan_xi)[0])
+    xi_max = sp.simplify(xi_max)
+    xi_max_ratio = sp.simplify(xi_max.subs(r_f, rho * d))
+    mu_min_ratio = sp.simplify(tan_cone_angle.subs(r_f, rho * d))
+    phi_ratio = sp.simplify(phi_eq2.subs(r_f, rho * d))
+    return FrictionDerivation(
+        xi=xi, phi=phi, mu=mu, r_f=r_f, d=d, rho=rho, normal=n, tangent=t,
+        half_span=sp.simplify(half_span), contact_1=sp.simplify(p1), contact_2=sp.simplify(p2),
+        r12=sp.simplify(r12), phi_eq2=phi_eq2, tan_cone_angle=tan_cone_angle,
+        stability=stability, xi_max=xi_max, xi_max_ratio=xi_max_ratio,
+        mu_min_ratio=mu_min_ratio, phi_ratio=phi_ratio,
+    )  # fmt: skip
+
+
+@cache
+def _numeric():
+    """Lambdify the derived closed forms once (numpy backend)."""
+    dv = derivation()
+    xi_max = sp.lambdify((dv.mu, dv.rho), dv.xi_max_ratio, "numpy")
+    mu_min = sp.lambdify((dv.xi, dv.rho), dv.mu_min_ratio, "numpy")
+    # phi_ratio still contains d (it cancels only in the ratio); evaluate with d = 1.
+    phi = sp.lambdify((dv.xi, dv.rho), dv.phi_ratio.subs(dv.d, 1), "numpy")
+    return xi_max, mu_min, phi
+
+
+def _ratio(width, tip_radius) -> np.ndarray:
+    """``rho = r_f / d``; the point-contact limits (``r_f = 0`` or ``d = inf``) give 0."""
+    d = v.positive("width", width, allow_inf=True)
+    r = v.nonnegative("tip_radius", tip_radius)  # finite, so r / inf is exactly 0
+    return r / d
+
+
+def limiting_orientation(mu, width, tip_radius):
+    """Largest object tilt held by friction, in degrees (eqs 1-2, Fig. 2).
+
+    ``xi_max = atan(mu d / (d + 2 r_f))``: at this tilt the grasp line meets the face normal
+    at the friction-cone half-angle ``atan(mu)``.
+
+    Parameters
+    ----------
+    mu : float or array_like
+        Coulomb friction coefficient, >= 0.
+    width : float or array_like
+        Object width ``d`` between the flat faces, > 0 (``inf`` allowed: point contact).
+    tip_radius : float or array_like
+        Fingertip radius ``r_f``, >= 0, same unit as ``width`` (0: point contact).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        ``xi_max`` in degrees, broadcast over the inputs.
+
+    Examples
+    --------
+    >>> round(limiting_orientation(1.0, 20, 20), 2)  # r_f = d, mu = 1 (Sec. 2)
+    18.43
+    """
+    mu = v.nonnegative("mu", mu, allow_inf=True)
+    rho = _ratio(width, tip_radius)
+    xi_max, _, _ = _numeric()
+    return v.scalar_or_array(np.degrees(xi_max(mu, rho)))
+
+
+def friction_for_orientation(xi_deg, width, tip_radius):
+    """Smallest friction coefficient that holds a tilt ``xi`` (inverse of eq 1 at equality).
+
+    ``mu_min = (1 + 2 r_f / d) tan|xi|``.
+
+    Parameters
+    ----------
+    xi_deg : float or array_like
+        Object tilt from the horizontal grasp line, degrees, in (-90, 90).
+    width, tip_radius : float or array_like
+        As in :func:`limiting_orientation`.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The friction coefficient at which ``xi`` is the limiting orientation.
+    """
+    xi = np.radians(np.abs(v.in_open_interval("xi_deg", xi_deg, -90.0, 90.0)))
+    rho = _ratio(width, tip_radius)
+    _, mu_min, _ = _numeric()
+    return v.scalar_or_array(np.asarray(mu_min(xi, rho), dtype=float))
+
+
+def grasp_force_angle(xi_deg, width, tip_radius):
+    """Angle of the grasp force below the horizontal, in degrees (eq 2).
+
+    ``phi = asin(2 r_f sin xi / r12)`` with ``r12`` the distance between the contacts; the
+    sign of ``phi`` follows the sign of ``xi`` (it tilts the grasp line against the object).
+
+    Parameters
+    ----------
+    xi_deg : float or array_like
+        Object tilt from the horizontal grasp line, degrees, in (-90, 90).
+    width, tip_radius : float or array_like
+        As in :func:`limiting_orientation`.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        ``phi`` in degrees.
+    """
+    xi = np.radians(v.in_open_interval("xi_deg", xi_deg, -90.0, 90.0))
+    rho = _ratio(width, tip_radius)
+    _, _, phi = _numeric()
+    return v.scalar_or_array(np.degrees(np.asarray(phi(xi, rho), dtype=float)))

@@ -1,0 +1,114 @@
+"""Atomic file writing: figures, CSV tables and their JSON parameter sidecars.
+
+Every generated file is written to a temporary file in the destination folder and renamed
+into place (``os.replace`` is atomic on POSIX), so an interrupted run leaves either the old
+file or the new one, never half of one.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import tempfile
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+FIGURES_DIR = ROOT / "figures"
+DATA_DIR = ROOT / "data"
+
+
+def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
+    """Write ``data`` to ``path`` through a temporary file and an atomic rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def atomic_write_text(path: str | os.PathLike, text: str) -> Path:
+    """Write UTF-8 ``text`` atomically."""
+    return atomic_write_bytes(path, text.encode("utf-8"))
+
+
+def _format(value) -> str:
+    if isinstance(value, (bool, np.bool_)):
+        return str(bool(value)).lower()
+    if isinstance(value, (float, np.floating)):
+        return f"{float(value):.10g}"
+    return str(value)
+
+
+def write_csv(
+    path: str | os.PathLike,
+    columns: Mapping[str, np.ndarray],
+    *,
+    parameters: Mapping | None = None,
+) -> Path:
+    """Write equal-length ``columns`` as CSV (10 significant digits) and a JSON sidecar.
+
+    The sidecar ``<name>.json`` records ``parameters`` (the inputs that produced the table)
+    and the column names, so a table can be traced back to the call that made it.
+    """
+    names = list(columns)
+    arrays = [np.asarray(columns[n]).ravel() for n in names]
+    lengths = {len(a) for a in arrays}
+    if len(lengths) > 1:
+        raise ValueError(f"columns must have equal length (got {sorted(lengths)})")
+    buf = io.StringIO()
+    buf.write(",".join(names) + "\n")
+    for row in zip(*arrays, strict=True):
+        buf.write(",".join(_format(v) for v in row) + "\n")
+    path = Path(path)
+    atomic_write_text(path, buf.getvalue())
+    sidecar = {"columns": names, "parameters": dict(parameters or {})}
+    atomic_write_text(
+        path.with_suffix(".json"),
+        json.dumps(sidecar, indent=2, sort_keys=True, default=_json) + "\n",
+    )
+    return path
+
+
+def _json(value):
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, Path):
+        return str(value)
+    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
+
+
+def read_csv(path: str | os.PathLike) -> dict[str, np.ndarray]:
+    """Read a CSV written by :func:`write_csv` back into float columns."""
+    with open(path, encoding="utf-8") as fh:
+        names = fh.readline().strip().split(",")
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    return {n: data[:, i] for i, n in enumerate(names)}
+
+
+def save_figure(fig, stem: str, figures_dir: str | os.PathLike = FIGURES_DIR) -> list[Path]:
+    """Save ``fig`` as ``<stem>.png`` and ``<stem>.svg`` atomically; return the paths."""
+    paths = []
+    for fmt in ("png", "svg"):
+        buf = io.BytesIO()
+        fig.savefig(buf, format=fmt, metadata=_METADATA[fmt])
+        paths.append(atomic_write_bytes(Path(figures_dir) / f"{stem}.{fmt}", buf.getvalue()))
+    return paths
+
+
+# Fixed metadata so that re-running `make figures` gives byte-identical files.
+_METADATA = {"png": {"Software": "tactstiff"}, "svg": {"Date": None, "Creator": "tactstiff"}}

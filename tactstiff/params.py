@@ -1,0 +1,195 @@
+"""Every constant the paper gives, in one place.
+
+Values are SI (m, N, s, Hz, rad) unless a field name says otherwise (``_deg`` for degrees).
+Each dataclass docstring names the section of Son, Monteverde & Howe (1996) the value comes
+from; values not printed in the paper are marked *assumed* with the reason.
+
+The module-level instances (``FINGERTIP``, ``PEG``, ...) are the paper's setup; build a new
+instance with :func:`dataclasses.replace` to analyse another one.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+MM = 1e-3
+"""One millimetre in metres."""
+
+
+@dataclass(frozen=True)
+class Fingertip:
+    """Semi-cylindrical fingertip of the planar hand (Sec. 4.2).
+
+    Attributes
+    ----------
+    core_diameter : float
+        Diameter of the rigid semi-cylinder, m (25.4 mm, Sec. 4.2).
+    sensor_thickness : float
+        Thickness of the capacitive array wrapped on it, m (0.6 mm, Sec. 4.2).
+    cover_thickness : float
+        Silicone rubber coating over the array, m (2.4 mm, Sec. 4.2).
+    """
+
+    core_diameter: float = 25.4 * MM
+    sensor_thickness: float = 0.6 * MM
+    cover_thickness: float = 2.4 * MM
+
+    @property
+    def core_radius(self) -> float:
+        """Radius of the rigid core, m (12.7 mm)."""
+        return self.core_diameter / 2
+
+    @property
+    def sensor_radius(self) -> float:
+        """Radius of the sensing layer (core + array), m (13.3 mm)."""
+        return self.core_radius + self.sensor_thickness
+
+    @property
+    def contact_radius(self) -> float:
+        """Radius of the outer contact surface, m (15.7 mm; the E example rounds it to 1.5 cm)."""
+        return self.core_radius + self.sensor_thickness + self.cover_thickness
+
+
+@dataclass(frozen=True)
+class TactileArray:
+    """Capacitive tactile array sensor (Sec. 4.2, Fig. 4; rates Sec. 5.2).
+
+    Attributes
+    ----------
+    rows, cols : int
+        Elements around the circumference (rows) and along the cylinder axis (cols): 8 x 8.
+    pitch : float
+        Element spacing in both directions, m (2 mm).
+    scan_rate : float
+        Whole-array sampling rate, Hz (25 Hz, Sec. 4.2 and 5.2).
+    improved_scan_rate : float
+        Rate an improved sensor system "should attain", Hz (200 Hz, Sec. 5.2).
+    centroid_filter_cutoff : float
+        Cut-off of the one-pole low-pass filter on the centroid signal, Hz (100 Hz, Sec. 5.2).
+    """
+
+    rows: int = 8
+    cols: int = 8
+    pitch: float = 2.0 * MM
+    scan_rate: float = 25.0
+    improved_scan_rate: float = 200.0
+    centroid_filter_cutoff: float = 100.0
+
+
+@dataclass(frozen=True)
+class Hand:
+    """Two-fingered planar hand (Sec. 4.1, Fig. 3; servo rate Sec. 5.2).
+
+    Attributes
+    ----------
+    fingers : int
+        Number of fingers (2).
+    dof_per_finger : int
+        Joints per finger (2), parallel-link direct drive; tips keep constant orientation.
+    workspace_diameter : float
+        Roughly circular workspace in the vertical plane, m (10 cm).
+    servo_rate : float
+        Hand controller servo rate, Hz (500 Hz, Sec. 5.2).
+    """
+
+    fingers: int = 2
+    dof_per_finger: int = 2
+    workspace_diameter: float = 0.10
+    servo_rate: float = 500.0
+
+
+@dataclass(frozen=True)
+class Peg:
+    """Peg, handle and slot of the insertion task (Sec. 4.1, 5.1, 5.2).
+
+    Attributes
+    ----------
+    diameter : float
+        Precision gauge pin diameter, m (12.70 mm, Sec. 4.1).
+    clearance : float
+        Slot clearance (upper bound: "less than 0.01 mm"), m (Sec. 4.1).
+    chamfer : float
+        Chamfer width at the slot, m (0.5 mm, Sec. 5.2).
+    handle_width : float
+        Width of the flat parallel-sided handle the fingers hold, m (2 cm, Sec. 4.1).
+    tipping_force : float
+        Force that tips the standing peg (upper bound: "less than 0.2 N"), N (Sec. 5.1).
+    """
+
+    diameter: float = 12.70 * MM
+    clearance: float = 0.01 * MM
+    chamfer: float = 0.5 * MM
+    handle_width: float = 20.0 * MM
+    tipping_force: float = 0.2
+
+
+@dataclass(frozen=True)
+class StiffnessExample:
+    """The worked stiffness-error example of Sec. 3.2.
+
+    Attributes
+    ----------
+    tip_radius : float
+        Fingertip radius, m (1.5 cm).
+    width : float
+        Object width, m (2 cm).
+    tilt_deg : float
+        Actual object orientation, degrees (5 deg); the controller assumes 0.
+    printed_E : numpy.ndarray
+        The 4x4 stiffness error matrix printed in Sec. 3.2 (3 decimals; the 0.131 entry is
+        in cm, the unit the paper used).
+    """
+
+    tip_radius: float = 1.5e-2
+    width: float = 2.0e-2
+    tilt_deg: float = 5.0
+    printed_E: np.ndarray = field(
+        default_factory=lambda: np.array(
+            [
+                [1.000, 0.0, 0.0, 0.0],
+                [0.0, 1.000, 0.0, 0.0],
+                [0.131, -0.006, 1.000, 0.0],
+                [0.0, 0.044, -0.044, 0.996],
+            ]
+        )
+    )
+
+
+@dataclass(frozen=True)
+class PaperClaims:
+    """Numbers the paper states as results, the targets of the reproduction.
+
+    Attributes
+    ----------
+    typical_mu : float
+        "coefficient of friction of about 1" for a typical dexterous task (Sec. 2).
+    typical_band_deg : tuple of float
+        Orientation uncertainty "+-15-20 degrees" for r_f ~ d and mu ~ 1 (Sec. 2).
+    initial_tilt_deg : float
+        Peg tipped to 14 deg from vertical when one finger touches first (Sec. 5.1).
+    settled_tilt_deg : float
+        Tilt after the grasp force enters the friction cones, "about 6.5 degrees" (Sec. 5.1).
+    predicted_max_tilt_deg : float
+        "maximum orientation angle error of 10 degrees predicted by Figure 2" (Sec. 5.1).
+    insertion_tilt_deg, insertion_tip_error : float
+        "six degrees of object orientation error results in a tip positional error of 4.7 mm"
+        (Sec. 5.2); tip error in m.
+    """
+
+    typical_mu: float = 1.0
+    typical_band_deg: tuple[float, float] = (15.0, 20.0)
+    initial_tilt_deg: float = 14.0
+    settled_tilt_deg: float = 6.5
+    predicted_max_tilt_deg: float = 10.0
+    insertion_tilt_deg: float = 6.0
+    insertion_tip_error: float = 4.7 * MM
+
+
+FINGERTIP = Fingertip()
+TACTILE_ARRAY = TactileArray()
+HAND = Hand()
+PEG = Peg()
+STIFFNESS_EXAMPLE = StiffnessExample()
+PAPER = PaperClaims()
