@@ -49,6 +49,15 @@ def _cmd_figures(args) -> str:
     return f"wrote {len(done)} figures with their data: {', '.join(done)}"
 
 
+# Sec. 3 commands (issue 3)
+
+# Sec. 4.2 commands (issue 4)
+
+# Sec. 5 commands (issue 5)
+
+# Sec. 5.2 insertion commands (issue 6)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="tactstiff",
@@ -64,6 +73,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--tip-radius", type=float, required=True, help="fingertip radius r_f")
     _add_units(p)
     p.set_defaults(func=_cmd_limit)
+
+    # Sec. 3 subparsers (issue 3)
+
+    # Sec. 4.2 subparsers (issue 4)
+
+    # Sec. 5 subparsers (issue 5)
+
+    # Sec. 5.2 insertion subparsers (issue 6)
 
     p = sub.add_parser("figures", help="regenerate every figure and data file")
     p.add_argument("--quiet", action="store_true", help="no progress lines")

@@ -130,10 +130,26 @@ def figure2(
                    parameters)  # fmt: skip
 
 
+# --- Section 3: grasp kinematics and the stiffness error matrix (issue 3) -----------------
+
+
+# --- Section 4.2: tactile array sensor (issue 4) -------------------------------------------
+
+
+# --- Section 5.1-5.2: grasp-lift-rotate simulation (issue 5) -------------------------------
+
+
+# --- Section 5.2: peg insertion budget (issue 6) -------------------------------------------
+
+
 # --- registry used by `make figures` --------------------------------------------------------
 
 ALL_FIGURES: dict[str, Callable] = {
     "fig2": figure2,
+    # Sec. 3 figures (issue 3)
+    # Sec. 4.2 figures (issue 4)
+    # Sec. 5 figures (issue 5)
+    # Sec. 5.2 insertion figures (issue 6)
 }
 """Every figure of the toolkit, in paper order; :func:`make_all` regenerates them all."""
 

@@ -187,9 +187,22 @@ class PaperClaims:
     insertion_tip_error: float = 4.7 * MM
 
 
+# Sec. 3 parameters (issue 3)
+
+# Sec. 4.2 parameters (issue 4)
+
+# Sec. 5 parameters (issue 5)
+
+# Sec. 5.2 insertion parameters (issue 6)
+
+
 FINGERTIP = Fingertip()
 TACTILE_ARRAY = TactileArray()
 HAND = Hand()
 PEG = Peg()
 STIFFNESS_EXAMPLE = StiffnessExample()
 PAPER = PaperClaims()
+# Sec. 3 instances (issue 3)
+# Sec. 4.2 instances (issue 4)
+# Sec. 5 instances (issue 5)
+# Sec. 5.2 insertion instances (issue 6)
