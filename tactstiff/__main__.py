@@ -51,7 +51,74 @@ def _cmd_figures(args) -> str:
 
 # Sec. 3 commands (issue 3)
 
+
+def _cmd_stiffness_error(args) -> str:
+    import numpy as np
+
+    from .grasp import in_length_unit, stiffness_error
+
+    unit = UNITS[args.units]
+    E = stiffness_error(
+        args.tilt, args.tip_radius * unit, args.width * unit, xi_calc_deg=args.assumed_tilt,
+        finger=args.finger, convention=args.convention,
+    )  # fmt: skip
+    shown = np.round(in_length_unit(E, unit), args.decimals) + 0.0  # + 0.0: no "-0.000"
+    width = args.decimals + 5
+    names = ["f_x", "f_y", "tau", "f_z"]
+    head = " " * 6 + "".join(f"{c:>{width}s}" for c in ["x", "y", "theta", "1"])
+    rows = [f"{n:<6s}" + "".join(f"{x:{width}.{args.decimals}f}" for x in r)
+            for n, r in zip(names, shown, strict=True)]  # fmt: skip
+    u = args.units
+    return "\n".join([
+        f"stiffness error matrix E, K_act = E K_obj (Sec. 3.2, eq 11): {args.finger} finger, "
+        f"{args.convention} convention",
+        f"actual tilt {args.tilt:g} deg, assumed {args.assumed_tilt:g} deg; r_f = "
+        f"{args.tip_radius:g} {u}, d = {args.width:g} {u}; CC midway between the contacts",
+        head, *rows,
+        f"units: row tau, columns x, y, 1 in {u} (torque per force); column theta, rows x, y, 1 "
+        f"in 1/{u}; the rest dimensionless",
+        *([] if u == "mm" else [_in_mm(E)]),
+    ])  # fmt: skip
+
+
+def _in_mm(E) -> str:
+    mm = UNITS["mm"]
+    tau = ", ".join(f"{c} {E[2, j] / mm + 0.0:.4g}" for j, c in ((0, "x"), (1, "y"), (3, "1")))
+    rows = ((0, "f_x"), (1, "f_y"), (3, "f_z"))
+    col = ", ".join(f"{r} {E[i, 2] * mm + 0.0:.4g}" for i, r in rows)
+    return f"in mm: row tau: {tau} mm; column theta: {col} 1/mm"
+
+
 # Sec. 4.2 commands (issue 4)
+
+
+def _cmd_locate(args) -> str:
+    from .tactile import locate, render_frame
+
+    frame = render_frame(args.arc, args.axial, args.force, noise=not args.no_noise,
+                         rng=args.seed)  # fmt: skip
+    kwargs = {"threshold": args.threshold} if args.scheme == "thresholded_centroid" else {}
+    est = locate(frame, args.scheme, **kwargs)
+    if not est.found:
+        return f"no contact found ({args.scheme}; total force {est.force_n:.3f} N)"
+    return (
+        f"{args.scheme}: arc {est.arc_mm:.3f} mm, axial {est.axial_mm:.3f} mm, "
+        f"contact angle {est.angle_deg:.2f} deg, force {est.force_n:.3f} N  "
+        f"(error arc {est.arc_mm - args.arc:+.3f} mm, axial {est.axial_mm - args.axial:+.3f} mm;"
+        f" {'noiseless' if args.no_noise else f'noise seed {args.seed}'}; Sec. 4.2)"
+    )
+
+
+def _cmd_touch_error(args) -> str:
+    from .tactile import orientation_error_from_touch
+
+    err = orientation_error_from_touch(args.scheme, not args.no_noise, args.n, args.seed)
+    return (
+        f"tilt error from touch ({args.scheme}, {args.n} grasps, tilt +-10 deg): "
+        f"RMS {err.rms_deg:.3f} deg, worst {err.worst_deg:.3f} deg, mean {err.mean_deg:+.3f} deg"
+        f" (Sec. 3.3, 4.2)"
+    )
+
 
 # Sec. 5 commands (issue 5)
 
@@ -75,8 +142,43 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_limit)
 
     # Sec. 3 subparsers (issue 3)
+    p = sub.add_parser(
+        "stiffness-error", help="stiffness error matrix E for a tilted grasp (Sec. 3.2, eq 11)"
+    )
+    p.add_argument("--tilt", type=float, required=True, help="actual object tilt xi, degrees")
+    p.add_argument("--tip-radius", type=float, required=True, help="fingertip radius r_f")
+    p.add_argument("--width", type=float, required=True, help="object width d")
+    p.add_argument("--assumed-tilt", type=float, default=0.0,
+                   help="tilt the controller assumes, degrees (default 0: no tactile sensing)")
+    p.add_argument("--convention", choices=["rigid", "paper"], default="rigid",
+                   help="rigid object geometry (default) or the paper's printed convention")
+    p.add_argument("--finger", choices=["parallel", "serial"], default="parallel",
+                   help="parallel-linkage finger (Sec. 4.1, default) or serial 2R finger")
+    p.add_argument("--decimals", type=int, default=3, help="decimals printed (default 3)")
+    _add_units(p)
+    p.set_defaults(func=_cmd_stiffness_error)
 
     # Sec. 4.2 subparsers (issue 4)
+    from .tactile import SCHEMES
+
+    p = sub.add_parser("locate", help="render one tactile frame and locate the contact (Sec. 4.2)")
+    p.add_argument("--arc", type=float, required=True,
+                   help="contact arc on the sensing layer, mm from the array centre")
+    p.add_argument("--axial", type=float, required=True, help="axial contact position, mm")
+    p.add_argument("--force", type=float, required=True, help="normal contact force, N")
+    p.add_argument("--scheme", choices=SCHEMES, default="thresholded_centroid")
+    p.add_argument("--threshold", type=float, default=None,
+                   help="thresholded centroid: fraction of the peak (default 0.3)")
+    p.add_argument("--seed", type=int, default=0, help="read-out noise seed (default 0)")
+    p.add_argument("--no-noise", action="store_true", help="ideal frame (no read-out chain)")
+    p.set_defaults(func=_cmd_locate)
+
+    p = sub.add_parser("touch-error", help="tilt error of orientation from touch (Sec. 3.3)")
+    p.add_argument("--scheme", choices=SCHEMES, default="thresholded_centroid")
+    p.add_argument("--n", type=int, default=4000, help="simulated grasps (default 4000)")
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--no-noise", action="store_true", help="ideal frames")
+    p.set_defaults(func=_cmd_touch_error)
 
     # Sec. 5 subparsers (issue 5)
 

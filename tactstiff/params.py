@@ -189,7 +189,125 @@ class PaperClaims:
 
 # Sec. 3 parameters (issue 3)
 
+
+@dataclass(frozen=True)
+class FingerLinkage:
+    """Two-link planar finger used for the Jacobians of Sec. 3 (hand of Sec. 4.1, Fig. 3).
+
+    The paper gives only the workspace ("roughly circular, 10 cm in diameter", Sec. 4.1), not
+    the links, so the lengths and base positions are *assumed*: two 70 mm links with the
+    elbow angle kept between 30 and 150 deg reach an annulus 36-135 mm from the base, 99 mm
+    across, i.e. about the 10 cm workspace. The same links serve the parallel-linkage finger
+    (tip translates, constant orientation) and the serial 2R comparison finger (tip rotates
+    with the distal link).
+
+    Attributes
+    ----------
+    proximal_length, distal_length : float
+        Link lengths, m (70 mm each; assumed).
+    base_x, base_y : float
+        Finger 2 (right) has its base at ``(base_x, base_y)`` in the hand frame (origin midway
+        between the tip centres, x towards finger 2, y up); finger 1 at ``(-base_x, base_y)``,
+        m. Assumed ``(25 mm, -85 mm)``: below the tip centres of the Sec. 3.2 example grasp
+        (r_f = 1.5 cm, d = 2 cm), mid-annulus.
+    elbow_out : bool
+        Elbows point away from the grasp (finger 1's to the left, finger 2's to the right).
+    """
+
+    proximal_length: float = 70.0 * MM
+    distal_length: float = 70.0 * MM
+    base_x: float = 25.0 * MM
+    base_y: float = -85.0 * MM
+    elbow_out: bool = True
+
 # Sec. 4.2 parameters (issue 4)
+
+
+@dataclass(frozen=True)
+class TactileModel:
+    """Forward model of the covered capacitive array and its read-out (Sec. 4.2).
+
+    The paper gives the geometry (:class:`Fingertip`, :class:`TactileArray`) and says gain and
+    offset correction is applied to every element; everything below is *assumed* where the
+    paper is silent, with the reason.
+
+    Attributes
+    ----------
+    elastic_modulus : float
+        Young's modulus of the silicone cover, Pa (1 MPa; assumed: Shore ~30A silicone rubber).
+    poisson_ratio : float
+        Poisson's ratio of the cover (0.5; assumed: rubber is nearly incompressible).
+    contact_length : float
+        Length of the line contact along the cylinder axis, m (10 mm; assumed: the handle's
+        depth out of the grasp plane is not stated; shorter than the 16 mm array so that the
+        axial position is observable).
+    element_width : float
+        Active width of one element in both directions, m (2 mm; assumed: the crossed copper
+        strips cover the 2 mm pitch, no dead band; 0 gives point sampling).
+    nominal_force : float
+        Normal grasp force at each fingertip, N (2 N; assumed: not stated in the paper).
+    full_scale_force : float
+        Element force that reaches ADC full scale at nominal gain, N (1 N; assumed).
+    adc_bits : int
+        ADC resolution, bits (8; assumed: typical of 1990s array scanning electronics).
+    offset_mean_counts, offset_spread_counts : float
+        Mean and standard deviation of the unloaded element reading, ADC counts (25, 5;
+        assumed: a capacitive element has a baseline capacitance that varies element to element).
+    gain_spread : float
+        Standard deviation of the log of the element gain (0.15, i.e. ~15 % rms; assumed:
+        strip-overlap and dielectric-thickness variation of a hand-built array).
+    noise_counts : float
+        Additive read-out noise per element and frame, ADC counts rms (1.0; assumed).
+    calibration_force : float
+        Known uniform load per element for the second calibration point, N (0.5 N; assumed;
+        the first point is the unloaded array). The paper applies "gain and offset correction".
+    calibration_frames : int
+        Frames averaged at each calibration load (32; assumed).
+    threshold : float
+        Threshold of the paper's thresholded centroid, as a fraction of the frame's peak
+        element, subtracted from the kept elements (0.3; assumed: the value is not stated;
+        with subtraction, 0.3 is near the smallest noisy RMS error of this model from 0.5 to
+        5 N, see notebook 03).
+    detection_force : float
+        Smallest peak element force reported as a contact, N (0.04 N; assumed: above the
+        largest noise-only peak of the default sensor, 0.028 N in 20000 frames; a 10 mm line
+        contact reaches it at about 0.5 N).
+    sensor_seed : int
+        Seed of the default sensors' gain/offset pattern and calibration (finger 1 uses it,
+        finger 2 uses it + 1; assumed, for reproducibility).
+    """
+
+    elastic_modulus: float = 1.0e6
+    poisson_ratio: float = 0.5
+    contact_length: float = 10.0 * MM
+    element_width: float = 2.0 * MM
+    nominal_force: float = 2.0
+    full_scale_force: float = 1.0
+    adc_bits: int = 8
+    offset_mean_counts: float = 25.0
+    offset_spread_counts: float = 5.0
+    gain_spread: float = 0.15
+    noise_counts: float = 1.0
+    calibration_force: float = 0.5
+    calibration_frames: int = 32
+    threshold: float = 0.3
+    detection_force: float = 0.04
+    sensor_seed: int = 1996
+
+    @property
+    def contact_modulus(self) -> float:
+        """Plane-strain modulus ``E* = E / (1 - nu^2)`` of cover on a rigid flat, Pa."""
+        return self.elastic_modulus / (1.0 - self.poisson_ratio**2)
+
+    @property
+    def adc_max(self) -> int:
+        """Largest ADC reading, counts (``2**bits - 1``)."""
+        return 2**self.adc_bits - 1
+
+    @property
+    def counts_per_newton(self) -> float:
+        """Nominal sensitivity, counts per N of element force."""
+        return (self.adc_max - self.offset_mean_counts) / self.full_scale_force
 
 # Sec. 5 parameters (issue 5)
 
@@ -203,6 +321,8 @@ PEG = Peg()
 STIFFNESS_EXAMPLE = StiffnessExample()
 PAPER = PaperClaims()
 # Sec. 3 instances (issue 3)
+FINGER_LINKAGE = FingerLinkage()
 # Sec. 4.2 instances (issue 4)
+TACTILE_MODEL = TactileModel()
 # Sec. 5 instances (issue 5)
 # Sec. 5.2 insertion instances (issue 6)
