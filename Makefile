@@ -7,7 +7,8 @@ STAMP  := $(VENV)/.installed
 export MPLBACKEND := Agg
 export PYTHONHASHSEED := 0
 
-.PHONY: figures test lint bench notebooks report clean venv
+.PHONY: figures test lint bench notebooks report mpl-hashes clean venv
+MPL_HASHES := $(CURDIR)/tests/mpl_hashes.json
 
 venv: $(STAMP)
 
@@ -22,7 +23,8 @@ figures: $(STAMP)
 
 test: $(STAMP)
 	$(PY) -m ruff check .
-	$(PY) -m pytest --nbval --nbval-current-env --nbval-sanitize-with tests/nbval.cfg
+	$(PY) -m pytest --nbval --nbval-current-env --nbval-sanitize-with tests/nbval.cfg \
+		--mpl --mpl-hash-library=$(MPL_HASHES)
 
 lint: $(STAMP)
 	$(PY) -m ruff check .
@@ -32,6 +34,13 @@ bench: $(STAMP)
 
 notebooks: $(STAMP)
 	$(PY) -m jupyter nbconvert --to notebook --execute --inplace notebooks/*.ipynb
+
+report: $(STAMP)
+	$(PY) -m tactstiff.report
+
+# After an intended figure change: rewrite the pytest-mpl hashes, then commit them.
+mpl-hashes: $(STAMP)
+	$(PY) -m pytest tests/test_figure_regression.py -q --mpl-generate-hash-library=$(MPL_HASHES)
 
 clean:
 	rm -rf $(VENV) build *.egg-info .pytest_cache .ruff_cache report

@@ -125,6 +125,47 @@ def _cmd_touch_error(args) -> str:
 # Sec. 5.2 insertion commands (issue 6)
 
 
+def _cmd_budget(args) -> str:
+    from dataclasses import replace
+
+    from .insertion import check_insertion
+    from .params import INSERTION, PEG
+    from .validation import nonnegative, positive
+
+    unit = UNITS[args.units]
+
+    def length(name, check, default):
+        value = getattr(args, name.replace("-", "_"))
+        return default if value is None else float(check(f"--{name}", value)) * unit
+
+    peg = replace(PEG, diameter=length("diameter", positive, PEG.diameter),
+                  clearance=length("clearance", nonnegative, PEG.clearance),
+                  chamfer=length("chamfer", nonnegative, PEG.chamfer))  # fmt: skip
+    mu = INSERTION.slot_friction if args.mu is None else float(positive("--mu", args.mu))
+    setup = replace(INSERTION, lever_arm=length("lever-arm", positive, INSERTION.lever_arm),
+                    slot_friction=mu)  # fmt: skip
+    pos = length("positioning-error", nonnegative, 0.0)
+    r = check_insertion(args.tilt, peg=peg, setup=setup, positioning_error=pos)
+
+    def fmt(x):
+        return f"{x / unit:.4g} {args.units}"
+
+    def verdict(ok):
+        return "passes" if ok else "fails"
+
+    return "\n".join([
+        f"tip lateral error = {fmt(r.tip_error)}  (L sin(theta): L = {fmt(setup.lever_arm)}, "
+        f"theta = {r.tilt_deg:g} deg" + (f", + {fmt(pos)} positioning)" if pos else ")"),
+        f"chamfer: {verdict(r.crosses_chamfer)}  (allowance w + (D - d)/2 = {fmt(r.allowance)}, "
+        f"margin {r.margin / unit:+.4g} {args.units})",
+        f"entry: {verdict(r.enters)}  (theta_m = acos(d/D) = {r.max_entry_tilt_deg:.3f} deg)",
+        f"wedging: {'possible' if r.wedging_possible else 'not possible'}  "
+        f"(two-point contact wedges above {r.wedging_tilt_deg:.3f} deg for "
+        f"mu = {setup.slot_friction:g}; Whitney 1982"
+        + (")" if r.enters else "; the peg does not fit at this tilt)"),
+    ])  # fmt: skip
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="tactstiff",
@@ -183,6 +224,17 @@ def build_parser() -> argparse.ArgumentParser:
     # Sec. 5 subparsers (issue 5)
 
     # Sec. 5.2 insertion subparsers (issue 6)
+    p = sub.add_parser("budget", help="peg-insertion conditions for one tilt (Sec. 5.2)")
+    p.add_argument("--tilt", type=float, required=True, help="orientation error, degrees")
+    p.add_argument("--diameter", type=float, help="peg diameter (default 12.70 mm)")
+    p.add_argument("--clearance", type=float, help="diametral slot clearance (default 0.01 mm)")
+    p.add_argument("--chamfer", type=float, help="chamfer width (default 0.5 mm)")
+    p.add_argument("--lever-arm", type=float,
+                   help="grasp-to-tip distance (default 44.96 mm = 4.7 mm / sin 6 deg)")
+    p.add_argument("--mu", type=float, help="peg-slot friction for wedging (default 0.2)")
+    p.add_argument("--positioning-error", type=float, help="lateral finger positioning error")
+    _add_units(p)
+    p.set_defaults(func=_cmd_budget)
 
     p = sub.add_parser("figures", help="regenerate every figure and data file")
     p.add_argument("--quiet", action="store_true", help="no progress lines")

@@ -311,7 +311,174 @@ class TactileModel:
 
 # Sec. 5 parameters (issue 5)
 
+
+@dataclass(frozen=True)
+class SimulationModel:
+    """Planar grasp-lift-rotate model of Sec. 5.1 (see :mod:`tactstiff.simulation`).
+
+    Values the paper gives carry their section; the rest are *assumed*, chosen to be physically
+    plausible for the apparatus, and each is a knob the notebook varies.
+
+    Attributes
+    ----------
+    tip_radius : float
+        Contact radius of the covered fingertip, m (15.7 mm, Sec. 4.2).
+    handle_width : float
+        Width of the flat-sided handle, m (2 cm, Sec. 4.1).
+    base_half_width : float
+        Half the width of the base the peg stands on, m (the 12.70 mm pin's radius, Sec. 4.1).
+    grasp_height : float
+        Height of the tip centres above the table, m (assumed 45 mm: the grasp-to-tip lever
+        implied by "6 deg -> 4.7 mm", Sec. 5.2).
+    com_height : float
+        Peg centre of mass above its base, m (assumed 40 mm).
+    peg_mass : float
+        kg (assumed 0.08 kg: 12.7 mm steel pin ~50 g plus an aluminium handle ~30 g). With
+        ``base_half_width`` and ``grasp_height`` it gives a tipping force
+        ``m g w / h`` = 0.11 N, below the paper's 0.2 N (Sec. 5.1).
+    peg_inertia : float
+        Moment of inertia about the centre of mass, kg m^2 (assumed: 80 g box 65 x 20 mm).
+    finger_mass : float
+        Effective tip mass of each direct-drive parallel-link finger, kg (assumed).
+    finger_damping : float
+        Viscous damping of each finger's drive, N s/m (assumed; direct drive has little).
+    contact_stiffness, contact_damping : float
+        Normal stiffness (N/m) and damping (N s/m) of the 2.4 mm silicone cover (assumed:
+        0.5 mm indentation at 2 N).
+    tangential_stiffness, tangential_damping : float
+        Stick spring of the tip-handle friction model, N/m and N s/m (assumed; stiff enough
+        that its elastic stretch under a 2 N grasp turns the peg by less than 0.1 deg).
+    sliding_damping : float
+        Viscous loss of the silicone cover while sliding, added to Coulomb friction, N s/m
+        (assumed). It sets how far a grasp started outside the cone overshoots the limit
+        before it sticks again (none: as far below the limit as it started above).
+    table_stiffness, table_damping, table_mu : float
+        Base-corner contact with the table: N/m, N s/m, friction coefficient (assumed).
+    table_tangential_stiffness, table_tangential_damping : float
+        Stick spring of the base-table friction, N/m and N s/m (assumed).
+    dt : float
+        Integration step, s (0.5 ms: 4 steps per 500 Hz servo tick).
+    approach_speed : float
+        Closing speed of each finger before the grasp, m/s (assumed).
+    approach_gap : float
+        Initial gap between each tip and the centred handle, m (assumed).
+    approach_kp, approach_kd : float
+        Fingertip position servo during the approach, N/m and N s/m (assumed).
+    contact_threshold : float
+        Fingertip force that counts as contact, N (assumed; the paper notes the first, lighter
+        contact went unnoticed, Sec. 5.1).
+    grasp_force : float
+        Commanded grasp (squeeze) force, N (assumed).
+    grasp_rise_time : float
+        Time for the grasp force to rise from the contact threshold to ``grasp_force``, s.
+    k_xy, b_xy : float
+        Commanded object translational stiffness (N/m) and damping (N s/m).
+    k_theta, b_theta : float
+        Commanded object rotational stiffness (N m/rad) and damping (N m s/rad).
+    settle_time : float
+        Time the grasp is held before lifting, s.
+    lift_height, lift_time : float
+        Lift of the centre of compliance, m, and its duration, s.
+    rotation_amplitude_deg : float
+        Desired rotation, degrees either side of vertical ("symmetric about the vertical axis",
+        Sec. 5.1; the amplitude is not given). 15 deg: rolling on the round tips turns the
+        object (d + 2 r_f)/d = 2.57 times faster than the line between the tips, so a square
+        grasp reaches the 10 deg friction cone at 16.4 deg; beyond that it must slide.
+    rotation_time : float
+        Duration of the rotation 0 -> +A -> -A -> 0, s.
+    tactile_latency_frames : int
+        Frames of delay before a scanned frame reaches the controller (scan + processing).
+    gravity : float
+        m/s^2 (0 for the friction-only checks of Sec. 2).
+    """
+
+    tip_radius: float = 15.7 * MM
+    handle_width: float = 20.0 * MM
+    base_half_width: float = 6.35 * MM
+    grasp_height: float = 45.0 * MM
+    com_height: float = 40.0 * MM
+    peg_mass: float = 0.08
+    peg_inertia: float = 0.08 * (0.065**2 + 0.020**2) / 12
+    finger_mass: float = 0.05
+    finger_damping: float = 0.5
+    contact_stiffness: float = 4000.0
+    contact_damping: float = 4.0
+    tangential_stiffness: float = 2.0e4
+    tangential_damping: float = 2.0
+    sliding_damping: float = 0.0
+    table_stiffness: float = 2.0e4
+    table_damping: float = 20.0
+    table_mu: float = 0.3
+    table_tangential_stiffness: float = 5000.0
+    table_tangential_damping: float = 5.0
+    dt: float = 0.5e-3
+    approach_speed: float = 20.0 * MM
+    approach_gap: float = 20.0 * MM
+    approach_kp: float = 400.0
+    approach_kd: float = 6.0
+    contact_threshold: float = 0.25
+    grasp_force: float = 3.0
+    grasp_rise_time: float = 0.3
+    k_xy: float = 300.0
+    b_xy: float = 5.0
+    k_theta: float = 0.3
+    b_theta: float = 0.005
+    settle_time: float = 1.0
+    lift_height: float = 30.0 * MM
+    lift_time: float = 1.0
+    rotation_amplitude_deg: float = 15.0
+    rotation_time: float = 4.0
+    tactile_latency_frames: int = 1
+    gravity: float = 9.81
+
 # Sec. 5.2 insertion parameters (issue 6)
+
+
+def _paper_lever_arm() -> float:
+    """Grasp-to-tip lever arm implied by Sec. 5.2: 4.7 mm / sin(6 deg) = 44.96 mm, in m."""
+    claims = PaperClaims()
+    return claims.insertion_tip_error / float(np.sin(np.radians(claims.insertion_tilt_deg)))
+
+
+@dataclass(frozen=True)
+class Insertion:
+    """Peg-insertion error sources and the slot contact (Sec. 5.2; issue 6).
+
+    Lengths in m. The paper gives only the lever arm (indirectly); every other field is
+    *assumed* and says why, so a user can put in their own hand and sensor.
+
+    Attributes
+    ----------
+    lever_arm : float
+        Distance from the grasp (the centre of rotation of an orientation error) to the peg
+        tip, m. *Inferred*: the paper states that 6 deg gives a 4.7 mm tip error (Sec. 5.2)
+        and that the lateral tip error is proportional to the sine of the angle, so
+        ``L = 4.7 mm / sin 6 deg = 44.96 mm``.
+    positioning_error : float
+        Bound on the lateral error of the fingertips' position (the peg's translation), m.
+        *Assumed* 0.1 mm: the paper gives none; direct-drive parallel-link fingers with no
+        backlash (Sec. 4.1).
+    slot_friction : float
+        Coulomb friction between the peg and the slot walls (Whitney's wedging condition).
+        *Assumed* 0.2: hardened, lightly oiled steel gauge pin on machinist's parallels.
+    localisation_error_rms : float
+        RMS error of one tactile contact location along the array's arc, m. *Assumed* 0.1 mm
+        (1/20 of the 2 mm pitch), used only while ``tactstiff.tactile`` does not provide the
+        measured value.
+    coverage : float
+        Number of RMS deviations a budget entry covers for random errors (3: 99.7 %).
+    approach_rotation_rate_deg_s : float
+        Peg rotation rate while tactile data are stale during the approach, deg/s. *Assumed*
+        5 deg/s; used only for the sample-and-hold tracking-error estimate while
+        ``tactstiff.simulation`` does not provide the simulated tracking error.
+    """
+
+    lever_arm: float = field(default_factory=_paper_lever_arm)
+    positioning_error: float = 0.1 * MM
+    slot_friction: float = 0.2
+    localisation_error_rms: float = 0.1 * MM
+    coverage: float = 3.0
+    approach_rotation_rate_deg_s: float = 5.0
 
 
 FINGERTIP = Fingertip()
@@ -325,4 +492,6 @@ FINGER_LINKAGE = FingerLinkage()
 # Sec. 4.2 instances (issue 4)
 TACTILE_MODEL = TactileModel()
 # Sec. 5 instances (issue 5)
+SIMULATION = SimulationModel()
 # Sec. 5.2 insertion instances (issue 6)
+INSERTION = Insertion()

@@ -1,0 +1,135 @@
+"""`make report`: execute every notebook and build a browsable HTML report under ``report/``.
+
+``python -m tactstiff.report [--out DIR] [--no-execute]`` runs each ``notebooks/*.ipynb`` in a
+fresh kernel (the stored notebooks are not modified), exports it to ``report/<name>.html``,
+copies ``figures/*.png`` and writes ``report/index.html``: the chapters, the README's
+paper-vs-reproduction table, the insertion budget (``data/insertion_budget.md``) and every
+figure. ``report/`` is git-ignored; run ``make figures`` first for current figures.
+"""
+
+from __future__ import annotations
+
+import argparse
+import html
+import os
+import re
+import shutil
+import sys
+from pathlib import Path
+
+from .io import DATA_DIR, FIGURES_DIR, ROOT, atomic_write_text
+
+NOTEBOOKS_DIR = ROOT / "notebooks"
+REPORT_DIR = ROOT / "report"
+
+_CSS = """
+body { font-family: system-ui, sans-serif; max-width: 1100px; margin: 2em auto; padding: 0 1em;
+       color: #222; line-height: 1.45; }
+h1 { margin-bottom: 0.2em; } .sub { color: #555; margin-top: 0; }
+table { border-collapse: collapse; margin: 1em 0; font-size: 0.88em; }
+th, td { border: 1px solid #ccc; padding: 3px 7px; text-align: left; }
+th { background: #f2f2f2; } tr:nth-child(even) td { background: #fafafa; }
+figure { margin: 1.5em 0; } figure img { max-width: 100%; border: 1px solid #eee; }
+figcaption { color: #555; font-size: 0.9em; } code { background: #f4f4f4; padding: 0 3px; }
+"""
+
+
+def _title(nb) -> str:
+    for cell in nb.cells:
+        if cell.cell_type == "markdown":
+            for line in cell.source.splitlines():
+                if line.startswith("#"):
+                    return line.lstrip("#").strip()
+    return "untitled"
+
+
+def build_chapter(path: Path, out_dir: Path, *, execute: bool = True) -> tuple[str, str]:
+    """Execute one notebook (in memory) and export it as HTML; return (file name, title)."""
+    import nbformat
+    from nbconvert import HTMLExporter
+    from nbconvert.preprocessors import ExecutePreprocessor
+
+    nb = nbformat.read(path, as_version=4)
+    if execute:
+        ExecutePreprocessor(timeout=900, kernel_name="python3").preprocess(
+            nb, {"metadata": {"path": str(path.parent)}}
+        )
+    body, _ = HTMLExporter().from_notebook_node(nb)
+    body = re.sub(r'href="([\w.-]+)\.ipynb"', r'href="\1.html"', body)  # chapter cross-links
+    name = f"{path.stem}.html"
+    atomic_write_text(out_dir / name, body)
+    return name, _title(nb)
+
+
+def _readme_section(heading: str) -> str:
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    start = text.find(heading)
+    if start < 0:
+        return ""
+    end = text.find("\n## ", start + len(heading))
+    return text[start + len(heading) : end if end > 0 else None]
+
+
+def build_index(chapters, out_dir: Path, figures_dir=FIGURES_DIR, data_dir=DATA_DIR) -> Path:
+    """Write ``index.html`` linking the chapters and showing the tables and figures."""
+    import mistune
+
+    md = mistune.create_markdown(plugins=["table"])
+    parts = [
+        "<!doctype html><html><head><meta charset='utf-8'><title>tactstiff report</title>",
+        f"<style>{_CSS}</style></head><body>",
+        "<h1>tactstiff: executable reproduction</h1>",
+        "<p class='sub'>Son, Monteverde &amp; Howe (1996), <i>Tactile Sensing and Stiffness "
+        "Control with Multifingered Hands</i>. Every number below is computed by the package; "
+        "the chapters were executed for this report.</p>",
+        "<h2>Chapters</h2><ul>",
+    ]
+    parts += [f"<li><a href='{html.escape(f)}'>{html.escape(t)}</a></li>" for f, t in chapters]
+    parts.append("</ul>")
+    table = _readme_section("## Paper value vs reproduced value")
+    if table:
+        parts += ["<h2>Paper value vs reproduced value</h2>", md(table)]
+    budget = Path(data_dir) / "insertion_budget.md"
+    if budget.exists():
+        parts += ["<h2>Sec. 5.2: peg-insertion tolerance budget</h2>",
+                  "<p>Lengths in mm, tilts in degrees (<code>data/insertion_budget.csv</code>; "
+                  "chapter 05 explains every row).</p>",
+                  md(budget.read_text(encoding="utf-8"))]  # fmt: skip
+    parts.append("<h2>Figures</h2>")
+    fig_out = out_dir / "figures"
+    fig_out.mkdir(parents=True, exist_ok=True)
+    for png in sorted(Path(figures_dir).glob("*.png")):
+        shutil.copy2(png, fig_out / png.name)
+        parts.append(f"<figure><img src='figures/{html.escape(png.name)}' alt='{png.stem}'>"
+                     f"<figcaption>{html.escape(png.stem)}</figcaption></figure>")  # fmt: skip
+    parts.append("</body></html>\n")
+    return atomic_write_text(out_dir / "index.html", "\n".join(parts))
+
+
+def build_report(out_dir=REPORT_DIR, notebooks_dir=NOTEBOOKS_DIR, *, execute: bool = True,
+                 progress: bool = True) -> Path:  # fmt: skip
+    """Execute and export every notebook, then write the index; return its path."""
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    os.environ.setdefault("MPLBACKEND", "Agg")
+    paths = sorted(Path(notebooks_dir).glob("*.ipynb"))
+    chapters = []
+    for i, path in enumerate(paths, start=1):
+        if progress:
+            print(f"[{i}/{len(paths)}] {path.name} ...", flush=True)
+        chapters.append(build_chapter(path, out_dir, execute=execute))
+    return build_index(chapters, out_dir)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m tactstiff.report", description=__doc__)
+    parser.add_argument("--out", default=str(REPORT_DIR), help="output folder (default report/)")
+    parser.add_argument("--no-execute", action="store_true", help="export stored outputs only")
+    args = parser.parse_args(argv)
+    index = build_report(args.out, execute=not args.no_execute)
+    print(f"wrote {index}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
