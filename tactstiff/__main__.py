@@ -55,7 +55,7 @@ def _cmd_figures(args) -> str:
 def _cmd_stiffness_error(args) -> str:
     import numpy as np
 
-    from .grasp import in_length_unit, stiffness_error
+    from .stiffness import in_length_unit, stiffness_error
 
     unit = UNITS[args.units]
     E = stiffness_error(

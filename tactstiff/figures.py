@@ -17,7 +17,7 @@ import matplotlib as mpl
 import matplotlib.pyplot as plt
 import numpy as np
 
-from . import friction, grasp
+from . import friction, stiffness
 from .io import DATA_DIR, FIGURES_DIR, save_figure, write_csv
 from .params import FINGER_LINKAGE, PAPER, STIFFNESS_EXAMPLE
 
@@ -155,18 +155,18 @@ def figure_stiffness_error_entries(
     """
     ex = STIFFNESS_EXAMPLE
     xi = np.linspace(0.0, tilt_max_deg, 201)
-    E = {c: grasp.stiffness_error(xi, ex.tip_radius, ex.width, convention=c)
-         for c in grasp.CONVENTIONS}  # fmt: skip
+    E = {c: stiffness.stiffness_error(xi, ex.tip_radius, ex.width, convention=c)
+         for c in stiffness.CONVENTIONS}  # fmt: skip
     printed = ex.printed_E
     panels = [
         ("dimensionless", [(2, 2), (3, 3), (3, 1)], 1.0, "E entry (–)", 1.0),
         ("torque per force", [(2, 0), (2, 1), (2, 3)], 1e3, "E entry (mm)", 10.0),
         ("force per torque", [(3, 2)], 1.0, "E entry (1/m)", 100.0),
     ]  # (title, entries, SI -> shown, label, printed cm -> shown)
-    rows = {"tilt_deg": np.tile(xi, 2), "convention": np.repeat(grasp.CONVENTIONS, xi.size)}
+    rows = {"tilt_deg": np.tile(xi, 2), "convention": np.repeat(stiffness.CONVENTIONS, xi.size)}
     for i in range(4):
         for j in range(4):
-            rows[f"E{i}{j}_SI"] = np.concatenate([E[c][:, i, j] for c in grasp.CONVENTIONS])
+            rows[f"E{i}{j}_SI"] = np.concatenate([E[c][:, i, j] for c in stiffness.CONVENTIONS])
     with style():
         fig, axes = plt.subplots(1, 3, figsize=(12.5, 4.2), layout="constrained")
         for ax, (title, entries, scale, ylabel, pscale) in zip(axes, panels, strict=True):
@@ -248,7 +248,7 @@ def figure_stiffness_coupling(
         for k, ratio in enumerate(ratios):
             color = cmap(0.9 * k / max(len(ratios) - 1, 1))
             for conv, ls in (("rigid", "-"), ("paper", "--")):
-                E = grasp.stiffness_error(xi, width / ratio, width, convention=conv)
+                E = stiffness.stiffness_error(xi, width / ratio, width, convention=conv)
                 for key, ((r, c), ((i, j), stiff, shown, ylabel)) in zip(
                     keys, panels.items(), strict=True
                 ):
@@ -294,8 +294,8 @@ def figure_serial_finger_coupling(
     """
     ex = STIFFNESS_EXAMPLE
     xi = np.linspace(0.0, tilt_max_deg, 161)
-    E = grasp.stiffness_error(xi, ex.tip_radius, ex.width, finger="serial")
-    Ep = grasp.stiffness_error(xi, ex.tip_radius, ex.width, finger="parallel")
+    E = stiffness.stiffness_error(xi, ex.tip_radius, ex.width, finger="serial")
+    Ep = stiffness.stiffness_error(xi, ex.tip_radius, ex.width, finger="parallel")
     rows = {"tilt_deg": xi}
     for i in range(2):
         for j in range(4):

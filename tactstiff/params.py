@@ -381,13 +381,17 @@ class SimulationModel:
         Lift of the centre of compliance, m, and its duration, s.
     rotation_amplitude_deg : float
         Desired rotation, degrees either side of vertical ("symmetric about the vertical axis",
-        Sec. 5.1; the amplitude is not given). 15 deg: rolling on the round tips turns the
-        object (d + 2 r_f)/d = 2.57 times faster than the line between the tips, so a square
-        grasp reaches the 10 deg friction cone at 16.4 deg; beyond that it must slide.
+        Sec. 5.1; the amplitude is not given). Rolling on the round tips turns the object
+        (d + 2 r_f)/d = 2.57 times faster than the line between the tips, so the tilt relative
+        to that line grows by 0.61 deg per degree of rotation; a grasp that settled ~5 deg off
+        square reaches the 10 deg cone after ~8 deg and then slides. 6 deg keeps it inside.
     rotation_time : float
         Duration of the rotation 0 -> +A -> -A -> 0, s.
     tactile_latency_frames : int
         Frames of delay before a scanned frame reaches the controller (scan + processing).
+    hold_grasp_orientation : bool
+        Tactile schemes take the first sensed orientation as the desired one while the grasp
+        force rises (Sec. 5.1, Fig. 6); False keeps the orientation at the switch.
     gravity : float
         m/s^2 (0 for the friction-only checks of Sec. 2).
     """
@@ -426,9 +430,10 @@ class SimulationModel:
     settle_time: float = 1.0
     lift_height: float = 30.0 * MM
     lift_time: float = 1.0
-    rotation_amplitude_deg: float = 15.0
+    rotation_amplitude_deg: float = 6.0
     rotation_time: float = 4.0
     tactile_latency_frames: int = 1
+    hold_grasp_orientation: bool = True
     gravity: float = 9.81
 
 # Sec. 5.2 insertion parameters (issue 6)

@@ -122,21 +122,64 @@ class TactileDerivation:
     centroid_bias_area_line: sp.Expr
 
 
+@dataclass(frozen=True)
+class KernelDerivation:
+    """The Flamant kernel and the two integrals :func:`render_frame` needs (sympy objects).
+
+    Attributes
+    ----------
+    u, x, z : sympy.Symbol
+        Lateral offset from a line load, integration limit, depth of the sensing layer.
+    kernel, kernel_cdf, kernel_cdf_antiderivative : sympy.Expr
+        As in :class:`TactileDerivation`.
+    """
+
+    u: sp.Symbol
+    x: sp.Symbol
+    z: sp.Symbol
+    kernel: sp.Expr
+    kernel_cdf: sp.Expr
+    kernel_cdf_antiderivative: sp.Expr
+
+
+@cache
+def kernel_derivation() -> KernelDerivation:
+    """Derive the Flamant kernel, its CDF and the CDF's antiderivative symbolically.
+
+    The CDF is the indefinite integral minus its limit at ``-oo`` (the same expression as the
+    definite integral from ``-oo``, checked in the tests, without its cost).
+
+    Returns
+    -------
+    KernelDerivation
+        Cached; a fraction of a second (all the forward model of :func:`render_frame` needs).
+    """
+    u, x = sp.symbols("u x", real=True)
+    z = sp.Symbol("z", positive=True)
+    kernel = 2 * z**3 / (sp.pi * (z**2 + u**2) ** 2)
+    primitive = sp.integrate(kernel, u)
+    cdf = sp.simplify(primitive.subs(u, x) - sp.limit(primitive, u, -sp.oo))
+    cdf_anti = sp.simplify(sp.integrate(cdf, x))
+    return KernelDerivation(u=u, x=x, z=z, kernel=kernel, kernel_cdf=cdf,
+                            kernel_cdf_antiderivative=cdf_anti)  # fmt: skip
+
+
 @cache
 def derivation() -> TactileDerivation:
     """Derive the kernel integrals and the centroid's periodic bias symbolically.
+
+    Builds on :func:`kernel_derivation` (the forward model) with the Fourier transforms.
 
     Returns
     -------
     TactileDerivation
         Cached; takes about a second (the kernel's Fourier transform is integrated by sympy).
     """
-    u, x, s0 = sp.symbols("u x s_0", real=True)
-    z, f, p, w, b = sp.symbols("z f p w b", positive=True)
+    kd = kernel_derivation()
+    u, x, z, kernel = kd.u, kd.x, kd.z, kd.kernel
+    s0 = sp.Symbol("s_0", real=True)
+    f, p, w, b = sp.symbols("f p w b", positive=True)
     fp, radius, e_star = sp.symbols("F' R E^*", positive=True)
-    kernel = 2 * z**3 / (sp.pi * (z**2 + u**2) ** 2)
-    cdf = sp.simplify(sp.integrate(kernel, (u, -sp.oo, x)))
-    cdf_anti = sp.simplify(sp.integrate(cdf, x))
     kernel_ft = sp.simplify(
         sp.integrate(kernel * sp.cos(2 * sp.pi * f * u), (u, -sp.oo, sp.oo)).rewrite(sp.exp)
     )
@@ -151,7 +194,8 @@ def derivation() -> TactileDerivation:
 
     return TactileDerivation(
         u=u, x=x, z=z, f=f, p=p, w=w, b=b, s0=s0, force_per_length=fp, radius=radius,
-        contact_modulus=e_star, kernel=kernel, kernel_cdf=cdf, kernel_cdf_antiderivative=cdf_anti,
+        contact_modulus=e_star, kernel=kernel, kernel_cdf=kd.kernel_cdf,
+        kernel_cdf_antiderivative=kd.kernel_cdf_antiderivative,
         kernel_ft=kernel_ft, hertz_half_width=half_width, hertz_peak=peak,
         pressure_ft=pressure_ft, element_ft=element_ft,
         centroid_bias=bias(kernel_ft * pressure_ft * element_ft),
@@ -163,7 +207,7 @@ def derivation() -> TactileDerivation:
 @cache
 def _numeric():
     """Lambdify the kernel, its CDF and the CDF's antiderivative (numpy backend)."""
-    dv = derivation()
+    dv = kernel_derivation()
     cdf = sp.lambdify((dv.x, dv.z), dv.kernel_cdf, "numpy")
     anti = sp.lambdify((dv.x, dv.z), dv.kernel_cdf_antiderivative, "numpy")
     kern = sp.lambdify((dv.u, dv.z), dv.kernel, "numpy")

@@ -1,5 +1,7 @@
 """Sec. 4.2: the array forward model against quadrature and closed forms, and the schemes."""
 
+import subprocess
+import sys
 from dataclasses import replace
 
 import numpy as np
@@ -38,6 +40,16 @@ def test_kernel_integrals_are_consistent():
     x = np.linspace(-30, 30, 601)
     cdf, _, _ = tactile._numeric()
     np.testing.assert_allclose(tactile._kernel_cdf(x, Z), cdf(x, Z), atol=1e-14)
+
+
+def test_cheap_kernel_cdf_is_the_definite_integral_and_render_needs_only_it():
+    kd = tactile.kernel_derivation()
+    definite = sp.simplify(sp.integrate(kd.kernel, (kd.u, -sp.oo, kd.x)))
+    assert kd.kernel_cdf == definite  # the same expression, so the same numerics
+    assert tactile.derivation().kernel_cdf == kd.kernel_cdf
+    code = ("import tactstiff.tactile as t; t.render_frame(1.0, 0.5, 2.0, noise=False); "
+            "assert t.derivation.cache_info().currsize == 0")  # fmt: skip
+    subprocess.run([sys.executable, "-c", code], check=True)
 
 
 @pytest.mark.parametrize("f", [0.1, 0.5, 1 / P, 0.8])
