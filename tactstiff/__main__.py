@@ -122,6 +122,37 @@ def _cmd_touch_error(args) -> str:
 
 # Sec. 5 commands (issue 5)
 
+
+def _cmd_simulate(args) -> str:
+    from .simulation import make_trials, simulate, summarize
+
+    trials = make_trials(args.sensing, k_theta=args.gain, tactile_rate=args.rate,
+                         seed=args.seed, noise=not args.no_noise)  # fmt: skip
+    run = simulate(trials, progress=not args.quiet)
+    r = summarize(run, 0)
+    return "\n".join([
+        f"grasp-lift-rotate (Sec. 5.1), sensing {args.sensing}, rotational stiffness "
+        f"{trials.k_theta[0]:g} N m/rad, tactile {trials.tactile_rate[0]:g} Hz:",
+        f"  tilt when the grasp closes   {r.initial_tilt_deg:6.2f} deg   (paper 14)",
+        f"  after the squeeze            {r.settled_tilt_deg:6.2f} deg   (paper about 6.5)",
+        f"  after the lift               {r.lifted_tilt_deg:6.2f} deg",
+        f"  actual - calculated, rotation {r.persistent_error_deg:+6.2f} deg (mean)",
+        f"  actual - desired at the end  {r.residual_error_deg:+6.2f} deg",
+        f"  tracking RMS during rotation {r.tracking_rms_deg:6.2f} deg",
+    ])  # fmt: skip
+
+
+def _cmd_stiffness_limit(args) -> str:
+    from .simulation import damper_dominated_bound, sampled_data_limit
+    from .simulation.stability import axis_parameters
+
+    k = sampled_data_limit(args.scheme, args.rate)
+    _, b = axis_parameters()
+    bound = damper_dominated_bound(b, 1 / args.rate, 1)
+    return (f"largest stable rotational stiffness, one-axis sampled-data model, {args.scheme} at "
+            f"{args.rate:g} Hz: {k:.4g} N m/rad (damper-dominated bound (2b/T) sin(pi/6) = "
+            f"{bound:.4g}; Sec. 5.2)")  # fmt: skip
+
 # Sec. 5.2 insertion commands (issue 6)
 
 
@@ -222,6 +253,24 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_touch_error)
 
     # Sec. 5 subparsers (issue 5)
+    from .simulation import SCHEMES, SENSING
+
+    p = sub.add_parser("simulate", help="grasp-lift-rotate simulation, Sec. 5.1 numbers")
+    p.add_argument("--sensing", choices=list(SENSING), default="none",
+                   help="contact sensing scheme (default none: Figure 5)")  # fmt: skip
+    p.add_argument("--gain", type=float, default=None,
+                   help="rotational stiffness, N m/rad (default 0.3)")  # fmt: skip
+    p.add_argument("--rate", type=float, default=None, help="tactile rate, Hz (default 25)")
+    p.add_argument("--seed", type=int, default=0, help="tactile noise seed (default 0)")
+    p.add_argument("--no-noise", action="store_true", help="noise-free tactile frames")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_cmd_simulate)
+
+    p = sub.add_parser("stiffness-limit",
+                       help="stability limit of the stiffness vs tactile rate (Sec. 5.2)")
+    p.add_argument("--scheme", choices=SCHEMES, default="tactile_filtered")
+    p.add_argument("--rate", type=float, default=25.0, help="tactile rate, Hz (default 25)")
+    p.set_defaults(func=_cmd_stiffness_limit)
 
     # Sec. 5.2 insertion subparsers (issue 6)
     p = sub.add_parser("budget", help="peg-insertion conditions for one tilt (Sec. 5.2)")

@@ -221,6 +221,17 @@ def _grasp_map_numeric():
 
 
 @cache
+def _tip_forces_numeric():
+    """``G^T f_obj`` as four lambdified entries of ``(f_x, f_y, tau, f_z, x1, y1, x2, y2, cx,
+    cy)``: the product taken symbolically, so no 4x4 matrix is built per call."""
+    dv = derivation()
+    f = sp.symbols("f_x f_y tau f_z", real=True)
+    product = dv.grasp_map_transpose * sp.Matrix(f)
+    return sp.lambdify((*f, dv.x1, dv.y1, dv.x2, dv.y2, dv.c_x, dv.c_y), list(product),
+                       "numpy", cse=True)  # fmt: skip
+
+
+@cache
 def _contacts_numeric():
     """Contacts ``[p1 | p2]`` and tip-centre half-span of :func:`tactstiff.friction.derivation`."""
     fr = friction.derivation()
@@ -344,7 +355,12 @@ def grasp_map_transpose(p1, p2, cc=None) -> np.ndarray:
 def tip_forces(f_obj, p1, p2, cc=None) -> np.ndarray:
     """Tip forces ``f_tip = G^T f_obj`` (eq 4), shape (..., 4), N; ``f_obj`` shape (..., 4)."""
     f_obj = v.as_real("f_obj", f_obj)
-    return np.einsum("...ij,...j->...i", grasp_map_transpose(p1, p2, cc), f_obj)
+    if f_obj.shape[-1:] != (4,):
+        raise ValueError(f"f_obj must have shape (..., 4), [f_x, f_y, tau, f_z] (got "
+                         f"{f_obj.shape})")  # fmt: skip
+    args = _grasp_args(p1, p2, cc)
+    entries = _tip_forces_numeric()(*np.moveaxis(f_obj, -1, 0), *args)
+    return np.stack(np.broadcast_arrays(*entries), axis=-1)
 
 
 def object_wrench(f_tip, p1, p2, cc=None) -> np.ndarray:

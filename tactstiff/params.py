@@ -375,6 +375,11 @@ class SimulationModel:
         Commanded object translational stiffness (N/m) and damping (N s/m).
     k_theta, b_theta : float
         Commanded object rotational stiffness (N m/rad) and damping (N m s/rad).
+    k_theta_tactile : float
+        Rotational stiffness used with the filtered 25 Hz tactile centroid (Fig. 6): half the
+        one-axis sampled-data limit of that loop (0.12 N m/rad, see
+        ``simulation.stability``), since "the stiffness gains could not be increased to the
+        level possible without tactile feedback" (Sec. 5.2).
     settle_time : float
         Time the grasp is held before lifting, s.
     lift_height, lift_time : float
@@ -427,6 +432,7 @@ class SimulationModel:
     b_xy: float = 5.0
     k_theta: float = 0.3
     b_theta: float = 0.005
+    k_theta_tactile: float = 0.06
     settle_time: float = 1.0
     lift_height: float = 30.0 * MM
     lift_time: float = 1.0

@@ -1,9 +1,9 @@
 """Figure regression (pytest-mpl, hash mode): an unintended change to any figure fails `make test`.
 
-Each test returns a figure drawn exactly as `make figures` draws it; with ``--mpl`` pytest-mpl
-renders it to PNG and compares its SHA-256 with ``tests/mpl_hashes.json``. The hashes depend
-on the pinned matplotlib and freetype (requirements.lock). After an *intended* change,
-regenerate them with ``make mpl-hashes``
+Every figure of ``figures.ALL_FIGURES`` is drawn exactly as `make figures` draws it; with
+``--mpl`` pytest-mpl renders it to PNG and compares its SHA-256 with
+``tests/mpl_hashes.json``. The hashes depend on the pinned matplotlib and freetype
+(requirements.lock). After an *intended* change, regenerate them with ``make mpl-hashes``
 (``pytest tests/test_figure_regression.py --mpl-generate-hash-library=tests/mpl_hashes.json``)
 and commit the JSON with the change. Without ``--mpl`` the tests only check that the figures draw.
 """
@@ -20,15 +20,6 @@ compare = pytest.mark.mpl_image_compare(hash_library=HASHES, style="default", de
 
 
 @compare
-def test_figure2():
-    return figures.figure2(save=False)
-
-
-@compare
-def test_sec52_tip_error():
-    return figures.figure_tip_error(save=False)
-
-
-@compare
-def test_sec52_insertion_success():
-    return figures.figure_insertion_success(save=False)
+@pytest.mark.parametrize("name", list(figures.ALL_FIGURES))
+def test_figure(name):
+    return figures.ALL_FIGURES[name](save=False)

@@ -1,0 +1,171 @@
+"""Sec. 5: the batched grasp simulation against the friction cone, rolling kinematics, the
+sampled-data analysis and the paper's Sec. 5.1 numbers."""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from tactstiff import friction, simulation
+from tactstiff.params import PAPER, SIMULATION
+from tactstiff.simulation import physics, stability
+
+FREE = replace(SIMULATION, gravity=0.0)  # Sec. 2 is a pure squeeze: no gravity
+
+
+def limit_deg(mu, model=SIMULATION):
+    return friction.limiting_orientation(mu, model.handle_width, model.tip_radius)
+
+
+def test_grasp_inside_the_cone_holds_without_creep():
+    # 8 deg with mu for a 10 deg limit: inside the cone; hold 5 s after the force has risen
+    trials = simulation.make_trials("none", noise=False, model=FREE)
+    run = simulation.squeeze(trials, 8.0, duration=5.5, rise_time=0.5, model=FREE)
+    held = run.time_s >= 0.5
+    drift = np.ptp(run.actual_deg[held, 0])
+    assert drift < 0.05  # issue 5: < 0.05 deg over 5 s
+    # only the stick springs' elastic stretch under the 3 N squeeze moves it (< 0.25 deg)
+    assert run.actual_deg[-1, 0] == pytest.approx(8.0, abs=0.25)
+
+
+def test_grasp_outside_the_cone_slides_back_inside():
+    # Coulomb friction without viscous loss: slips past the limit, at most as far below it as
+    # it started above (energy: the driving torque is ~linear about the limit)
+    mu = np.array([simulation.default_mu(FREE), 0.6])
+    trials = simulation.make_trials(["none", "none"], mu=mu, noise=False, model=FREE)
+    run = simulation.squeeze(trials, 14.0, duration=1.5, rise_time=0.05, model=FREE)
+    final, lim = run.actual_deg[-1], limit_deg(mu)
+    assert np.all(final <= lim + 0.05)
+    assert np.all(final >= lim - (14.0 - lim) - 0.5)
+    assert np.all(final < 14.0 - 0.5)
+
+
+def test_slow_squeeze_settles_at_the_friction_limit():
+    # quasi-static: sliding damping dominates the peg's inertia, so it creeps to the limit
+    model = replace(FREE, sliding_damping=3.0)
+    mu = np.array([simulation.default_mu(model), 0.6])
+    trials = simulation.make_trials(["none", "none"], mu=mu, noise=False, model=model)
+    run = simulation.squeeze(trials, 14.0, duration=3.5, rise_time=3.0, model=model)
+    np.testing.assert_allclose(run.actual_deg[-1], limit_deg(mu, model), atol=0.2)
+
+
+def _differential_motion(h_max, mu=5.0, duration=2.0):
+    """Finger 1 up, finger 2 down by h (slow), squeeze 2 N, no gravity: pure rolling."""
+    trials = simulation.make_trials("none", mu=mu, noise=False, model=FREE)
+    s = simulation.grasped_state(trials, 0.0, FREE, squeeze=2.0)
+    p = physics.model_vector(FREE)
+    normal, cmd = np.zeros((2, 1)), np.zeros((2, 2, 1))
+    y0 = s.tip[:, 1].copy()
+    rolled, theta0 = 0.0, s.theta[0]
+    for tick in range(int(duration * 500)):
+        h = h_max * np.sin(np.pi / 2 * min(tick / 500, 1.0))
+        cmd[0, 0], cmd[1, 0] = 2.0, -2.0
+        cmd[:, 1] = 3000 * (y0 + np.array([[h], [-h]]) - s.tip[:, 1]) - 17 * s.tip_vel[:, 1]
+        rolled += simulation.rolling_rate(s.tip, s.tip_vel, s.theta, FREE.handle_width)[0] / 500
+        physics.advance(4, s.com, s.vel, s.theta, s.omega, s.tip, s.tip_vel, s.stick_tip,
+                        s.stick_table, cmd, trials.mu, p, normal)  # fmt: skip
+    line = s.tip[1, :, 0] - s.tip[0, :, 0]
+    return s.theta[0] - theta0, rolled, np.arctan2(line[1], line[0]), np.hypot(*line)
+
+
+def test_rolling_kinematics_match_the_closed_form():
+    # small motion: a flat face rolling on two translating circles turns D/d times faster
+    # than the line between the tip centres (D their distance, d the width)
+    dtheta, rolled, beta, span = _differential_motion(0.2e-3)
+    assert dtheta / beta == pytest.approx(span / FREE.handle_width, rel=0.02)
+    # large motion (about 20 deg): the rolling-rate model integrates to the true rotation
+    dtheta, rolled, beta, _ = _differential_motion(4e-3)
+    assert abs(np.degrees(dtheta)) > 15
+    assert rolled == pytest.approx(dtheta, rel=0.03)
+
+
+def test_batched_runs_equal_trials_run_one_by_one():
+    trials = simulation.make_trials(["none", "tactile_filtered", "tactile_interpolated"],
+                                    k_theta=[0.3, 0.06, 0.3], seed=[3, 4, 5])  # fmt: skip
+    batch = simulation.simulate(trials, duration=2.0)
+    for k in range(trials.n):
+        alone = simulation.simulate(trials.take(k), duration=2.0)
+        # equal to rounding: numpy's reductions order sums differently for other lengths
+        np.testing.assert_allclose(alone.actual_deg[:, 0], batch.actual_deg[:, k], atol=1e-9)
+        np.testing.assert_allclose(
+            alone.calculated_deg[:, 0], batch.calculated_deg[:, k], atol=1e-9
+        )
+
+
+def test_perfect_contact_information_tracks_the_trajectory():
+    trials = simulation.make_trials("perfect", noise=False)
+    run = simulation.simulate(trials)
+    summary = simulation.summarize(run, 0)
+    assert summary.tracking_rms_deg < 0.5
+    assert abs(summary.residual_error_deg) < 0.2
+
+
+@pytest.fixture(scope="module")
+def paper():
+    return simulation.paper_runs()
+
+
+def test_paper_scenario_reproduces_sec_5_1(paper):
+    none, gain4, touch = (simulation.summarize(paper, k) for k in range(3))
+    # the scenario is set up to tip the peg to the paper's 14 deg before the grasp closes
+    assert none.initial_tilt_deg == pytest.approx(PAPER.initial_tilt_deg, abs=1.0)
+    # the squeeze leaves it inside the Figure 2 bound of 10 deg (paper: 6.5 observed)
+    assert none.settled_tilt_deg <= PAPER.predicted_max_tilt_deg + 0.3
+    assert 2.0 < none.persistent_error_deg < PAPER.predicted_max_tilt_deg  # unseen error
+    assert gain4.persistent_error_deg > 0.8 * none.persistent_error_deg  # gain does not help
+    assert abs(touch.residual_error_deg) < 0.5  # touch compensates the tilt
+    assert abs(touch.persistent_error_deg) < 0.5
+
+
+def test_analytic_limit_matches_damper_bound_at_25_hz():
+    # with 40 ms frames the axis is damper dominated: roots and closed form agree to 10 %
+    _, damping = stability.axis_parameters()
+    roots = stability.sampled_data_limit("tactile_filtered", 25.0)
+    bound = stability.damper_dominated_bound(damping, 1 / 25.0, 1)
+    assert roots == pytest.approx(bound, rel=0.1)
+    assert stability.spectral_radius(0.9 * roots, "tactile_filtered", 25.0) < 1
+    assert stability.spectral_radius(1.1 * roots, "tactile_filtered", 25.0) > 1
+
+
+def test_simulated_stability_brackets_the_sampled_data_limit():
+    k_a = stability.sampled_data_limit("tactile_filtered", 25.0)
+    run = stability.step_response(["tactile_filtered", "tactile_filtered", "model"], 25.0,
+                                  [0.5 * k_a, 4 * k_a, 1.0])  # fmt: skip
+    assert stability.is_stable(run).tolist() == [True, False, True]
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "name"),
+    [
+        ({"sensing": "telepathy"}, "sensing"),
+        ({"mu": -0.1}, "mu"),
+        ({"k_theta": 0.0}, "k_theta"),
+        ({"tactile_rate": 0.0}, "tactile_rate"),
+        ({"offset": 1.0}, "offset"),
+    ],
+)
+def test_invalid_trials_name_the_argument(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        simulation.make_trials(**kwargs)
+
+
+def test_invalid_run_arguments():
+    trials = simulation.make_trials("none")
+    with pytest.raises(ValueError, match="duration"):
+        simulation.simulate(trials, duration=0.0)
+    with pytest.raises(ValueError, match="dt"):
+        simulation.simulate(trials, model=replace(SIMULATION, dt=0.3e-3))
+
+
+def test_cli_stiffness_limit_and_simulate(capsys):
+    from tactstiff.__main__ import main
+
+    assert main(["stiffness-limit", "--rate", "25"]) == 0
+    out = capsys.readouterr().out
+    expected = stability.sampled_data_limit("tactile_filtered", 25.0)
+    assert f"{expected:.4g} N m/rad" in out
+    assert main(["simulate", "--quiet", "--no-noise"]) == 0
+    out = capsys.readouterr().out
+    assert "tilt when the grasp closes" in out and "(paper 14)" in out
+    assert main(["simulate", "--gain", "-1"]) == 2
+    assert capsys.readouterr().err == "error: k_theta must be finite and > 0 (N m/rad)\n"
