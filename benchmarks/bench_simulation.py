@@ -10,7 +10,7 @@ from tactstiff.params import SIMULATION
 
 
 def main() -> None:
-    duration = 0.4
+    duration = 1.0
     steps = duration / SIMULATION.dt
     for n in (1, 100, 10_000):
         trials = simulation.make_trials("none", offset=np.linspace(5e-3, 15e-3, n), noise=False)

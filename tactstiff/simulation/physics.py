@@ -3,8 +3,9 @@
 The inner loop runs ``sub`` integration steps per servo tick for every trial; it is compiled
 with numba (``cache=True``: compiled once per machine, then loaded from ``__pycache__``),
 because the per-step arithmetic on a few scalars per trial is exactly what vectorised numpy
-does badly (one temporary array per operation). Each trial is independent, so the loop over
-trials gives the same result for a trial whatever the batch around it.
+does badly (one temporary array per operation). Trials are independent, so the loop over them
+runs on all cores (``prange``) and a trial's result does not depend on the batch around it or
+on the thread that ran it.
 
 Model (parameters in :class:`~tactstiff.params.SimulationModel`):
 
@@ -26,7 +27,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from ..params import SimulationModel
 
@@ -146,7 +147,7 @@ def _contacts(i, com, vel, theta, omega, tip, tip_vel, stick_tip, stick_table, m
     out[0], out[1], out[2] = fx_tot, fy_tot, tq
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", parallel=True)
 def advance(steps, com, vel, theta, omega, tip, tip_vel, stick_tip, stick_table, command, mu,
             p, normal):  # fmt: skip
     """Integrate every trial ``steps`` steps under constant finger forces ``command``.
@@ -155,8 +156,9 @@ def advance(steps, com, vel, theta, omega, tip, tip_vel, stick_tip, stick_table,
     fingertip force sensors read at the next servo tick).
     """
     mp, ip, mf, bf, dt, g = p[4], p[5], p[6], p[7], p[18], p[19]
-    out = np.empty(13)
-    for i in range(theta.shape[0]):
+    scratch = np.empty((theta.shape[0], 13))
+    for i in prange(theta.shape[0]):  # trials are independent: threads cannot change results
+        out = scratch[i]
         for _ in range(steps):
             _contacts(i, com, vel, theta, omega, tip, tip_vel, stick_tip, stick_table, mu, p,
                       True, out)  # fmt: skip

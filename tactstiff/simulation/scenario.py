@@ -301,7 +301,10 @@ def simulate(
     if s.theta.shape != (n,):
         raise ValueError(f"state has {s.theta.shape[0]} trials, trials has {n}")
     ctl = ControllerState.start(n, model.tactile_latency_frames)
-    gens = [np.random.default_rng(int(seed)) for seed in trials.seed]
+    # one generator per noisy tactile trial, so a trial's noise does not depend on the batch
+    noisy = trials.noise & (trials.sensing >= 1) & (trials.sensing <= 3)
+    gens = [np.random.default_rng(int(seed)) if use else None
+            for seed, use in zip(trials.seed, noisy, strict=True)]  # fmt: skip
     p = model_vector(model)
     mu = np.ascontiguousarray(trials.mu, dtype=float)
     normal = np.zeros((2, n))
