@@ -21,6 +21,11 @@ from .io import DATA_DIR, FIGURES_DIR, ROOT, atomic_write_text
 
 NOTEBOOKS_DIR = ROOT / "notebooks"
 REPORT_DIR = ROOT / "report"
+MATHJAX_PACKAGE = "mathjax@2.7.9"
+"""The MathJax nbconvert's HTML template is written for (2.7), from the npm registry."""
+_MATHJAX_PARTS = ("MathJax.js", "config/", "extensions/", "jax/input/TeX/", "jax/element/",
+                  "jax/output/CommonHTML/", "fonts/HTML-CSS/TeX/woff/", "localization/en/")
+_MATHJAX_CDN = "https://cdnjs.cloudflare.com/ajax/libs/mathjax/2.7.7/latest.js"
 
 _CSS = """
 body { font-family: system-ui, sans-serif; max-width: 1100px; margin: 2em auto; padding: 0 1em;
@@ -43,7 +48,40 @@ def _title(nb) -> str:
     return "untitled"
 
 
-def build_chapter(path: Path, out_dir: Path, *, execute: bool = True) -> tuple[str, str]:
+def local_mathjax(out_dir: Path) -> str:
+    """Put MathJax beside the report so equations render offline; return its script URL.
+
+    Unpacks the needed parts of the pinned npm package into ``out_dir/mathjax`` (once). If
+    npm is missing or fails, says so and falls back to the public CDN nbconvert uses.
+    """
+    import subprocess
+    import tarfile
+    import tempfile
+
+    target = Path(out_dir) / "mathjax"
+    url = "mathjax/MathJax.js?config=TeX-AMS_CHTML-full,Safe"
+    if (target / "MathJax.js").exists():
+        return url
+    try:
+        with tempfile.TemporaryDirectory() as tmp:
+            subprocess.run(["npm", "pack", MATHJAX_PACKAGE, "--silent"], cwd=tmp, check=True,
+                           capture_output=True, timeout=300)  # fmt: skip
+            (tgz,) = Path(tmp).glob("mathjax-*.tgz")
+            with tarfile.open(tgz) as tar:
+                members = [m for m in tar.getmembers() if m.isfile()
+                           and m.name.removeprefix("package/").startswith(_MATHJAX_PARTS)]
+                for m in members:
+                    m.name = m.name.removeprefix("package/")
+                tar.extractall(target, members=members, filter="data")
+    except (OSError, subprocess.SubprocessError, ValueError) as exc:
+        print(f"note: MathJax not installed locally ({exc}); equations need the online CDN",
+              file=sys.stderr)
+        return f"{_MATHJAX_CDN}?config=TeX-AMS_CHTML-full,Safe"
+    return url
+
+
+def build_chapter(path: Path, out_dir: Path, *, execute: bool = True,
+                  mathjax_url: str | None = None) -> tuple[str, str]:  # fmt: skip
     """Execute one notebook (in memory) and export it as HTML; return (file name, title)."""
     import nbformat
     from nbconvert import HTMLExporter
@@ -54,7 +92,8 @@ def build_chapter(path: Path, out_dir: Path, *, execute: bool = True) -> tuple[s
         ExecutePreprocessor(timeout=900, kernel_name="python3").preprocess(
             nb, {"metadata": {"path": str(path.parent)}}
         )
-    body, _ = HTMLExporter().from_notebook_node(nb)
+    exporter = HTMLExporter(mathjax_url=mathjax_url) if mathjax_url else HTMLExporter()
+    body, _ = exporter.from_notebook_node(nb)
     body = re.sub(r'href="([\w.-]+)\.ipynb"', r'href="\1.html"', body)  # chapter cross-links
     name = f"{path.stem}.html"
     atomic_write_text(out_dir / name, body)
@@ -113,11 +152,12 @@ def build_report(out_dir=REPORT_DIR, notebooks_dir=NOTEBOOKS_DIR, *, execute: bo
     out_dir.mkdir(parents=True, exist_ok=True)
     os.environ.setdefault("MPLBACKEND", "Agg")
     paths = sorted(Path(notebooks_dir).glob("*.ipynb"))
+    mathjax = local_mathjax(out_dir)
     chapters = []
     for i, path in enumerate(paths, start=1):
         if progress:
             print(f"[{i}/{len(paths)}] {path.name} ...", flush=True)
-        chapters.append(build_chapter(path, out_dir, execute=execute))
+        chapters.append(build_chapter(path, out_dir, execute=execute, mathjax_url=mathjax))
     return build_index(chapters, out_dir)
 
 
