@@ -68,7 +68,7 @@ class ControllerState:
     des_pending: np.ndarray  # grasped, waiting for the first frame to set the desired tilt
     theta_est: np.ndarray  # last estimate (its contacts give r12 for the rolling model)
     rolled: np.ndarray  # integrated rolling angle from joint velocities (the model)
-    pipeline: np.ndarray  # frames scanned, not yet delivered: (latency, 3, N)
+    pipeline: np.ndarray  # frames scanned, not yet delivered: (latency, [orientation, rolled angle], N)
     held: np.ndarray  # delivered tactile orientation; rolled angle at its scan time (2, N)
     have_frame: np.ndarray
     filtered: np.ndarray  # one-pole filtered tactile orientation (scheme a)
@@ -82,7 +82,7 @@ class ControllerState:
         return cls(
             mode=np.full(n, APPROACH), t_switch=np.full(n, np.inf), des=np.zeros((3, n)),
             des_pending=np.zeros(n, bool), theta_est=z.copy(), rolled=z.copy(),
-            pipeline=np.full((latency, 3, n), np.nan), held=np.zeros((2, n)),
+            pipeline=np.full((latency, 2, n), np.nan), held=np.zeros((2, n)),
             have_frame=np.zeros(n, bool), filtered=z.copy(), model_offset=z.copy(),
             model_ready=np.zeros(n, bool), command=np.zeros((2, 2, n)),
         )  # fmt: skip
@@ -146,7 +146,7 @@ def _scan_and_deliver(tick, s, normal, c: ControllerState, trials, gens):
             np.degrees(angles[0, ok]), np.degrees(angles[1, ok]), angle_sigma_deg=0.0
         ).xi_deg
     )
-    sample = np.array([theta, c.rolled[due], np.zeros(due.size)])
+    sample = np.array([theta, c.rolled[due]])
     if c.pipeline.shape[0]:
         delivered = c.pipeline[0][:, due]
         c.pipeline[:-1, :, due] = c.pipeline[1:, :, due]
