@@ -12,6 +12,8 @@ from scipy.integrate import quad
 from tactstiff import figures, friction, io, tactile
 from tactstiff.__main__ import main
 from tactstiff.params import FINGERTIP, MM, TACTILE_ARRAY, TACTILE_MODEL
+from tactstiff.tactile import analysis as tactile_analysis
+from tactstiff.tactile import sensor as tactile_sensor
 
 Z = FINGERTIP.cover_thickness / MM  # 2.4 mm
 P = TACTILE_ARRAY.pitch / MM  # 2 mm
@@ -38,8 +40,8 @@ def test_kernel_integrals_are_consistent():
     assert sp.simplify(sp.diff(dv.kernel_cdf_antiderivative, dv.x) - dv.kernel_cdf) == 0
     assert sp.limit(dv.kernel_cdf, dv.x, sp.oo) == 1
     x = np.linspace(-30, 30, 601)
-    cdf, _, _ = tactile._numeric()
-    np.testing.assert_allclose(tactile._kernel_cdf(x, Z), cdf(x, Z), atol=1e-14)
+    cdf, _, _ = tactile_sensor._numeric()
+    np.testing.assert_allclose(tactile_sensor._kernel_cdf(x, Z), cdf(x, Z), atol=1e-14)
 
 
 def test_cheap_kernel_cdf_is_the_definite_integral_and_render_needs_only_it():
@@ -221,7 +223,7 @@ def test_plain_centroid_at_array_centre_exact_and_edge_truncation_bias():
     frame = tactile.render_frame(x0, 0.0, 1e-4, noise=False)
     est = tactile.locate_centroid(frame, model=LINE)
     d = TACTILE_ARRAY.rows / 2 * P
-    cdf = tactile._kernel_cdf
+    cdf = tactile_sensor._kernel_cdf
     k = np.arange(1, 20001) * P  # missing element centres beyond the edges, distance from D
     missing = []
     for x in x0:
@@ -337,7 +339,7 @@ def test_orientation_error_from_touch_is_reproducible_and_consistent():
     assert a.rms_deg > tactile.orientation_error_from_touch(noise=False, n=500, rng=7).rms_deg
     # The per-finger default sigma / sqrt(2) is the tilt uncertainty if fingers are independent.
     assert tactile.orientation_from_touch(0.0, 0.0).sigma_deg == pytest.approx(
-        tactile._default_angle_sigma_deg() / np.sqrt(2))
+        tactile_analysis._default_angle_sigma_deg() / np.sqrt(2))
 
 
 # --- bad input ------------------------------------------------------------------------------

@@ -68,7 +68,7 @@ class ControllerState:
     des_pending: np.ndarray  # grasped, waiting for the first frame to set the desired tilt
     theta_est: np.ndarray  # last estimate (its contacts give r12 for the rolling model)
     rolled: np.ndarray  # integrated rolling angle from joint velocities (the model)
-    pipeline: np.ndarray  # frames scanned, not yet delivered: (latency, [orientation, rolled angle], N)
+    pipeline: np.ndarray  # scanned, not yet delivered: (latency, [tilt, rolled], N)
     held: np.ndarray  # delivered tactile orientation; rolled angle at its scan time (2, N)
     have_frame: np.ndarray
     filtered: np.ndarray  # one-pole filtered tactile orientation (scheme a)

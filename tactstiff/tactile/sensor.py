@@ -1,0 +1,505 @@
+"""Tactile array geometry, forward model, read-out and calibration (Sec. 4.2).
+
+Geometry (Sec. 4.2, :class:`~tactstiff.params.Fingertip`, :class:`~tactstiff.params.TactileArray`):
+an 8 x 8 array at 2 mm pitch is wrapped on the 25.4 mm semi-cylindrical core, so its sensing
+layer lies at radius ``R_s = 12.7 + 0.6 = 13.3 mm`` under a 2.4 mm silicone cover (contact
+surface radius 15.7 mm). **Rows** run around the circumference, **columns** along the cylinder
+axis. Frames are arrays ``(..., rows, cols)``; row ``i`` is centred at arc
+``(i - 3.5) * 2 mm`` and column ``j`` at axial ``(j - 3.5) * 2 mm``, both measured on the
+sensing layer from the array centre. ``arc_mm`` is always the arc length **on the sensing
+layer**, and the contact angle on the tip is ``alpha = arc_mm / R_s`` (the contact, its
+pressure centre at the surface and its image on the sensing layer lie on one radius).
+
+Forward model (:func:`render_frame`): a flat face pressed with normal force ``F`` at contact
+angle ``alpha`` makes a line contact of length ``L`` along the axis. Across it the surface
+pressure is Hertzian, ``p(t) = p0 sqrt(1 - t^2/b^2)`` with ``b = sqrt(4 F' R / (pi E*))``,
+``F' = F / L``, ``R`` = 15.7 mm. It spreads through the cover to the sensing layer at depth
+``z`` = 2.4 mm by superposing the elastic half-space line-load (Flamant) solution
+``sigma_z = -(2 P / pi) z^3 / r^4``, i.e. the unit kernel ``k(u) = 2 z^3 / (pi (z^2 + u^2)^2)``.
+Each element reads the force on its area: the kernel is integrated over the element width in
+closed form (its CDF, :attr:`TactileDerivation.kernel_cdf`) and over the Hertz profile by
+Gauss-Chebyshev quadrature. Along the axis the uniform strip is spread by the same kernel and
+integrated over the element in closed form (the CDF's antiderivative). Approximations: the
+cover is treated as a flat half-space (``z / R`` = 0.15, curvature and the rigid backing
+neglected) and the 3-D spreading as separable (exact across an infinitely long strip; a
+product approximation at the strip ends).
+
+Read-out (Sec. 4.2, "gain and offset correction is applied"): per-element gain and offset
+spread, additive read-out noise, ADC quantisation (and saturation), then the correction from a
+two-load calibration (:func:`two_load_calibration`). Every random draw takes an ``rng``
+argument (``numpy.random.Generator`` or seed); there is no global random state.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+
+import numpy as np
+import sympy as sp
+
+from .. import validation as v
+from ..params import FINGERTIP, MM, TACTILE_ARRAY, TACTILE_MODEL, Fingertip, TactileArray
+from ..params import TactileModel as _Model
+
+_QUAD_NODES = 8
+"""Gauss-Chebyshev (2nd kind) nodes across the Hertz profile (element fractions within 5e-9
+of a 40-node rule at 2 N, 1.3e-6 at 5 N)."""
+
+_CHUNK = 8192
+"""Frames rendered per block (bounds the temporary arrays to a few MB)."""
+
+
+# --- derivation -----------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class TactileDerivation:
+    """Symbols and closed forms of the Sec. 4.2 forward model (all sympy objects).
+
+    Attributes
+    ----------
+    u, x, z, f, p, w, b, s0 : sympy.Symbol
+        Lateral offset from a line load, integration limit, depth of the sensing layer,
+        spatial frequency, pitch, element width, Hertz half-width, contact offset from the
+        nearest element centre.
+    force_per_length, radius, contact_modulus : sympy.Symbol
+        ``F'``, ``R``, ``E*`` of the Hertz line contact.
+    kernel : sympy.Expr
+        Flamant unit kernel ``k(u) = 2 z^3 / (pi (z^2 + u^2)^2)`` (``sigma_z`` per unit load).
+    kernel_cdf : sympy.Expr
+        ``int_-oo^x k du``: the fraction of a line load landing left of ``x``.
+    kernel_cdf_antiderivative : sympy.Expr
+        ``int K dx`` (used for the element integral along the axis).
+    kernel_ft : sympy.Expr
+        Fourier transform ``k^(f) = (1 + 2 pi z f) exp(-2 pi z f)`` (f >= 0).
+    hertz_half_width, hertz_peak : sympy.Expr
+        ``b = sqrt(4 F' R / (pi E*))`` and ``p0 = 2 F' / (pi b)``.
+    pressure_ft, element_ft : sympy.Expr
+        Fourier transforms of the unit Hertz profile ``2 J1(2 pi b f) / (2 pi b f)`` and of a
+        unit box of width ``w`` ``sin(pi w f) / (pi w f)``.
+    centroid_bias : sympy.Expr
+        First-harmonic (Poisson-summation) bias of the plain centroid on an infinite array,
+        ``(1/pi) G'(1/p) sin(2 pi s0 / p)`` with ``G = k^ P^ B^``.
+    centroid_bias_point : sympy.Expr
+        The same for point sampling of a line load (``w, b -> 0``):
+        ``-(4 pi z^2 / p) exp(-2 pi z / p) sin(2 pi s0 / p)``.
+    centroid_bias_area_line : sympy.Expr
+        The same for a line load on elements that fill the pitch (``w = p``, ``b -> 0``):
+        ``-(p / pi)(1 + 2 pi z / p) exp(-2 pi z / p) sin(2 pi s0 / p)``.
+    """
+
+    u: sp.Symbol
+    x: sp.Symbol
+    z: sp.Symbol
+    f: sp.Symbol
+    p: sp.Symbol
+    w: sp.Symbol
+    b: sp.Symbol
+    s0: sp.Symbol
+    force_per_length: sp.Symbol
+    radius: sp.Symbol
+    contact_modulus: sp.Symbol
+    kernel: sp.Expr
+    kernel_cdf: sp.Expr
+    kernel_cdf_antiderivative: sp.Expr
+    kernel_ft: sp.Expr
+    hertz_half_width: sp.Expr
+    hertz_peak: sp.Expr
+    pressure_ft: sp.Expr
+    element_ft: sp.Expr
+    centroid_bias: sp.Expr
+    centroid_bias_point: sp.Expr
+    centroid_bias_area_line: sp.Expr
+
+
+@dataclass(frozen=True)
+class KernelDerivation:
+    """The Flamant kernel and the two integrals :func:`render_frame` needs (sympy objects).
+
+    Attributes
+    ----------
+    u, x, z : sympy.Symbol
+        Lateral offset from a line load, integration limit, depth of the sensing layer.
+    kernel, kernel_cdf, kernel_cdf_antiderivative : sympy.Expr
+        As in :class:`TactileDerivation`.
+    """
+
+    u: sp.Symbol
+    x: sp.Symbol
+    z: sp.Symbol
+    kernel: sp.Expr
+    kernel_cdf: sp.Expr
+    kernel_cdf_antiderivative: sp.Expr
+
+
+@cache
+def kernel_derivation() -> KernelDerivation:
+    """Derive the Flamant kernel, its CDF and the CDF's antiderivative symbolically.
+
+    The CDF is the indefinite integral minus its limit at ``-oo`` (the same expression as the
+    definite integral from ``-oo``, checked in the tests, without its cost).
+
+    Returns
+    -------
+    KernelDerivation
+        Cached; a fraction of a second (all the forward model of :func:`render_frame` needs).
+    """
+    u, x = sp.symbols("u x", real=True)
+    z = sp.Symbol("z", positive=True)
+    kernel = 2 * z**3 / (sp.pi * (z**2 + u**2) ** 2)
+    primitive = sp.integrate(kernel, u)
+    cdf = sp.simplify(primitive.subs(u, x) - sp.limit(primitive, u, -sp.oo))
+    cdf_anti = sp.simplify(sp.integrate(cdf, x))
+    return KernelDerivation(u=u, x=x, z=z, kernel=kernel, kernel_cdf=cdf,
+                            kernel_cdf_antiderivative=cdf_anti)  # fmt: skip
+
+
+@cache
+def derivation() -> TactileDerivation:
+    """Derive the kernel integrals and the centroid's periodic bias symbolically.
+
+    Builds on :func:`kernel_derivation` (the forward model) with the Fourier transforms.
+
+    Returns
+    -------
+    TactileDerivation
+        Cached; takes about a second (the kernel's Fourier transform is integrated by sympy).
+    """
+    kd = kernel_derivation()
+    u, x, z, kernel = kd.u, kd.x, kd.z, kd.kernel
+    s0 = sp.Symbol("s_0", real=True)
+    f, p, w, b = sp.symbols("f p w b", positive=True)
+    fp, radius, e_star = sp.symbols("F' R E^*", positive=True)
+    kernel_ft = sp.simplify(
+        sp.integrate(kernel * sp.cos(2 * sp.pi * f * u), (u, -sp.oo, sp.oo)).rewrite(sp.exp)
+    )
+    half_width = sp.sqrt(4 * fp * radius / (sp.pi * e_star))
+    peak = 2 * fp / (sp.pi * b)
+    pressure_ft = 2 * sp.besselj(1, 2 * sp.pi * b * f) / (2 * sp.pi * b * f)
+    element_ft = sp.sin(sp.pi * w * f) / (sp.pi * w * f)
+    phase = sp.sin(2 * sp.pi * s0 / p)
+
+    def bias(transform):
+        return sp.diff(transform, f).subs(f, 1 / p) / sp.pi * phase
+
+    return TactileDerivation(
+        u=u, x=x, z=z, f=f, p=p, w=w, b=b, s0=s0, force_per_length=fp, radius=radius,
+        contact_modulus=e_star, kernel=kernel, kernel_cdf=kd.kernel_cdf,
+        kernel_cdf_antiderivative=kd.kernel_cdf_antiderivative,
+        kernel_ft=kernel_ft, hertz_half_width=half_width, hertz_peak=peak,
+        pressure_ft=pressure_ft, element_ft=element_ft,
+        centroid_bias=bias(kernel_ft * pressure_ft * element_ft),
+        centroid_bias_point=sp.simplify(bias(kernel_ft)),
+        centroid_bias_area_line=sp.simplify(bias(kernel_ft * element_ft.subs(w, p))),
+    )  # fmt: skip
+
+
+@cache
+def _numeric():
+    """Lambdify the kernel, its CDF and the CDF's antiderivative (numpy backend)."""
+    dv = kernel_derivation()
+    cdf = sp.lambdify((dv.x, dv.z), dv.kernel_cdf, "numpy")
+    anti = sp.lambdify((dv.x, dv.z), dv.kernel_cdf_antiderivative, "numpy")
+    kern = sp.lambdify((dv.u, dv.z), dv.kernel, "numpy")
+    return cdf, anti, kern
+
+
+def _kernel_cdf(x, z):
+    """Fast form of :attr:`TactileDerivation.kernel_cdf`: ``1/2 + (atan(x/z) + xz/(x^2+z^2))/pi``.
+
+    Algebraically equal to the sympy result (checked in the tests); fewer operations on the
+    hot path of :func:`render_frame`.
+    """
+    return 0.5 + (np.arctan(x / z) + x * z / (x * x + z * z)) / np.pi
+
+
+
+# --- geometry -------------------------------------------------------------------------------
+
+
+def element_centres_mm(array: TactileArray = TACTILE_ARRAY) -> tuple[np.ndarray, np.ndarray]:
+    """Arc (rows) and axial (columns) element-centre positions, mm from the array centre."""
+    pitch = array.pitch / MM
+    return ((np.arange(array.rows) - (array.rows - 1) / 2) * pitch,
+            (np.arange(array.cols) - (array.cols - 1) / 2) * pitch)  # fmt: skip
+
+
+def arc_to_angle_deg(arc_mm, fingertip: Fingertip = FINGERTIP):
+    """Contact angle on the tip, degrees, from the arc on the sensing layer (radius 13.3 mm)."""
+    arc = v.as_real("arc_mm", arc_mm)
+    return v.scalar_or_array(np.degrees(arc * MM / fingertip.sensor_radius))
+
+
+def angle_to_arc_mm(angle_deg, fingertip: Fingertip = FINGERTIP):
+    """Arc on the sensing layer, mm from the array centre, of a contact at ``angle_deg``."""
+    a = v.in_closed_interval("angle_deg", angle_deg, -90.0, 90.0)
+    return v.scalar_or_array(np.radians(a) * fingertip.sensor_radius / MM)
+
+
+def hertz_half_width_mm(force_n, model: _Model = TACTILE_MODEL, fingertip: Fingertip = FINGERTIP):
+    """Hertz line-contact half-width ``b = sqrt(4 F' R / (pi E*))``, mm (``R`` = 15.7 mm)."""
+    force = v.nonnegative("force_n", force_n)
+    fp = force / model.contact_length
+    b = np.sqrt(4 * fp * fingertip.contact_radius / (np.pi * model.contact_modulus))
+    return v.scalar_or_array(b / MM)
+
+
+def scan_times(duration_s: float, rate_hz: float | None = None) -> np.ndarray:
+    """Frame time stamps ``k / rate`` in [0, duration), s (25 Hz scan, Sec. 4.2 and 5.2)."""
+    rate = TACTILE_ARRAY.scan_rate if rate_hz is None else float(v.positive("rate_hz", rate_hz))
+    duration = float(v.nonnegative("duration_s", duration_s))
+    return np.arange(int(np.ceil(duration * rate - 1e-9))) / rate
+
+
+# --- forward model --------------------------------------------------------------------------
+
+
+@cache
+def _gauss_chebyshev(n: int):
+    """Nodes and weights with ``sum w g(u) ~ (2/pi) int sqrt(1-u^2) g(u) du`` (weights sum 1)."""
+    k = np.arange(1, n + 1)
+    theta = k * np.pi / (n + 1)
+    return np.cos(theta), (2 / (n + 1)) * np.sin(theta) ** 2
+
+
+def _arc_profile(contact_mm, half_width_mm, centres_mm, width_mm, z_mm, pitch_mm):
+    """Fraction of the unit line load read by each element across the contact, (N, rows)."""
+    nodes, weights = _gauss_chebyshev(_QUAD_NODES)
+    t = contact_mm[:, None] + half_width_mm[:, None] * nodes  # (N, K) load positions
+    if width_mm == 0:  # point sampling: sigma at the centre times the element pitch
+        _, _, kern = _numeric()
+        vals = kern(centres_mm[None, None, :] - t[:, :, None], z_mm) * pitch_mm
+        return np.einsum("k,nkr->nr", weights, vals)
+    edges = np.concatenate([centres_mm - width_mm / 2, centres_mm + width_mm / 2])
+    edges = np.unique(np.round(edges, 12))  # shared edges when the elements fill the pitch
+    cum = np.einsum("k,nke->ne", weights, _kernel_cdf(edges - t[:, :, None], z_mm))
+    lo = np.searchsorted(edges, np.round(centres_mm - width_mm / 2, 12))
+    hi = np.searchsorted(edges, np.round(centres_mm + width_mm / 2, 12))
+    return cum[:, hi] - cum[:, lo]
+
+
+def _axial_profile(contact_mm, length_mm, centres_mm, width_mm, z_mm, pitch_mm):
+    """Fraction of the uniform strip read by each element along the axis, (N, cols)."""
+    _, anti, _ = _numeric()
+    cdf = _kernel_cdf
+    a = (contact_mm - length_mm / 2)[:, None]
+    c = (contact_mm + length_mm / 2)[:, None]
+    if width_mm == 0:
+        return (cdf(centres_mm - a, z_mm) - cdf(centres_mm - c, z_mm)) * pitch_mm / length_mm
+    lo = centres_mm - width_mm / 2
+    hi = centres_mm + width_mm / 2
+    return (anti(hi - a, z_mm) - anti(lo - a, z_mm) - anti(hi - c, z_mm)
+            + anti(lo - c, z_mm)) / length_mm  # fmt: skip
+
+
+def ideal_frame(
+    arc_mm,
+    axial_mm,
+    force_n,
+    *,
+    model: _Model = TACTILE_MODEL,
+    array: TactileArray = TACTILE_ARRAY,
+    fingertip: Fingertip = FINGERTIP,
+):
+    """Noiseless element forces of a line contact, N per element (Hertz + Flamant, Sec. 4.2).
+
+    Parameters
+    ----------
+    arc_mm, axial_mm : float or array_like
+        Contact position on the sensing layer, mm from the array centre (arc around the
+        circumference, axial along the cylinder); broadcast together with ``force_n``.
+    force_n : float or array_like
+        Normal contact force, N, >= 0.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(rows, cols)`` for scalar input, else ``(N, rows, cols)`` (inputs raveled).
+    """
+    arc = v.as_real("arc_mm", arc_mm)
+    axial = v.as_real("axial_mm", axial_mm)
+    force = v.nonnegative("force_n", force_n)
+    scalar = arc.ndim == axial.ndim == force.ndim == 0
+    arc, axial, force = (x.ravel() for x in np.broadcast_arrays(arc, axial, force))
+    b = np.asarray(hertz_half_width_mm(force, model, fingertip), dtype=float).ravel()
+    rows_mm, cols_mm = element_centres_mm(array)
+    pitch, width = array.pitch / MM, model.element_width / MM
+    z, length = fingertip.cover_thickness / MM, model.contact_length / MM
+    out = np.empty((arc.size, array.rows, array.cols))
+    for s in range(0, arc.size, _CHUNK):
+        sl = slice(s, s + _CHUNK)
+        across = _arc_profile(arc[sl], b[sl], rows_mm, width, z, pitch)
+        along = _axial_profile(axial[sl], length, cols_mm, width, z, pitch)
+        np.multiply((force[sl, None] * across)[:, :, None], along[:, None, :], out=out[sl])
+    return out[0] if scalar else out
+
+
+# --- sensor read-out and calibration --------------------------------------------------------
+
+
+def _generator(rng) -> np.random.Generator:
+    if isinstance(rng, np.random.Generator):
+        return rng
+    if rng is None or isinstance(rng, (int, np.integer)):
+        return np.random.default_rng(rng)
+    raise ValueError(f"rng must be a numpy Generator, an int seed or None (got {rng!r})")
+
+
+@dataclass(frozen=True, eq=False)
+class TactileSensor:
+    """One physical array: true per-element gain/offset and their calibrated estimates.
+
+    Attributes
+    ----------
+    gain : numpy.ndarray
+        True relative gain of each element (``rows, cols``; nominal 1).
+    offset : numpy.ndarray
+        True unloaded reading of each element, ADC counts.
+    gain_estimate, offset_estimate : numpy.ndarray
+        The two-load calibration's estimates (:func:`two_load_calibration`).
+    model : TactileModel
+        Read-out parameters (noise, ADC, sensitivity).
+    """
+
+    gain: np.ndarray
+    offset: np.ndarray
+    gain_estimate: np.ndarray
+    offset_estimate: np.ndarray
+    model: _Model = TACTILE_MODEL
+
+
+def read_raw(forces, sensor: TactileSensor, *, rng=None, noise: bool = True) -> np.ndarray:
+    """ADC readings of element forces: ``offset + gain * S * f + noise``, rounded and clipped.
+
+    Parameters
+    ----------
+    forces : array_like
+        Element forces, N, shape ``(..., rows, cols)``.
+    sensor : TactileSensor
+        The array read.
+    rng : numpy.random.Generator, int or None
+        Source of the read-out noise (None: a fresh unseeded generator).
+    noise : bool
+        Add the read-out noise (quantisation and saturation always apply).
+    """
+    m = sensor.model
+    raw = sensor.offset + sensor.gain * m.counts_per_newton * np.asarray(forces, dtype=float)
+    if noise and m.noise_counts > 0:
+        raw = raw + m.noise_counts * _generator(rng).standard_normal(raw.shape)
+    return np.clip(np.rint(raw), 0, m.adc_max)
+
+
+def two_load_calibration(raw_low, raw_high, force_low: float, force_high: float):
+    """Per-element gain and offset from readings at two known uniform loads (Sec. 4.2).
+
+    ``S g = (r_high - r_low) / (f_high - f_low)``, ``o = r_low - S g f_low``, from the mean
+    of the frames given at each load.
+
+    Parameters
+    ----------
+    raw_low, raw_high : array_like
+        ADC frames at each load, shape ``(rows, cols)`` or ``(M, rows, cols)`` (averaged).
+    force_low, force_high : float
+        The known per-element forces, N, ``force_high > force_low``.
+
+    Returns
+    -------
+    sensitivity, offset : numpy.ndarray
+        Counts per N of each element (``S g``) and its offset, counts.
+    """
+    lo = float(v.nonnegative("force_low", force_low))
+    hi = float(v.as_real("force_high", force_high))
+    if hi <= lo:
+        raise ValueError(f"force_high must be > force_low (got {hi:g} <= {lo:g})")
+    r_lo = np.asarray(raw_low, dtype=float)
+    r_hi = np.asarray(raw_high, dtype=float)
+    r_lo = r_lo.mean(axis=0) if r_lo.ndim == 3 else r_lo
+    r_hi = r_hi.mean(axis=0) if r_hi.ndim == 3 else r_hi
+    sens = (r_hi - r_lo) / (hi - lo)
+    return sens, r_lo - sens * lo
+
+
+def make_sensor(rng=None, *, model: _Model = TACTILE_MODEL, array: TactileArray = TACTILE_ARRAY):
+    """Draw an array's gain/offset pattern and calibrate it from two known loads.
+
+    Gains are log-normal (``sigma = model.gain_spread``), offsets normal; the calibration
+    averages ``model.calibration_frames`` noisy frames unloaded and at
+    ``model.calibration_force`` per element.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator, int or None
+        Source of the pattern and the calibration noise.
+    """
+    gen = _generator(rng)
+    shape = (array.rows, array.cols)
+    gain = np.exp(model.gain_spread * gen.standard_normal(shape))
+    offset = model.offset_mean_counts + model.offset_spread_counts * gen.standard_normal(shape)
+    uncal = TactileSensor(gain, offset, np.ones(shape), offset, model)
+    frames = (model.calibration_frames, *shape)
+    low = read_raw(np.zeros(frames), uncal, rng=gen)
+    high = read_raw(np.full(frames, model.calibration_force), uncal, rng=gen)
+    sens, off = two_load_calibration(low, high, 0.0, model.calibration_force)
+    est = sens / model.counts_per_newton
+    for a in (gain, offset, est, off):
+        a.flags.writeable = False
+    return TactileSensor(gain, offset, est, off, model)
+
+
+@cache
+def default_sensor(finger: int = 1, model: _Model = TACTILE_MODEL,
+                   array: TactileArray = TACTILE_ARRAY) -> TactileSensor:  # fmt: skip
+    """The reproducible sensor of finger 1 or 2 (seed ``model.sensor_seed + finger - 1``)."""
+    if finger not in (1, 2):
+        raise ValueError(f"finger must be 1 or 2 (got {finger!r})")
+    return make_sensor(model.sensor_seed + finger - 1, model=model, array=array)
+
+
+def correct(raw, sensor: TactileSensor) -> np.ndarray:
+    """Gain and offset correction: element forces, N, from ADC frames (Sec. 4.2)."""
+    m = sensor.model
+    return (np.asarray(raw, dtype=float) - sensor.offset_estimate) / (
+        sensor.gain_estimate * m.counts_per_newton
+    )
+
+
+def render_frame(
+    arc_mm,
+    axial_mm,
+    force_n,
+    *,
+    noise: bool = True,
+    rng=None,
+    sensor: TactileSensor | None = None,
+    model: _Model = TACTILE_MODEL,
+    array: TactileArray = TACTILE_ARRAY,
+    fingertip: Fingertip = FINGERTIP,
+):
+    """A calibrated tactile frame of a line contact, N per element (Sec. 4.2).
+
+    Parameters
+    ----------
+    arc_mm, axial_mm : float or array_like
+        Contact position, mm from the array centre, arc measured on the sensing layer
+        (contact angle ``arc / 13.3 mm``); broadcast with ``force_n``.
+    force_n : float or array_like
+        Normal contact force, N, >= 0.
+    noise : bool
+        True: the full read-out chain (gain/offset spread, read-out noise, ADC, two-load
+        correction). False: the ideal element forces (:func:`ideal_frame`).
+    rng : numpy.random.Generator, int or None
+        Read-out noise source (None: fresh unseeded generator).
+    sensor : TactileSensor, optional
+        The array (default: :func:`default_sensor` of finger 1 for ``model``).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(rows, cols)`` for scalar input, ``(N, rows, cols)`` for arrays of contacts.
+    """
+    frame = ideal_frame(arc_mm, axial_mm, force_n, model=model, array=array, fingertip=fingertip)
+    if not noise:
+        return frame
+    sensor = default_sensor(1, model, array) if sensor is None else sensor
+    return correct(read_raw(frame, sensor, rng=rng), sensor)
