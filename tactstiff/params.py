@@ -472,24 +472,15 @@ class Insertion:
     slot_friction : float
         Coulomb friction between the peg and the slot walls (Whitney's wedging condition).
         *Assumed* 0.2: hardened, lightly oiled steel gauge pin on machinist's parallels.
-    localisation_error_rms : float
-        RMS error of one tactile contact location along the array's arc, m. *Assumed* 0.1 mm
-        (1/20 of the 2 mm pitch), used only while ``tactstiff.tactile`` does not provide the
-        measured value.
     coverage : float
-        Number of RMS deviations a budget entry covers for random errors (3: 99.7 %).
-    approach_rotation_rate_deg_s : float
-        Peg rotation rate while tactile data are stale during the approach, deg/s. *Assumed*
-        5 deg/s; used only for the sample-and-hold tracking-error estimate while
-        ``tactstiff.simulation`` does not provide the simulated tracking error.
+        Number of RMS deviations a budget entry covers for a random error given as an RMS
+        (3: 99.7 %; ``budget.touch_tilt_error(localisation_error_rms)``).
     """
 
     lever_arm: float = field(default_factory=_paper_lever_arm)
     positioning_error: float = 0.1 * MM
     slot_friction: float = 0.2
-    localisation_error_rms: float = 0.1 * MM
     coverage: float = 3.0
-    approach_rotation_rate_deg_s: float = 5.0
 
 
 FINGERTIP = Fingertip()
