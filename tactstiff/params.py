@@ -384,6 +384,9 @@ class SimulationModel:
         Time the grasp is held before lifting, s.
     lift_height, lift_time : float
         Lift of the centre of compliance, m, and its duration, s.
+    rotation_pause : float
+        Hold between the end of the lift and the start of the rotation, s (assumed; the paper
+        gives no timing).
     rotation_amplitude_deg : float
         Desired rotation, degrees either side of vertical ("symmetric about the vertical axis",
         Sec. 5.1; the amplitude is not given). Rolling on the round tips turns the object
@@ -436,6 +439,7 @@ class SimulationModel:
     settle_time: float = 1.0
     lift_height: float = 30.0 * MM
     lift_time: float = 1.0
+    rotation_pause: float = 0.25
     rotation_amplitude_deg: float = 6.0
     rotation_time: float = 4.0
     tactile_latency_frames: int = 1

@@ -67,3 +67,11 @@ def in_closed_interval(name: str, value, low: float, high: float) -> np.ndarray:
 def scalar_or_array(x: np.ndarray):
     """Return a Python float for 0-d results, the array otherwise."""
     return float(x) if np.ndim(x) == 0 else x
+
+
+def one_of(name: str, value, allowed) -> str:
+    """Check that ``value`` is one of ``allowed`` (strings); return it."""
+    allowed = tuple(allowed)
+    if not isinstance(value, str) or value not in allowed:
+        raise ValueError(f"{name} must be one of {', '.join(map(str, allowed))} (got {value!r})")
+    return value

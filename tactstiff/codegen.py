@@ -1,0 +1,125 @@
+"""One code-generation layer: a sympy derivation becomes named numeric functions.
+
+Every model module derives its closed forms once (a cached ``derivation()`` returning sympy
+objects) and turns them into numpy functions with :func:`lambdify_named`, so no caller
+indexes a tuple of lambdified functions and every numeric function carries the name of its
+arguments and the equation it evaluates.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator, Mapping
+
+import numpy as np
+import sympy as sp
+
+
+class NumericFunction:
+    """A lambdified sympy expression (or matrix) called with positional or keyword arguments.
+
+    Matrix expressions broadcast to shape ``(..., rows, cols)`` over the arguments' shapes;
+    scalar expressions return whatever numpy returns for the broadcast arguments.
+    """
+
+    def __init__(self, name: str, expr, args: Mapping[str, sp.Symbol], doc: str = "",
+                 modules=("numpy",)) -> None:  # fmt: skip
+        self.__name__ = name
+        self.__qualname__ = name
+        self.arg_names = tuple(args)
+        self.expr = expr
+        self._shape = expr.shape if isinstance(expr, sp.MatrixBase) else None
+        flat = list(expr) if self._shape is not None else expr
+        self._func = sp.lambdify(tuple(args.values()), flat, list(modules), cse=True)
+        signature = ", ".join(self.arg_names)
+        self.__doc__ = f"{name}({signature}): {doc}".rstrip(": ")
+
+    def _bind(self, values: tuple, kwargs: dict) -> list:
+        if len(values) > len(self.arg_names):
+            raise TypeError(f"{self.__name__}() takes {len(self.arg_names)} arguments")
+        bound = dict(zip(self.arg_names, values, strict=False))
+        for key, value in kwargs.items():
+            if key not in self.arg_names:
+                raise TypeError(f"{self.__name__}() got an unexpected argument {key!r}")
+            if key in bound:
+                raise TypeError(f"{self.__name__}() got two values for {key!r}")
+            bound[key] = value
+        missing = [n for n in self.arg_names if n not in bound]
+        if missing:
+            raise TypeError(f"{self.__name__}() is missing {', '.join(missing)}")
+        return [bound[n] for n in self.arg_names]
+
+    def __call__(self, *values, **kwargs):
+        args = self._bind(values, kwargs)
+        if self._shape is None:
+            return self._func(*args)
+        rows, cols = self._shape
+        entries = [np.asarray(e, dtype=float) for e in self._func(*args)]
+        entries = np.broadcast_arrays(*entries, *[np.asarray(x, dtype=float) for x in args])
+        out = np.stack(entries[: rows * cols], axis=-1)
+        return out.reshape((*out.shape[:-1], rows, cols))
+
+    def __repr__(self) -> str:
+        return f"<NumericFunction {self.__name__}({', '.join(self.arg_names)})>"
+
+
+class NumericFunctions(Mapping[str, NumericFunction]):
+    """Read-only namespace of :class:`NumericFunction` objects, by attribute or by key."""
+
+    def __init__(self, functions: Mapping[str, NumericFunction]) -> None:
+        self._functions = dict(functions)
+
+    def __getattr__(self, name: str) -> NumericFunction:
+        try:
+            return self.__dict__["_functions"][name]
+        except KeyError:
+            raise AttributeError(name) from None
+
+    def __getitem__(self, name: str) -> NumericFunction:
+        return self._functions[name]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._functions)
+
+    def __len__(self) -> int:
+        return len(self._functions)
+
+    def __dir__(self) -> list[str]:
+        return sorted(self._functions)
+
+
+def lambdify_named(
+    outputs: Mapping[str, object],
+    args: Mapping[str, sp.Symbol],
+    *,
+    docs: Mapping[str, str] | None = None,
+    modules=("numpy",),
+) -> NumericFunctions:
+    """Lambdify each named output of a derivation over the same named arguments.
+
+    Parameters
+    ----------
+    outputs : mapping of str to sympy expression or matrix
+        Function name -> the closed form it evaluates.
+    args : mapping of str to sympy.Symbol
+        Keyword name -> symbol, in positional order.
+    docs : mapping of str to str, optional
+        Function name -> one line naming the equation it evaluates.
+    modules : sequence of str
+        ``sympy.lambdify`` modules (default numpy; ``("scipy", "numpy")`` for special functions).
+
+    Returns
+    -------
+    NumericFunctions
+        ``funcs.name(*positional, **keyword)``; generated with ``cse=True``.
+    """
+    docs = dict(docs or {})
+    return NumericFunctions({
+        name: NumericFunction(name, expr, args, docs.get(name, ""), modules)
+        for name, expr in outputs.items()
+    })  # fmt: skip
+
+
+def lambdify_one(name: str, expr, args: Mapping[str, sp.Symbol], doc: str = "",
+                 modules=("numpy",)) -> Callable:  # fmt: skip
+    """A single :class:`NumericFunction` (see :func:`lambdify_named`)."""
+    return NumericFunction(name, expr, args, doc, modules)
