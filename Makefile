@@ -7,7 +7,7 @@ STAMP  := $(VENV)/.installed
 export MPLBACKEND := Agg
 export PYTHONHASHSEED := 0
 
-.PHONY: figures test lint bench notebooks report mpl-hashes clean venv
+.PHONY: figures test lint format readme bench notebooks report mpl-hashes clean venv
 MPL_HASHES := $(CURDIR)/tests/mpl_hashes.json
 
 venv: $(STAMP)
@@ -18,16 +18,27 @@ $(STAMP): requirements.lock pyproject.toml
 	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
 	touch $(STAMP)
 
+# Every figure and data file (the pipeline), then the README's claims table.
 figures: $(STAMP)
 	$(PY) -m tactstiff figures
 
 test: $(STAMP)
 	$(PY) -m ruff check .
+	$(PY) -m ruff format --check .
 	$(PY) -m pytest --nbval --nbval-current-env --nbval-sanitize-with tests/nbval.cfg \
 		--mpl --mpl-hash-library=$(MPL_HASHES)
 
 lint: $(STAMP)
 	$(PY) -m ruff check .
+	$(PY) -m ruff format --check .
+
+format: $(STAMP)
+	$(PY) -m ruff format .
+	$(PY) -m ruff check --fix .
+
+# The README's paper-vs-reproduction table, generated from tactstiff.claims.
+readme: $(STAMP)
+	$(PY) -m tactstiff readme
 
 bench: $(STAMP)
 	$(PY) benchmarks/run.py
@@ -35,7 +46,7 @@ bench: $(STAMP)
 notebooks: $(STAMP)
 	$(PY) -m jupyter nbconvert --to notebook --execute --inplace notebooks/*.ipynb
 
-report: $(STAMP)
+report: figures
 	$(PY) -m tactstiff.report
 
 # After an intended figure change: rewrite the pytest-mpl hashes, then commit them.

@@ -1,4 +1,4 @@
-"""Sec. 2: vectorised closed form, and the wall time of regenerating every figure."""
+"""Sec. 2: vectorised closed form, and the wall time of the whole pipeline (`make figures`)."""
 
 import tempfile
 import time
@@ -6,7 +6,7 @@ import time
 import numpy as np
 from run import best_of, report
 
-from tactstiff import figures, friction
+from tactstiff import friction, pipeline
 
 
 def main() -> None:
@@ -20,5 +20,5 @@ def main() -> None:
 
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
-        figures.make_all(tmp, tmp, progress=False)
-        report("make figures (all figures, in-process)", time.perf_counter() - t0, "s")
+        pipeline.run(figures_dir=tmp, data_dir=tmp, progress=False)
+        report("make figures (every output, in-process)", time.perf_counter() - t0, "s")

@@ -20,8 +20,12 @@ def main() -> None:
     out = subprocess.run([sys.executable, "-c", _COLD], capture_output=True, text=True, check=True)
     t_import, t_tip, t_derive, t_lambdify = map(float, out.stdout.split())
     report("import tactstiff.grasp (fresh process, no sympy work)", t_import * 1e3, "ms")
-    report("grasp.tip_forces first call (grasp map derived + lambdified)", t_tip * 1e3, "ms",
-           "(target < 300 ms)")  # fmt: skip
+    report(
+        "grasp.tip_forces first call (grasp map derived + lambdified)",
+        t_tip * 1e3,
+        "ms",
+        "(target < 300 ms)",
+    )
     report("stiffness.derivation() once (sympy, cached)", t_derive, "s", "(one-off, target < 10 s)")
     report("lambdify E once", t_lambdify, "s")
 
@@ -29,11 +33,12 @@ def main() -> None:
     xi = np.random.default_rng(0).uniform(-20.0, 20.0, n)
     stiffness.stiffness_error(1.0, 0.015, 0.02)  # derive + lambdify outside the timing
     for conv in stiffness.CONVENTIONS:
-        t = best_of(lambda conv=conv: stiffness.stiffness_error(xi, 0.015, 0.02, convention=conv),
-                    repeat=3)  # fmt: skip
-        report(f"stiffness_error, 10^6 tilts, {conv} (4x4 each)", t * 1e3, "ms",
-               "(target < 500 ms)")  # fmt: skip
+        t = best_of(
+            lambda conv=conv: stiffness.stiffness_error(xi, 0.015, 0.02, convention=conv), repeat=3
+        )
+        report(
+            f"stiffness_error, 10^6 tilts, {conv} (4x4 each)", t * 1e3, "ms", "(target < 500 ms)"
+        )
     m = 10_000
     t = best_of(lambda: stiffness.stiffness_error(xi[:m], 0.015, 0.02, finger="serial"), repeat=3)
     report("stiffness_error, 10^4 tilts, serial finger", t * 1e3, "ms")
-

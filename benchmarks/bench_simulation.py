@@ -18,16 +18,28 @@ def main() -> None:
         t0 = time.perf_counter()
         simulation.simulate(trials, duration=duration, record_every=10)
         rate = n * steps / (time.perf_counter() - t0)
-        report(f"simulate, N = {n} (no tactile, recording 50 Hz), trial-steps/s", rate, "steps/s",
-               "(target >= 1e7 at N = 10,000)" if n == 10_000 else "")  # fmt: skip
-    trials = simulation.make_trials("tactile_filtered", offset=np.full(100, 12e-3),
-                                    seed=np.arange(100))  # fmt: skip
+        report(
+            f"simulate, N = {n} (no tactile, recording 50 Hz), trial-steps/s",
+            rate,
+            "steps/s",
+            "(target >= 1e7 at N = 10,000)" if n == 10_000 else "",
+        )
+    trials = simulation.make_trials(
+        "tactile_filtered", offset=np.full(100, 12e-3), seed=np.arange(100)
+    )
     t0 = time.perf_counter()
     simulation.simulate(trials, duration=duration)
-    report("simulate, N = 100 noisy tactile trials, trial-steps/s",
-           100 * steps / (time.perf_counter() - t0), "steps/s")  # fmt: skip
+    report(
+        "simulate, N = 100 noisy tactile trials, trial-steps/s",
+        100 * steps / (time.perf_counter() - t0),
+        "steps/s",
+    )
     simulation.paper_runs.cache_clear()
     t0 = time.perf_counter()
     simulation.paper_runs()
-    report("Figures 5 + 6 (one batch of 3 trials, 8.7 s simulated)", time.perf_counter() - t0,
-           "s", "(target < 5 s)")  # fmt: skip
+    report(
+        "Figures 5 + 6 (one batch of 3 trials, 8.7 s simulated)",
+        time.perf_counter() - t0,
+        "s",
+        "(target < 5 s)",
+    )

@@ -24,4 +24,3 @@ def main() -> None:
         report(f"locate_{scheme}, 10^5 frames", t * 1e3, "ms")
     t = best_of(lambda: tactile.orientation_error_from_touch(n=4000), repeat=3)
     report("orientation_error_from_touch, 4000 grasps", t * 1e3, "ms")
-

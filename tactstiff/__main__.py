@@ -43,13 +43,48 @@ def _cmd_limit(args) -> str:
 
 
 def _cmd_figures(args) -> str:
-    from .figures import make_all
+    from pathlib import Path
 
-    done = make_all(progress=not args.quiet)
-    return f"wrote {len(done)} figures with their data: {', '.join(done)}"
+    from . import pipeline
+
+    dirs = {}
+    if args.out is not None:
+        out = Path(args.out)
+        dirs = {"figures_dir": out / "figures", "data_dir": out / "data"}
+    try:
+        done = pipeline.run(args.only, progress=not args.quiet, **dirs)
+    except ValueError as exc:
+        raise ValueError(f"--only: {exc}") from None
+    where = f" into {args.out}" if args.out is not None else ""
+    message = f"wrote {len(done)} outputs{where}: {', '.join(done)}"
+    if args.out is None and args.only is None:
+        pipeline.write_readme_table()
+        message += "; README claims table refreshed"
+    return message
 
 
-# Sec. 3 commands (issue 3)
+def _cmd_readme(args) -> str:
+    from . import pipeline
+
+    return f"wrote the claims table into {pipeline.write_readme_table()}"
+
+
+def _cmd_claims(args) -> str:
+    from . import claims
+
+    evaluations = claims.evaluate()
+    if args.markdown:
+        return claims.markdown(evaluations).rstrip("\n")
+    agree = sum(e.verdict == "agrees" for e in evaluations)
+    depart = sum(e.verdict == "departs" for e in evaluations)
+    summary = (
+        f"{len(evaluations)} claims: {agree} agree, {depart} depart (recorded), "
+        f"{len(evaluations) - agree - depart} unexpected"
+    )
+    return claims.text_table(evaluations) + "\n" + summary
+
+
+# Sec. 3 commands
 
 
 def _cmd_stiffness_error(args) -> str:
@@ -59,26 +94,35 @@ def _cmd_stiffness_error(args) -> str:
 
     unit = UNITS[args.units]
     E = stiffness_error(
-        args.tilt, args.tip_radius * unit, args.width * unit, xi_calc_deg=args.assumed_tilt,
-        finger=args.finger, convention=args.convention,
-    )  # fmt: skip
+        args.tilt,
+        args.tip_radius * unit,
+        args.width * unit,
+        xi_calc_deg=args.assumed_tilt,
+        finger=args.finger,
+        convention=args.convention,
+    )
     shown = np.round(in_length_unit(E, unit), args.decimals) + 0.0  # + 0.0: no "-0.000"
     width = args.decimals + 5
     names = ["f_x", "f_y", "tau", "f_z"]
     head = " " * 6 + "".join(f"{c:>{width}s}" for c in ["x", "y", "theta", "1"])
-    rows = [f"{n:<6s}" + "".join(f"{x:{width}.{args.decimals}f}" for x in r)
-            for n, r in zip(names, shown, strict=True)]  # fmt: skip
+    rows = [
+        f"{n:<6s}" + "".join(f"{x:{width}.{args.decimals}f}" for x in r)
+        for n, r in zip(names, shown, strict=True)
+    ]
     u = args.units
-    return "\n".join([
-        f"stiffness error matrix E, K_act = E K_obj (Sec. 3.2, eq 11): {args.finger} finger, "
-        f"{args.convention} convention",
-        f"actual tilt {args.tilt:g} deg, assumed {args.assumed_tilt:g} deg; r_f = "
-        f"{args.tip_radius:g} {u}, d = {args.width:g} {u}; CC midway between the contacts",
-        head, *rows,
-        f"units: row tau, columns x, y, 1 in {u} (torque per force); column theta, rows x, y, 1 "
-        f"in 1/{u}; the rest dimensionless",
-        *([] if u == "mm" else [_in_mm(E)]),
-    ])  # fmt: skip
+    return "\n".join(
+        [
+            f"stiffness error matrix E, K_act = E K_obj (Sec. 3.2, eq 11): {args.finger} finger, "
+            f"{args.convention} convention",
+            f"actual tilt {args.tilt:g} deg, assumed {args.assumed_tilt:g} deg; r_f = "
+            f"{args.tip_radius:g} {u}, d = {args.width:g} {u}; CC midway between the contacts",
+            head,
+            *rows,
+            f"units: row tau, columns x, y, 1 in {u} (torque per force); "
+            f"column theta, rows x, y, 1 in 1/{u}; the rest dimensionless",
+            *([] if u == "mm" else [_in_mm(E)]),
+        ]
+    )
 
 
 def _in_mm(E) -> str:
@@ -89,14 +133,13 @@ def _in_mm(E) -> str:
     return f"in mm: row tau: {tau} mm; column theta: {col} 1/mm"
 
 
-# Sec. 4.2 commands (issue 4)
+# Sec. 4.2 commands
 
 
 def _cmd_locate(args) -> str:
     from .tactile import locate, render_frame
 
-    frame = render_frame(args.arc, args.axial, args.force, noise=not args.no_noise,
-                         rng=args.seed)  # fmt: skip
+    frame = render_frame(args.arc, args.axial, args.force, noise=not args.no_noise, rng=args.seed)
     kwargs = {"threshold": args.threshold} if args.scheme == "thresholded_centroid" else {}
     est = locate(frame, args.scheme, **kwargs)
     if not est.found:
@@ -120,26 +163,33 @@ def _cmd_touch_error(args) -> str:
     )
 
 
-# Sec. 5 commands (issue 5)
+# Sec. 5 commands
 
 
 def _cmd_simulate(args) -> str:
     from .simulation import make_trials, simulate, summarize
 
-    trials = make_trials(args.sensing, k_theta=args.gain, tactile_rate=args.rate,
-                         seed=args.seed, noise=not args.no_noise)  # fmt: skip
+    trials = make_trials(
+        args.sensing,
+        k_theta=args.gain,
+        tactile_rate=args.rate,
+        seed=args.seed,
+        noise=not args.no_noise,
+    )
     run = simulate(trials, progress=not args.quiet)
     r = summarize(run, 0)
-    return "\n".join([
-        f"grasp-lift-rotate (Sec. 5.1), sensing {args.sensing}, rotational stiffness "
-        f"{trials.k_theta[0]:g} N m/rad, tactile {trials.tactile_rate[0]:g} Hz:",
-        f"  tilt when the grasp closes   {r.initial_tilt_deg:6.2f} deg   (paper 14)",
-        f"  after the squeeze            {r.settled_tilt_deg:6.2f} deg   (paper about 6.5)",
-        f"  after the lift               {r.lifted_tilt_deg:6.2f} deg",
-        f"  actual - calculated, rotation {r.persistent_error_deg:+6.2f} deg (mean)",
-        f"  actual - desired at the end  {r.residual_error_deg:+6.2f} deg",
-        f"  tracking RMS during rotation {r.tracking_rms_deg:6.2f} deg",
-    ])  # fmt: skip
+    return "\n".join(
+        [
+            f"grasp-lift-rotate (Sec. 5.1), sensing {args.sensing}, rotational stiffness "
+            f"{trials.k_theta[0]:g} N m/rad, tactile {trials.tactile_rate[0]:g} Hz:",
+            f"  tilt when the grasp closes   {r.initial_tilt_deg:6.2f} deg   (paper 14)",
+            f"  after the squeeze            {r.settled_tilt_deg:6.2f} deg   (paper about 6.5)",
+            f"  after the lift               {r.lifted_tilt_deg:6.2f} deg",
+            f"  actual - calculated, rotation {r.persistent_error_deg:+6.2f} deg (mean)",
+            f"  actual - desired at the end  {r.residual_error_deg:+6.2f} deg",
+            f"  tracking RMS during rotation {r.tracking_rms_deg:6.2f} deg",
+        ]
+    )
 
 
 def _cmd_stiffness_limit(args) -> str:
@@ -149,11 +199,14 @@ def _cmd_stiffness_limit(args) -> str:
     k = sampled_data_limit(args.scheme, args.rate)
     _, b = axis_parameters()
     bound = damper_dominated_bound(b, 1 / args.rate, 1)
-    return (f"largest stable rotational stiffness, one-axis sampled-data model, {args.scheme} at "
-            f"{args.rate:g} Hz: {k:.4g} N m/rad (damper-dominated bound (2b/T) sin(pi/6) = "
-            f"{bound:.4g}; Sec. 5.2)")  # fmt: skip
+    return (
+        f"largest stable rotational stiffness, one-axis sampled-data model, {args.scheme} at "
+        f"{args.rate:g} Hz: {k:.4g} N m/rad (damper-dominated bound (2b/T) sin(pi/6) = "
+        f"{bound:.4g}; Sec. 5.2)"
+    )
 
-# Sec. 5.2 insertion commands (issue 6)
+
+# Sec. 5.2 insertion commands
 
 
 def _cmd_budget(args) -> str:
@@ -169,12 +222,16 @@ def _cmd_budget(args) -> str:
         value = getattr(args, name.replace("-", "_"))
         return default if value is None else float(check(f"--{name}", value)) * unit
 
-    peg = replace(PEG, diameter=length("diameter", positive, PEG.diameter),
-                  clearance=length("clearance", nonnegative, PEG.clearance),
-                  chamfer=length("chamfer", nonnegative, PEG.chamfer))  # fmt: skip
+    peg = replace(
+        PEG,
+        diameter=length("diameter", positive, PEG.diameter),
+        clearance=length("clearance", nonnegative, PEG.clearance),
+        chamfer=length("chamfer", nonnegative, PEG.chamfer),
+    )
     mu = INSERTION.slot_friction if args.mu is None else float(positive("--mu", args.mu))
-    setup = replace(INSERTION, lever_arm=length("lever-arm", positive, INSERTION.lever_arm),
-                    slot_friction=mu)  # fmt: skip
+    setup = replace(
+        INSERTION, lever_arm=length("lever-arm", positive, INSERTION.lever_arm), slot_friction=mu
+    )
     pos = length("positioning-error", nonnegative, 0.0)
     r = check_insertion(args.tilt, peg=peg, setup=setup, positioning_error=pos)
 
@@ -184,17 +241,20 @@ def _cmd_budget(args) -> str:
     def verdict(ok):
         return "passes" if ok else "fails"
 
-    return "\n".join([
-        f"tip lateral error = {fmt(r.tip_error)}  (L sin(theta): L = {fmt(setup.lever_arm)}, "
-        f"theta = {r.tilt_deg:g} deg" + (f", + {fmt(pos)} positioning)" if pos else ")"),
-        f"chamfer: {verdict(r.crosses_chamfer)}  (allowance w + (D - d)/2 = {fmt(r.allowance)}, "
-        f"margin {r.margin / unit:+.4g} {args.units})",
-        f"entry: {verdict(r.enters)}  (theta_m = acos(d/D) = {r.max_entry_tilt_deg:.3f} deg)",
-        f"wedging: {'possible' if r.wedging_possible else 'not possible'}  "
-        f"(two-point contact wedges above {r.wedging_tilt_deg:.3f} deg for "
-        f"mu = {setup.slot_friction:g}; Whitney 1982"
-        + (")" if r.enters else "; the peg does not fit at this tilt)"),
-    ])  # fmt: skip
+    return "\n".join(
+        [
+            f"tip lateral error = {fmt(r.tip_error)}  (L sin(theta): L = {fmt(setup.lever_arm)}, "
+            f"theta = {r.tilt_deg:g} deg" + (f", + {fmt(pos)} positioning)" if pos else ")"),
+            f"chamfer: {verdict(r.crosses_chamfer)}  "
+            f"(allowance w + (D - d)/2 = {fmt(r.allowance)}, "
+            f"margin {r.margin / unit:+.4g} {args.units})",
+            f"entry: {verdict(r.enters)}  (theta_m = acos(d/D) = {r.max_entry_tilt_deg:.3f} deg)",
+            f"wedging: {'possible' if r.wedging_possible else 'not possible'}  "
+            f"(two-point contact wedges above {r.wedging_tilt_deg:.3f} deg for "
+            f"mu = {setup.slot_friction:g}; Whitney 1982"
+            + (")" if r.enters else "; the peg does not fit at this tilt)"),
+        ]
+    )
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -213,34 +273,54 @@ def build_parser() -> argparse.ArgumentParser:
     _add_units(p)
     p.set_defaults(func=_cmd_limit)
 
-    # Sec. 3 subparsers (issue 3)
+    # Sec. 3 subparsers
     p = sub.add_parser(
         "stiffness-error", help="stiffness error matrix E for a tilted grasp (Sec. 3.2, eq 11)"
     )
     p.add_argument("--tilt", type=float, required=True, help="actual object tilt xi, degrees")
     p.add_argument("--tip-radius", type=float, required=True, help="fingertip radius r_f")
     p.add_argument("--width", type=float, required=True, help="object width d")
-    p.add_argument("--assumed-tilt", type=float, default=0.0,
-                   help="tilt the controller assumes, degrees (default 0: no tactile sensing)")
-    p.add_argument("--convention", choices=["rigid", "paper"], default="rigid",
-                   help="rigid object geometry (default) or the paper's printed convention")
-    p.add_argument("--finger", choices=["parallel", "serial"], default="parallel",
-                   help="parallel-linkage finger (Sec. 4.1, default) or serial 2R finger")
+    p.add_argument(
+        "--assumed-tilt",
+        type=float,
+        default=0.0,
+        help="tilt the controller assumes, degrees (default 0: no tactile sensing)",
+    )
+    p.add_argument(
+        "--convention",
+        choices=["rigid", "paper"],
+        default="rigid",
+        help="rigid object geometry (default) or the paper's printed convention",
+    )
+    p.add_argument(
+        "--finger",
+        choices=["parallel", "serial"],
+        default="parallel",
+        help="parallel-linkage finger (Sec. 4.1, default) or serial 2R finger",
+    )
     p.add_argument("--decimals", type=int, default=3, help="decimals printed (default 3)")
     _add_units(p)
     p.set_defaults(func=_cmd_stiffness_error)
 
-    # Sec. 4.2 subparsers (issue 4)
+    # Sec. 4.2 subparsers
     from .tactile import SCHEMES
 
     p = sub.add_parser("locate", help="render one tactile frame and locate the contact (Sec. 4.2)")
-    p.add_argument("--arc", type=float, required=True,
-                   help="contact arc on the sensing layer, mm from the array centre")
+    p.add_argument(
+        "--arc",
+        type=float,
+        required=True,
+        help="contact arc on the sensing layer, mm from the array centre",
+    )
     p.add_argument("--axial", type=float, required=True, help="axial contact position, mm")
     p.add_argument("--force", type=float, required=True, help="normal contact force, N")
     p.add_argument("--scheme", choices=SCHEMES, default="thresholded_centroid")
-    p.add_argument("--threshold", type=float, default=None,
-                   help="thresholded centroid: fraction of the peak (default 0.3)")
+    p.add_argument(
+        "--threshold",
+        type=float,
+        default=None,
+        help="thresholded centroid: fraction of the peak (default 0.3)",
+    )
     p.add_argument("--seed", type=int, default=0, help="read-out noise seed (default 0)")
     p.add_argument("--no-noise", action="store_true", help="ideal frame (no read-out chain)")
     p.set_defaults(func=_cmd_locate)
@@ -252,42 +332,69 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-noise", action="store_true", help="ideal frames")
     p.set_defaults(func=_cmd_touch_error)
 
-    # Sec. 5 subparsers (issue 5)
+    # Sec. 5 subparsers
     from .simulation import SCHEMES, SENSING
 
     p = sub.add_parser("simulate", help="grasp-lift-rotate simulation, Sec. 5.1 numbers")
-    p.add_argument("--sensing", choices=list(SENSING), default="none",
-                   help="contact sensing scheme (default none: Figure 5)")  # fmt: skip
-    p.add_argument("--gain", type=float, default=None,
-                   help="rotational stiffness, N m/rad (default 0.3)")  # fmt: skip
+    p.add_argument(
+        "--sensing",
+        choices=list(SENSING),
+        default="none",
+        help="contact sensing scheme (default none: Figure 5)",
+    )
+    p.add_argument(
+        "--gain", type=float, default=None, help="rotational stiffness, N m/rad (default 0.3)"
+    )
     p.add_argument("--rate", type=float, default=None, help="tactile rate, Hz (default 25)")
     p.add_argument("--seed", type=int, default=0, help="tactile noise seed (default 0)")
     p.add_argument("--no-noise", action="store_true", help="noise-free tactile frames")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_simulate)
 
-    p = sub.add_parser("stiffness-limit",
-                       help="stability limit of the stiffness vs tactile rate (Sec. 5.2)")
+    p = sub.add_parser(
+        "stiffness-limit", help="stability limit of the stiffness vs tactile rate (Sec. 5.2)"
+    )
     p.add_argument("--scheme", choices=SCHEMES, default="tactile_filtered")
     p.add_argument("--rate", type=float, default=25.0, help="tactile rate, Hz (default 25)")
     p.set_defaults(func=_cmd_stiffness_limit)
 
-    # Sec. 5.2 insertion subparsers (issue 6)
+    # Sec. 5.2 insertion subparsers
     p = sub.add_parser("budget", help="peg-insertion conditions for one tilt (Sec. 5.2)")
     p.add_argument("--tilt", type=float, required=True, help="orientation error, degrees")
     p.add_argument("--diameter", type=float, help="peg diameter (default 12.70 mm)")
     p.add_argument("--clearance", type=float, help="diametral slot clearance (default 0.01 mm)")
     p.add_argument("--chamfer", type=float, help="chamfer width (default 0.5 mm)")
-    p.add_argument("--lever-arm", type=float,
-                   help="grasp-to-tip distance (default 44.96 mm = 4.7 mm / sin 6 deg)")
+    p.add_argument(
+        "--lever-arm",
+        type=float,
+        help="grasp-to-tip distance (default 44.96 mm = 4.7 mm / sin 6 deg)",
+    )
     p.add_argument("--mu", type=float, help="peg-slot friction for wedging (default 0.2)")
     p.add_argument("--positioning-error", type=float, help="lateral finger positioning error")
     _add_units(p)
     p.set_defaults(func=_cmd_budget)
 
-    p = sub.add_parser("figures", help="regenerate every figure and data file")
+    p = sub.add_parser("figures", help="regenerate every figure and data file (the pipeline)")
+    p.add_argument(
+        "--only",
+        nargs="+",
+        metavar="NAME",
+        help="only these outputs (file stems, e.g. fig2_orientation_uncertainty)",
+    )
+    p.add_argument(
+        "--out",
+        metavar="DIR",
+        help="write into DIR/figures and DIR/data instead of figures/ and data/",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress lines")
     p.set_defaults(func=_cmd_figures)
+
+    p = sub.add_parser("claims", help="every claim of the paper, computed, with its verdict")
+    p.add_argument("--markdown", action="store_true", help="the README's Markdown table")
+    p.set_defaults(func=_cmd_claims)
+
+    p = sub.add_parser("readme", help="regenerate the README's claims table from the registry")
+    p.set_defaults(func=_cmd_readme)
     return parser
 
 

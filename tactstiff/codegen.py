@@ -21,8 +21,9 @@ class NumericFunction:
     scalar expressions return whatever numpy returns for the broadcast arguments.
     """
 
-    def __init__(self, name: str, expr, args: Mapping[str, sp.Symbol], doc: str = "",
-                 modules=("numpy",)) -> None:  # fmt: skip
+    def __init__(
+        self, name: str, expr, args: Mapping[str, sp.Symbol], doc: str = "", modules=("numpy",)
+    ) -> None:
         self.__name__ = name
         self.__qualname__ = name
         self.arg_names = tuple(args)
@@ -113,13 +114,16 @@ def lambdify_named(
         ``funcs.name(*positional, **keyword)``; generated with ``cse=True``.
     """
     docs = dict(docs or {})
-    return NumericFunctions({
-        name: NumericFunction(name, expr, args, docs.get(name, ""), modules)
-        for name, expr in outputs.items()
-    })  # fmt: skip
+    return NumericFunctions(
+        {
+            name: NumericFunction(name, expr, args, docs.get(name, ""), modules)
+            for name, expr in outputs.items()
+        }
+    )
 
 
-def lambdify_one(name: str, expr, args: Mapping[str, sp.Symbol], doc: str = "",
-                 modules=("numpy",)) -> Callable:  # fmt: skip
+def lambdify_one(
+    name: str, expr, args: Mapping[str, sp.Symbol], doc: str = "", modules=("numpy",)
+) -> Callable:
     """A single :class:`NumericFunction` (see :func:`lambdify_named`)."""
     return NumericFunction(name, expr, args, doc, modules)

@@ -18,8 +18,9 @@ two-finger squeeze only (no gravity or external load), Coulomb friction with one
 both contacts.
 
 The sympy derivation in :func:`derivation` is the single source of truth: the numeric
-functions below are ``lambdify``-ed from it on first use. Only the ratio ``r_f / d``
-matters, so the numeric API accepts any one length unit for ``width`` and ``tip_radius``.
+functions below are generated from it on first use (:func:`tactstiff.codegen.lambdify_named`).
+Only the ratio ``r_f / d`` matters, so the numeric API accepts any one length unit for
+``width`` and ``tip_radius``.
 """
 
 from __future__ import annotations
@@ -29,8 +30,10 @@ from functools import cache
 
 import numpy as np
 import sympy as sp
+from numpy.typing import ArrayLike
 
 from . import validation as v
+from .codegen import NumericFunctions, lambdify_named
 
 
 @dataclass(frozen=True)
@@ -119,33 +122,59 @@ def derivation() -> FrictionDerivation:
     mu_min_ratio = sp.simplify(tan_cone_angle.subs(r_f, rho * d))
     phi_ratio = sp.simplify(phi_eq2.subs(r_f, rho * d))
     return FrictionDerivation(
-        xi=xi, phi=phi, mu=mu, r_f=r_f, d=d, rho=rho, normal=n, tangent=t,
-        half_span=sp.simplify(half_span), contact_1=sp.simplify(p1), contact_2=sp.simplify(p2),
-        r12=sp.simplify(r12), phi_eq2=phi_eq2, tan_cone_angle=tan_cone_angle,
-        stability=stability, xi_max=xi_max, xi_max_ratio=xi_max_ratio,
-        mu_min_ratio=mu_min_ratio, phi_ratio=phi_ratio,
-    )  # fmt: skip
+        xi=xi,
+        phi=phi,
+        mu=mu,
+        r_f=r_f,
+        d=d,
+        rho=rho,
+        normal=n,
+        tangent=t,
+        half_span=sp.simplify(half_span),
+        contact_1=sp.simplify(p1),
+        contact_2=sp.simplify(p2),
+        r12=sp.simplify(r12),
+        phi_eq2=phi_eq2,
+        tan_cone_angle=tan_cone_angle,
+        stability=stability,
+        xi_max=xi_max,
+        xi_max_ratio=xi_max_ratio,
+        mu_min_ratio=mu_min_ratio,
+        phi_ratio=phi_ratio,
+    )
 
 
 @cache
-def _numeric():
-    """Lambdify the derived closed forms once (numpy backend)."""
+def _numeric() -> NumericFunctions:
+    """The derived closed forms as named numpy functions, generated once."""
     dv = derivation()
-    xi_max = sp.lambdify((dv.mu, dv.rho), dv.xi_max_ratio, "numpy")
-    mu_min = sp.lambdify((dv.xi, dv.rho), dv.mu_min_ratio, "numpy")
+    limit = lambdify_named(
+        {"xi_max": dv.xi_max_ratio},
+        {"mu": dv.mu, "rho": dv.rho},
+        docs={"xi_max": "eqs 1-2: limiting tilt (rad) for friction mu and rho = r_f / d"},
+    )
     # phi_ratio still contains d (it cancels only in the ratio); evaluate with d = 1.
-    phi = sp.lambdify((dv.xi, dv.rho), dv.phi_ratio.subs(dv.d, 1), "numpy")
-    return xi_max, mu_min, phi
+    tilt = lambdify_named(
+        {"mu_min": dv.mu_min_ratio, "phi": dv.phi_ratio.subs(dv.d, 1)},
+        {"xi": dv.xi, "rho": dv.rho},
+        docs={
+            "mu_min": "eq 1 at equality: smallest mu that holds tilt xi (rad)",
+            "phi": "eq 2: grasp-force angle (rad) at tilt xi (rad)",
+        },
+    )
+    return NumericFunctions({**limit, **tilt})
 
 
-def _ratio(width, tip_radius) -> np.ndarray:
+def _ratio(width: ArrayLike, tip_radius: ArrayLike) -> np.ndarray:
     """``rho = r_f / d``; the point-contact limits (``r_f = 0`` or ``d = inf``) give 0."""
     d = v.positive("width", width, allow_inf=True)
     r = v.nonnegative("tip_radius", tip_radius)  # finite, so r / inf is exactly 0
     return r / d
 
 
-def limiting_orientation(mu, width, tip_radius):
+def limiting_orientation(
+    mu: ArrayLike, width: ArrayLike, tip_radius: ArrayLike
+) -> float | np.ndarray:
     """Largest object tilt held by friction, in degrees (eqs 1-2, Fig. 2).
 
     ``xi_max = atan(mu d / (d + 2 r_f))``: at this tilt the grasp line meets the face normal
@@ -172,11 +201,12 @@ def limiting_orientation(mu, width, tip_radius):
     """
     mu = v.nonnegative("mu", mu, allow_inf=True)
     rho = _ratio(width, tip_radius)
-    xi_max, _, _ = _numeric()
-    return v.scalar_or_array(np.degrees(xi_max(mu, rho)))
+    return v.scalar_or_array(np.degrees(_numeric().xi_max(mu=mu, rho=rho)))
 
 
-def friction_for_orientation(xi_deg, width, tip_radius):
+def friction_for_orientation(
+    xi_deg: ArrayLike, width: ArrayLike, tip_radius: ArrayLike
+) -> float | np.ndarray:
     """Smallest friction coefficient that holds a tilt ``xi`` (inverse of eq 1 at equality).
 
     ``mu_min = (1 + 2 r_f / d) tan|xi|``.
@@ -195,11 +225,12 @@ def friction_for_orientation(xi_deg, width, tip_radius):
     """
     xi = np.radians(np.abs(v.in_open_interval("xi_deg", xi_deg, -90.0, 90.0)))
     rho = _ratio(width, tip_radius)
-    _, mu_min, _ = _numeric()
-    return v.scalar_or_array(np.asarray(mu_min(xi, rho), dtype=float))
+    return v.scalar_or_array(np.asarray(_numeric().mu_min(xi=xi, rho=rho), dtype=float))
 
 
-def grasp_force_angle(xi_deg, width, tip_radius):
+def grasp_force_angle(
+    xi_deg: ArrayLike, width: ArrayLike, tip_radius: ArrayLike
+) -> float | np.ndarray:
     """Angle of the grasp force below the horizontal, in degrees (eq 2).
 
     ``phi = asin(2 r_f sin xi / r12)`` with ``r12`` the distance between the contacts; the
@@ -219,5 +250,32 @@ def grasp_force_angle(xi_deg, width, tip_radius):
     """
     xi = np.radians(v.in_open_interval("xi_deg", xi_deg, -90.0, 90.0))
     rho = _ratio(width, tip_radius)
-    _, _, phi = _numeric()
-    return v.scalar_or_array(np.degrees(np.asarray(phi(xi, rho), dtype=float)))
+    phi = _numeric().phi(xi=xi, rho=rho)
+    return v.scalar_or_array(np.degrees(np.asarray(phi, dtype=float)))
+
+
+def paper_bound_friction(
+    handle_width: float | None = None, tip_radius: float | None = None
+) -> float:
+    """Friction coefficient at which eqs 1-2 give the paper's 10 deg bound (Sec. 5.1).
+
+    The paper states the "maximum orientation angle error of 10 degrees predicted by Figure 2"
+    for its 2 cm handle and 15.7 mm covered tips, but not ``mu``; inverting eqs 1-2
+    (:func:`friction_for_orientation`) gives 0.453. The one definition used by the
+    simulation (:func:`tactstiff.simulation.default_mu`) and the insertion budget.
+
+    Parameters
+    ----------
+    handle_width, tip_radius : float, optional
+        Object width ``d`` and fingertip radius ``r_f``, m (default the paper's: ``PEG`` and
+        ``FINGERTIP`` of :mod:`tactstiff.params`).
+
+    Returns
+    -------
+    float
+    """
+    from .params import FINGERTIP, PAPER, PEG
+
+    d = PEG.handle_width if handle_width is None else handle_width
+    r_f = FINGERTIP.contact_radius if tip_radius is None else tip_radius
+    return float(friction_for_orientation(PAPER.predicted_max_tilt_deg, d, r_f))

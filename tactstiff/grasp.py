@@ -20,8 +20,9 @@ space of the net-wrench map ``A``, so ``G^T = [A^+ | N]`` (minimum-norm distribu
 
 Three small cached sympy derivations are the single source of truth: :func:`derivation` (the
 grasp map), :func:`finger_derivation` (the finger Jacobians) and, for the contacts of a tilted
-object, :func:`tactstiff.friction.derivation`. Each numeric function lambdifies only the one it
-needs on first use. Importing this module runs no sympy.
+object, :func:`tactstiff.friction.derivation`. Each numeric function generates code
+(:func:`tactstiff.codegen.lambdify_named`) only from the one it needs, on first use. Importing
+this module runs no sympy.
 """
 
 from __future__ import annotations
@@ -32,10 +33,12 @@ from typing import NamedTuple
 
 import numpy as np
 import sympy as sp
+from numpy.typing import ArrayLike
 from sympy.polys.matrices import DomainMatrix
 
 from . import friction
 from . import validation as v
+from .codegen import NumericFunction, NumericFunctions, lambdify_named, lambdify_one
 from .params import FINGER_LINKAGE, FingerLinkage
 
 FINGERS = ("parallel", "serial")
@@ -112,8 +115,30 @@ class FingerDerivation:
     serial_contact_jacobian: sp.Matrix
 
 
-def _net_wrench_map(p1, p2, cc, clockwise=False):
-    """``A``: rows f_x, f_y, tau about ``cc`` (2-D cross product r x f)."""
+def net_wrench_map(
+    p1: sp.Matrix, p2: sp.Matrix, cc: sp.Matrix, *, clockwise: bool = False
+) -> sp.Matrix:
+    """Symbolic net-wrench map ``A`` (3x4): tip forces to ``[f_x, f_y, tau]`` about ``cc``.
+
+    The first three rows of the grasp map of eq 4 (``W = G^{-T} = [A; N^T / 2]``): the net
+    force of the two tip forces and their torque about the CC, ``tau = sum r_i x f_i`` with
+    ``r_i = p_i - cc`` (the 2-D cross product).
+
+    Parameters
+    ----------
+    p1, p2 : sympy.Matrix, shape (2, 1)
+        Contact points of finger 1 and finger 2 (symbols or numbers).
+    cc : sympy.Matrix, shape (2, 1)
+        Centre of compliance.
+    clockwise : bool
+        Torque clockwise positive (the sign convention the paper prints in Sec. 3.2) instead of
+        counter-clockwise.
+
+    Returns
+    -------
+    sympy.Matrix, shape (3, 4)
+        Columns ``[f1x, f1y, f2x, f2y]``; rows ``f_x``, ``f_y``, ``tau``.
+    """
     r1, r2 = p1 - cc, p2 - cc
     sign = -1 if clockwise else 1
     return sp.Matrix(
@@ -145,7 +170,7 @@ def derivation() -> GraspDerivation:
     """
     x1, y1, x2, y2, c_x, c_y = sp.symbols("x_1 y_1 x_2 y_2 c_x c_y", real=True)
     P1, P2, C = sp.Matrix([x1, y1]), sp.Matrix([x2, y2]), sp.Matrix([c_x, c_y])
-    A = _net_wrench_map(P1, P2, C)
+    A = net_wrench_map(P1, P2, C)
     u = (P2 - P1) / sp.sqrt((x2 - x1) ** 2 + (y2 - y1) ** 2)
     N = sp.Matrix([u[0], u[1], -u[0], -u[1]])
     # Minimum-norm A^+ = A^T (A A^T)^{-1}, computed over the field of rational functions (its
@@ -154,9 +179,17 @@ def derivation() -> GraspDerivation:
     A_pinv = (dA.transpose() * (dA * dA.transpose()).inv()).to_Matrix()
     A_pinv = A_pinv.applyfunc(_primitive_denominator)
     return GraspDerivation(
-        x1=x1, y1=y1, x2=x2, y2=y2, c_x=c_x, c_y=c_y, net_wrench_map=A, squeeze=N,
-        grasp_map=A.col_join(N.T / 2), grasp_map_transpose=A_pinv.row_join(N),
-    )  # fmt: skip
+        x1=x1,
+        y1=y1,
+        x2=x2,
+        y2=y2,
+        c_x=c_x,
+        c_y=c_y,
+        net_wrench_map=A,
+        squeeze=N,
+        grasp_map=A.col_join(N.T / 2),
+        grasp_map_transpose=A_pinv.row_join(N),
+    )
 
 
 @cache
@@ -172,12 +205,16 @@ def finger_derivation() -> FingerDerivation:
     l1, l2 = sp.symbols("l_1 l_2", positive=True)
     b_x, b_y, o_x, o_y = sp.symbols("b_x b_y o_x o_y", real=True)
     base = sp.Matrix([b_x, b_y])
-    par_tip = base + l1 * sp.Matrix([sp.cos(theta1), sp.sin(theta1)]) + l2 * sp.Matrix(
-        [sp.cos(theta2), sp.sin(theta2)]
+    par_tip = (
+        base
+        + l1 * sp.Matrix([sp.cos(theta1), sp.sin(theta1)])
+        + l2 * sp.Matrix([sp.cos(theta2), sp.sin(theta2)])
     )
     par_J = par_tip.jacobian([theta1, theta2])
-    ser_tip = base + l1 * sp.Matrix([sp.cos(q1), sp.sin(q1)]) + l2 * sp.Matrix(
-        [sp.cos(q1 + q2), sp.sin(q1 + q2)]
+    ser_tip = (
+        base
+        + l1 * sp.Matrix([sp.cos(q1), sp.sin(q1)])
+        + l2 * sp.Matrix([sp.cos(q1 + q2), sp.sin(q1 + q2)])
     )
     ser_J = ser_tip.jacobian([q1, q2])
     # A point of the distal link at body offset o_b turns with it (angle q1 + q2); its
@@ -189,105 +226,148 @@ def finger_derivation() -> FingerDerivation:
         (ser_tip + rot * o_body).jacobian([q1, q2]).subs(dict(zip(o_body, offset_now, strict=True)))
     )
     return FingerDerivation(
-        theta1=theta1, theta2=theta2, q1=q1, q2=q2, l1=l1, l2=l2, b_x=b_x, b_y=b_y,
-        o_x=o_x, o_y=o_y, parallel_tip=par_tip, parallel_jacobian=par_J, serial_tip=ser_tip,
-        serial_jacobian=ser_J, serial_contact_jacobian=ser_Jc,
-    )  # fmt: skip
+        theta1=theta1,
+        theta2=theta2,
+        q1=q1,
+        q2=q2,
+        l1=l1,
+        l2=l2,
+        b_x=b_x,
+        b_y=b_y,
+        o_x=o_x,
+        o_y=o_y,
+        parallel_tip=par_tip,
+        parallel_jacobian=par_J,
+        serial_tip=ser_tip,
+        serial_jacobian=ser_J,
+        serial_contact_jacobian=ser_Jc,
+    )
 
 
-# --- lambdified numerics --------------------------------------------------------------------
-
-
-def _matrix_function(m: sp.Matrix, args):
-    """Lambdify every entry of ``m``; the result broadcasts to ``(..., rows, cols)``."""
-    rows, cols = m.shape
-    f = sp.lambdify(args, list(m), "numpy", cse=True)
-
-    def evaluate(*values):
-        entries = [np.asarray(e, dtype=float) for e in f(*values)]
-        entries = np.broadcast_arrays(*entries, *[np.asarray(x, dtype=float) for x in values])
-        out = np.stack(entries[: rows * cols], axis=-1)
-        return out.reshape((*out.shape[:-1], rows, cols))
-
-    return evaluate
+# --- generated numerics ---------------------------------------------------------------------
 
 
 @cache
-def _grasp_map_numeric():
-    """``(W, G^T)`` lambdified from :func:`derivation`, arguments ``(x1, y1, x2, y2, cx, cy)``."""
+def _grasp_map_numeric() -> NumericFunctions:
+    """``grasp_map`` (W) and ``grasp_map_transpose`` (G^T) generated from :func:`derivation`."""
     dv = derivation()
-    g = (dv.x1, dv.y1, dv.x2, dv.y2, dv.c_x, dv.c_y)
-    return _matrix_function(dv.grasp_map, g), _matrix_function(dv.grasp_map_transpose, g)
+    return lambdify_named(
+        {"grasp_map": dv.grasp_map, "grasp_map_transpose": dv.grasp_map_transpose},
+        _grasp_symbols(dv),
+        docs={
+            "grasp_map": "eq 8: W = G^{-T}, tip forces to the object wrench, (..., 4, 4)",
+            "grasp_map_transpose": "eq 4: G^T, object wrench to tip forces, (..., 4, 4)",
+        },
+    )
+
+
+def _grasp_symbols(dv: GraspDerivation) -> dict[str, sp.Symbol]:
+    """Keyword names of the contact and CC coordinates of the generated grasp-map functions."""
+    return {"x1": dv.x1, "y1": dv.y1, "x2": dv.x2, "y2": dv.y2, "cx": dv.c_x, "cy": dv.c_y}
 
 
 @cache
-def _tip_forces_numeric():
-    """``G^T f_obj`` as four lambdified entries of ``(f_x, f_y, tau, f_z, x1, y1, x2, y2, cx,
-    cy)``: the product taken symbolically, so no 4x4 matrix is built per call."""
+def _tip_forces_numeric() -> NumericFunction:
+    """``G^T f_obj`` generated as one (4, 1) matrix: the product is taken symbolically, so no
+    4x4 matrix is built per call."""
     dv = derivation()
-    f = sp.symbols("f_x f_y tau f_z", real=True)
-    product = dv.grasp_map_transpose * sp.Matrix(f)
-    return sp.lambdify((*f, dv.x1, dv.y1, dv.x2, dv.y2, dv.c_x, dv.c_y), list(product),
-                       "numpy", cse=True)  # fmt: skip
+    names = ("f_x", "f_y", "tau", "f_z")
+    f = dict(zip(names, sp.symbols(names, real=True), strict=True))
+    product = dv.grasp_map_transpose * sp.Matrix(list(f.values()))
+    args = {**f, **_grasp_symbols(dv)}
+    return lambdify_one("tip_forces", product, args, "eq 4: f_tip = G^T f_obj, (..., 4, 1)")
 
 
 @cache
-def _contacts_numeric():
+def _contacts_numeric() -> NumericFunctions:
     """Contacts ``[p1 | p2]`` and tip-centre half-span of :func:`tactstiff.friction.derivation`."""
     fr = friction.derivation()
-    geo = (fr.xi, fr.r_f, fr.d)
-    return (_matrix_function(fr.contact_1.row_join(fr.contact_2), geo),
-            sp.lambdify(geo, fr.half_span, "numpy"))  # fmt: skip
-
-
-@dataclass(frozen=True)
-class _FingerNumeric:
-    parallel_tip: object
-    parallel_jacobian: object
-    serial_tip: object
-    serial_contact_jacobian: object
+    return lambdify_named(
+        {"contacts": fr.contact_1.row_join(fr.contact_2), "half_span": fr.half_span},
+        {"xi": fr.xi, "r_f": fr.r_f, "d": fr.d},
+        docs={
+            "contacts": "Sec. 2, Fig. 1: contact points [p1 | p2] (columns), (..., 2, 2)",
+            "half_span": "Sec. 2, Fig. 1: half the distance between the tip centres",
+        },
+    )
 
 
 @cache
-def _finger_numeric() -> _FingerNumeric:
-    """Lambdify :func:`finger_derivation` (numpy backend)."""
+def _finger_numeric() -> NumericFunctions:
+    """Forward kinematics and Jacobians of :func:`finger_derivation` (eq 5), generated once.
+
+    Keyword arguments: joint angles ``theta_1, theta_2`` (parallel, absolute) or ``q_1, q_2``
+    (serial, q_2 relative), links ``l_1, l_2``, base ``b_x, b_y`` and, for the serial contact
+    Jacobian, the contact offset ``o_x, o_y``.
+    """
     dv = finger_derivation()
-    fin = (dv.l1, dv.l2, dv.b_x, dv.b_y)
-    return _FingerNumeric(
-        parallel_tip=_matrix_function(dv.parallel_tip, (dv.theta1, dv.theta2, *fin)),
-        parallel_jacobian=_matrix_function(dv.parallel_jacobian, (dv.theta1, dv.theta2, *fin)),
-        serial_tip=_matrix_function(dv.serial_tip, (dv.q1, dv.q2, *fin)),
-        serial_contact_jacobian=_matrix_function(
-            dv.serial_contact_jacobian, (dv.q1, dv.q2, *fin, dv.o_x, dv.o_y)
-        ),
+    fin = {"l_1": dv.l1, "l_2": dv.l2, "b_x": dv.b_x, "b_y": dv.b_y}
+    parallel = {"theta_1": dv.theta1, "theta_2": dv.theta2, **fin}
+    serial = {"q_1": dv.q1, "q_2": dv.q2, **fin}
+    parallel_functions = lambdify_named(
+        {"parallel_tip": dv.parallel_tip, "parallel_jacobian": dv.parallel_jacobian},
+        parallel,
+        docs={
+            "parallel_tip": "parallel finger: tip centre, (..., 2, 1)",
+            "parallel_jacobian": "eq 5: parallel finger Jacobian, (..., 2, 2)",
+        },
+    )
+    serial_tip = lambdify_one(
+        "serial_tip", dv.serial_tip, serial, "serial 2R finger: tip centre, (..., 2, 1)"
+    )
+    serial_contact_jacobian = lambdify_one(
+        "serial_contact_jacobian",
+        dv.serial_contact_jacobian,
+        {**serial, "o_x": dv.o_x, "o_y": dv.o_y},
+        "eq 5: serial 2R finger Jacobian of the contact at offset (o_x, o_y), (..., 2, 2)",
+    )
+    return NumericFunctions(
+        {
+            **parallel_functions,
+            "serial_tip": serial_tip,
+            "serial_contact_jacobian": serial_contact_jacobian,
+        }
     )
 
 
 # --- input checks ---------------------------------------------------------------------------
 
 
-def _points(name: str, value) -> np.ndarray:
+def as_points(name: str, value: ArrayLike) -> np.ndarray:
+    """Check that ``value`` holds planar points, shape ``(..., 2)`` (x, y in metres).
+
+    Parameters
+    ----------
+    name : str
+        Argument name, for the error message.
+    value : array_like
+        The points.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 2)
+        ``value`` as a float array.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not real, is NaN or infinite, or its last axis is not of length 2.
+    """
     arr = v.as_real(name, value)
     if arr.shape[-1:] != (2,):
         raise ValueError(f"{name} must have shape (..., 2): (x, y) in metres (got {arr.shape})")
     return arr
 
 
-def _choice(name: str, value: str, allowed) -> str:
-    if value not in allowed:
-        raise ValueError(f"{name} must be one of {', '.join(allowed)} (got {value!r})")
-    return value
-
-
-def _side(side) -> int:
+def _side(side: int) -> int:
     if side not in (1, 2):
         raise ValueError(f"side must be 1 (left finger) or 2 (right finger) (got {side!r})")
     return side
 
 
-def _contact_pair(p1, p2, cc):
-    p1, p2 = _points("p1", p1), _points("p2", p2)
-    cc = _points("cc", (0.0, 0.0) if cc is None else cc)
+def _contact_pair(p1: ArrayLike, p2: ArrayLike, cc: ArrayLike | None):
+    p1, p2 = as_points("p1", p1), as_points("p2", p2)
+    cc = as_points("cc", (0.0, 0.0) if cc is None else cc)
     sep = np.hypot(*np.moveaxis(p2 - p1, -1, 0))
     scale = np.maximum(np.maximum(np.abs(p1).max(axis=-1), np.abs(p2).max(axis=-1)), sep)
     bad = sep <= 1e-12 * np.maximum(scale, 1e-300)
@@ -299,12 +379,14 @@ def _contact_pair(p1, p2, cc):
 # --- grasp map ------------------------------------------------------------------------------
 
 
-def _grasp_args(p1, p2, cc):
+def _grasp_args(p1: ArrayLike, p2: ArrayLike, cc: ArrayLike | None) -> dict[str, np.ndarray]:
+    """Checked keyword arguments of the generated grasp-map functions."""
     p1, p2, cc = _contact_pair(p1, p2, cc)
-    return (p1[..., 0], p1[..., 1], p2[..., 0], p2[..., 1], cc[..., 0], cc[..., 1])
+    x1, y1, x2, y2 = p1[..., 0], p1[..., 1], p2[..., 0], p2[..., 1]
+    return {"x1": x1, "y1": y1, "x2": x2, "y2": y2, "cx": cc[..., 0], "cy": cc[..., 1]}
 
 
-def grasp_map(p1, p2, cc=None) -> np.ndarray:
+def grasp_map(p1: ArrayLike, p2: ArrayLike, cc: ArrayLike | None = None) -> np.ndarray:
     """``W = G^{-T}``: tip forces ``[f1x, f1y, f2x, f2y]`` to ``f_obj = [f_x, f_y, tau, f_z]``.
 
     Rows: net force, torque about ``cc`` (counter-clockwise positive), and the grasp
@@ -327,10 +409,10 @@ def grasp_map(p1, p2, cc=None) -> np.ndarray:
     ValueError
         If the contacts coincide (the map is singular).
     """
-    return _grasp_map_numeric()[0](*_grasp_args(p1, p2, cc))
+    return _grasp_map_numeric().grasp_map(**_grasp_args(p1, p2, cc))
 
 
-def grasp_map_transpose(p1, p2, cc=None) -> np.ndarray:
+def grasp_map_transpose(p1: ArrayLike, p2: ArrayLike, cc: ArrayLike | None = None) -> np.ndarray:
     """``G^T``: object wrench ``[f_x, f_y, tau, f_z]`` to tip forces ``[f1x, f1y, f2x, f2y]``.
 
     Eq 4, ``f_tip = G^T f_obj``: the minimum-norm tip forces that produce ``[f_x, f_y, tau]``
@@ -349,22 +431,55 @@ def grasp_map_transpose(p1, p2, cc=None) -> np.ndarray:
     -------
     numpy.ndarray, shape (..., 4, 4)
     """
-    return _grasp_map_numeric()[1](*_grasp_args(p1, p2, cc))
+    return _grasp_map_numeric().grasp_map_transpose(**_grasp_args(p1, p2, cc))
 
 
-def tip_forces(f_obj, p1, p2, cc=None) -> np.ndarray:
-    """Tip forces ``f_tip = G^T f_obj`` (eq 4), shape (..., 4), N; ``f_obj`` shape (..., 4)."""
+def tip_forces(
+    f_obj: ArrayLike, p1: ArrayLike, p2: ArrayLike, cc: ArrayLike | None = None
+) -> np.ndarray:
+    """Tip forces ``f_tip = G^T f_obj`` (eq 4).
+
+    Parameters
+    ----------
+    f_obj : array_like, shape (..., 4)
+        Commanded object wrench ``[f_x, f_y, tau, f_z]``, N, N, N m, N.
+    p1, p2 : array_like, shape (..., 2)
+        Contact points, m.
+    cc : array_like, shape (..., 2), optional
+        Centre of compliance, m (default the origin).
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 4)
+        ``[f1x, f1y, f2x, f2y]``, N.
+    """
     f_obj = v.as_real("f_obj", f_obj)
     if f_obj.shape[-1:] != (4,):
-        raise ValueError(f"f_obj must have shape (..., 4), [f_x, f_y, tau, f_z] (got "
-                         f"{f_obj.shape})")  # fmt: skip
-    args = _grasp_args(p1, p2, cc)
-    entries = _tip_forces_numeric()(*np.moveaxis(f_obj, -1, 0), *args)
-    return np.stack(np.broadcast_arrays(*entries), axis=-1)
+        raise ValueError(
+            f"f_obj must have shape (..., 4), [f_x, f_y, tau, f_z] (got {f_obj.shape})"
+        )
+    f_x, f_y, tau, f_z = np.moveaxis(f_obj, -1, 0)
+    product = _tip_forces_numeric()(f_x=f_x, f_y=f_y, tau=tau, f_z=f_z, **_grasp_args(p1, p2, cc))
+    return product[..., 0]
 
 
-def object_wrench(f_tip, p1, p2, cc=None) -> np.ndarray:
-    """Object wrench ``f_obj = G^{-T} f_tip``, shape (..., 4) ([N, N, N m, N])."""
+def object_wrench(
+    f_tip: ArrayLike, p1: ArrayLike, p2: ArrayLike, cc: ArrayLike | None = None
+) -> np.ndarray:
+    """Object wrench ``f_obj = G^{-T} f_tip`` (eqs 4 and 8).
+
+    Parameters
+    ----------
+    f_tip : array_like, shape (..., 4)
+        Tip forces ``[f1x, f1y, f2x, f2y]``, N.
+    p1, p2, cc : array_like, shape (..., 2)
+        As in :func:`grasp_map`.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 4)
+        ``[f_x, f_y, tau, f_z]``, N, N, N m, N.
+    """
     f_tip = v.as_real("f_tip", f_tip)
     return np.einsum("...ij,...j->...i", grasp_map(p1, p2, cc), f_tip)
 
@@ -378,7 +493,7 @@ class GraspGeometry(NamedTuple):
     c2: np.ndarray
 
 
-def grasp_geometry(xi_deg, tip_radius, width) -> GraspGeometry:
+def grasp_geometry(xi_deg: ArrayLike, tip_radius: ArrayLike, width: ArrayLike) -> GraspGeometry:
     """Contacts and tip centres of a width-``d`` object tilted by ``xi`` (Sec. 2, Fig. 1).
 
     From :func:`tactstiff.friction.derivation`: tip centres ``(-+a, 0)``,
@@ -399,9 +514,9 @@ def grasp_geometry(xi_deg, tip_radius, width) -> GraspGeometry:
     xi = np.radians(v.in_open_interval("xi_deg", xi_deg, -90.0, 90.0))
     r_f = v.nonnegative("tip_radius", tip_radius)
     d = v.positive("width", width)
-    contacts, half_span = _contacts_numeric()
-    pts = contacts(xi, r_f, d)
-    a = np.asarray(half_span(xi, r_f, d), dtype=float)
+    numeric = _contacts_numeric()
+    pts = numeric.contacts(xi=xi, r_f=r_f, d=d)
+    a = np.asarray(numeric.half_span(xi=xi, r_f=r_f, d=d), dtype=float)
     zero = np.zeros_like(a)
     c1, c2 = np.stack([-a, zero], axis=-1), np.stack([a, zero], axis=-1)
     return GraspGeometry(pts[..., 0], pts[..., 1], *np.broadcast_arrays(c1, c2))
@@ -415,7 +530,13 @@ def _base(side: int, linkage: FingerLinkage) -> tuple[float, float]:
     return sign * linkage.base_x, linkage.base_y
 
 
-def _joints(q) -> tuple[np.ndarray, np.ndarray]:
+def _links(side: int, linkage: FingerLinkage) -> dict[str, float]:
+    """Link and base keyword arguments of the generated finger functions."""
+    b_x, b_y = _base(side, linkage)
+    return {"l_1": linkage.proximal_length, "l_2": linkage.distal_length, "b_x": b_x, "b_y": b_y}
+
+
+def _joints(q: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     q = v.as_real("q", q)
     if q.shape[-1:] != (2,):
         raise ValueError(f"q must have shape (..., 2): two joint angles in radians (got {q.shape})")
@@ -423,7 +544,11 @@ def _joints(q) -> tuple[np.ndarray, np.ndarray]:
 
 
 def finger_forward_kinematics(
-    q, finger: str = "parallel", *, side: int = 1, linkage: FingerLinkage = FINGER_LINKAGE
+    q: ArrayLike,
+    finger: str = "parallel",
+    *,
+    side: int = 1,
+    linkage: FingerLinkage = FINGER_LINKAGE,
 ) -> np.ndarray:
     """Tip-centre position of one finger, m, shape (..., 2).
 
@@ -438,20 +563,25 @@ def finger_forward_kinematics(
         Finger 1 (left, base at ``(-base_x, base_y)``) or 2 (right).
     linkage : FingerLinkage
         Link lengths and base position (assumed; :class:`~tactstiff.params.FingerLinkage`).
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 2)
     """
-    _choice("finger", finger, FINGERS)
+    v.one_of("finger", finger, FINGERS)
     t1, t2 = _joints(q)
-    fin = (linkage.proximal_length, linkage.distal_length, *_base(side, linkage))
-    f = _finger_numeric().parallel_tip if finger == "parallel" else _finger_numeric().serial_tip
-    return f(t1, t2, *fin)[..., 0]
+    fin = _links(side, linkage)
+    if finger == "parallel":
+        return _finger_numeric().parallel_tip(theta_1=t1, theta_2=t2, **fin)[..., 0]
+    return _finger_numeric().serial_tip(q_1=t1, q_2=t2, **fin)[..., 0]
 
 
 def finger_jacobian(
-    q,
+    q: ArrayLike,
     finger: str = "parallel",
     *,
     side: int = 1,
-    contact_offset=None,
+    contact_offset: ArrayLike | None = None,
     linkage: FingerLinkage = FINGER_LINKAGE,
 ) -> np.ndarray:
     """Jacobian of the contact point, ``v_contact = J q_dot``, shape (..., 2, 2), m/rad.
@@ -471,19 +601,25 @@ def finger_jacobian(
         Contact minus tip centre, m, in the hand frame (default: the tip centre).
     linkage : FingerLinkage
 
+    Returns
+    -------
+    numpy.ndarray, shape (..., 2, 2)
+
     Raises
     ------
     ValueError
         If the finger is at a kinematic singularity (``det J = 0``).
     """
-    _choice("finger", finger, FINGERS)
+    v.one_of("finger", finger, FINGERS)
     t1, t2 = _joints(q)
-    fin = (linkage.proximal_length, linkage.distal_length, *_base(side, linkage))
+    fin = _links(side, linkage)
     if finger == "parallel":
-        J = _finger_numeric().parallel_jacobian(t1, t2, *fin)
+        J = _finger_numeric().parallel_jacobian(theta_1=t1, theta_2=t2, **fin)
     else:
-        o = _points("contact_offset", (0.0, 0.0) if contact_offset is None else contact_offset)
-        J = _finger_numeric().serial_contact_jacobian(t1, t2, *fin, o[..., 0], o[..., 1])
+        o = as_points("contact_offset", (0.0, 0.0) if contact_offset is None else contact_offset)
+        J = _finger_numeric().serial_contact_jacobian(
+            q_1=t1, q_2=t2, **fin, o_x=o[..., 0], o_y=o[..., 1]
+        )
     det = np.linalg.det(J)
     if np.any(np.abs(det) <= _SINGULAR_RTOL * linkage.proximal_length * linkage.distal_length):
         raise ValueError(
@@ -494,7 +630,11 @@ def finger_jacobian(
 
 
 def finger_inverse_kinematics(
-    tip, finger: str = "parallel", *, side: int = 1, linkage: FingerLinkage = FINGER_LINKAGE
+    tip: ArrayLike,
+    finger: str = "parallel",
+    *,
+    side: int = 1,
+    linkage: FingerLinkage = FINGER_LINKAGE,
 ) -> np.ndarray:
     """Joint angles that put the tip centre at ``tip``, rad, shape (..., 2).
 
@@ -507,13 +647,18 @@ def finger_inverse_kinematics(
     finger, side, linkage
         As in :func:`finger_forward_kinematics`.
 
+    Returns
+    -------
+    numpy.ndarray, shape (..., 2)
+        ``[theta_1, theta_2]`` (parallel) or ``[q_1, q_2]`` (serial), rad.
+
     Raises
     ------
     ValueError
         If ``tip`` is out of the finger's reach.
     """
-    _choice("finger", finger, FINGERS)
-    tip = _points("tip", tip)
+    v.one_of("finger", finger, FINGERS)
+    tip = as_points("tip", tip)
     bx, by = _base(side, linkage)
     l1, l2 = linkage.proximal_length, linkage.distal_length
     dx, dy = tip[..., 0] - bx, tip[..., 1] - by

@@ -13,8 +13,8 @@ compliantly supported rigid parts", ASME J. Dyn. Syst. Meas. Control 104, 65-77,
 clearance ratio ``c = (D - d) / D``.
 
 As in :mod:`tactstiff.friction`, :func:`derivation` (sympy) is the single source of the closed
-forms and the numeric functions are lambdified from it. Length arguments accept any one
-consistent unit; angles are in degrees.
+forms and the numeric functions are generated from it (:func:`tactstiff.codegen.lambdify_named`).
+Length arguments accept any one consistent unit; angles are in degrees.
 
 The tolerance budget and the Monte Carlo success rate that combine these conditions with the
 error sources of the other modules live in :mod:`tactstiff.budget`.
@@ -27,8 +27,10 @@ from functools import cache
 
 import numpy as np
 import sympy as sp
+from numpy.typing import ArrayLike
 
 from . import validation as v
+from .codegen import NumericFunctions, lambdify_one
 from .params import INSERTION, PAPER, PEG, Insertion, Peg
 
 # --- the closed forms -----------------------------------------------------------------------
@@ -110,34 +112,58 @@ def derivation() -> InsertionDerivation:
     wedge_tilt = min(roots, key=lambda r: float(r.subs({c: sp.Rational(1, 1000), mu: 0.2})))
     wedge_tilt_small = sp.series(wedge_tilt, c, 0, 2).removeO()
     return InsertionDerivation(
-        theta=th, L=L, d=d, D=D, c=c, mu=mu, l=l, tip_error=tip_error,
-        tip_error_small=L * th, two_point=two_point, depth=depth,
-        depth_small=sp.simplify(depth_small), theta_max=theta_max, theta_max_c=theta_max_c,
-        theta_max_small=theta_max_small, wedge_tilt=sp.simplify(wedge_tilt),
+        theta=th,
+        L=L,
+        d=d,
+        D=D,
+        c=c,
+        mu=mu,
+        l=l,
+        tip_error=tip_error,
+        tip_error_small=L * th,
+        two_point=two_point,
+        depth=depth,
+        depth_small=sp.simplify(depth_small),
+        theta_max=theta_max,
+        theta_max_c=theta_max_c,
+        theta_max_small=theta_max_small,
+        wedge_tilt=sp.simplify(wedge_tilt),
         wedge_tilt_small=sp.simplify(wedge_tilt_small),
-    )  # fmt: skip
+    )
 
 
 @cache
-def _numeric():
-    """Lambdify the closed forms once (numpy backend)."""
+def _numeric() -> NumericFunctions:
+    """The closed forms as named numpy functions, generated once (angles in rad)."""
     dv = derivation()
-    depth = sp.lambdify((dv.theta, dv.d, dv.D), dv.depth, "numpy")
-    theta_max = sp.lambdify((dv.c,), dv.theta_max_c, "numpy")
-    wedge = sp.lambdify((dv.c, dv.mu), dv.wedge_tilt, "numpy")
-    return depth, theta_max, wedge
+    depth = lambdify_one(
+        "depth",
+        dv.depth,
+        {"theta": dv.theta, "d": dv.d, "D": dv.D},
+        "Whitney 1982: two-point-contact depth l = (D - d cos theta) / sin theta",
+    )
+    theta_max = lambdify_one(
+        "theta_max", dv.theta_max_c, {"c": dv.c}, "Whitney 1982: largest entry tilt acos(1 - c)"
+    )
+    wedge = lambdify_one(
+        "wedge_tilt",
+        dv.wedge_tilt,
+        {"c": dv.c, "mu": dv.mu},
+        "Whitney 1982: tilt above which two-point contact can wedge (l / D < mu)",
+    )
+    return NumericFunctions({"depth": depth, "theta_max": theta_max, "wedge_tilt": wedge})
 
 
 # --- geometry and conditions ----------------------------------------------------------------
 
 
-def _slot(peg_diameter, slot_clearance):
+def _slot(peg_diameter: ArrayLike, slot_clearance: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     d = v.positive("peg_diameter", peg_diameter)
     clearance = v.nonnegative("slot_clearance", slot_clearance)
     return d, d + clearance
 
 
-def clearance_ratio(peg_diameter, slot_clearance):
+def clearance_ratio(peg_diameter: ArrayLike, slot_clearance: ArrayLike) -> float | np.ndarray:
     """Whitney's clearance ratio ``c = (D - d) / D`` with ``D = d + slot_clearance``.
 
     Parameters
@@ -146,12 +172,17 @@ def clearance_ratio(peg_diameter, slot_clearance):
         Peg diameter ``d``, > 0.
     slot_clearance : float or array_like
         Diametral clearance ``D - d``, >= 0, same unit.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        ``c``, dimensionless, in [0, 1).
     """
     d, big_d = _slot(peg_diameter, slot_clearance)
     return v.scalar_or_array((big_d - d) / big_d)
 
 
-def tip_lateral_error(tilt_deg, lever_arm):
+def tip_lateral_error(tilt_deg: ArrayLike, lever_arm: ArrayLike) -> float | np.ndarray:
     """Lateral error of the peg tip from an orientation error, ``L sin(theta)`` (Sec. 5.2).
 
     Parameters
@@ -160,12 +191,17 @@ def tip_lateral_error(tilt_deg, lever_arm):
         Orientation error, degrees, in (-90, 90).
     lever_arm : float or array_like
         Distance from the grasp to the tip, > 0 (any length unit; the result has it).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        Lateral tip error, signed as the tilt, in the unit of ``lever_arm``.
     """
     theta = np.radians(v.in_open_interval("tilt_deg", tilt_deg, -90.0, 90.0))
     return v.scalar_or_array(v.positive("lever_arm", lever_arm) * np.sin(theta))
 
 
-def tilt_for_tip_error(tip_error, lever_arm):
+def tilt_for_tip_error(tip_error: ArrayLike, lever_arm: ArrayLike) -> float | np.ndarray:
     """Orientation error that moves the tip by ``tip_error``: ``asin(e / L)``, degrees.
 
     Parameters
@@ -174,6 +210,11 @@ def tilt_for_tip_error(tip_error, lever_arm):
         Lateral tip error, in [-L, L].
     lever_arm : float or array_like
         Distance from the grasp to the tip, > 0, same unit.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        Orientation error, degrees.
     """
     e = v.as_real("tip_error", tip_error)
     lever = v.positive("lever_arm", lever_arm)
@@ -182,19 +223,36 @@ def tilt_for_tip_error(tip_error, lever_arm):
     return v.scalar_or_array(np.degrees(np.arcsin(e / lever)))
 
 
-def lever_arm_from_paper(tilt_deg=PAPER.insertion_tilt_deg, tip_error=PAPER.insertion_tip_error):
+def lever_arm_from_paper(
+    tilt_deg: ArrayLike = PAPER.insertion_tilt_deg,
+    tip_error: ArrayLike = PAPER.insertion_tip_error,
+) -> float | np.ndarray:
     """The lever arm the paper's Sec. 5.2 numbers imply: ``L = e / sin(theta)``.
 
     With the defaults (6 deg, 4.7 mm) it returns 44.96 mm (in m): the paper states the tip
     error is proportional to the sine of the orientation error, so this is the grasp-to-tip
     distance of its setup. It is an inference; :class:`tactstiff.params.Insertion` lets a user
     set their own.
+
+    Parameters
+    ----------
+    tilt_deg : float or array_like
+        Orientation error, degrees, in (0, 90).
+    tip_error : float or array_like
+        The lateral tip error it causes, > 0.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        ``L``, in the unit of ``tip_error``.
     """
     theta = np.radians(v.in_open_interval("tilt_deg", tilt_deg, 0.0, 90.0))
     return v.scalar_or_array(v.positive("tip_error", tip_error) / np.sin(theta))
 
 
-def chamfer_allowance(chamfer, peg_diameter, slot_clearance):
+def chamfer_allowance(
+    chamfer: ArrayLike, peg_diameter: ArrayLike, slot_clearance: ArrayLike
+) -> float | np.ndarray:
     """Largest lateral tip error that still lands on the chamfer: ``w + (D - d) / 2``.
 
     Chamfer-crossing condition of Whitney (1982): the lateral error of the peg tip relative to
@@ -207,19 +265,40 @@ def chamfer_allowance(chamfer, peg_diameter, slot_clearance):
         Chamfer width ``w``, >= 0.
     peg_diameter, slot_clearance : float or array_like
         As in :func:`clearance_ratio`, same unit.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The allowance, same unit.
     """
     w = v.nonnegative("chamfer", chamfer)
     d, big_d = _slot(peg_diameter, slot_clearance)
     return v.scalar_or_array(w + (big_d - d) / 2)
 
 
-def crosses_chamfer(tip_error, chamfer, peg_diameter, slot_clearance):
-    """True where ``|tip_error| <= w + (D - d) / 2`` (chamfer crossing, Whitney 1982)."""
+def crosses_chamfer(
+    tip_error: ArrayLike, chamfer: ArrayLike, peg_diameter: ArrayLike, slot_clearance: ArrayLike
+) -> np.bool_ | np.ndarray:
+    """True where ``|tip_error| <= w + (D - d) / 2`` (chamfer crossing, Whitney 1982).
+
+    Parameters
+    ----------
+    tip_error : float or array_like
+        Lateral tip error.
+    chamfer, peg_diameter, slot_clearance : float or array_like
+        As in :func:`chamfer_allowance`, same unit.
+
+    Returns
+    -------
+    numpy.bool_ or numpy.ndarray of bool
+    """
     e = v.as_real("tip_error", tip_error)
     return np.abs(e) <= chamfer_allowance(chamfer, peg_diameter, slot_clearance)
 
 
-def max_entry_tilt(peg_diameter, slot_clearance, *, small_angle=False):
+def max_entry_tilt(
+    peg_diameter: ArrayLike, slot_clearance: ArrayLike, *, small_angle: bool = False
+) -> float | np.ndarray:
     """Largest tilt at which the peg fits into the slot at all, degrees (Whitney 1982).
 
     ``theta_m = acos(d / D)``: the horizontal section of the tilted peg is ``d / cos(theta)``
@@ -232,13 +311,24 @@ def max_entry_tilt(peg_diameter, slot_clearance, *, small_angle=False):
         As in :func:`clearance_ratio`.
     small_angle : bool
         Return ``sqrt(2 c)`` instead of the exact form.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        ``theta_m``, degrees.
     """
     c = np.asarray(clearance_ratio(peg_diameter, slot_clearance))
-    theta = np.sqrt(2 * c) if small_angle else _numeric()[1](c)
+    theta = np.sqrt(2 * c) if small_angle else _numeric().theta_max(c=c)
     return v.scalar_or_array(np.degrees(theta))
 
 
-def two_point_contact_depth(tilt_deg, peg_diameter, slot_clearance, *, small_angle=False):
+def two_point_contact_depth(
+    tilt_deg: ArrayLike,
+    peg_diameter: ArrayLike,
+    slot_clearance: ArrayLike,
+    *,
+    small_angle: bool = False,
+) -> float | np.ndarray:
     """Insertion depth at which a tilted peg makes two-point contact (Whitney 1982).
 
     From ``l sin(theta) + d cos(theta) = D``: ``l = (D - d cos(theta)) / sin(theta)``; small
@@ -253,6 +343,12 @@ def two_point_contact_depth(tilt_deg, peg_diameter, slot_clearance, *, small_ang
         As in :func:`clearance_ratio`; the depth has their unit.
     small_angle : bool
         Return ``c D / theta``.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        ``l``, in the unit of the diameters (``inf`` at zero tilt, NaN where the peg does not
+        fit).
     """
     theta = np.radians(v.in_closed_interval("tilt_deg", tilt_deg, 0.0, 90.0))
     if np.any(theta >= np.pi / 2):
@@ -263,12 +359,14 @@ def two_point_contact_depth(tilt_deg, peg_diameter, slot_clearance, *, small_ang
         if small_angle:
             depth = (big_d - d) / theta
         else:
-            depth = _numeric()[0](theta, d, big_d)
+            depth = _numeric().depth(theta=theta, d=d, D=big_d)
         depth = np.where(theta == 0, np.inf, depth)
     return v.scalar_or_array(np.where(theta >= theta_m, np.nan, depth))
 
 
-def wedging_tilt(peg_diameter, slot_clearance, mu, *, small_angle=False):
+def wedging_tilt(
+    peg_diameter: ArrayLike, slot_clearance: ArrayLike, mu: ArrayLike, *, small_angle: bool = False
+) -> float | np.ndarray:
     """Tilt above which two-point contact can wedge, degrees (Whitney 1982).
 
     Wedging is possible when two-point contact occurs at a depth ``l < mu D``. With
@@ -284,6 +382,11 @@ def wedging_tilt(peg_diameter, slot_clearance, mu, *, small_angle=False):
         Peg-slot friction coefficient, > 0.
     small_angle : bool
         Return ``c / mu``.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        Wedging tilt, degrees (``inf``: no wedging at any tilt that fits).
     """
     c = np.asarray(clearance_ratio(peg_diameter, slot_clearance))
     mu = v.positive("mu", mu)
@@ -291,13 +394,27 @@ def wedging_tilt(peg_diameter, slot_clearance, mu, *, small_angle=False):
         theta = c / mu
     else:
         with np.errstate(invalid="ignore"):
-            theta = _numeric()[2](c, mu)
+            theta = _numeric().wedge_tilt(c=c, mu=mu)
         theta = np.where(mu**2 > 2 * c - c**2, theta, np.inf)
     return v.scalar_or_array(np.degrees(theta))
 
 
-def wedging_possible(tilt_deg, peg_diameter, slot_clearance, mu):
-    """True where a peg entering with this tilt can wedge: ``wedging_tilt < |theta| < theta_m``."""
+def wedging_possible(
+    tilt_deg: ArrayLike, peg_diameter: ArrayLike, slot_clearance: ArrayLike, mu: ArrayLike
+) -> np.bool_ | np.ndarray:
+    """True where a peg entering with this tilt can wedge: ``wedging_tilt < |theta| < theta_m``.
+
+    Parameters
+    ----------
+    tilt_deg : float or array_like
+        Tilt from the slot axis, degrees, in (-90, 90).
+    peg_diameter, slot_clearance, mu : float or array_like
+        As in :func:`wedging_tilt`.
+
+    Returns
+    -------
+    numpy.bool_ or numpy.ndarray of bool
+    """
     tilt = np.abs(v.in_open_interval("tilt_deg", tilt_deg, -90.0, 90.0))
     theta_w = wedging_tilt(peg_diameter, slot_clearance, mu)
     theta_m = max_entry_tilt(peg_diameter, slot_clearance)
@@ -319,8 +436,13 @@ class InsertionCheck:
     wedging_possible: bool
 
 
-def check_insertion(tilt_deg, *, peg: Peg = PEG, setup: Insertion = INSERTION,
-                    positioning_error=0.0) -> InsertionCheck:  # fmt: skip
+def check_insertion(
+    tilt_deg: float,
+    *,
+    peg: Peg = PEG,
+    setup: Insertion = INSERTION,
+    positioning_error: float = 0.0,
+) -> InsertionCheck:
     """Apply every condition to one orientation error, for a peg and slot (SI lengths).
 
     Parameters
@@ -333,6 +455,10 @@ def check_insertion(tilt_deg, *, peg: Peg = PEG, setup: Insertion = INSERTION,
         Lever arm and peg-slot friction (default :data:`tactstiff.params.INSERTION`).
     positioning_error : float
         Lateral translation error of the peg added to the tilt's tip error, m.
+
+    Returns
+    -------
+    InsertionCheck
     """
     tilt = float(v.in_open_interval("tilt_deg", tilt_deg, -90.0, 90.0))
     pos = float(v.nonnegative("positioning_error", positioning_error))
@@ -341,8 +467,13 @@ def check_insertion(tilt_deg, *, peg: Peg = PEG, setup: Insertion = INSERTION,
     theta_m = max_entry_tilt(peg.diameter, peg.clearance)
     theta_w = wedging_tilt(peg.diameter, peg.clearance, setup.slot_friction)
     return InsertionCheck(
-        tilt_deg=tilt, tip_error=tip, allowance=allowance, margin=allowance - tip,
-        crosses_chamfer=bool(tip <= allowance), max_entry_tilt_deg=theta_m,
-        enters=bool(abs(tilt) < theta_m), wedging_tilt_deg=theta_w,
+        tilt_deg=tilt,
+        tip_error=tip,
+        allowance=allowance,
+        margin=allowance - tip,
+        crosses_chamfer=bool(tip <= allowance),
+        max_entry_tilt_deg=theta_m,
+        enters=bool(abs(tilt) < theta_m),
+        wedging_tilt_deg=theta_w,
         wedging_possible=bool(theta_w < abs(tilt) < theta_m),
-    )  # fmt: skip
+    )

@@ -187,7 +187,7 @@ class PaperClaims:
     insertion_tip_error: float = 4.7 * MM
 
 
-# Sec. 3 parameters (issue 3)
+# Sec. 3 parameters
 
 
 @dataclass(frozen=True)
@@ -220,7 +220,8 @@ class FingerLinkage:
     base_y: float = -85.0 * MM
     elbow_out: bool = True
 
-# Sec. 4.2 parameters (issue 4)
+
+# Sec. 4.2 parameters
 
 
 @dataclass(frozen=True)
@@ -309,7 +310,8 @@ class TactileModel:
         """Nominal sensitivity, counts per N of element force."""
         return (self.adc_max - self.offset_mean_counts) / self.full_scale_force
 
-# Sec. 5 parameters (issue 5)
+
+# Sec. 5 parameters
 
 
 @dataclass(frozen=True)
@@ -446,7 +448,8 @@ class SimulationModel:
     hold_grasp_orientation: bool = True
     gravity: float = 9.81
 
-# Sec. 5.2 insertion parameters (issue 6)
+
+# Sec. 5.2 insertion parameters
 
 
 def _paper_lever_arm() -> float:
@@ -457,7 +460,7 @@ def _paper_lever_arm() -> float:
 
 @dataclass(frozen=True)
 class Insertion:
-    """Peg-insertion error sources and the slot contact (Sec. 5.2; issue 6).
+    """Peg-insertion error sources and the slot contact (Sec. 5.2).
 
     Lengths in m. The paper gives only the lever arm (indirectly); every other field is
     *assumed* and says why, so a user can put in their own hand and sensor.
@@ -493,11 +496,11 @@ HAND = Hand()
 PEG = Peg()
 STIFFNESS_EXAMPLE = StiffnessExample()
 PAPER = PaperClaims()
-# Sec. 3 instances (issue 3)
+# Sec. 3 instances
 FINGER_LINKAGE = FingerLinkage()
-# Sec. 4.2 instances (issue 4)
+# Sec. 4.2 instances
 TACTILE_MODEL = TactileModel()
-# Sec. 5 instances (issue 5)
+# Sec. 5 instances
 SIMULATION = SimulationModel()
-# Sec. 5.2 insertion instances (issue 6)
+# Sec. 5.2 insertion instances
 INSERTION = Insertion()

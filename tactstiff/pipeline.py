@@ -1,18 +1,154 @@
 """The only writer of ``figures/`` and ``data/``: study -> result -> CSV/JSON + PNG/SVG.
 
-(The registry of outputs and ``make_all`` follow; :func:`write_result` is the save step.)
+:data:`OUTPUTS` names every output of ``make figures`` (the file stem) with the study that
+computes it. Results flow in memory: a study that needs another's result (the insertion
+budget needs the simulated Figure 5 run, the measured touch error and the hold error) names
+it in ``needs``, and :func:`run` computes it once and passes it on; nothing is read back from
+disk. Every file is written atomically (:mod:`tactstiff.io`), so an interrupted run leaves the
+old file or the new one, and a rerun gives byte-identical files.
 """
 
 from __future__ import annotations
 
+import importlib
 import os
+import sys
+import time
+from collections.abc import Callable, Iterable, Mapping
+from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
-from .io import DATA_DIR, FIGURES_DIR, save_figure, write_csv
+from .io import DATA_DIR, FIGURES_DIR, atomic_write_text, save_figure, write_csv
 
 
-def write_result(result, figures_dir: str | os.PathLike = FIGURES_DIR,
-                 data_dir: str | os.PathLike = DATA_DIR) -> list[Path]:  # fmt: skip
+@dataclass(frozen=True)
+class Output:
+    """One node of the pipeline.
+
+    Attributes
+    ----------
+    name : str
+        File stem of the output (or the name of an in-memory intermediate).
+    study : str or callable
+        ``"module:function"`` under :mod:`tactstiff` computing the result (imported lazily),
+        or the function itself.
+    needs : mapping of str to str
+        Study keyword -> name of the node whose result it takes.
+    files : {"figure", "table", "none"}
+        ``figure``: ``<name>.png|svg`` and ``<name>.csv|json``; ``table``: ``<name>.csv|json``
+        and ``<name>.md``; ``none``: an intermediate kept in memory.
+    section : str
+        The paper's section or figure.
+    """
+
+    name: str
+    study: str | Callable[..., Any]
+    needs: Mapping[str, str] = field(default_factory=dict)
+    files: str = "figure"
+    section: str = ""
+
+    def function(self) -> Callable[..., Any]:
+        """The study function."""
+        if callable(self.study):
+            return self.study
+        module, _, func = self.study.partition(":")
+        return getattr(importlib.import_module(f"tactstiff.{module}"), func)
+
+
+_NODES = (
+    Output(
+        "fig2_orientation_uncertainty",
+        "studies.friction:orientation_uncertainty",
+        section="Sec. 2, Fig. 2",
+    ),
+    Output(
+        "sec3_stiffness_error_entries",
+        "studies.stiffness:stiffness_error_entries",
+        section="Sec. 3.2",
+    ),
+    Output("sec3_stiffness_coupling", "studies.stiffness:stiffness_coupling", section="Sec. 3.2"),
+    Output(
+        "sec3_serial_finger_coupling",
+        "studies.stiffness:serial_finger_coupling",
+        section="Sec. 3.2",
+    ),
+    Output("sec42_tactile_geometry", "studies.tactile:tactile_geometry", section="Sec. 4.2"),
+    Output("sec42_tactile_frames", "studies.tactile:tactile_frames", section="Sec. 4.2"),
+    Output("sec42_tactile_bias", "studies.tactile:tactile_bias", section="Sec. 4.2"),
+    Output(
+        "sec42_tactile_error_position", "studies.tactile:tactile_error_position", section="Sec. 4.2"
+    ),
+    Output(
+        "sec42_tactile_error_sweeps", "studies.tactile:tactile_error_sweeps", section="Sec. 4.2"
+    ),
+    Output("sec42_tactile_schemes", "studies.tactile:tactile_schemes", section="Sec. 4.2"),
+    Output("paper_runs", "simulation:paper_runs", files="none", section="Sec. 5.1"),
+    Output(
+        "fig5_grasp_no_tactile",
+        "studies.simulation:grasp_no_tactile",
+        needs={"run": "paper_runs"},
+        section="Sec. 5.1, Fig. 5",
+    ),
+    Output(
+        "fig6_grasp_tactile",
+        "studies.simulation:grasp_tactile",
+        needs={"run": "paper_runs"},
+        section="Sec. 5.1, Fig. 6",
+    ),
+    Output("sec52_stiffness_vs_rate", "studies.simulation:stiffness_vs_rate", section="Sec. 5.2"),
+    Output(
+        "touch_error", "tactile:orientation_error_from_touch", files="none", section="Sec. 3.3, 4.2"
+    ),
+    Output("hold_error", "studies.simulation:hold_errors", files="none", section="Sec. 5.1-5.2"),
+    Output(
+        "insertion_budget",
+        "studies.insertion:insertion_budget",
+        files="table",
+        needs={"no_tactile": "fig5_grasp_no_tactile", "touch": "touch_error", "hold": "hold_error"},
+        section="Sec. 5.2",
+    ),
+    Output(
+        "sec52_tip_error",
+        "studies.insertion:tip_error",
+        needs={"budget": "insertion_budget"},
+        section="Sec. 5.2",
+    ),
+    Output(
+        "sec52_insertion_success",
+        "studies.insertion:insertion_success",
+        needs={"touch": "touch_error", "hold": "hold_error"},
+        section="Sec. 5.2",
+    ),
+)
+
+NODES: dict[str, Output] = {node.name: node for node in _NODES}
+"""Every node of the pipeline, in paper order, by name."""
+
+OUTPUTS: dict[str, Output] = {n: node for n, node in NODES.items() if node.files != "none"}
+"""The outputs ``make figures`` writes, in paper order, by file stem."""
+
+
+def compute(name: str, cache: dict[str, Any] | None = None) -> Any:
+    """The result of node ``name``, computing what it needs first (memoised in ``cache``)."""
+    cache = {} if cache is None else cache
+    if name not in cache:
+        node = _node(name)
+        inputs = {kw: compute(dep, cache) for kw, dep in node.needs.items()}
+        cache[name] = node.function()(**inputs)
+    return cache[name]
+
+
+def _node(name: str) -> Output:
+    try:
+        return NODES[name]
+    except KeyError:
+        raise ValueError(f"unknown output {name!r}; choose from {', '.join(OUTPUTS)}") from None
+
+
+def write_result(
+    result, figures_dir: str | os.PathLike = FIGURES_DIR, data_dir: str | os.PathLike = DATA_DIR
+) -> list[Path]:
     """Draw ``result`` and write ``<stem>.png|svg`` and ``<stem>.csv|json`` atomically."""
     import matplotlib.pyplot as plt
 
@@ -24,6 +160,79 @@ def write_result(result, figures_dir: str | os.PathLike = FIGURES_DIR,
             paths = save_figure(fig, result.stem, figures_dir)
     finally:
         plt.close(fig)
-    paths.append(write_csv(Path(data_dir) / f"{result.stem}.csv", result.columns(),
-                           parameters=result.parameters))  # fmt: skip
+    paths.append(
+        write_csv(
+            Path(data_dir) / f"{result.stem}.csv", result.columns(), parameters=result.parameters
+        )
+    )
     return paths
+
+
+def write_table(result, data_dir: str | os.PathLike = DATA_DIR) -> list[Path]:
+    """Write a table result as ``<stem>.csv|json`` and its Markdown ``<stem>.md``."""
+    data_dir = Path(data_dir)
+    csv = write_csv(data_dir / f"{result.stem}.csv", result.columns(), parameters=result.parameters)
+    md = atomic_write_text(data_dir / f"{result.stem}.md", result.markdown())
+    return [csv, md]
+
+
+def run(
+    only: Iterable[str] | None = None,
+    *,
+    figures_dir: str | os.PathLike = FIGURES_DIR,
+    data_dir: str | os.PathLike = DATA_DIR,
+    progress: bool = True,
+    stream=None,
+) -> list[str]:
+    """Compute and write the outputs (all of :data:`OUTPUTS`, or those named in ``only``).
+
+    Prints one progress line per output with the time it took (to ``stream``, default
+    stderr). Returns the names written, in paper order.
+    """
+    stream = sys.stderr if stream is None else stream
+    wanted = list(OUTPUTS) if only is None else list(dict.fromkeys(only))
+    for name in wanted:
+        if name not in OUTPUTS:
+            raise ValueError(f"unknown output {name!r}; choose from {', '.join(OUTPUTS)}")
+    names = [n for n in OUTPUTS if n in wanted]
+    cache: dict[str, Any] = {}
+    for i, name in enumerate(names, start=1):
+        start = time.perf_counter()
+        result = compute(name, cache)
+        if OUTPUTS[name].files == "table":
+            write_table(result, data_dir)
+        else:
+            write_result(result, figures_dir, data_dir)
+        if progress:
+            took = time.perf_counter() - start
+            print(f"[{i}/{len(names)}] {name}: {took:.1f} s", file=stream, flush=True)
+    return names
+
+
+README_START = "<!-- claims table: generated by `make readme` from tactstiff.claims -->"
+README_END = "<!-- end of claims table -->"
+
+
+def readme_table(text: str) -> str:
+    """The generated claims table inside README ``text`` (between the two markers)."""
+    start, end = text.find(README_START), text.find(README_END)
+    if start < 0 or end < start:
+        raise ValueError("README.md has no claims-table markers")
+    return text[start + len(README_START) : end].strip("\n") + "\n"
+
+
+def write_readme_table(readme: str | os.PathLike | None = None, evaluations=None) -> Path:
+    """Replace the README's claims table with :func:`tactstiff.claims.markdown` (atomically)."""
+    from . import claims
+    from .io import ROOT
+
+    path = Path(ROOT / "README.md" if readme is None else readme)
+    text = path.read_text(encoding="utf-8")
+    readme_table(text)  # the markers must be there
+    start = text.find(README_START) + len(README_START)
+    end = text.find(README_END)
+    table = claims.markdown(evaluations)
+    new = text[:start] + "\n" + table + text[end:]
+    if new != text:
+        atomic_write_text(path, new)
+    return path

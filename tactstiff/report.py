@@ -2,8 +2,8 @@
 
 ``python -m tactstiff.report [--out DIR] [--no-execute]`` runs each ``notebooks/*.ipynb`` in a
 fresh kernel (the stored notebooks are not modified), exports it to ``report/<name>.html``,
-copies ``figures/*.png`` and writes ``report/index.html``: the chapters, the README's
-paper-vs-reproduction table, the insertion budget (``data/insertion_budget.md``) and every
+copies ``figures/*.png`` and writes ``report/index.html``: the chapters, the claims table
+(:mod:`tactstiff.claims`), the insertion budget (``data/insertion_budget.md``) and every
 figure. ``report/`` is git-ignored; run ``make figures`` first for current figures.
 """
 
@@ -13,18 +13,25 @@ import argparse
 import html
 import os
 import re
-import shutil
 import sys
 from pathlib import Path
 
-from .io import DATA_DIR, FIGURES_DIR, ROOT, atomic_write_text
+from .io import DATA_DIR, FIGURES_DIR, ROOT, atomic_write_bytes, atomic_write_text
 
 NOTEBOOKS_DIR = ROOT / "notebooks"
 REPORT_DIR = ROOT / "report"
 MATHJAX_PACKAGE = "mathjax@2.7.9"
 """The MathJax nbconvert's HTML template is written for (2.7), from the npm registry."""
-_MATHJAX_PARTS = ("MathJax.js", "config/", "extensions/", "jax/input/TeX/", "jax/element/",
-                  "jax/output/CommonHTML/", "fonts/HTML-CSS/TeX/woff/", "localization/en/")
+_MATHJAX_PARTS = (
+    "MathJax.js",
+    "config/",
+    "extensions/",
+    "jax/input/TeX/",
+    "jax/element/",
+    "jax/output/CommonHTML/",
+    "fonts/HTML-CSS/TeX/woff/",
+    "localization/en/",
+)
 _MATHJAX_CDN = "https://cdnjs.cloudflare.com/ajax/libs/mathjax/2.7.7/latest.js"
 
 _CSS = """
@@ -64,24 +71,37 @@ def local_mathjax(out_dir: Path) -> str:
         return url
     try:
         with tempfile.TemporaryDirectory() as tmp:
-            subprocess.run(["npm", "pack", MATHJAX_PACKAGE, "--silent"], cwd=tmp, check=True,
-                           capture_output=True, timeout=300)  # fmt: skip
+            subprocess.run(
+                ["npm", "pack", MATHJAX_PACKAGE, "--silent"],
+                cwd=tmp,
+                check=True,
+                capture_output=True,
+                timeout=300,
+            )
             (tgz,) = Path(tmp).glob("mathjax-*.tgz")
             with tarfile.open(tgz) as tar:
-                members = [m for m in tar.getmembers() if m.isfile()
-                           and m.name.removeprefix("package/").startswith(_MATHJAX_PARTS)]
+                members = [
+                    m
+                    for m in tar.getmembers()
+                    if m.isfile() and m.name.removeprefix("package/").startswith(_MATHJAX_PARTS)
+                ]
                 for m in members:
-                    m.name = m.name.removeprefix("package/")
-                tar.extractall(target, members=members, filter="data")
+                    name = m.name.removeprefix("package/")
+                    if name.startswith("/") or ".." in Path(name).parts:
+                        raise ValueError(f"unsafe path in the MathJax package: {name}")
+                    atomic_write_bytes(target / name, tar.extractfile(m).read())
     except (OSError, subprocess.SubprocessError, ValueError) as exc:
-        print(f"note: MathJax not installed locally ({exc}); equations need the online CDN",
-              file=sys.stderr)
+        print(
+            f"note: MathJax not installed locally ({exc}); equations need the online CDN",
+            file=sys.stderr,
+        )
         return f"{_MATHJAX_CDN}?config=TeX-AMS_CHTML-full,Safe"
     return url
 
 
-def build_chapter(path: Path, out_dir: Path, *, execute: bool = True,
-                  mathjax_url: str | None = None) -> tuple[str, str]:  # fmt: skip
+def build_chapter(
+    path: Path, out_dir: Path, *, execute: bool = True, mathjax_url: str | None = None
+) -> tuple[str, str]:
     """Execute one notebook (in memory) and export it as HTML; return (file name, title)."""
     import nbformat
     from nbconvert import HTMLExporter
@@ -100,15 +120,6 @@ def build_chapter(path: Path, out_dir: Path, *, execute: bool = True,
     return name, _title(nb)
 
 
-def _readme_section(heading: str) -> str:
-    text = (ROOT / "README.md").read_text(encoding="utf-8")
-    start = text.find(heading)
-    if start < 0:
-        return ""
-    end = text.find("\n## ", start + len(heading))
-    return text[start + len(heading) : end if end > 0 else None]
-
-
 def build_index(chapters, out_dir: Path, figures_dir=FIGURES_DIR, data_dir=DATA_DIR) -> Path:
     """Write ``index.html`` linking the chapters and showing the tables and figures."""
     import mistune
@@ -125,28 +136,36 @@ def build_index(chapters, out_dir: Path, figures_dir=FIGURES_DIR, data_dir=DATA_
     ]
     parts += [f"<li><a href='{html.escape(f)}'>{html.escape(t)}</a></li>" for f, t in chapters]
     parts.append("</ul>")
-    table = _readme_section("## Paper value vs reproduced value")
-    if table:
-        parts += ["<h2>Paper value vs reproduced value</h2>", md(table)]
+    from . import claims
+
+    parts += [
+        "<h2>Paper value vs reproduced value</h2>",
+        "<p>The claims registry (<code>tactstiff/claims.py</code>), computed for this report.</p>",
+        md(claims.markdown()),
+    ]
     budget = Path(data_dir) / "insertion_budget.md"
     if budget.exists():
-        parts += ["<h2>Sec. 5.2: peg-insertion tolerance budget</h2>",
-                  "<p>Lengths in mm, tilts in degrees (<code>data/insertion_budget.csv</code>; "
-                  "chapter 05 explains every row).</p>",
-                  md(budget.read_text(encoding="utf-8"))]  # fmt: skip
+        parts += [
+            "<h2>Sec. 5.2: peg-insertion tolerance budget</h2>",
+            "<p>Lengths in mm, tilts in degrees (<code>data/insertion_budget.csv</code>; "
+            "chapter 05 explains every row).</p>",
+            md(budget.read_text(encoding="utf-8")),
+        ]
     parts.append("<h2>Figures</h2>")
     fig_out = out_dir / "figures"
-    fig_out.mkdir(parents=True, exist_ok=True)
     for png in sorted(Path(figures_dir).glob("*.png")):
-        shutil.copy2(png, fig_out / png.name)
-        parts.append(f"<figure><img src='figures/{html.escape(png.name)}' alt='{png.stem}'>"
-                     f"<figcaption>{html.escape(png.stem)}</figcaption></figure>")  # fmt: skip
+        atomic_write_bytes(fig_out / png.name, png.read_bytes())
+        parts.append(
+            f"<figure><img src='figures/{html.escape(png.name)}' alt='{png.stem}'>"
+            f"<figcaption>{html.escape(png.stem)}</figcaption></figure>"
+        )
     parts.append("</body></html>\n")
     return atomic_write_text(out_dir / "index.html", "\n".join(parts))
 
 
-def build_report(out_dir=REPORT_DIR, notebooks_dir=NOTEBOOKS_DIR, *, execute: bool = True,
-                 progress: bool = True) -> Path:  # fmt: skip
+def build_report(
+    out_dir=REPORT_DIR, notebooks_dir=NOTEBOOKS_DIR, *, execute: bool = True, progress: bool = True
+) -> Path:
     """Execute and export every notebook, then write the index; return its path."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)

@@ -32,8 +32,12 @@ Two geometric conventions for E (parallel-linkage finger, controller assuming ``
     torque are clockwise positive.
 
 The sympy derivation (:func:`derivation`, cached, built on :func:`tactstiff.grasp.derivation`)
-is the single source of truth; the numeric functions are lambdified from it on first use.
-Importing this module runs no sympy.
+is the single source of truth; the numeric functions are generated from it on first use
+(:func:`tactstiff.codegen.lambdify_named`). Importing this module runs no sympy.
+
+What the error does to a diagonal desired stiffness, the coupling terms ``(E - I) K_obj`` of
+``K_act`` (parasitic torque and grasp-force change per unit displacement), is
+:func:`coupling_terms`.
 """
 
 from __future__ import annotations
@@ -43,20 +47,20 @@ from functools import cache
 
 import numpy as np
 import sympy as sp
+from numpy.typing import ArrayLike
 
 from . import friction, grasp
 from . import validation as v
+from .codegen import NumericFunctions, lambdify_one
 from .grasp import (
     FINGERS,
-    _choice,
-    _matrix_function,
-    _net_wrench_map,
-    _points,
+    as_points,
     finger_inverse_kinematics,
     finger_jacobian,
     grasp_geometry,
     grasp_map,
     grasp_map_transpose,
+    net_wrench_map,
 )
 from .params import FINGER_LINKAGE, FingerLinkage
 
@@ -150,7 +154,7 @@ def derivation() -> StiffnessDerivation:
 
     def w_clockwise(a, b):
         uu = (b - a) / sp.sqrt((b - a).dot(b - a))
-        return _net_wrench_map(a, b, origin, clockwise=True).col_join(
+        return net_wrench_map(a, b, origin, clockwise=True).col_join(
             sp.Matrix([[uu[0], uu[1], -uu[0], -uu[1]]]) / 2
         )
 
@@ -164,35 +168,63 @@ def derivation() -> StiffnessDerivation:
         n = sp.Matrix([sp.cos(t), -sp.sin(t)])  # clockwise tilt
         shift = r_f * (sp.Matrix([1, 0]) - n)  # finger 1's error c1 - r_f n - (c1 - r_f e_x)
         a1, a2 = sp.Matrix([d / 2, 0]) + shift, sp.Matrix([-d / 2, 0]) + shift
-        return _net_wrench_map(a1, a2, C, clockwise=True).col_join(
-            sp.Matrix([[-n[0], -n[1], 0, 0]])
-        )
+        return net_wrench_map(a1, a2, C, clockwise=True).col_join(sp.Matrix([[-n[0], -n[1], 0, 0]]))
 
     paper_W = paper_w(xi)
     paper_E = _simplify_entries(paper_W * paper_w(xi_c).inv())
     paper_mid = sp.simplify(paper_E.subs({xi_c: 0, c_x: 0, c_y: 0}))
     return StiffnessDerivation(
-        xi=xi, xi_c=xi_c, r_f=r_f, d=d, c_x=c_x, c_y=c_y,
-        rigid_contacts_actual=(p1, p2), rigid_contacts_calc=(q1c, q2c), rigid_E=rigid_E,
-        rigid_E_midpoint=rigid_mid, rigid_E_clockwise=rigid_cw, paper_grasp_map=paper_W,
-        paper_E=paper_E, paper_E_midpoint=paper_mid,
-    )  # fmt: skip
+        xi=xi,
+        xi_c=xi_c,
+        r_f=r_f,
+        d=d,
+        c_x=c_x,
+        c_y=c_y,
+        rigid_contacts_actual=(p1, p2),
+        rigid_contacts_calc=(q1c, q2c),
+        rigid_E=rigid_E,
+        rigid_E_midpoint=rigid_mid,
+        rigid_E_clockwise=rigid_cw,
+        paper_grasp_map=paper_W,
+        paper_E=paper_E,
+        paper_E_midpoint=paper_mid,
+    )
 
 
 @cache
-def _numeric():
-    """``(rigid_E, paper_E)`` lambdified from :func:`derivation` (numpy backend)."""
+def _numeric() -> NumericFunctions:
+    """``rigid_E`` and ``paper_E`` generated from :func:`derivation` (numpy backend).
+
+    Keyword arguments: tilts ``xi`` (and ``xi_c`` for the paper convention) in rad, ``r_f``,
+    ``d`` and the CC ``cx, cy`` in m; both broadcast to ``(..., 4, 4)``.
+    """
     dv = derivation()
-    cc = (dv.c_x, dv.c_y)
-    return (_matrix_function(dv.rigid_E, (dv.xi, dv.r_f, dv.d, *cc)),
-            _matrix_function(dv.paper_E, (dv.xi, dv.xi_c, dv.r_f, dv.d, *cc)))  # fmt: skip
+    geometry = {"r_f": dv.r_f, "d": dv.d, "cx": dv.c_x, "cy": dv.c_y}
+    rigid = lambdify_one(
+        "rigid_E",
+        dv.rigid_E,
+        {"xi": dv.xi, **geometry},
+        "eq 11: E, rigid convention, parallel finger, assumed tilt 0",
+    )
+    paper = lambdify_one(
+        "paper_E",
+        dv.paper_E,
+        {"xi": dv.xi, "xi_c": dv.xi_c, **geometry},
+        "eq 11: E, paper convention (the matrix printed in Sec. 3.2)",
+    )
+    return NumericFunctions({"rigid_E": rigid, "paper_E": paper})
 
 
 # --- stiffness error ------------------------------------------------------------------------
 
 
 def stiffness_error_from_contacts(
-    p_act, p_calc, cc=None, *, jacobians_act=None, jacobians_calc=None
+    p_act: tuple[ArrayLike, ArrayLike],
+    p_calc: tuple[ArrayLike, ArrayLike],
+    cc: ArrayLike | None = None,
+    *,
+    jacobians_act: tuple[ArrayLike, ArrayLike] | None = None,
+    jacobians_calc: tuple[ArrayLike, ArrayLike] | None = None,
 ) -> np.ndarray:
     """E for arbitrary actual and calculated contacts (eq 11, rigid-convention grasp maps).
 
@@ -227,33 +259,37 @@ def stiffness_error_from_contacts(
     return W @ T @ GT
 
 
-def _serial_E(xi, xi_c, r_f, d, cc, linkage):
+def _serial_E(xi, xi_c, r_f, d, cc, linkage: FingerLinkage) -> np.ndarray:
     """Rigid convention with the serial finger: same measured q, different contact offsets."""
     deg = np.degrees
     act = grasp_geometry(deg(xi), r_f, d)
     calc = grasp_geometry(deg(xi_c), r_f, d)
     Ja, Jc = [], []
-    for side, p_a, c_a, p_c, c_c in ((1, act.p1, act.c1, calc.p1, calc.c1),
-                                     (2, act.p2, act.c2, calc.p2, calc.c2)):  # fmt: skip
+    for side, p_a, c_a, p_c, c_c in (
+        (1, act.p1, act.c1, calc.p1, calc.c1),
+        (2, act.p2, act.c2, calc.p2, calc.c2),
+    ):
         q = finger_inverse_kinematics(c_a, "serial", side=side, linkage=linkage)
-        Ja.append(finger_jacobian(q, "serial", side=side, contact_offset=p_a - c_a,
-                                  linkage=linkage))  # fmt: skip
-        Jc.append(finger_jacobian(q, "serial", side=side, contact_offset=p_c - c_c,
-                                  linkage=linkage))  # fmt: skip
+        Ja.append(
+            finger_jacobian(q, "serial", side=side, contact_offset=p_a - c_a, linkage=linkage)
+        )
+        Jc.append(
+            finger_jacobian(q, "serial", side=side, contact_offset=p_c - c_c, linkage=linkage)
+        )
     return stiffness_error_from_contacts(
         (act.p1, act.p2), (calc.p1, calc.p2), cc, jacobians_act=Ja, jacobians_calc=Jc
     )
 
 
 def stiffness_error(
-    xi_deg,
-    tip_radius,
-    width,
+    xi_deg: ArrayLike,
+    tip_radius: ArrayLike,
+    width: ArrayLike,
     *,
-    xi_calc_deg=0.0,
+    xi_calc_deg: ArrayLike = 0.0,
     finger: str = "parallel",
     convention: str = "rigid",
-    cc=None,
+    cc: ArrayLike | None = None,
     linkage: FingerLinkage = FINGER_LINKAGE,
 ) -> np.ndarray:
     """Stiffness error matrix E, ``K_act = E K_obj`` (eqs 8-11).
@@ -293,30 +329,32 @@ def stiffness_error(
     array([[ 0.131, -0.006,  1.   ,  0.   ],
            [ 0.   ,  0.044, -0.044,  0.996]])
     """
-    _choice("finger", finger, FINGERS)
-    _choice("convention", convention, CONVENTIONS)
+    v.one_of("finger", finger, FINGERS)
+    v.one_of("convention", convention, CONVENTIONS)
     xi = np.radians(v.in_open_interval("xi_deg", xi_deg, -90.0, 90.0))
     xi_c = np.radians(v.in_open_interval("xi_calc_deg", xi_calc_deg, -90.0, 90.0))
     r_f = v.nonnegative("tip_radius", tip_radius)
     d = v.positive("width", width)
-    c = _points("cc", (0.0, 0.0) if cc is None else cc)
+    c = as_points("cc", (0.0, 0.0) if cc is None else cc)
     if convention == "paper":
         if finger != "parallel":
             raise ValueError(
                 "convention 'paper' is defined for the parallel finger only (it reproduces the "
                 "printed Sec. 3.2 matrix); use convention 'rigid' for the serial finger"
             )
-        return _numeric()[1](xi, xi_c, r_f, d, c[..., 0], c[..., 1])
+        return _numeric().paper_E(xi=xi, xi_c=xi_c, r_f=r_f, d=d, cx=c[..., 0], cy=c[..., 1])
     if finger == "serial":
         return _serial_E(xi, xi_c, r_f, d, c, linkage)
     if np.all(xi_c == 0):
-        return _numeric()[0](xi, r_f, d, c[..., 0], c[..., 1])
+        return _numeric().rigid_E(xi=xi, r_f=r_f, d=d, cx=c[..., 0], cy=c[..., 1])
     deg = np.degrees
     act, calc = grasp_geometry(deg(xi), r_f, d), grasp_geometry(deg(xi_c), r_f, d)
     return stiffness_error_from_contacts((act.p1, act.p2), (calc.p1, calc.p2), c)
 
 
-def actual_stiffness(K_obj, xi_deg, tip_radius, width, **kwargs) -> np.ndarray:
+def actual_stiffness(
+    K_obj: ArrayLike, xi_deg: ArrayLike, tip_radius: ArrayLike, width: ArrayLike, **kwargs
+) -> np.ndarray:
     """``K_act = E K_obj`` (eq 11), shape (..., 4, 4), SI.
 
     Parameters
@@ -326,6 +364,10 @@ def actual_stiffness(K_obj, xi_deg, tip_radius, width, **kwargs) -> np.ndarray:
         N/m, N/rad, N m/m, ..., with the grasp-force set-point (N) in the last column.
     xi_deg, tip_radius, width, **kwargs
         As in :func:`stiffness_error`.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 4, 4)
     """
     K = v.as_real("K_obj", K_obj)
     if K.shape[-2:] != (4, 4):
@@ -333,7 +375,14 @@ def actual_stiffness(K_obj, xi_deg, tip_radius, width, **kwargs) -> np.ndarray:
     return stiffness_error(xi_deg, tip_radius, width, **kwargs) @ K
 
 
-def restoring_wrench(K_obj, displacement, xi_deg, tip_radius, width, **kwargs) -> np.ndarray:
+def restoring_wrench(
+    K_obj: ArrayLike,
+    displacement: ArrayLike,
+    xi_deg: ArrayLike,
+    tip_radius: ArrayLike,
+    width: ArrayLike,
+    **kwargs,
+) -> np.ndarray:
     """Wrench the object actually feels for a displacement, ``E K_obj dx_obj`` (eqs 3, 10).
 
     Parameters
@@ -359,11 +408,75 @@ def restoring_wrench(K_obj, displacement, xi_deg, tip_radius, width, **kwargs) -
     return np.einsum("...ij,...j->...i", K_act, dx)
 
 
-def in_length_unit(E, metres_per_unit: float) -> np.ndarray:
+def coupling_terms(
+    E: ArrayLike,
+    translational_stiffness: ArrayLike,
+    rotational_stiffness: ArrayLike,
+    *,
+    length_unit: float = 1.0,
+    angle_unit: float = 1.0,
+) -> np.ndarray:
+    """Coupling in ``K_act = E K_obj`` for a diagonal desired stiffness (eq 11).
+
+    With ``K_obj = diag(k_t, k_t, k_theta, .)`` the actual stiffness differs from the desired
+    one by ``K_act - K_obj = (E - I) K_obj``: column ``j`` of ``E - I`` times the stiffness of
+    displacement ``j``. Its off-diagonal entries are the couplings the controller does not
+    intend, e.g. ``[2, 0]`` the torque per unit of ``x`` and ``[3, 2]`` the grasp-force change
+    per unit of ``theta``; the diagonal ``[2, 2]`` is the torque error per unit of ``theta``.
+
+    Parameters
+    ----------
+    E : array_like, shape (..., 4, 4)
+        Stiffness error matrix (:func:`stiffness_error`), SI.
+    translational_stiffness : float or array_like
+        ``k_t`` for ``x`` and ``y``, N/m.
+    rotational_stiffness : float or array_like
+        ``k_theta`` for ``theta``, N m/rad.
+    length_unit : float
+        Displacement unit of the ``x``, ``y`` columns, in m (``1e-3``: per mm).
+    angle_unit : float
+        Displacement unit of the ``theta`` column, in rad (``pi / 180``: per degree).
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 4, 3)
+        ``(E - I)[..., :, j] * k_j * unit_j`` for the displacement columns ``x, y, theta``;
+        rows ``[f_x, f_y, tau, f_z]`` in N and N m per displacement unit.
+
+    Examples
+    --------
+    >>> E = stiffness_error(5, 0.015, 0.02, convention="paper")
+    >>> C = coupling_terms(E, 1000.0, 1.0, length_unit=1e-3)
+    >>> round(float(C[2, 0]) * 1e3, 3)  # torque per mm of x, N mm (= k_t E[2, 0])
+    1.307
+    """
+    E = v.as_real("E", E)
+    if E.shape[-2:] != (4, 4):
+        raise ValueError(f"E must have shape (..., 4, 4) (got {E.shape})")
+    k_t = v.as_real("translational_stiffness", translational_stiffness)
+    k_theta = v.as_real("rotational_stiffness", rotational_stiffness)
+    per_length = k_t * v.positive("length_unit", length_unit)
+    per_angle = k_theta * v.positive("angle_unit", angle_unit)
+    scale = np.stack(np.broadcast_arrays(per_length, per_length, per_angle), axis=-1)
+    return (E[..., :, :3] - np.eye(4)[:, :3]) * scale[..., None, :]
+
+
+def in_length_unit(E: ArrayLike, metres_per_unit: float) -> np.ndarray:
     """E with its length-carrying entries in another unit (``0.01``: cm, ``1e-3``: mm).
 
     Rescales the torque unit: entries ``[2, j]`` (m) are divided by ``metres_per_unit`` and
     entries ``[j, 2]`` (1/m) multiplied by it; the diagonal and the rest are unchanged.
+
+    Parameters
+    ----------
+    E : array_like, shape (..., 4, 4)
+        Stiffness error matrix in SI (:func:`stiffness_error`).
+    metres_per_unit : float
+        The new length unit in m, > 0.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 4, 4)
     """
     u = v.positive("metres_per_unit", metres_per_unit)
     E = np.array(v.as_real("E", E), dtype=float)

@@ -64,7 +64,7 @@ def in_closed_interval(name: str, value, low: float, high: float) -> np.ndarray:
     return arr
 
 
-def scalar_or_array(x: np.ndarray):
+def scalar_or_array(x: np.ndarray) -> float | np.ndarray:
     """Return a Python float for 0-d results, the array otherwise."""
     return float(x) if np.ndim(x) == 0 else x
 

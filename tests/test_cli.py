@@ -37,10 +37,22 @@ def test_bad_input_one_line_exit_2(argv, capsys):
 
 def test_module_entry_point_no_traceback():
     proc = subprocess.run(
-        [sys.executable, "-m", "tactstiff", "limit", "--mu", "-1", "--width", "20",
-         "--tip-radius", "20"],
-        capture_output=True, text=True, check=False,
-    )  # fmt: skip
+        [
+            sys.executable,
+            "-m",
+            "tactstiff",
+            "limit",
+            "--mu",
+            "-1",
+            "--width",
+            "20",
+            "--tip-radius",
+            "20",
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert proc.returncode == 2
     assert proc.stderr == "error: mu must be >= 0 (got -1)\n"
     assert "Traceback" not in proc.stderr

@@ -42,8 +42,9 @@ def limit_by_root_finding(mu, width, tip_radius):
     psi = np.arctan(mu)
     if mu == 0:
         return 0.0
-    return brentq(lambda xi: cone_angle(xi, width, tip_radius) - psi, 1e-12, np.radians(89.0),
-                  xtol=1e-14)  # fmt: skip
+    return brentq(
+        lambda xi: cone_angle(xi, width, tip_radius) - psi, 1e-12, np.radians(89.0), xtol=1e-14
+    )
 
 
 @pytest.mark.parametrize("mu", np.linspace(0.0, 3.0, 13))
@@ -70,8 +71,10 @@ def test_eq2_form_of_derivation_equals_printed_eq2():
 
     vals = {dv.xi: 0.3, dv.r_f: 1.5, dv.d: 2.0}
     r12 = float(dv.r12.subs(vals))
-    p1, p2 = (np.array(dv.contact_1.subs(vals), dtype=float).ravel(),
-              np.array(dv.contact_2.subs(vals), dtype=float).ravel())  # fmt: skip
+    p1, p2 = (
+        np.array(dv.contact_1.subs(vals), dtype=float).ravel(),
+        np.array(dv.contact_2.subs(vals), dtype=float).ravel(),
+    )
     assert r12 == pytest.approx(np.linalg.norm(p2 - p1), rel=1e-12)
     assert float(dv.phi_eq2.subs(vals)) == pytest.approx(np.arcsin(2 * 1.5 * np.sin(0.3) / r12))
     # the closed form the paper implies: tan(phi + xi) = (1 + 2 r_f / d) tan xi
@@ -138,3 +141,16 @@ def test_tilt_without_equilibrium_is_rejected(xi):
         friction.grasp_force_angle(xi, 2.0, 1.0)
     with pytest.raises(ValueError, match="xi_deg"):
         friction.friction_for_orientation(xi, 2.0, 1.0)
+
+
+def test_generated_functions_keyword_equals_positional_and_name_the_equation():
+    funcs = friction._numeric()
+    assert set(funcs) == {"xi_max", "mu_min", "phi"}
+    mu, xi, rho = np.linspace(0, 2, 7), np.radians(np.linspace(-40, 40, 7)), 0.75
+    np.testing.assert_array_equal(funcs.xi_max(mu=mu, rho=rho), funcs.xi_max(mu, rho))
+    np.testing.assert_array_equal(funcs.mu_min(xi=xi, rho=rho), funcs.mu_min(xi, rho))
+    np.testing.assert_array_equal(funcs.phi(rho=rho, xi=xi), funcs.phi(xi, rho))
+    assert "eqs 1-2" in funcs.xi_max.__doc__ and "eq 2" in funcs.phi.__doc__
+    assert funcs.xi_max.arg_names == ("mu", "rho")
+    with pytest.raises(TypeError, match="missing rho"):
+        funcs.xi_max(mu=1.0)

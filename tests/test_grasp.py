@@ -106,11 +106,50 @@ def test_grasp_geometry_contacts_and_centres():
         (lambda: grasp.finger_jacobian([0.3, 0.0], "serial"), "singularity"),
         (lambda: grasp.finger_inverse_kinematics([0.0, 0.5], side=1), "reach"),
         (lambda: grasp.finger_forward_kinematics([0.1, 0.2], side=3), "side"),
+        (lambda: grasp.finger_jacobian([0.1, 0.2], "x"), "finger must be one of parallel, serial"),
+        (lambda: grasp.as_points("tip", [[0.0, 1.0, 2.0]]), r"tip must have shape \(\.\.\., 2\)"),
     ],
-)  # fmt: skip
+)
 def test_singular_and_invalid_inputs_raise(call, match):
     with pytest.raises(ValueError, match=match):
         call()
+
+
+def test_net_wrench_map_is_the_top_of_the_grasp_map_and_flips_with_handedness():
+    dv = grasp.derivation()
+    p1, p2 = sp.Matrix([dv.x1, dv.y1]), sp.Matrix([dv.x2, dv.y2])
+    cc = sp.Matrix([dv.c_x, dv.c_y])
+    A = grasp.net_wrench_map(p1, p2, cc)
+    assert A == dv.net_wrench_map == dv.grasp_map[:3, :]
+    A_cw = grasp.net_wrench_map(p1, p2, cc, clockwise=True)
+    assert A_cw[:2, :] == A[:2, :] and A_cw[2, :] == -A[2, :]
+    # numbers in: the torque row is r x f about the CC
+    num = grasp.net_wrench_map(sp.Matrix([-1, 2]), sp.Matrix([3, 0]), sp.Matrix([0, 0]))
+    rows = np.array(num, dtype=float)
+    torques = [cross(p, f) for p in ([-1, 2], [3, 0]) for f in ([1, 0], [0, 1])]
+    np.testing.assert_array_equal(rows[2], torques)
+
+
+def test_generated_functions_keyword_equals_positional():
+    rng = np.random.default_rng(3)
+    x1, y1, x2, y2, cx, cy = rng.normal(0, 0.03, (6, 5))
+    maps = grasp._grasp_map_numeric()
+    np.testing.assert_array_equal(
+        maps.grasp_map(x1=x1, y1=y1, x2=x2, y2=y2, cx=cx, cy=cy),
+        maps.grasp_map(x1, y1, x2, y2, cx, cy),
+    )
+    assert "eq 8" in maps.grasp_map.__doc__ and "eq 4" in maps.grasp_map_transpose.__doc__
+    fin = grasp._finger_numeric()
+    links = {"l_1": 0.05, "l_2": 0.04, "b_x": 0.01, "b_y": -0.06}
+    J = fin.serial_contact_jacobian(q_1=1.2, q_2=0.9, **links, o_x=0.01, o_y=-0.003)
+    positional = fin.serial_contact_jacobian(1.2, 0.9, *links.values(), 0.01, -0.003)
+    np.testing.assert_array_equal(J, positional)
+    assert J.shape == (2, 2) and "eq 5" in fin.serial_contact_jacobian.__doc__
+    f_obj = rng.normal(0, 2, (5, 4))
+    p1, p2, cc = np.stack([x1, y1], -1), np.stack([x2, y2], -1), np.stack([cx, cy], -1)
+    tips = grasp.tip_forces(f_obj, p1, p2, cc)
+    GT = maps.grasp_map_transpose(x1, y1, x2, y2, cx, cy)
+    np.testing.assert_allclose(tips, np.einsum("...ij,...j->...i", GT, f_obj), atol=1e-12)
 
 
 # --- finger kinematics ----------------------------------------------------------------------
@@ -122,8 +161,9 @@ def test_inverse_forward_kinematics_round_trip(finger, side):
     sign = -1 if side == 1 else 1
     tips = np.stack([sign * np.linspace(0.015, 0.04, 6), np.linspace(-0.02, 0.02, 6)], axis=-1)
     q = grasp.finger_inverse_kinematics(tips, finger, side=side)
-    np.testing.assert_allclose(grasp.finger_forward_kinematics(q, finger, side=side), tips,
-                               atol=1e-14)  # fmt: skip
+    np.testing.assert_allclose(
+        grasp.finger_forward_kinematics(q, finger, side=side), tips, atol=1e-14
+    )
     # elbow out: finger 1's elbow lies left of the base -> tip line, finger 2's right
     base = np.array([sign * FINGER_LINKAGE.base_x, FINGER_LINKAGE.base_y])
     shoulder = q[..., 0]
@@ -157,14 +197,15 @@ def test_serial_contact_jacobian_is_fd_of_a_point_on_the_distal_link():
 
     J = grasp.finger_jacobian(q, "serial", side=1, contact_offset=offset)
     np.testing.assert_allclose(J, fd_jacobian(point, q), atol=1e-8)
-    np.testing.assert_allclose(grasp.finger_forward_kinematics(q, "serial", side=1),
-                               point(q) - offset, atol=1e-15)  # fmt: skip
+    np.testing.assert_allclose(
+        grasp.finger_forward_kinematics(q, "serial", side=1), point(q) - offset, atol=1e-15
+    )
 
 
 def test_import_runs_no_sympy_derivation_and_tip_forces_only_the_grasp_map():
     code = (
-        "import tactstiff, tactstiff.grasp as g, tactstiff.stiffness as s, tactstiff.figures, "
-        "tactstiff.__main__; "
+        "import tactstiff, tactstiff.grasp as g, tactstiff.stiffness as s, tactstiff.plots, tactstiff.pipeline, tactstiff.claims, "
+        "tactstiff.__main__, tactstiff.studies.friction, tactstiff.studies.stiffness; "
         "caches = (g.derivation, g.finger_derivation, g._grasp_map_numeric, "
         "g._contacts_numeric, g._finger_numeric, s.derivation, s._numeric); "
         "assert all(c.cache_info().currsize == 0 for c in caches); "

@@ -161,8 +161,26 @@ def test_cli_budget_paper_tilt(capsys):
 
 
 def test_cli_budget_own_peg_in_inches(capsys):
-    assert main(["budget", "--tilt", "0.3", "--units", "in", "--diameter", "0.5",
-                 "--clearance", "0.001", "--lever-arm", "2", "--chamfer", "0.02"]) == 0  # fmt: skip
+    assert (
+        main(
+            [
+                "budget",
+                "--tilt",
+                "0.3",
+                "--units",
+                "in",
+                "--diameter",
+                "0.5",
+                "--clearance",
+                "0.001",
+                "--lever-arm",
+                "2",
+                "--chamfer",
+                "0.02",
+            ]
+        )
+        == 0
+    )
     out = capsys.readouterr().out
     assert f"tip lateral error = {2 * np.sin(np.radians(0.3)):.4g} in" in out
     assert "chamfer: passes" in out
@@ -182,3 +200,15 @@ def test_cli_budget_bad_input_one_line_exit_2(argv, capsys):
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert err.startswith("error: ") and err.count("\n") == 1
+
+
+def test_generated_functions_keyword_equals_positional():
+    funcs = insertion._numeric()
+    assert set(funcs) == {"depth", "theta_max", "wedge_tilt"}
+    theta, c, mu = np.radians([0.1, 0.5, 1.0]), np.array([1e-4, 1e-3, 1e-2]), 0.2
+    d, big_d = 12.7, 12.71
+    depth = funcs.depth(theta=theta, d=d, D=big_d)
+    np.testing.assert_array_equal(depth, funcs.depth(theta, d, big_d))
+    np.testing.assert_array_equal(funcs.theta_max(c=c), funcs.theta_max(c))
+    np.testing.assert_array_equal(funcs.wedge_tilt(mu=mu, c=c), funcs.wedge_tilt(c, mu))
+    assert all("Whitney 1982" in f.__doc__ for f in funcs.values())

@@ -10,8 +10,11 @@ from tactstiff import io
 
 
 def test_write_csv_round_trip_and_sidecar(tmp_path):
-    path = io.write_csv(tmp_path / "t.csv", {"a": [1.0, 2.5], "b": np.array([3, 4])},
-                        parameters={"mu": np.float64(0.5), "shape": np.arange(2)})  # fmt: skip
+    path = io.write_csv(
+        tmp_path / "t.csv",
+        {"a": [1.0, 2.5], "b": np.array([3, 4])},
+        parameters={"mu": np.float64(0.5), "shape": np.arange(2)},
+    )
     back = io.read_csv(path)
     np.testing.assert_array_equal(back["a"], [1.0, 2.5])
     np.testing.assert_array_equal(back["b"], [3, 4])

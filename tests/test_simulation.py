@@ -23,7 +23,7 @@ def test_grasp_inside_the_cone_holds_without_creep():
     run = simulation.squeeze(trials, 8.0, duration=5.5, rise_time=0.5, model=FREE)
     held = run.time_s >= 0.5
     drift = np.ptp(run.actual_deg[held, 0])
-    assert drift < 0.05  # issue 5: < 0.05 deg over 5 s
+    assert drift < 0.05  # no creep: < 0.05 deg over 5 s
     # only the stick springs' elastic stretch under the 3 N squeeze moves it (< 0.25 deg)
     assert run.actual_deg[-1, 0] == pytest.approx(8.0, abs=0.25)
 
@@ -62,8 +62,7 @@ def _differential_motion(h_max, mu=5.0, duration=2.0):
         cmd[0, 0], cmd[1, 0] = 2.0, -2.0
         cmd[:, 1] = 3000 * (y0 + np.array([[h], [-h]]) - s.tip[:, 1]) - 17 * s.tip_vel[:, 1]
         rolled += simulation.rolling_rate(s.tip, s.tip_vel, s.theta, FREE.handle_width)[0] / 500
-        physics.advance(4, s.com, s.vel, s.theta, s.omega, s.tip, s.tip_vel, s.stick_tip,
-                        s.stick_table, cmd, trials.mu, p, normal)  # fmt: skip
+        physics.advance_state(s, 4, cmd, trials.mu, p, normal)
     line = s.tip[1, :, 0] - s.tip[0, :, 0]
     return s.theta[0] - theta0, rolled, np.arctan2(line[1], line[0]), np.hypot(*line)
 
@@ -80,8 +79,11 @@ def test_rolling_kinematics_match_the_closed_form():
 
 
 def test_batched_runs_equal_trials_run_one_by_one():
-    trials = simulation.make_trials(["none", "tactile_filtered", "tactile_interpolated"],
-                                    k_theta=[0.3, 0.06, 0.3], seed=[3, 4, 5])  # fmt: skip
+    trials = simulation.make_trials(
+        ["none", "tactile_filtered", "tactile_interpolated"],
+        k_theta=[0.3, 0.06, 0.3],
+        seed=[3, 4, 5],
+    )
     batch = simulation.simulate(trials, duration=2.0)
     for k in range(trials.n):
         alone = simulation.simulate(trials.take(k), duration=2.0)
@@ -92,8 +94,26 @@ def test_batched_runs_equal_trials_run_one_by_one():
         )
 
 
+def test_phase_times_follow_the_desired_trajectory():
+    # the desired orientation is vertical between the end of the lift and the rotation start,
+    # and the pause is the model's rotation_pause
+    for pause in (SIMULATION.rotation_pause, 0.6):
+        model = replace(SIMULATION, rotation_pause=pause)
+        ph = simulation.phase_times(0.0, model)
+        assert ph.rotation_start - ph.lift_end == pytest.approx(pause)
+        t = np.linspace(ph.lift_end, ph.rotation_end, 2001)
+        _, theta = simulation.desired_trajectory(t, 0.1, model)
+        held = t <= ph.rotation_start
+        np.testing.assert_allclose(theta[held], 0.0, atol=1e-12)
+        assert np.abs(theta[~held]).max() == pytest.approx(np.radians(6.0), rel=1e-3)
+        # the scenario ends FINAL_HOLD after the rotation
+        approach = (model.approach_gap + model.handle_width) / model.approach_speed
+        assert simulation.scenario_duration(model) == simulation.phase_times(approach, model).end
+        assert ph.end - ph.rotation_end == pytest.approx(simulation.FINAL_HOLD)
+
+
 def test_perfect_contact_information_tracks_the_trajectory():
-    trials = simulation.make_trials("perfect", noise=False)
+    trials = simulation.make_trials(simulation.Sensing.PERFECT, noise=False)
     run = simulation.simulate(trials)
     summary = simulation.summarize(run, 0)
     assert summary.tracking_rms_deg < 0.5
@@ -129,8 +149,9 @@ def test_analytic_limit_matches_damper_bound_at_25_hz():
 
 def test_simulated_stability_brackets_the_sampled_data_limit():
     k_a = stability.sampled_data_limit("tactile_filtered", 25.0)
-    run = stability.step_response(["tactile_filtered", "tactile_filtered", "model"], 25.0,
-                                  [0.5 * k_a, 4 * k_a, 1.0])  # fmt: skip
+    run = stability.step_response(
+        ["tactile_filtered", "tactile_filtered", "model"], 25.0, [0.5 * k_a, 4 * k_a, 1.0]
+    )
     assert stability.is_stable(run).tolist() == [True, False, True]
 
 

@@ -26,13 +26,20 @@ def E_np(xi, xi_c, r_f, d, cc):
         (lambda: stiffness.stiffness_error(5, -0.015, 0.02), "tip_radius"),
         (lambda: stiffness.stiffness_error(5, 0.015, 0.02, convention="x"), "convention"),
         (lambda: stiffness.stiffness_error(5, 0.015, 0.02, finger="x"), "finger"),
-        (lambda: stiffness.stiffness_error(5, 0.015, 0.02, finger="serial", convention="paper"),
-         "parallel finger only"),
-        (lambda: stiffness.stiffness_error_from_contacts(
-            ([-0.01, 0.0], [0.01, 0.0]), ([-0.01, 0.0], [0.01, 0.0]),
-            jacobians_act=(np.eye(2), np.eye(2))), "together"),
+        (
+            lambda: stiffness.stiffness_error(5, 0.015, 0.02, finger="serial", convention="paper"),
+            "parallel finger only",
+        ),
+        (
+            lambda: stiffness.stiffness_error_from_contacts(
+                ([-0.01, 0.0], [0.01, 0.0]),
+                ([-0.01, 0.0], [0.01, 0.0]),
+                jacobians_act=(np.eye(2), np.eye(2)),
+            ),
+            "together",
+        ),
     ],
-)  # fmt: skip
+)
 def test_invalid_inputs_raise(call, match):
     with pytest.raises(ValueError, match=match):
         call()
@@ -42,9 +49,13 @@ def test_invalid_inputs_raise(call, match):
 
 
 def test_rigid_closed_form_matches_numpy_over_grid():
-    grid = [(xi, r_f, d, cc) for xi in (-25.0, -5.0, 0.0, 3.0, 12.0, 40.0)
-            for r_f in (0.0, 0.005, 0.015) for d in (0.005, 0.02, 0.06)
-            for cc in ((0.0, 0.0), (0.004, -0.01), (-0.02, 0.03))]  # fmt: skip
+    grid = [
+        (xi, r_f, d, cc)
+        for xi in (-25.0, -5.0, 0.0, 3.0, 12.0, 40.0)
+        for r_f in (0.0, 0.005, 0.015)
+        for d in (0.005, 0.02, 0.06)
+        for cc in ((0.0, 0.0), (0.004, -0.01), (-0.02, 0.03))
+    ]
     xi, r_f, d = (np.array([g[i] for g in grid]) for i in range(3))
     cc = np.array([g[3] for g in grid])
     E = stiffness.stiffness_error(xi, r_f, d, cc=cc)
@@ -56,8 +67,9 @@ def test_rigid_general_assumed_tilt_matches_numpy():
     for xi, xi_c in ((5.0, 2.0), (-10.0, 7.0), (20.0, -3.0)):
         for cc in ((0.0, 0.0), (0.003, 0.02)):
             E = stiffness.stiffness_error(xi, 0.015, 0.02, xi_calc_deg=xi_c, cc=cc)
-            np.testing.assert_allclose(E, E_np(xi, xi_c, 0.015, 0.02, np.array(cc)),
-                                       atol=1e-12, rtol=0)  # fmt: skip
+            np.testing.assert_allclose(
+                E, E_np(xi, xi_c, 0.015, 0.02, np.array(cc)), atol=1e-12, rtol=0
+            )
 
 
 @pytest.mark.parametrize(
@@ -65,8 +77,9 @@ def test_rigid_general_assumed_tilt_matches_numpy():
 )
 def test_E_is_identity_when_actual_equals_calculated(convention, finger):
     xi = np.array([-12.0, 0.0, 5.0, 17.0])
-    E = stiffness.stiffness_error(xi, 0.015, 0.02, xi_calc_deg=xi, finger=finger,
-                              convention=convention, cc=(0.002, -0.004))  # fmt: skip
+    E = stiffness.stiffness_error(
+        xi, 0.015, 0.02, xi_calc_deg=xi, finger=finger, convention=convention, cc=(0.002, -0.004)
+    )
     np.testing.assert_allclose(E, np.broadcast_to(np.eye(4), E.shape), atol=1e-12)
 
 
@@ -89,10 +102,8 @@ def test_paper_convention_reproduces_printed_matrix_to_3dp():
 def test_paper_closed_form_rows_as_stated():
     xi, r_f, d = np.radians(7.0), 0.012, 0.03
     E = stiffness.stiffness_error(7.0, r_f, d, convention="paper")
-    np.testing.assert_allclose(E[2], [r_f * np.sin(xi), -r_f * (1 - np.cos(xi)), 1, 0],
-                               atol=1e-15)  # fmt: skip
-    np.testing.assert_allclose(E[3], [0, np.sin(xi) / 2, -np.sin(xi) / d, np.cos(xi)],
-                               atol=1e-15)  # fmt: skip
+    np.testing.assert_allclose(E[2], [r_f * np.sin(xi), -r_f * (1 - np.cos(xi)), 1, 0], atol=1e-15)
+    np.testing.assert_allclose(E[3], [0, np.sin(xi) / 2, -np.sin(xi) / d, np.cos(xi)], atol=1e-15)
 
 
 def test_rigid_example_values_against_closed_forms_and_eq2():
@@ -141,8 +152,7 @@ def simulate_wrench(K_obj, dx, xi, r_f, d, finger):
             if finger == "parallel":  # tip translates: every tip point moves with the centre
                 c = base + L.proximal_length * np.array([np.cos(x[0]), np.sin(x[0])])
                 return c + L.distal_length * np.array([np.cos(x[1]), np.sin(x[1])]) + offset
-            return serial_contact_point(x, R_T @ offset, base, L.proximal_length,
-                                        L.distal_length)  # fmt: skip
+            return serial_contact_point(x, R_T @ offset, base, L.proximal_length, L.distal_length)
 
         off_calc, off_act = calc[i] - calc[2 + i], act[i] - act[2 + i]
         J_calc = fd_jacobian(lambda x, o=off_calc: point(x, o), q)  # the assumed contact
@@ -167,6 +177,59 @@ def test_K_act_equals_simulated_controller_wrench(finger):
             np.testing.assert_allclose(got, ref, rtol=1e-6, atol=1e-8)
 
 
+def test_coupling_terms_are_K_act_minus_K_obj_for_diagonal_K_obj():
+    kt, kr = 1200.0, 0.7
+    K_obj = np.diag([kt, kt, kr, 4.0])  # grasp-force set-point in the last column
+    xi = np.array([2.0, 9.0, 15.0])
+    for conv in stiffness.CONVENTIONS:
+        E = stiffness.stiffness_error(xi, 0.015, 0.02, convention=conv)
+        K_act = stiffness.actual_stiffness(K_obj, xi, 0.015, 0.02, convention=conv)
+        C = stiffness.coupling_terms(E, kt, kr)
+        assert C.shape == (3, 4, 3)
+        np.testing.assert_allclose(C, (K_act - K_obj)[..., :3], rtol=1e-12, atol=1e-12)
+        # per mm and per degree: the SI terms times the unit
+        C_mm = stiffness.coupling_terms(E, kt, kr, length_unit=1e-3, angle_unit=np.pi / 180)
+        np.testing.assert_allclose(C_mm[..., :2], C[..., :2] * 1e-3, rtol=1e-12)
+        np.testing.assert_allclose(C_mm[..., 2], C[..., 2] * np.pi / 180, rtol=1e-12)
+    # the paper convention's parasitic torque per x is k_t r_f sin(xi) (printed row 3)
+    E = stiffness.stiffness_error(5.0, 0.015, 0.02, convention="paper")
+    assert stiffness.coupling_terms(E, kt, kr)[2, 0] == pytest.approx(
+        kt * 0.015 * np.sin(np.radians(5.0)), rel=1e-12
+    )
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"E": np.eye(3)}, "E must have shape"),
+        ({"E": np.eye(4), "length_unit": 0.0}, "length_unit"),
+        ({"E": np.eye(4), "translational_stiffness": np.nan}, "translational_stiffness"),
+    ],
+)
+def test_coupling_terms_rejects_bad_input(kwargs, match):
+    args = {"translational_stiffness": 1.0, "rotational_stiffness": 1.0, **kwargs}
+    E = args.pop("E")
+    with pytest.raises(ValueError, match=match):
+        stiffness.coupling_terms(E, **args)
+
+
+def test_generated_E_functions_keyword_equals_positional_and_name_eq11():
+    funcs = stiffness._numeric()
+    assert set(funcs) == {"rigid_E", "paper_E"}
+    xi, r_f, d = np.radians([3.0, 11.0]), 0.015, 0.02
+    kw = funcs.rigid_E(xi=xi, r_f=r_f, d=d, cx=0.001, cy=-0.002)
+    np.testing.assert_array_equal(kw, funcs.rigid_E(xi, r_f, d, 0.001, -0.002))
+    assert kw.shape == (2, 4, 4)
+    np.testing.assert_array_equal(
+        funcs.paper_E(xi=xi, xi_c=0.0, r_f=r_f, d=d, cx=0.0, cy=0.0),
+        funcs.paper_E(xi, 0.0, r_f, d, 0.0, 0.0),
+    )
+    for f in funcs.values():
+        assert "eq 11" in f.__doc__
+    with pytest.raises(TypeError, match="unexpected"):
+        funcs.rigid_E(xi=xi, r_f=r_f, d=d, cx=0.0, c_y=0.0)
+
+
 def test_in_length_unit_rescales_torque_entries():
     E = np.arange(16.0).reshape(4, 4)
     Ecm = stiffness.in_length_unit(E, 0.01)
@@ -180,12 +243,26 @@ def test_in_length_unit_rescales_torque_entries():
 def test_cli_stiffness_error_prints_paper_matrix_in_cm(capsys):
     from tactstiff.__main__ import main
 
-    argv = ["stiffness-error", "--tilt", "5", "--tip-radius", "1.5", "--width", "2",
-            "--units", "cm", "--convention", "paper"]  # fmt: skip
+    argv = [
+        "stiffness-error",
+        "--tilt",
+        "5",
+        "--tip-radius",
+        "1.5",
+        "--width",
+        "2",
+        "--units",
+        "cm",
+        "--convention",
+        "paper",
+    ]
     assert main(argv) == 0
     out = capsys.readouterr().out
-    rows = [line.split()[1:] for line in out.splitlines()
-            if line.split()[:1] in (["f_x"], ["f_y"], ["tau"], ["f_z"])]  # fmt: skip
+    rows = [
+        line.split()[1:]
+        for line in out.splitlines()
+        if line.split()[:1] in (["f_x"], ["f_y"], ["tau"], ["f_z"])
+    ]
     np.testing.assert_array_equal(np.array(rows, dtype=float), EX.printed_E)
     assert "in cm" in out and "1/cm" in out and "x 1.307" in out  # 0.131 cm = 1.31 mm
 
@@ -203,39 +280,27 @@ def test_cli_stiffness_error_default_mm_rigid(capsys):
 
 @pytest.mark.parametrize(
     "argv",
-    [["stiffness-error", "--tilt", "5", "--tip-radius", "15", "--width", "0"],
-     ["stiffness-error", "--tilt", "95", "--tip-radius", "15", "--width", "20"],
-     ["stiffness-error", "--tilt", "5", "--tip-radius", "15", "--width", "20",
-      "--finger", "serial", "--convention", "paper"]],
-)  # fmt: skip
+    [
+        ["stiffness-error", "--tilt", "5", "--tip-radius", "15", "--width", "0"],
+        ["stiffness-error", "--tilt", "95", "--tip-radius", "15", "--width", "20"],
+        [
+            "stiffness-error",
+            "--tilt",
+            "5",
+            "--tip-radius",
+            "15",
+            "--width",
+            "20",
+            "--finger",
+            "serial",
+            "--convention",
+            "paper",
+        ],
+    ],
+)
 def test_cli_stiffness_error_bad_input_one_line(argv, capsys):
     from tactstiff.__main__ import main
 
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert err.startswith("error: ") and err.count("\n") == 1
-
-
-# --- figures --------------------------------------------------------------------------------
-
-
-def test_sec3_figures_write_package_values(tmp_path):
-    import matplotlib.pyplot as plt
-
-    from tactstiff import figures, io
-
-    dirs = {"figures_dir": tmp_path, "data_dir": tmp_path}
-    for func, stem in ((figures.figure_stiffness_error_entries, "sec3_stiffness_error_entries"),
-                       (figures.figure_stiffness_coupling, "sec3_stiffness_coupling"),
-                       (figures.figure_serial_finger_coupling, "sec3_serial_finger_coupling")):
-        fig = func(**dirs)
-        assert "Sec. 3" in fig.get_suptitle()
-        assert all(ax.get_ylabel() for ax in fig.axes)  # x labels on the bottom row
-        bottom = [ax for ax in fig.axes if ax.get_subplotspec().is_last_row()]
-        assert bottom and all("deg" in ax.get_xlabel() for ax in bottom)
-        assert (tmp_path / f"{stem}.png").stat().st_size > 0
-        plt.close(fig)
-    t = io.read_csv(tmp_path / "sec3_serial_finger_coupling.csv")
-    E = stiffness.stiffness_error(t["tilt_deg"], EX.tip_radius, EX.width, finger="serial")
-    np.testing.assert_allclose(t["serial_E03_minus_I"], E[:, 0, 3], rtol=1e-9, atol=1e-15)
-    np.testing.assert_array_equal(t["parallel_E10_minus_I"], 0.0)

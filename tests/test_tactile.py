@@ -9,7 +9,7 @@ import pytest
 import sympy as sp
 from scipy.integrate import quad
 
-from tactstiff import figures, friction, io, tactile
+from tactstiff import friction, tactile
 from tactstiff.__main__ import main
 from tactstiff.params import FINGERTIP, MM, TACTILE_ARRAY, TACTILE_MODEL
 from tactstiff.tactile import analysis as tactile_analysis
@@ -40,8 +40,10 @@ def test_kernel_integrals_are_consistent():
     assert sp.simplify(sp.diff(dv.kernel_cdf_antiderivative, dv.x) - dv.kernel_cdf) == 0
     assert sp.limit(dv.kernel_cdf, dv.x, sp.oo) == 1
     x = np.linspace(-30, 30, 601)
-    cdf, _, _ = tactile_sensor._numeric()
-    np.testing.assert_allclose(tactile_sensor._kernel_cdf(x, Z), cdf(x, Z), atol=1e-14)
+    cdf = tactile_sensor._kernel_numeric().kernel_cdf
+    np.testing.assert_allclose(tactile_sensor._kernel_cdf(x, Z), cdf(x=x, z=Z), atol=1e-14)
+    kern = tactile_sensor._kernel_numeric().kernel
+    np.testing.assert_allclose(kern(u=x, z=Z), flamant(x), rtol=1e-14)
 
 
 def test_cheap_kernel_cdf_is_the_definite_integral_and_render_needs_only_it():
@@ -49,8 +51,10 @@ def test_cheap_kernel_cdf_is_the_definite_integral_and_render_needs_only_it():
     definite = sp.simplify(sp.integrate(kd.kernel, (kd.u, -sp.oo, kd.x)))
     assert kd.kernel_cdf == definite  # the same expression, so the same numerics
     assert tactile.derivation().kernel_cdf == kd.kernel_cdf
-    code = ("import tactstiff.tactile as t; t.render_frame(1.0, 0.5, 2.0, noise=False); "
-            "assert t.derivation.cache_info().currsize == 0")  # fmt: skip
+    code = (
+        "import tactstiff.tactile as t; t.render_frame(1.0, 0.5, 2.0, noise=False); "
+        "assert t.derivation.cache_info().currsize == 0"
+    )
     subprocess.run([sys.executable, "-c", code], check=True)
 
 
@@ -64,8 +68,11 @@ def test_kernel_fourier_transform_vs_quadrature(f):
 
 def test_bias_closed_forms_are_the_named_limits():
     dv = tactile.derivation()
-    issue_form = (-(4 * sp.pi * dv.z**2 / dv.p) * sp.exp(-2 * sp.pi * dv.z / dv.p)
-                  * sp.sin(2 * sp.pi * dv.s0 / dv.p))  # fmt: skip
+    issue_form = (
+        -(4 * sp.pi * dv.z**2 / dv.p)
+        * sp.exp(-2 * sp.pi * dv.z / dv.p)
+        * sp.sin(2 * sp.pi * dv.s0 / dv.p)
+    )
     assert sp.simplify(dv.centroid_bias_point - issue_form) == 0
 
 
@@ -86,8 +93,9 @@ def test_flamant_spreading_over_elements_vs_quadrature(force):
         return quad(lambda t: hertz(t) * flamant(x - t), arc0 - b, arc0 + b, epsabs=1e-13)[0]
 
     def sigma_along(y):
-        return quad(lambda t: flamant(y - t) / length, ax0 - length / 2, ax0 + length / 2,
-                    epsabs=1e-13)[0]  # fmt: skip
+        return quad(
+            lambda t: flamant(y - t) / length, ax0 - length / 2, ax0 + length / 2, epsabs=1e-13
+        )[0]
 
     for i in (2, 4, 5, 7):
         across = quad(sigma_across, rows[i] - P / 2, rows[i] + P / 2, epsabs=1e-12)[0]
@@ -322,9 +330,12 @@ def test_orientation_through_the_sensor_chain():
     """Friction-geometry contacts -> frames -> thresholded centroid -> tilt (noiseless)."""
     xi = np.array([-10.0, -6.5, 0.0, 3.0, 9.0])
     a1, a2 = _tip_angles_from_friction_geometry(xi)
-    sensed = [tactile.locate_thresholded_centroid(
-        tactile.render_frame(tactile.angle_to_arc_mm(a), 0.0, 2.0, noise=False)).angle_deg
-        for a in (a1, a2)]  # fmt: skip
+    sensed = [
+        tactile.locate_thresholded_centroid(
+            tactile.render_frame(tactile.angle_to_arc_mm(a), 0.0, 2.0, noise=False)
+        ).angle_deg
+        for a in (a1, a2)
+    ]
     est = tactile.orientation_from_touch(*sensed, angle_sigma_deg=0.0)
     # Noiseless thresholded-centroid arc error is < 0.08 mm inside the array: 0.35 deg.
     assert np.abs(est.xi_deg - xi).max() < 0.35
@@ -337,9 +348,36 @@ def test_orientation_error_from_touch_is_reproducible_and_consistent():
     assert abs(a.mean_deg) <= a.rms_deg <= a.worst_deg
     # Read-out noise only adds error (same grasps, same scheme).
     assert a.rms_deg > tactile.orientation_error_from_touch(noise=False, n=500, rng=7).rms_deg
-    # The per-finger default sigma / sqrt(2) is the tilt uncertainty if fingers are independent.
-    assert tactile.orientation_from_touch(0.0, 0.0).sigma_deg == pytest.approx(
-        tactile_analysis._default_angle_sigma_deg() / np.sqrt(2))
+    # The per-finger model sigma / sqrt(2) is the tilt uncertainty if fingers are independent.
+    sigma = tactile.contact_angle_sigma_deg()
+    assert tactile.orientation_from_touch(0.0, 0.0, sigma).sigma_deg == pytest.approx(
+        sigma / np.sqrt(2)
+    )
+
+
+def test_orientation_sigma_comes_only_from_the_caller():
+    """Not given, the uncertainty is unknown (NaN); nothing runs a Monte Carlo behind it."""
+    est = tactile.orientation_from_touch([1.0, 2.0], [3.0, 2.0])
+    np.testing.assert_array_equal(est.xi_deg, [2.0, 2.0])
+    assert np.isnan(est.sigma_deg).all()
+    code = (
+        "import tactstiff.tactile as t; t.orientation_from_touch(1.0, 2.0); "
+        "from tactstiff.tactile import analysis as a; "
+        "assert a.contact_angle_sigma_deg.cache_info().currsize == 0"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_contact_angle_sigma_is_the_rms_angle_error_of_the_thresholded_centroid():
+    arc, axial, force = tactile.random_contacts(4000, rng=0)
+    frames = tactile.render_frame(arc, axial, force, rng=1)
+    err = tactile.locate_thresholded_centroid(frames).angle_deg - np.degrees(
+        arc * MM / FINGERTIP.sensor_radius
+    )
+    expected = np.sqrt(np.nanmean(err**2))
+    assert tactile.contact_angle_sigma_deg() == pytest.approx(expected, rel=1e-9)
+    assert tactile.contact_angle_sigma_deg(4000, 0) == tactile.contact_angle_sigma_deg()
+    assert 0.05 < expected < 1.0  # a fraction of the 8.6 deg pitch
 
 
 # --- bad input ------------------------------------------------------------------------------
@@ -386,31 +424,95 @@ def test_cli_touch_error_and_bad_input(capsys):
     assert capsys.readouterr().err.startswith("error: force_n")
 
 
-# --- figures ---------------------------------------------------------------------------------
+# --- module structure ------------------------------------------------------------------------
 
 
-def test_scheme_table_csv_matches_scheme_comparison(tmp_path):
-    import csv
-
-    fig = figures.figure_tactile_schemes(300, 0, figures_dir=tmp_path, data_dir=tmp_path)
-    assert "Sec. 4.2" in fig._suptitle.get_text()
-    assert (tmp_path / "sec42_tactile_schemes.png").stat().st_size > 0
-    with open(tmp_path / "sec42_tactile_schemes.csv", encoding="utf-8") as fh:
-        rows = list(csv.DictReader(fh))
-    table = tactile.scheme_comparison(300, 0)
-    assert [r["scheme"] for r in rows] == table["scheme"]
-    for key in ("rms_arc_mm", "worst_arc_mm", "rms_tilt_deg", "worst_tilt_deg"):
-        np.testing.assert_allclose([float(r[key]) for r in rows], table[key], rtol=1e-8)
-    # with and without noise, every scheme: 2 x 5 rows
-    assert sorted({r["noise"] for r in rows}) == ["false", "true"] and len(rows) == 10
+def test_localisation_does_not_import_analysis():
+    code = (
+        "import sys, tactstiff.tactile.localisation as loc; "
+        "loc.locate(loc.np.zeros((8, 8))); "
+        "assert 'tactstiff.tactile.analysis' not in sys.modules, 'analysis imported'; "
+        "import tactstiff.tactile as t; t.random_contacts; "
+        "assert 'tactstiff.tactile.analysis' in sys.modules"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True)
 
 
-def test_frame_figure_data_is_the_rendered_frame(tmp_path):
-    figures.figure_tactile_frames(figures_dir=tmp_path, data_dir=tmp_path)
-    data = io.read_csv(tmp_path / "sec42_tactile_frames.csv")
-    ideal = tactile.render_frame(1.3, -0.7, 2.0, noise=False)
-    np.testing.assert_allclose(data["ideal_n"].reshape(8, 8), ideal, rtol=1e-9)
-    again = tmp_path / "again"
-    figures.figure_tactile_frames(figures_dir=again, data_dir=again)
-    for name in ("sec42_tactile_frames.png", "sec42_tactile_frames.csv"):
-        assert (tmp_path / name).read_bytes() == (again / name).read_bytes()
+def test_package_exports_public_names_only():
+    assert all(not name.startswith("_") for name in tactile.__all__)
+    for name in tactile.__all__:
+        assert getattr(tactile, name) is not None
+    assert set(tactile.__all__) <= set(dir(tactile))
+    assert tactile.scheme_comparison is tactile_analysis.scheme_comparison
+    with pytest.raises(AttributeError):
+        tactile._numeric  # noqa: B018
+
+
+def test_estimate_angle_is_arc_to_angle():
+    frames = tactile.render_frame([-4.0, 0.7, 3.3], 0.5, [2.0, 2.0, 0.0], rng=2)
+    est = tactile.locate_fit(frames)
+    assert list(est.found) == [True, True, False]
+    np.testing.assert_array_equal(est.angle_deg[:2], tactile.arc_to_angle_deg(est.arc_mm[:2]))
+    assert np.isnan(est.angle_deg[2])
+
+
+# --- error analysis ----------------------------------------------------------------------------
+
+
+def test_centroid_bias_model_is_the_plain_centroid_on_a_long_array():
+    x0 = np.array([-0.6, 0.25, 0.5])
+    wide = replace(TACTILE_ARRAY, rows=201)
+    frame = tactile.render_frame(x0, 0.0, 2.0, noise=False, array=wide)
+    expected = tactile.locate_centroid(frame, model=LINE, array=wide).arc_mm - x0
+    np.testing.assert_array_equal(tactile.centroid_bias_model(x0, 2.0), expected)
+    closed = tactile.centroid_bias_closed_form(x0, 2.0)
+    amplitude = abs(tactile.centroid_bias_closed_form(P / 4, 2.0))
+    np.testing.assert_allclose(expected, closed, atol=0.03 * amplitude + 1e-7)
+    assert isinstance(tactile.centroid_bias_model(0.5, 1e-6, point_sampling=True), float)
+
+
+def test_error_vs_position_matches_direct_rendering():
+    pos = np.array([-8.5, -3.2, 0.0, 1.1, 7.0])
+    res = tactile.error_vs_position(4, 3, position_mm=pos)
+    labels = [label for label, _, _ in tactile.COMPARED]
+    assert res.sweeps == ("arc", "axial") and list(res.schemes) == labels
+    assert res.noiseless_error_mm.shape == res.noisy_rms_mm.shape == (2, 5, 5)
+    j = labels.index("thresholded_centroid")
+    ideal = tactile.render_frame(0.3, pos, 2.0, noise=False)
+    np.testing.assert_array_equal(
+        res.noiseless_error_mm[1, j], tactile.locate_thresholded_centroid(ideal).axial_mm - pos
+    )
+    gen = np.random.default_rng(3)
+    rep = np.repeat(pos, 4)
+    noisy_arc = tactile.render_frame(rep, 0.3, 2.0, rng=gen)
+    k = labels.index("fit")
+    err = (tactile.locate_fit(noisy_arc).arc_mm - rep).reshape(5, 4)
+    np.testing.assert_allclose(
+        res.noisy_rms_mm[0, k], np.sqrt(np.nanmean(err**2, axis=1)), rtol=1e-12
+    )
+
+
+def test_error_sweeps_match_direct_rendering():
+    res = tactile.error_sweeps(150, 2)
+    labels = [label for label, _, _ in tactile.COMPARED]
+    assert res.threshold_rms_mm.shape == (2, 37)
+    assert res.force_rms_mm.shape == (5, 14) and res.noise_rms_mm.shape == (5, 7)
+    arc, axial, _ = tactile.random_contacts(150, 2)
+    frames = tactile.render_frame(arc, axial, 2.0, rng=3)
+    est = tactile.locate_thresholded_centroid(frames, res.threshold[12], subtract=False)
+    assert res.threshold_rms_mm[1, 12] == pytest.approx(
+        np.sqrt(np.nanmean((est.arc_mm - arc) ** 2)), rel=1e-12
+    )
+    frames = tactile.render_frame(arc, axial, res.force_n[-1], rng=4)
+    est = tactile.locate_centroid(frames)
+    assert res.force_rms_mm[labels.index("centroid"), -1] == pytest.approx(
+        np.sqrt(np.nanmean((est.arc_mm - arc) ** 2)), rel=1e-12
+    )
+    quiet = replace(TACTILE_MODEL, noise_counts=0.0)
+    frames = tactile.render_frame(arc, axial, 2.0, rng=5, model=quiet)
+    est = tactile.locate_peak(frames, model=quiet)
+    assert res.noise_counts[0] == 0.0
+    assert res.noise_rms_mm[labels.index("peak"), 0] == pytest.approx(
+        np.sqrt(np.nanmean((est.arc_mm - arc) ** 2)), rel=1e-12
+    )
+    np.testing.assert_allclose(res.hertz_half_width_mm, hertz_half_width(res.force_n), rtol=1e-12)

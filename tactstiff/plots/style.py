@@ -6,6 +6,9 @@ import contextlib
 from collections.abc import Iterator
 
 import matplotlib as mpl
+from matplotlib.figure import Figure
+
+__all__ = ["STYLE", "Figure", "style"]  # Figure: the return type of every plot, for type hints
 
 STYLE = {
     "figure.figsize": (6.4, 4.4),

@@ -28,31 +28,128 @@ from dataclasses import dataclass
 
 import numpy as np
 from numba import njit, prange
+from numpy.typing import ArrayLike
 
 from ..params import SimulationModel
 
-# indices into the parameter vector built by ``model_vector``
-_FIELDS = (
-    "tip_radius", "handle_width", "base_half_width", "com_height", "peg_mass", "peg_inertia",
-    "finger_mass", "finger_damping", "contact_stiffness", "contact_damping",
-    "tangential_stiffness", "tangential_damping", "sliding_damping", "table_stiffness",
-    "table_damping", "table_mu", "table_tangential_stiffness", "table_tangential_damping",
-    "dt", "gravity",
-)  # fmt: skip
+MODEL_FIELDS = (
+    "tip_radius",
+    "handle_width",
+    "base_half_width",
+    "com_height",
+    "peg_mass",
+    "peg_inertia",
+    "finger_mass",
+    "finger_damping",
+    "contact_stiffness",
+    "contact_damping",
+    "tangential_stiffness",
+    "tangential_damping",
+    "sliding_damping",
+    "table_stiffness",
+    "table_damping",
+    "table_mu",
+    "table_tangential_stiffness",
+    "table_tangential_damping",
+    "dt",
+    "gravity",
+)
+"""The :class:`~tactstiff.params.SimulationModel` fields of the kernel's parameter vector, in
+order (:func:`model_vector`); the kernel reads them through the ``P_*`` indices below."""
+
+P_TIP_RADIUS = MODEL_FIELDS.index("tip_radius")
+P_HANDLE_WIDTH = MODEL_FIELDS.index("handle_width")
+P_BASE_HALF_WIDTH = MODEL_FIELDS.index("base_half_width")
+P_COM_HEIGHT = MODEL_FIELDS.index("com_height")
+P_PEG_MASS = MODEL_FIELDS.index("peg_mass")
+P_PEG_INERTIA = MODEL_FIELDS.index("peg_inertia")
+P_FINGER_MASS = MODEL_FIELDS.index("finger_mass")
+P_FINGER_DAMPING = MODEL_FIELDS.index("finger_damping")
+P_CONTACT_STIFFNESS = MODEL_FIELDS.index("contact_stiffness")
+P_CONTACT_DAMPING = MODEL_FIELDS.index("contact_damping")
+P_TANGENTIAL_STIFFNESS = MODEL_FIELDS.index("tangential_stiffness")
+P_TANGENTIAL_DAMPING = MODEL_FIELDS.index("tangential_damping")
+P_SLIDING_DAMPING = MODEL_FIELDS.index("sliding_damping")
+P_TABLE_STIFFNESS = MODEL_FIELDS.index("table_stiffness")
+P_TABLE_DAMPING = MODEL_FIELDS.index("table_damping")
+P_TABLE_MU = MODEL_FIELDS.index("table_mu")
+P_TABLE_TANGENTIAL_STIFFNESS = MODEL_FIELDS.index("table_tangential_stiffness")
+P_TABLE_TANGENTIAL_DAMPING = MODEL_FIELDS.index("table_tangential_damping")
+P_DT = MODEL_FIELDS.index("dt")
+P_GRAVITY = MODEL_FIELDS.index("gravity")
+
+# layout of the contact output vector of ``_contacts`` (forces on the peg, then on the fingers)
+_OUT_PEG_FORCE = 0  # Fx, Fy on the peg
+_OUT_PEG_TORQUE = 2  # torque on the peg about its centre of mass
+_OUT_TIP_FORCE = 3  # fx, fy on finger 1, then on finger 2
+_OUT_NORMAL = 7  # normal force of tip 1, tip 2
+_OUT_POINT = 9  # px, py of contact 1, then of contact 2
+_OUT_SIZE = 13
 
 
 def model_vector(m: SimulationModel) -> np.ndarray:
-    """The model's mechanical parameters as the float vector the kernel reads."""
-    return np.array([float(getattr(m, f)) for f in _FIELDS])
+    """The model's mechanical parameters as the float vector the kernel reads.
+
+    Parameters
+    ----------
+    m : SimulationModel
+        Physical parameters.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(len(MODEL_FIELDS),)``; ``m.<field>`` at index ``P_<FIELD>``.
+    """
+    return np.array([float(getattr(m, f)) for f in MODEL_FIELDS])
+
+
+def clockwise_deg(theta: ArrayLike) -> np.ndarray:
+    """Peg angle (rad, counter-clockwise) as the interface reports it: degrees from vertical,
+    positive clockwise (the peg leaning towards finger 2).
+
+    Parameters
+    ----------
+    theta : array_like
+        Angle, rad, counter-clockwise.
+
+    Returns
+    -------
+    numpy.ndarray
+        Degrees, clockwise.
+    """
+    return -np.degrees(theta)
+
+
+def theta_from_clockwise_deg(deg: ArrayLike) -> np.ndarray:
+    """Inverse of :func:`clockwise_deg`: degrees clockwise to rad counter-clockwise.
+
+    Parameters
+    ----------
+    deg : array_like
+        Degrees from vertical, positive clockwise.
+
+    Returns
+    -------
+    numpy.ndarray
+        Rad, counter-clockwise.
+    """
+    return -np.radians(deg)
 
 
 @dataclass
 class State:
     """Mechanical state of ``N`` trials (arrays, SI, ``theta`` counter-clockwise).
 
-    ``com`` and ``vel`` (2, N): peg centre of mass; ``theta``, ``omega`` (N,): peg angle and
-    rate; ``tip``, ``tip_vel`` (finger, xy, N): tip centres; ``stick_tip``, ``stick_table``
-    (2, N): stretch of the tangential stick springs of the two tips and the two base corners.
+    Attributes
+    ----------
+    com, vel : (2, N) arrays
+        Peg centre of mass and its velocity.
+    theta, omega : (N,) arrays
+        Peg angle and rate.
+    tip, tip_vel : (finger, xy, N) arrays
+        Tip centres and their velocities.
+    stick_tip, stick_table : (2, N) arrays
+        Stretch of the tangential stick springs of the two tips and the two base corners.
     """
 
     com: np.ndarray
@@ -64,15 +161,46 @@ class State:
     stick_tip: np.ndarray
     stick_table: np.ndarray
 
+    @classmethod
+    def at_rest(cls, com: np.ndarray, theta: np.ndarray, tip: np.ndarray) -> State:
+        """A state with the peg and tips at rest and the stick springs relaxed.
+
+        Parameters
+        ----------
+        com : (2, N) array
+            Peg centre of mass.
+        theta : (N,) array
+            Peg angle, rad, counter-clockwise.
+        tip : (finger, xy, N) array
+            Tip centres.
+
+        Returns
+        -------
+        State
+        """
+        n = theta.shape[0]
+        zeros = np.zeros((2, n))
+        return cls(
+            com,
+            zeros.copy(),
+            theta,
+            np.zeros(n),
+            tip,
+            np.zeros((2, 2, n)),
+            zeros.copy(),
+            zeros.copy(),
+        )
+
     def copy(self) -> State:
         """An independent copy."""
         return State(*(np.array(getattr(self, f), dtype=float) for f in self.__dataclass_fields__))
 
-    def take(self, index) -> State:
-        """The trials selected by ``index``."""
+    def take(self, index: ArrayLike) -> State:
+        """The trials selected by ``index`` (a copy)."""
         idx = np.atleast_1d(index)
-        return State(*(np.array(getattr(self, f)[..., idx], dtype=float)
-                       for f in self.__dataclass_fields__))  # fmt: skip
+        return State(
+            *(np.array(getattr(self, f)[..., idx], dtype=float) for f in self.__dataclass_fields__)
+        )
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -89,16 +217,20 @@ def _friction(z, rate, normal, mu, k, b, b_slide, dt, update):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _contacts(i, com, vel, theta, omega, tip, tip_vel, stick_tip, stick_table, mu, p, update,
-              out):  # fmt: skip
+def _contacts(i, com, vel, theta, omega, tip, tip_vel, stick_tip, stick_table, mu, p, update, out):
     """Contact wrench on the peg and forces on the tips for trial ``i``.
 
-    ``out``: [Fx, Fy, torque, f1x, f1y, f2x, f2y, N1, N2, px1, py1, px2, py2] (forces on the
-    peg, then on the fingers). Updates the stick springs when ``update``.
+    Writes ``out`` (layout ``_OUT_*``): [Fx, Fy, torque, f1x, f1y, f2x, f2y, N1, N2, px1, py1,
+    px2, py2], the forces on the peg, then on the fingers, the tip normal forces and the
+    contact points. Updates the stick springs when ``update``.
     """
-    R, d, w, hc = p[0], p[1], p[2], p[3]
-    kc, bc, kt, bt, bs = p[8], p[9], p[10], p[11], p[12]
-    kT, bT, muT, kTt, bTt, dt = p[13], p[14], p[15], p[16], p[17], p[18]
+    R, d = p[P_TIP_RADIUS], p[P_HANDLE_WIDTH]
+    w, hc = p[P_BASE_HALF_WIDTH], p[P_COM_HEIGHT]
+    kc, bc = p[P_CONTACT_STIFFNESS], p[P_CONTACT_DAMPING]
+    kt, bt, bs = p[P_TANGENTIAL_STIFFNESS], p[P_TANGENTIAL_DAMPING], p[P_SLIDING_DAMPING]
+    kT, bT, muT = p[P_TABLE_STIFFNESS], p[P_TABLE_DAMPING], p[P_TABLE_MU]
+    kTt, bTt = p[P_TABLE_TANGENTIAL_STIFFNESS], p[P_TABLE_TANGENTIAL_DAMPING]
+    dt = p[P_DT]
     c, s = np.cos(theta[i]), np.sin(theta[i])
     gx, gy = com[0, i], com[1, i]
     bx, by = gx + hc * s, gy - hc * c
@@ -124,11 +256,11 @@ def _contacts(i, com, vel, theta, omega, tip, tip_vel, stick_tip, stick_table, m
         fx_tot += fx
         fy_tot += fy
         tq += rx * fy - ry * fx
-        out[3 + 2 * f] = -fx
-        out[4 + 2 * f] = -fy
-        out[7 + f] = fn
-        out[9 + 2 * f] = px
-        out[10 + 2 * f] = py
+        out[_OUT_TIP_FORCE + 2 * f] = -fx
+        out[_OUT_TIP_FORCE + 2 * f + 1] = -fy
+        out[_OUT_NORMAL + f] = fn
+        out[_OUT_POINT + 2 * f] = px
+        out[_OUT_POINT + 2 * f + 1] = py
     for j in range(2):
         side = -1.0 if j == 0 else 1.0
         cy_world = by + side * w * s
@@ -144,60 +276,145 @@ def _contacts(i, com, vel, theta, omega, tip, tip_vel, stick_tip, stick_table, m
             tq += rx * tn - ry * tt
         elif update:
             stick_table[j, i] = 0.0
-    out[0], out[1], out[2] = fx_tot, fy_tot, tq
+    out[_OUT_PEG_FORCE], out[_OUT_PEG_FORCE + 1], out[_OUT_PEG_TORQUE] = fx_tot, fy_tot, tq
 
 
 @njit(cache=True, error_model="numpy", parallel=True)
-def advance(steps, com, vel, theta, omega, tip, tip_vel, stick_tip, stick_table, command, mu,
-            p, normal):  # fmt: skip
+def advance(
+    steps: int,
+    com: np.ndarray,
+    vel: np.ndarray,
+    theta: np.ndarray,
+    omega: np.ndarray,
+    tip: np.ndarray,
+    tip_vel: np.ndarray,
+    stick_tip: np.ndarray,
+    stick_table: np.ndarray,
+    command: np.ndarray,
+    mu: np.ndarray,
+    p: np.ndarray,
+    normal: np.ndarray,
+) -> None:
     """Integrate every trial ``steps`` steps under constant finger forces ``command``.
 
-    On return ``normal`` (2, N) holds the tip normal forces at the final state (what the
-    fingertip force sensors read at the next servo tick).
+    The state arrays (the fields of :class:`State`) are updated in place; on return
+    ``normal`` (2, N) holds the tip normal forces at the final state (what the fingertip force
+    sensors read at the next servo tick). :func:`advance_state` takes a :class:`State`.
+
+    Parameters
+    ----------
+    steps : int
+        Integration steps of ``p[P_DT]``.
+    com, vel, theta, omega, tip, tip_vel, stick_tip, stick_table : numpy.ndarray
+        The fields of :class:`State`, updated in place.
+    command : (finger, xy, N) array
+        Forces the finger drives apply, N.
+    mu : (N,) array
+        Tip-handle friction coefficient of each trial (contiguous float).
+    p : numpy.ndarray
+        :func:`model_vector` of the model.
+    normal : (2, N) array
+        Output: tip normal forces, N.
     """
-    mp, ip, mf, bf, dt, g = p[4], p[5], p[6], p[7], p[18], p[19]
-    scratch = np.empty((theta.shape[0], 13))
+    mp, ip = p[P_PEG_MASS], p[P_PEG_INERTIA]
+    mf, bf = p[P_FINGER_MASS], p[P_FINGER_DAMPING]
+    dt, g = p[P_DT], p[P_GRAVITY]
+    scratch = np.empty((theta.shape[0], _OUT_SIZE))
     for i in prange(theta.shape[0]):  # trials are independent: threads cannot change results
         out = scratch[i]
         for _ in range(steps):
-            _contacts(i, com, vel, theta, omega, tip, tip_vel, stick_tip, stick_table, mu, p,
-                      True, out)  # fmt: skip
+            _contacts(
+                i, com, vel, theta, omega, tip, tip_vel, stick_tip, stick_table, mu, p, True, out
+            )
             for f in range(2):
-                ax = (command[f, 0, i] + out[3 + 2 * f] - bf * tip_vel[f, 0, i]) / mf
-                ay = (command[f, 1, i] + out[4 + 2 * f] - bf * tip_vel[f, 1, i]) / mf - g
+                fx, fy = out[_OUT_TIP_FORCE + 2 * f], out[_OUT_TIP_FORCE + 2 * f + 1]
+                ax = (command[f, 0, i] + fx - bf * tip_vel[f, 0, i]) / mf
+                ay = (command[f, 1, i] + fy - bf * tip_vel[f, 1, i]) / mf - g
                 tip_vel[f, 0, i] += ax * dt
                 tip_vel[f, 1, i] += ay * dt
                 tip[f, 0, i] += tip_vel[f, 0, i] * dt
                 tip[f, 1, i] += tip_vel[f, 1, i] * dt
-            vel[0, i] += out[0] / mp * dt
-            vel[1, i] += (out[1] / mp - g) * dt
-            omega[i] += out[2] / ip * dt
+            vel[0, i] += out[_OUT_PEG_FORCE] / mp * dt
+            vel[1, i] += (out[_OUT_PEG_FORCE + 1] / mp - g) * dt
+            omega[i] += out[_OUT_PEG_TORQUE] / ip * dt
             com[0, i] += vel[0, i] * dt
             com[1, i] += vel[1, i] * dt
             theta[i] += omega[i] * dt
-        _contacts(i, com, vel, theta, omega, tip, tip_vel, stick_tip, stick_table, mu, p, False,
-                  out)  # fmt: skip
-        normal[0, i], normal[1, i] = out[7], out[8]
+        _contacts(
+            i, com, vel, theta, omega, tip, tip_vel, stick_tip, stick_table, mu, p, False, out
+        )
+        normal[0, i], normal[1, i] = out[_OUT_NORMAL], out[_OUT_NORMAL + 1]
 
 
-def contact_wrench(s: State, mu, m: SimulationModel) -> dict[str, np.ndarray]:
+def advance_state(
+    s: State, steps: int, command: np.ndarray, mu: np.ndarray, p: np.ndarray, normal: np.ndarray
+) -> None:
+    """:func:`advance` on the arrays of ``s`` (updated in place).
+
+    Parameters
+    ----------
+    s : State
+        Mechanical state, updated in place.
+    steps : int
+        Integration steps of the model's ``dt``.
+    command : (finger, xy, N) array
+        Finger drive forces, N, held over the steps.
+    mu : (N,) array
+        Tip-handle friction coefficient (contiguous float).
+    p : numpy.ndarray
+        :func:`model_vector` of the model.
+    normal : (2, N) array
+        Output: tip normal forces at the final state, N.
+    """
+    advance(
+        steps,
+        s.com,
+        s.vel,
+        s.theta,
+        s.omega,
+        s.tip,
+        s.tip_vel,
+        s.stick_tip,
+        s.stick_table,
+        command,
+        mu,
+        p,
+        normal,
+    )
+
+
+def contact_wrench(s: State, mu: ArrayLike, m: SimulationModel) -> dict[str, np.ndarray]:
     """Contact forces of the current state without advancing it (for analysis and tests).
 
-    Returns ``force_peg`` (2, N), ``torque_peg`` (N,) about the centre of mass,
-    ``force_tip`` (finger, xy, N) on the fingers, ``normal`` (2, N) and ``point`` (finger,
-    xy, N) the contact points on the faces.
+    Parameters
+    ----------
+    s : State
+        Mechanical state (not changed).
+    mu : array_like
+        Tip-handle friction coefficient, broadcast to the trials.
+    m : SimulationModel
+        Physical parameters.
+
+    Returns
+    -------
+    dict of numpy.ndarray
+        ``force_peg`` (2, N) and ``torque_peg`` (N,) about the centre of mass, ``force_tip``
+        (finger, xy, N) on the fingers, ``normal`` (2, N) the tip normal forces and ``point``
+        (finger, xy, N) the contact points on the faces.
     """
     n = s.theta.shape[0]
     p = model_vector(m)
     mu = np.broadcast_to(np.asarray(mu, dtype=float), (n,)).copy()
-    res = np.empty((13, n))
-    out = np.empty(13)
+    res = np.empty((_OUT_SIZE, n))
+    out = np.empty(_OUT_SIZE)
     st, sb = s.stick_tip.copy(), s.stick_table.copy()
     for i in range(n):
         _contacts(i, s.com, s.vel, s.theta, s.omega, s.tip, s.tip_vel, st, sb, mu, p, False, out)
         res[:, i] = out
     return {
-        "force_peg": res[0:2], "torque_peg": res[2],
-        "force_tip": res[3:7].reshape(2, 2, n), "normal": res[7:9],
-        "point": res[9:13].reshape(2, 2, n),
-    }  # fmt: skip
+        "force_peg": res[_OUT_PEG_FORCE : _OUT_PEG_FORCE + 2],
+        "torque_peg": res[_OUT_PEG_TORQUE],
+        "force_tip": res[_OUT_TIP_FORCE : _OUT_TIP_FORCE + 4].reshape(2, 2, n),
+        "normal": res[_OUT_NORMAL : _OUT_NORMAL + 2],
+        "point": res[_OUT_POINT : _OUT_POINT + 4].reshape(2, 2, n),
+    }

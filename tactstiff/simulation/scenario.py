@@ -6,11 +6,29 @@ from dataclasses import dataclass
 from functools import cache
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .. import friction
 from ..params import HAND, PAPER, SIMULATION, TACTILE_ARRAY, SimulationModel
-from .controller import SENSING, ControllerState, controller_tick
-from .physics import State, advance, model_vector
+from .controller import (
+    FINAL_HOLD,
+    ControllerState,
+    Mode,
+    approach_half_span,
+    controller_tick,
+    phase_times,
+)
+from .physics import (
+    State,
+    advance_state,
+    clockwise_deg,
+    model_vector,
+    theta_from_clockwise_deg,
+)
+from .sensing import SENSING, Sensing, is_tactile
+
+_HELD_CLEARANCE = 0.05
+"""Height by which :func:`grasped_state` lifts the peg and tips clear of the table, m."""
 
 
 @dataclass(frozen=True)
@@ -20,7 +38,7 @@ class Trials:
     Attributes
     ----------
     sensing : int array
-        Scheme code from :data:`SENSING`.
+        Sensing scheme, the value of a :class:`~.sensing.Sensing` member.
     mu : array
         Tip-handle friction coefficient.
     offset : array
@@ -48,53 +66,85 @@ class Trials:
         """Number of trials."""
         return self.sensing.shape[0]
 
-    def take(self, index) -> Trials:
+    def take(self, index: ArrayLike) -> Trials:
         """The trials selected by ``index`` (for running them one by one)."""
         idx = np.atleast_1d(index)
         return Trials(*(getattr(self, f)[idx] for f in self.__dataclass_fields__))
 
 
 def make_trials(
-    sensing="none",
+    sensing: str | int | ArrayLike = "none",
     *,
-    mu=None,
-    offset=None,
-    k_theta=None,
-    tactile_rate=None,
-    noise=True,
-    seed=0,
+    mu: ArrayLike | None = None,
+    offset: ArrayLike | None = None,
+    k_theta: ArrayLike | None = None,
+    tactile_rate: ArrayLike | None = None,
+    noise: ArrayLike = True,
+    seed: ArrayLike = 0,
     model: SimulationModel = SIMULATION,
 ) -> Trials:
     """Build :class:`Trials`, broadcasting every argument to one trial axis.
 
-    ``sensing`` takes names or codes of :data:`SENSING`. ``None`` takes the defaults: the
-    ``mu`` at which Figure 2 bounds the handle's tilt at 10 deg (Sec. 5.1, see
-    :func:`default_mu`), the offset that tips the peg to the paper's 14 deg, the model's
-    rotational stiffness and the 25 Hz scan rate (Sec. 4.2).
+    Parameters
+    ----------
+    sensing : str, int or array_like of them
+        Names of :data:`SENSING` or :class:`~.sensing.Sensing` members / values.
+    mu : array_like, optional
+        Tip-handle friction coefficient (default :func:`default_mu`: the ``mu`` at which
+        Figure 2 bounds the handle's tilt at 10 deg, Sec. 5.1).
+    offset : array_like, optional
+        Peg base offset, m (default: the offset that tips the peg to the paper's 14 deg,
+        :func:`offset_for_initial_tilt`).
+    k_theta : array_like, optional
+        Rotational stiffness, N m/rad (default the model's ``k_theta``).
+    tactile_rate : array_like, optional
+        Tactile scan rate, Hz (default the 25 Hz of Sec. 4.2).
+    noise : array_like of bool
+        Whether the tactile frames carry sensor noise.
+    seed : array_like of int
+        Seed of each trial's tactile noise generator.
+    model : SimulationModel
+        Model the defaults and the checks refer to.
+
+    Returns
+    -------
+    Trials
+
+    Raises
+    ------
+    ValueError
+        Naming the argument that is out of range.
     """
     names = np.atleast_1d(np.asarray(sensing, dtype=object))
     try:
-        codes = np.array([SENSING[s] if isinstance(s, str) else int(s) for s in names.ravel()])
+        codes = np.array(
+            [int(SENSING[s]) if isinstance(s, str) else int(s) for s in names.ravel()],
+            dtype=np.int64,
+        )
     except KeyError as exc:
         raise ValueError(
             f"sensing must be one of {sorted(SENSING)} (got {exc.args[0]!r})"
         ) from None
-    if np.any((codes < 0) | (codes > max(SENSING.values()))):
-        raise ValueError(f"sensing codes must lie in 0..{max(SENSING.values())}")
+    if not np.isin(codes, [int(scheme) for scheme in Sensing]).all():
+        raise ValueError(f"sensing codes must lie in {min(Sensing):d}..{max(Sensing):d}")
     mu = default_mu(model) if mu is None else mu
     offset = offset_for_initial_tilt(PAPER.initial_tilt_deg, model) if offset is None else offset
     k_theta = model.k_theta if k_theta is None else k_theta
     rate = TACTILE_ARRAY.scan_rate if tactile_rate is None else tactile_rate
     arrays = np.broadcast_arrays(
-        codes, *(np.asarray(a, dtype=float) for a in (mu, offset, k_theta, rate)),
-        np.asarray(noise, dtype=bool), np.asarray(seed, dtype=np.int64),
-    )  # fmt: skip
+        codes,
+        *(np.asarray(a, dtype=float) for a in (mu, offset, k_theta, rate)),
+        np.asarray(noise, dtype=bool),
+        np.asarray(seed, dtype=np.int64),
+    )
     codes, mu, offset, k_theta, rate, noise, seed = (np.array(a) for a in arrays)
     if np.any(~np.isfinite(mu)) or np.any(mu < 0):
         raise ValueError("mu must be finite and >= 0")
     if np.any(~np.isfinite(offset)) or np.any(np.abs(offset) >= model.handle_width):
-        raise ValueError(f"offset must be finite and smaller than the handle width "
-                         f"{model.handle_width * 1e3:g} mm")  # fmt: skip
+        raise ValueError(
+            f"offset must be finite and smaller than the handle width "
+            f"{model.handle_width * 1e3:g} mm"
+        )
     if np.any(~np.isfinite(k_theta)) or np.any(k_theta <= 0):
         raise ValueError("k_theta must be finite and > 0 (N m/rad)")
     if np.any(~np.isfinite(rate)) or np.any(rate <= 0) or np.any(rate > HAND.servo_rate):
@@ -107,20 +157,37 @@ def default_mu(model: SimulationModel = SIMULATION) -> float:
 
     The paper states the 10 deg prediction but not ``mu``; inverting eqs 1-2 for the 20 mm
     handle and 15.7 mm tips gives 0.453.
+
+    Parameters
+    ----------
+    model : SimulationModel
+        Handle width and tip radius.
+
+    Returns
+    -------
+    float
     """
-    return float(
-        friction.friction_for_orientation(
-            PAPER.predicted_max_tilt_deg, model.handle_width, model.tip_radius
-        )
-    )
+    return friction.paper_bound_friction(model.handle_width, model.tip_radius)
 
 
-def offset_for_initial_tilt(tilt_deg, model: SimulationModel = SIMULATION):
+def offset_for_initial_tilt(tilt_deg: ArrayLike, model: SimulationModel = SIMULATION) -> np.ndarray:
     """Base offset at which finger 1 has tipped the peg to ``tilt_deg`` when finger 2 touches.
 
     Rigid geometry: the peg pivots on its base corner; with both tips level and touching, the
     handle's mid-plane passes through the midpoint of the tip centres at the grasp height
     ``h``, so ``x0 = w (1 - cos t) + tan t (h - w sin t)`` for base half-width ``w``.
+
+    Parameters
+    ----------
+    tilt_deg : array_like
+        Tilt when the grasp closes, degrees.
+    model : SimulationModel
+        Base half-width and grasp height.
+
+    Returns
+    -------
+    numpy.ndarray
+        Offset towards finger 1, m.
     """
     t = np.radians(tilt_deg)
     w, h = model.base_half_width, model.grasp_height
@@ -128,13 +195,44 @@ def offset_for_initial_tilt(tilt_deg, model: SimulationModel = SIMULATION):
 
 
 def scenario_duration(m: SimulationModel = SIMULATION) -> float:
-    """Length of the Sec. 5.1 scenario, s: approach, grasp, lift, rotation, 0.5 s margin."""
+    """Length of the Sec. 5.1 scenario, s: approach, then the phases of
+    :func:`~.controller.phase_times` to the end of the final hold.
+
+    Parameters
+    ----------
+    m : SimulationModel
+        Approach and trajectory timing.
+
+    Returns
+    -------
+    float
+    """
     approach = (m.approach_gap + m.handle_width) / m.approach_speed
-    return approach + m.settle_time + m.lift_time + 0.25 + m.rotation_time + 0.5
+    return phase_times(approach, m).end
+
+
+def _level_tips(half_span, height: float, n: int) -> np.ndarray:
+    """Tip centres (finger, xy, N) at ``-+half_span`` from the midline, at ``height``."""
+    tip = np.zeros((2, 2, n))
+    tip[0, 0], tip[1, 0] = -half_span, half_span
+    tip[:, 1] = height
+    return tip
 
 
 def standing_state(trials: Trials, m: SimulationModel = SIMULATION) -> State:
-    """Peg upright on the table at its offset, fingers open and level (start of Sec. 5.1)."""
+    """Peg upright on the table at its offset, fingers open and level (start of Sec. 5.1).
+
+    Parameters
+    ----------
+    trials : Trials
+        Per-trial base offsets.
+    m : SimulationModel
+        Geometry.
+
+    Returns
+    -------
+    State
+    """
     n = trials.n
     com = np.array(
         [
@@ -142,35 +240,47 @@ def standing_state(trials: Trials, m: SimulationModel = SIMULATION) -> State:
             np.full(n, m.com_height - m.peg_mass * m.gravity / (2 * m.table_stiffness)),
         ]
     )
-    tip = np.zeros((2, 2, n))
-    half = m.handle_width / 2 + m.tip_radius + m.approach_gap
-    tip[0, 0], tip[1, 0] = -half, half
-    tip[:, 1] = m.grasp_height
-    zeros = np.zeros((2, n))
-    return State(com, zeros.copy(), np.zeros(n), np.zeros(n), tip, np.zeros((2, 2, n)),
-                 zeros.copy(), zeros.copy())  # fmt: skip
+    tip = _level_tips(approach_half_span(0.0, m), m.grasp_height, n)
+    return State.at_rest(com, np.zeros(n), tip)
 
 
-def grasped_state(trials: Trials, tilt_deg=0.0, m: SimulationModel = SIMULATION, *,
-                  squeeze: float | None = None) -> State:  # fmt: skip
-    """Peg held clear of the table between level tips at ``tilt_deg`` (clockwise), the cover
-    indented by ``squeeze`` (N, default the grasp force); for the stiffness study and tests."""
+def grasped_state(
+    trials: Trials,
+    tilt_deg: ArrayLike = 0.0,
+    m: SimulationModel = SIMULATION,
+    *,
+    squeeze: float | None = None,
+) -> State:
+    """Peg held clear of the table between level tips, for the stiffness study and tests.
+
+    Parameters
+    ----------
+    trials : Trials
+        Sets the number of trials.
+    tilt_deg : array_like
+        Peg tilt, degrees from vertical, positive clockwise.
+    m : SimulationModel
+        Geometry and contact stiffness.
+    squeeze : float, optional
+        Normal force whose indentation of the cover the tips start at, N (default the grasp
+        force).
+
+    Returns
+    -------
+    State
+    """
     n = trials.n
-    theta = -np.radians(np.broadcast_to(np.asarray(tilt_deg, dtype=float), (n,)))
+    theta = theta_from_clockwise_deg(np.broadcast_to(np.asarray(tilt_deg, dtype=float), (n,)))
     indent = (m.grasp_force if squeeze is None else squeeze) / m.contact_stiffness
     half_span = (m.handle_width / 2 + m.tip_radius - indent) / np.cos(theta)
-    tip = np.zeros((2, 2, n))
-    tip[0, 0], tip[1, 0] = -half_span, half_span
-    tip[:, 1] = m.grasp_height
+    tip = _level_tips(half_span, m.grasp_height, n)
     # mid-plane through the midpoint of the tips at the grasp height (friction.derivation)
     ey = np.array([-np.sin(theta), np.cos(theta)])
     offset_along_axis = m.com_height - m.grasp_height
     com = np.array([np.zeros(n), np.full(n, m.grasp_height)]) + offset_along_axis * ey
-    com[1] += 0.05  # lifted clear of the table
-    tip[:, 1] += 0.05
-    zeros = np.zeros((2, n))
-    return State(com, zeros.copy(), theta, np.zeros(n), tip, np.zeros((2, 2, n)),
-                 zeros.copy(), zeros.copy())  # fmt: skip
+    com[1] += _HELD_CLEARANCE
+    tip[:, 1] += _HELD_CLEARANCE
+    return State.at_rest(com, theta, tip)
 
 
 @dataclass(frozen=True)
@@ -212,15 +322,29 @@ class Run:
     trials: Trials
 
     def at(self, t_s: float) -> int:
-        """Index of the sample nearest ``t_s``."""
+        """Index of the sample nearest ``t_s`` (s)."""
         return int(np.argmin(np.abs(self.time_s - t_s)))
 
 
 class _Recorder:
-    def __init__(self):
-        self.rows = {k: [] for k in ("t", "des", "calc", "act", "force", "point", "lift", "base")}
+    """Collects the traces of a batch, one row per recorded servo tick."""
 
-    def add(self, t, s: State, normal, theta_des, theta_est, lift, m: SimulationModel):
+    def __init__(self) -> None:
+        self.rows: dict[str, list] = {
+            k: [] for k in ("t", "des", "calc", "act", "force", "point", "lift", "base")
+        }
+
+    def add(
+        self,
+        t: float,
+        s: State,
+        normal: np.ndarray,
+        theta_des: np.ndarray,
+        theta_est: np.ndarray,
+        lift: np.ndarray,
+        m: SimulationModel,
+    ) -> None:
+        """Record one servo tick (angles in rad, counter-clockwise)."""
         r = self.rows
         r["t"].append(t)
         r["des"].append(theta_des)
@@ -229,9 +353,10 @@ class _Recorder:
         r["force"].append(normal.mean(axis=0))
         r["point"].append(contact_points(s, m))
         r["lift"].append(lift)
-        r["base"].append(s.com[1] - m.com_height * np.cos(s.theta))
+        r["base"].append(_base_centre(s, m)[1])
 
-    def run(self, t_grasp, trials, diverged=None) -> Run:
+    def run(self, t_grasp: np.ndarray, trials: Trials, diverged: np.ndarray | None = None) -> Run:
+        """The recorded traces as a :class:`Run`, NaN after each trial's divergence."""
         r = {k: np.array(v) for k, v in self.rows.items()}
         diverged = np.full(trials.n, np.inf) if diverged is None else diverged
         dead = r["t"][:, None] >= diverged[None, :]
@@ -239,18 +364,43 @@ class _Recorder:
             r[k] = np.where(dead, np.nan, r[k])
         r["point"] = np.where(dead[:, None, None, :], np.nan, r["point"])
         return Run(
-            time_s=r["t"], desired_deg=-np.degrees(r["des"]), calculated_deg=-np.degrees(r["calc"]),
-            actual_deg=-np.degrees(r["act"]), grasp_force_n=r["force"], contact_point_m=r["point"],
-            lift_m=r["lift"], peg_height_m=r["base"], t_grasp_s=t_grasp, diverged_s=diverged,
+            time_s=r["t"],
+            desired_deg=clockwise_deg(r["des"]),
+            calculated_deg=clockwise_deg(r["calc"]),
+            actual_deg=clockwise_deg(r["act"]),
+            grasp_force_n=r["force"],
+            contact_point_m=r["point"],
+            lift_m=r["lift"],
+            peg_height_m=r["base"],
+            t_grasp_s=t_grasp,
+            diverged_s=diverged,
             trials=trials,
-        )  # fmt: skip
+        )
+
+
+def _base_centre(s: State, m: SimulationModel) -> tuple[np.ndarray, np.ndarray]:
+    """Centre of the peg's base (x, y), m (as the compiled contact model computes it)."""
+    return s.com[0] + m.com_height * np.sin(s.theta), s.com[1] - m.com_height * np.cos(s.theta)
 
 
 def contact_points(s: State, m: SimulationModel) -> np.ndarray:
-    """Contact point on each handle face, (finger, xy, N), m: the foot of the perpendicular
-    from the tip centre (where the face normal passes through it, Sec. 2)."""
+    """Contact point on each handle face: the foot of the perpendicular from the tip centre
+    (where the face normal passes through it, Sec. 2), as the compiled contact model has it.
+
+    Parameters
+    ----------
+    s : State
+        Mechanical state.
+    m : SimulationModel
+        Geometry.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (finger, xy, N), m.
+    """
     c, sn = np.cos(s.theta), np.sin(s.theta)
-    bx, by = s.com[0] + m.com_height * sn, s.com[1] - m.com_height * c
+    bx, by = _base_centre(s, m)
     side = np.array([[-1.0], [1.0]])
     gap = side * ((s.tip[:, 0] - bx) * c + (s.tip[:, 1] - by) * sn) - m.handle_width / 2
     return np.stack([s.tip[:, 0] - side * gap * c, s.tip[:, 1] - side * gap * sn], axis=1)
@@ -288,9 +438,7 @@ def simulate(
     -------
     Run
     """
-    sub = round(1 / (model.dt * HAND.servo_rate))
-    if sub < 1 or abs(sub * model.dt * HAND.servo_rate - 1) > 1e-9:
-        raise ValueError("model.dt must divide the servo period (2 ms at 500 Hz)")
+    sub = _substeps(model)
     duration = scenario_duration(model) if duration is None else float(duration)
     if not duration > 0:
         raise ValueError(f"duration must be > 0 s (got {duration})")
@@ -302,14 +450,15 @@ def simulate(
         raise ValueError(f"state has {s.theta.shape[0]} trials, trials has {n}")
     ctl = ControllerState.start(n, model.tactile_latency_frames)
     # one generator per noisy tactile trial, so a trial's noise does not depend on the batch
-    noisy = trials.noise & (trials.sensing >= 1) & (trials.sensing <= 3)
-    gens = [np.random.default_rng(int(seed)) if use else None
-            for seed, use in zip(trials.seed, noisy, strict=True)]  # fmt: skip
+    noisy = trials.noise & is_tactile(trials.sensing)
+    gens = [
+        np.random.default_rng(int(seed)) if use else None
+        for seed, use in zip(trials.seed, noisy, strict=True)
+    ]
     p = model_vector(model)
     mu = np.ascontiguousarray(trials.mu, dtype=float)
     normal = np.zeros((2, n))
-    advance(0, s.com, s.vel, s.theta, s.omega, s.tip, s.tip_vel, s.stick_tip, s.stick_table,
-            ctl.command, mu, p, normal)  # fmt: skip
+    advance_state(s, 0, ctl.command, mu, p, normal)
     ticks = round(duration * HAND.servo_rate)
     start = s.copy()
     diverged = np.full(n, np.inf)
@@ -320,12 +469,22 @@ def simulate(
         theta_est, theta_des, lift = controller_tick(tick, t, s, normal, ctl, trials, gens, model)
         if tick % record_every == 0:
             rec.add(t, s, normal, theta_des, theta_est, lift, model)
-        advance(sub, s.com, s.vel, s.theta, s.omega, s.tip, s.tip_vel, s.stick_tip,
-                s.stick_table, ctl.command, mu, p, normal)  # fmt: skip
+        advance_state(s, sub, ctl.command, mu, p, normal)
         _freeze_diverged(s, start, normal, ctl, diverged, t + 1 / HAND.servo_rate)
         bar(1)
     bar(None)
     return rec.run(ctl.t_switch.copy(), trials, diverged)
+
+
+def _substeps(m: SimulationModel) -> int:
+    """Integration steps per servo tick; ``m.dt`` must divide the servo period."""
+    sub = round(1 / (m.dt * HAND.servo_rate))
+    if sub < 1 or abs(sub * m.dt * HAND.servo_rate - 1) > 1e-9:
+        raise ValueError(
+            f"model.dt must divide the servo period ({1e3 / HAND.servo_rate:g} ms at "
+            f"{HAND.servo_rate:g} Hz)"
+        )
+    return sub
 
 
 def _freeze_diverged(s: State, start: State, normal, ctl, diverged, t) -> None:
@@ -341,20 +500,49 @@ def _freeze_diverged(s: State, start: State, normal, ctl, diverged, t) -> None:
     for f in s.__dataclass_fields__:
         getattr(s, f)[..., bad] = getattr(start, f)[..., bad]
     normal[:, bad] = 0.0
-    ctl.mode[bad] = -1  # neither approach nor grasp: no command
+    ctl.mode[bad] = Mode.STOPPED
     diverged[bad & ~np.isfinite(diverged)] = t
 
 
-def squeeze(trials: Trials, tilt_deg, *, duration: float, rise_time: float,
-            force: float | None = None, model: SimulationModel = SIMULATION,
-            hold_stiffness: float = 2.0e4, hold_damping: float = 40.0) -> Run:  # fmt: skip
+def squeeze(
+    trials: Trials,
+    tilt_deg: ArrayLike,
+    *,
+    duration: float,
+    rise_time: float,
+    force: float | None = None,
+    model: SimulationModel = SIMULATION,
+    hold_stiffness: float = 2.0e4,
+    hold_damping: float = 40.0,
+) -> Run:
     """The Sec. 2 experiment: level tips close on a tilted peg held clear of the table.
 
-    Each tip pushes horizontally with a force rising linearly from 0 to ``force`` (default
-    ``model.grasp_force``) in ``rise_time``, while a stiff servo, updated every integration
-    step, holds its height, so the tip centres stay on one horizontal line as in Fig. 1.
-    Set ``model.gravity = 0`` for the pure friction-cone case. ``desired_deg`` and
-    ``calculated_deg`` of the result are NaN; samples at the 500 Hz servo rate.
+    Each tip pushes horizontally with a force rising linearly from 0 to ``force`` in
+    ``rise_time``, while a stiff servo, updated every integration step, holds its height, so
+    the tip centres stay on one horizontal line as in Fig. 1. Set ``model.gravity = 0`` for
+    the pure friction-cone case.
+
+    Parameters
+    ----------
+    trials : Trials
+        Friction coefficients (the sensing scheme is not used).
+    tilt_deg : array_like
+        Initial tilt, degrees from vertical, positive clockwise.
+    duration : float
+        Simulated time, s.
+    rise_time : float
+        Time for the squeeze force to rise to ``force``, s.
+    force : float, optional
+        Final squeeze force of each tip, N (default ``model.grasp_force``).
+    model : SimulationModel
+        Physical parameters.
+    hold_stiffness, hold_damping : float
+        Servo holding each tip's height, N/m and N s/m.
+
+    Returns
+    -------
+    Run
+        Samples at the 500 Hz servo rate; ``desired_deg`` and ``calculated_deg`` are NaN.
     """
     m = model
     if not (duration > 0 and rise_time > 0):
@@ -362,7 +550,7 @@ def squeeze(trials: Trials, tilt_deg, *, duration: float, rise_time: float,
     force = m.grasp_force if force is None else float(force)
     s = grasped_state(trials, tilt_deg, m, squeeze=0.0)
     height = s.tip[:, 1].copy()
-    sub = round(1 / (m.dt * HAND.servo_rate))
+    sub = _substeps(m)
     p = model_vector(m)
     mu = np.ascontiguousarray(trials.mu, dtype=float)
     normal = np.zeros((2, trials.n))
@@ -377,8 +565,7 @@ def squeeze(trials: Trials, tilt_deg, *, duration: float, rise_time: float,
         command[:, 1] += m.finger_mass * m.gravity
         if k % sub == 0:
             rec.add(t, s, normal, nan, nan, np.zeros(trials.n), m)
-        advance(1, s.com, s.vel, s.theta, s.omega, s.tip, s.tip_vel, s.stick_tip,
-                s.stick_table, command, mu, p, normal)  # fmt: skip
+        advance_state(s, 1, command, mu, p, normal)
     return rec.run(np.zeros(trials.n), trials)
 
 
@@ -425,19 +612,33 @@ class GraspSummary:
 
 
 def summarize(run: Run, trial: int = 0, model: SimulationModel = SIMULATION) -> GraspSummary:
-    """The Sec. 5.1 numbers of ``trial`` (see :class:`GraspSummary`)."""
+    """The Sec. 5.1 numbers of one trial.
+
+    Parameters
+    ----------
+    run : Run
+        From :func:`simulate`.
+    trial : int
+        Trial index in the batch.
+    model : SimulationModel
+        The trajectory timing the run used (:func:`~.controller.phase_times`).
+
+    Returns
+    -------
+    GraspSummary
+        The tilts are read 50 ms before the lift and before the rotation start.
+    """
     t, k = run.time_s, trial
-    t0 = run.t_grasp_s[k]
-    if not np.isfinite(t0):
+    if not np.isfinite(run.t_grasp_s[k]):
         raise ValueError(f"trial {k} never closed its grasp")
-    lift_start = t0 + model.settle_time
-    rot_start = lift_start + model.lift_time + 0.25
-    rot = (t >= rot_start) & (t <= rot_start + model.rotation_time)
+    phases = phase_times(run.t_grasp_s[k], model)
+    before = 0.05  # s: tilts read just before the lift and the rotation start
+    rot = (t >= phases.rotation_start) & (t <= phases.rotation_end)
     act, calc, des = run.actual_deg[:, k], run.calculated_deg[:, k], run.desired_deg[:, k]
     return GraspSummary(
-        initial_tilt_deg=float(act[run.at(t0)]),
-        settled_tilt_deg=float(act[run.at(lift_start - 0.05)]),
-        lifted_tilt_deg=float(act[run.at(rot_start - 0.05)]),
+        initial_tilt_deg=float(act[run.at(phases.grasp)]),
+        settled_tilt_deg=float(act[run.at(phases.lift_start - before)]),
+        lifted_tilt_deg=float(act[run.at(phases.rotation_start - before)]),
         persistent_error_deg=float(np.mean((act - calc)[rot])),
         residual_error_deg=float(act[-1] - des[-1]),
         tracking_rms_deg=float(np.sqrt(np.mean((act - des)[rot] ** 2))),
@@ -451,24 +652,59 @@ stiffness, and Figure 6."""
 
 @cache
 def paper_runs(model: SimulationModel = SIMULATION) -> Run:
-    """Figures 5 and 6 in one batch: no tactile (gain ``k_theta`` and 4x) and tactile (a),
-    the filtered 25 Hz thresholded centroid, at ``k_theta_tactile``. Seeded; cached."""
+    """Figures 5 and 6 in one batch (seeded; cached).
+
+    Trials :data:`PAPER_TRIALS`: no tactile sensing at gain ``k_theta`` and at four times
+    it, and tactile scheme (a), the filtered 25 Hz thresholded centroid, at
+    ``k_theta_tactile``.
+
+    Parameters
+    ----------
+    model : SimulationModel
+        Physical and controller parameters.
+
+    Returns
+    -------
+    Run
+    """
     trials = make_trials(
-        ["none", "none", "tactile_filtered"],
+        [Sensing.NONE, Sensing.NONE, Sensing.TACTILE_FILTERED],
         k_theta=[model.k_theta, 4 * model.k_theta, model.k_theta_tactile],
-        seed=[0, 1, 2], model=model,
-    )  # fmt: skip
+        seed=[0, 1, 2],
+        model=model,
+    )
     return simulate(trials, model=model)
 
 
 @cache
-def tracking_error_deg(scan_rate: float = TACTILE_ARRAY.scan_rate,
-                       model: SimulationModel = SIMULATION) -> float:  # fmt: skip
-    """Orientation error (deg, RMS of actual minus desired) while the hand holds the peg
-    upright after the Sec. 5.1 rotation, with tactile feedback (a) at ``scan_rate`` and the
-    Figure 6 gain: the error left when the peg approaches the slot (insertion budget)."""
-    trials = make_trials("tactile_filtered", k_theta=model.k_theta_tactile,
-                         tactile_rate=scan_rate, seed=2, model=model)  # fmt: skip
+def tracking_error_deg(
+    scan_rate: float = TACTILE_ARRAY.scan_rate, model: SimulationModel = SIMULATION
+) -> float:
+    """Orientation error left when the peg approaches the slot (insertion budget, Sec. 5.2).
+
+    RMS of actual minus desired orientation over the final hold after the Sec. 5.1 rotation
+    (:data:`~.controller.FINAL_HOLD`), with tactile scheme (a) at ``scan_rate`` and the
+    Figure 6 gain. Seeded; cached.
+
+    Parameters
+    ----------
+    scan_rate : float
+        Tactile scan rate, Hz.
+    model : SimulationModel
+        Physical and controller parameters.
+
+    Returns
+    -------
+    float
+        Degrees.
+    """
+    trials = make_trials(
+        Sensing.TACTILE_FILTERED,
+        k_theta=model.k_theta_tactile,
+        tactile_rate=scan_rate,
+        seed=2,
+        model=model,
+    )
     run = simulate(trials, model=model)
-    hold = run.time_s >= run.time_s[-1] - 0.5
+    hold = run.time_s >= run.time_s[-1] - FINAL_HOLD
     return float(np.sqrt(np.mean((run.actual_deg - run.desired_deg)[hold, 0] ** 2)))

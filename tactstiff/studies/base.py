@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from typing import Any, ClassVar, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any, ClassVar, Protocol, runtime_checkable
+
+if TYPE_CHECKING:
+    from ..plots.style import Figure
 
 
 @runtime_checkable
@@ -25,6 +28,6 @@ class Result(Protocol):
         """Equal-length columns of the CSV table."""
         ...
 
-    def plot(self, ax=None):
+    def plot(self, ax=None) -> Figure:
         """Draw the result (:mod:`tactstiff.plots`); return the matplotlib Figure."""
         ...

@@ -1,6 +1,6 @@
 """Capacitive tactile array on the fingertip: forward model, calibration, localisation (Sec. 4.2).
 
-Split by concept; every name is re-exported here, so ``from tactstiff import tactile;
+Split by concept; every public name is re-exported here, so ``from tactstiff import tactile;
 tactile.render_frame(...)`` works as before:
 
 - :mod:`tactstiff.tactile.sensor`: array geometry, the sympy derivations (:func:`derivation`,
@@ -10,25 +10,19 @@ tactile.render_frame(...)`` works as before:
   (:data:`SCHEMES`, :func:`locate`) and orientation from touch (Sec. 3.3,
   :func:`orientation_from_touch`).
 - :mod:`tactstiff.tactile.analysis`: error analysis (:func:`localisation_errors`,
-  :func:`orientation_error_from_touch`, :func:`scheme_comparison`) and the centroid's
-  closed-form bias and noise.
+  :func:`orientation_error_from_touch`, :func:`scheme_comparison`,
+  :func:`contact_angle_sigma_deg`, the sweeps :func:`error_vs_position` and
+  :func:`error_sweeps`) and the centroid's closed-form bias and noise.
 
-The private helpers ``_numeric``, ``_kernel_cdf`` (sensor) and ``_default_angle_sigma_deg``
-(analysis) stay reachable here as they were on the single-file module.
+The modules depend one way: ``sensor`` <- ``localisation`` <- ``analysis``. The analysis names
+are loaded on first access, so importing the package (or :mod:`.localisation`) does not
+import :mod:`.analysis`.
 """
 
-from .analysis import (
-    COMPARED,
-    LocalisationErrors,
-    OrientationError,
-    centroid_bias_closed_form,
-    centroid_noise_std,
-    localisation_errors,
-    orientation_error_from_touch,
-    random_contacts,
-    scheme_comparison,
-)
-from .analysis import _default_angle_sigma_deg as _default_angle_sigma_deg
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
 from .localisation import (
     SCHEMES,
     ContactEstimate,
@@ -41,10 +35,12 @@ from .localisation import (
     orientation_from_touch,
 )
 from .sensor import (
+    RNG,
     KernelDerivation,
     TactileDerivation,
     TactileSensor,
     angle_to_arc_mm,
+    arc_mm_of_angle_rad,
     arc_to_angle_deg,
     correct,
     default_sensor,
@@ -59,27 +55,95 @@ from .sensor import (
     scan_times,
     two_load_calibration,
 )
-from .sensor import _kernel_cdf as _kernel_cdf
-from .sensor import _numeric as _numeric
+
+if TYPE_CHECKING:
+    from .analysis import (
+        ARC_HALF_RANGE_MM,
+        AXIAL_HALF_RANGE_MM,
+        COMPARED,
+        TILT_HALF_RANGE_DEG,
+        ErrorSweeps,
+        LocalisationErrors,
+        OrientationError,
+        PositionErrors,
+        centroid_bias_closed_form,
+        centroid_bias_model,
+        centroid_noise_std,
+        contact_angle_sigma_deg,
+        error_sweeps,
+        error_vs_position,
+        localisation_errors,
+        orientation_error_from_touch,
+        random_contacts,
+        scheme_comparison,
+    )
+
+_ANALYSIS = (
+    "ARC_HALF_RANGE_MM",
+    "AXIAL_HALF_RANGE_MM",
+    "COMPARED",
+    "TILT_HALF_RANGE_DEG",
+    "ErrorSweeps",
+    "LocalisationErrors",
+    "OrientationError",
+    "PositionErrors",
+    "centroid_bias_closed_form",
+    "centroid_bias_model",
+    "centroid_noise_std",
+    "contact_angle_sigma_deg",
+    "error_sweeps",
+    "error_vs_position",
+    "localisation_errors",
+    "orientation_error_from_touch",
+    "random_contacts",
+    "scheme_comparison",
+)
+"""Names re-exported from :mod:`.analysis`, loaded on first access."""
+
+
+def __getattr__(name: str) -> Any:
+    if name in _ANALYSIS:
+        from . import analysis
+
+        value = getattr(analysis, name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_ANALYSIS))
+
 
 __all__ = [
+    "ARC_HALF_RANGE_MM",
+    "AXIAL_HALF_RANGE_MM",
     "COMPARED",
+    "RNG",
     "SCHEMES",
+    "TILT_HALF_RANGE_DEG",
     "ContactEstimate",
+    "ErrorSweeps",
     "KernelDerivation",
     "LocalisationErrors",
     "OrientationError",
     "OrientationEstimate",
+    "PositionErrors",
     "TactileDerivation",
     "TactileSensor",
     "angle_to_arc_mm",
+    "arc_mm_of_angle_rad",
     "arc_to_angle_deg",
     "centroid_bias_closed_form",
+    "centroid_bias_model",
     "centroid_noise_std",
+    "contact_angle_sigma_deg",
     "correct",
     "default_sensor",
     "derivation",
     "element_centres_mm",
+    "error_sweeps",
+    "error_vs_position",
     "hertz_half_width_mm",
     "ideal_frame",
     "kernel_derivation",

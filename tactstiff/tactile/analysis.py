@@ -3,32 +3,54 @@
 Simulated contacts (:func:`random_contacts`) are rendered through the forward model and the
 read-out chain (:mod:`tactstiff.tactile.sensor`) and located
 (:mod:`tactstiff.tactile.localisation`): :func:`localisation_errors`,
-:func:`orientation_error_from_touch`, :func:`scheme_comparison`; closed forms for the plain
-centroid's periodic bias (:func:`centroid_bias_closed_form`) and its noise
-(:func:`centroid_noise_std`).
+:func:`contact_angle_sigma_deg`, :func:`orientation_error_from_touch`,
+:func:`scheme_comparison`; the error of every scheme vs the true position
+(:func:`error_vs_position`) and vs threshold, force and noise (:func:`error_sweeps`); the
+plain centroid's periodic bias, simulated (:func:`centroid_bias_model`) and in closed form
+(:func:`centroid_bias_closed_form`), and its noise (:func:`centroid_noise_std`).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cache
 
 import numpy as np
 import sympy as sp
+from numpy.typing import ArrayLike
 
 from .. import validation as v
+from ..codegen import NumericFunction, lambdify_one
 from ..params import FINGERTIP, MM, TACTILE_ARRAY, TACTILE_MODEL, Fingertip, TactileArray
 from ..params import TactileModel as _Model
-from .localisation import _check_frame, locate
+from .localisation import (
+    ContactEstimate,
+    check_frame,
+    locate,
+    locate_centroid,
+)
 from .sensor import (
+    RNG,
     TactileSensor,
-    _generator,
+    angle_to_arc_mm,
+    arc_to_angle_deg,
+    as_generator,
     default_sensor,
     derivation,
     element_centres_mm,
     hertz_half_width_mm,
     render_frame,
 )
+
+ARC_HALF_RANGE_MM = 6.0
+"""Default arc half-range of :func:`random_contacts`, mm (a pitch inside the +-8 mm rows)."""
+
+AXIAL_HALF_RANGE_MM = 2.0
+"""Default axial half-range of :func:`random_contacts`, mm (the 10 mm strip stays on the array)."""
+
+TILT_HALF_RANGE_DEG = 10.0
+"""Default tilt half-range of :func:`orientation_error_from_touch`, degrees (the Sec. 5.1
+friction bound)."""
 
 # --- error analysis -------------------------------------------------------------------------
 
@@ -42,15 +64,21 @@ class LocalisationErrors:
     found: np.ndarray
 
 
-def random_contacts(n: int, rng=0, *, arc_half_range_mm: float = 6.0,
-                    axial_half_range_mm: float = 2.0, force_n: float | None = None):  # fmt: skip
+def random_contacts(
+    n: int,
+    rng: RNG = 0,
+    *,
+    arc_half_range_mm: float = ARC_HALF_RANGE_MM,
+    axial_half_range_mm: float = AXIAL_HALF_RANGE_MM,
+    force_n: float | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``n`` contacts uniform over the array: arc in +-6 mm, axial in +-2 mm, nominal force.
 
     The default ranges keep the contact at least a pitch inside the array (rows span +-8 mm;
     the 10 mm strip's ends stay 1 mm inside the +-8 mm columns); the edge effects beyond are
     shown separately (notebook 03). Returns ``(arc_mm, axial_mm, force_n)``.
     """
-    gen = _generator(rng)
+    gen = as_generator(rng)
     n = int(v.positive("n", n))
     force = TACTILE_MODEL.nominal_force if force_n is None else force_n
     arc = gen.uniform(-arc_half_range_mm, arc_half_range_mm, n)
@@ -59,36 +87,55 @@ def random_contacts(n: int, rng=0, *, arc_half_range_mm: float = 6.0,
 
 
 def localisation_errors(
-    arc_mm,
-    axial_mm,
-    force_n,
+    arc_mm: ArrayLike,
+    axial_mm: ArrayLike,
+    force_n: ArrayLike,
     *,
     scheme: str = "thresholded_centroid",
     noise: bool = True,
-    rng=None,
+    rng: RNG = None,
     sensor: TactileSensor | None = None,
     model: _Model = TACTILE_MODEL,
     **locate_kwargs,
 ) -> LocalisationErrors:
     """Render frames of the given contacts, locate them, return estimate minus truth, mm."""
-    arc, axial, _ = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in
-                                          (arc_mm, axial_mm, force_n)))  # fmt: skip
-    frames = render_frame(arc_mm, axial_mm, force_n, noise=noise, rng=rng, sensor=sensor,
-                          model=model)  # fmt: skip
+    arc, axial, _ = np.broadcast_arrays(
+        *(np.asarray(a, dtype=float) for a in (arc_mm, axial_mm, force_n))
+    )
+    frames = render_frame(
+        arc_mm, axial_mm, force_n, noise=noise, rng=rng, sensor=sensor, model=model
+    )
     est = locate(frames, scheme, model=model, **locate_kwargs)
     return LocalisationErrors(est.arc_mm - arc.ravel(), est.axial_mm - axial.ravel(), est.found)
 
 
 @cache
-def _default_angle_sigma_deg() -> float:
+def contact_angle_sigma_deg(n: int = 4000, seed: int = 0) -> float:
     """RMS contact-angle error of the paper's thresholded centroid with read-out noise, deg.
 
-    The default ``angle_sigma_deg`` of
-    :func:`~tactstiff.tactile.localisation.orientation_from_touch` (4000 random contacts).
+    A Monte Carlo (Sec. 4.2): ``n`` contacts of :func:`random_contacts` (seed ``seed``) are
+    rendered with the full read-out chain (noise seed ``seed + 1``) and located by the
+    thresholded centroid; the RMS arc error becomes an angle, ``arc / R_s``
+    (:func:`~tactstiff.tactile.sensor.arc_to_angle_deg`). Pass it as ``angle_sigma_deg`` of
+    :func:`~tactstiff.tactile.localisation.orientation_from_touch` for the model's per-finger
+    uncertainty. Cached per ``(n, seed)``; about a second at the default 4000 contacts.
+
+    Parameters
+    ----------
+    n : int
+        Number of simulated contacts.
+    seed : int
+        Seed of the contacts; the read-out noise uses ``seed + 1``.
+
+    Returns
+    -------
+    float
+        RMS error of the sensed contact angle, degrees.
     """
-    err = localisation_errors(*random_contacts(4000, rng=0), scheme="thresholded_centroid",
-                              noise=True, rng=1)  # fmt: skip
-    return float(np.degrees(np.sqrt(np.nanmean(err.arc_mm**2)) * MM / FINGERTIP.sensor_radius))
+    err = localisation_errors(
+        *random_contacts(n, rng=seed), scheme="thresholded_centroid", noise=True, rng=seed + 1
+    )
+    return float(arc_to_angle_deg(np.sqrt(np.nanmean(err.arc_mm**2))))
 
 
 @dataclass(frozen=True)
@@ -116,10 +163,10 @@ def orientation_error_from_touch(
     scheme: str = "thresholded_centroid",
     noise: bool = True,
     n: int = 4000,
-    rng=0,
+    rng: RNG = 0,
     *,
-    tilt_half_range_deg: float = 10.0,
-    axial_half_range_mm: float = 2.0,
+    tilt_half_range_deg: float = TILT_HALF_RANGE_DEG,
+    axial_half_range_mm: float = AXIAL_HALF_RANGE_MM,
     force_n: float | None = None,
     model: _Model = TACTILE_MODEL,
     **locate_kwargs,
@@ -144,17 +191,24 @@ def orientation_error_from_touch(
     force_n : float, optional
         Normal force at each tip, N (default ``model.nominal_force``).
     """
-    gen = _generator(rng)
+    gen = as_generator(rng)
     n = int(v.positive("n", n))
     half = float(v.in_open_interval("tilt_half_range_deg", tilt_half_range_deg, 0.0, 30.0))
     force = model.nominal_force if force_n is None else float(v.nonnegative("force_n", force_n))
     xi = gen.uniform(-half, half, n)
     axial = gen.uniform(-axial_half_range_mm, axial_half_range_mm, n)
-    arc = np.radians(xi) * FINGERTIP.sensor_radius / MM
+    arc = angle_to_arc_mm(xi)
     angles = []
     for finger in (1, 2):
-        frames = render_frame(arc, axial, force, noise=noise, rng=gen,
-                              sensor=default_sensor(finger, model), model=model)  # fmt: skip
+        frames = render_frame(
+            arc,
+            axial,
+            force,
+            noise=noise,
+            rng=gen,
+            sensor=default_sensor(finger, model),
+            model=model,
+        )
         angles.append(locate(frames, scheme, model=model, **locate_kwargs).angle_deg)
     found = np.isfinite(angles[0]) & np.isfinite(angles[1])
     xi_hat = np.where(found, (np.nan_to_num(angles[0]) + np.nan_to_num(angles[1])) / 2, np.nan)
@@ -179,8 +233,9 @@ COMPARED = (
 """Rows of :func:`scheme_comparison`: (label, scheme, keyword arguments)."""
 
 
-def scheme_comparison(n: int = 4000, rng=0, *, force_n: float | None = None,
-                      model: _Model = TACTILE_MODEL) -> dict[str, list]:  # fmt: skip
+def scheme_comparison(
+    n: int = 4000, rng: RNG = 0, *, force_n: float | None = None, model: _Model = TACTILE_MODEL
+) -> dict[str, list]:
     """RMS and worst localisation and tilt error of every scheme, with and without noise.
 
     The same ``n`` contacts (:func:`random_contacts`) are used for every scheme (rows of
@@ -193,12 +248,23 @@ def scheme_comparison(n: int = 4000, rng=0, *, force_n: float | None = None,
         Columns ``scheme, noise, rms_arc_mm, worst_arc_mm, rms_axial_mm, worst_axial_mm,
         rms_tilt_deg, worst_tilt_deg, found_fraction``, one row per (scheme, noise).
     """
-    gen = _generator(rng)
+    gen = as_generator(rng)
     arc, axial, force = random_contacts(n, gen, force_n=force_n)
     seeds = [int(s) for s in gen.integers(0, 2**32, size=2)]
-    table = {k: [] for k in ("scheme", "noise", "rms_arc_mm", "worst_arc_mm", "rms_axial_mm",
-                             "worst_axial_mm", "rms_tilt_deg", "worst_tilt_deg",
-                             "found_fraction")}  # fmt: skip
+    table = {
+        k: []
+        for k in (
+            "scheme",
+            "noise",
+            "rms_arc_mm",
+            "worst_arc_mm",
+            "rms_axial_mm",
+            "worst_axial_mm",
+            "rms_tilt_deg",
+            "worst_tilt_deg",
+            "found_fraction",
+        )
+    }
     frames = {
         False: render_frame(arc, axial, force, noise=False, model=model),
         True: render_frame(arc, axial, force, noise=True, rng=seeds[0], model=model),
@@ -207,22 +273,251 @@ def scheme_comparison(n: int = 4000, rng=0, *, force_n: float | None = None,
         for label, scheme, kwargs in COMPARED:
             est = locate(frames[noisy], scheme, model=model, **kwargs)
             ea, ex = est.arc_mm - arc, est.axial_mm - axial
-            tilt = orientation_error_from_touch(scheme, noisy, n, seeds[1], force_n=force_n,
-                                                model=model, **kwargs)  # fmt: skip
-            for key, value in (("scheme", label), ("noise", noisy),
-                               ("rms_arc_mm", np.sqrt(np.nanmean(ea**2))),
-                               ("worst_arc_mm", np.nanmax(np.abs(ea))),
-                               ("rms_axial_mm", np.sqrt(np.nanmean(ex**2))),
-                               ("worst_axial_mm", np.nanmax(np.abs(ex))),
-                               ("rms_tilt_deg", tilt.rms_deg), ("worst_tilt_deg", tilt.worst_deg),
-                               ("found_fraction", float(np.mean(est.found)))):  # fmt: skip
+            tilt = orientation_error_from_touch(
+                scheme, noisy, n, seeds[1], force_n=force_n, model=model, **kwargs
+            )
+            for key, value in (
+                ("scheme", label),
+                ("noise", noisy),
+                ("rms_arc_mm", np.sqrt(np.nanmean(ea**2))),
+                ("worst_arc_mm", np.nanmax(np.abs(ea))),
+                ("rms_axial_mm", np.sqrt(np.nanmean(ex**2))),
+                ("worst_axial_mm", np.nanmax(np.abs(ex))),
+                ("rms_tilt_deg", tilt.rms_deg),
+                ("worst_tilt_deg", tilt.worst_deg),
+                ("found_fraction", float(np.mean(est.found))),
+            ):
                 table[key].append(value)
     return table
 
 
+# --- error vs position, threshold, force and noise -------------------------------------------
+
+
+def _rms_arc(est: ContactEstimate, arc_mm: np.ndarray) -> float:
+    """RMS arc error of an estimate over the found contacts, mm."""
+    return float(np.sqrt(np.nanmean((est.arc_mm - arc_mm) ** 2)))
+
+
+@dataclass(frozen=True)
+class PositionErrors:
+    """Localisation error of every scheme vs the true contact position (Sec. 4.2).
+
+    Attributes
+    ----------
+    position_mm : numpy.ndarray
+        True position along the swept coordinate, mm from the array centre, shape ``(P,)``.
+    sweeps : tuple of str
+        The swept coordinate of each sweep, ``("arc", "axial")``.
+    schemes : tuple of str
+        Labels of :data:`COMPARED`, in its order.
+    noiseless_error_mm : numpy.ndarray
+        Estimate minus truth from noiseless frames (sub-pitch bias and edge effects), mm,
+        shape ``(len(sweeps), len(schemes), P)``; NaN where not found.
+    noisy_rms_mm : numpy.ndarray
+        RMS error over ``n_noisy`` frames with read-out noise per position, mm, same shape.
+    fixed_mm : float
+        The coordinate held fixed in each sweep (the axial position in the arc sweep and the
+        arc in the axial sweep), mm.
+    force_n : float
+        Contact force, N.
+    n_noisy : int
+        Noisy frames per position.
+    """
+
+    position_mm: np.ndarray
+    sweeps: tuple[str, ...]
+    schemes: tuple[str, ...]
+    noiseless_error_mm: np.ndarray
+    noisy_rms_mm: np.ndarray
+    fixed_mm: float
+    force_n: float
+    n_noisy: int
+
+
+def error_vs_position(
+    n_noisy: int = 300,
+    rng: RNG = 0,
+    *,
+    position_mm: ArrayLike | None = None,
+    fixed_mm: float = 0.3,
+    force_n: float | None = None,
+    model: _Model = TACTILE_MODEL,
+) -> PositionErrors:
+    """Error of every scheme (:data:`COMPARED`) vs true position, across and past the array.
+
+    Two sweeps (Sec. 4.2): the arc at axial ``fixed_mm``, then the axial position at arc
+    ``fixed_mm``. Each renders one noiseless frame per position and ``n_noisy`` frames with
+    the read-out chain (finger 1's sensor), the noise drawn from ``rng`` in that order (arc
+    sweep first).
+
+    Parameters
+    ----------
+    n_noisy : int
+        Noisy frames per position.
+    rng : numpy.random.Generator, int or None
+        Source of the read-out noise (default seed 0).
+    position_mm : array_like, optional
+        True positions, mm (default 145 points over +-9 mm: past the +-8 mm array).
+    fixed_mm : float
+        The other coordinate, mm.
+    force_n : float, optional
+        Contact force, N (default ``model.nominal_force``).
+
+    Returns
+    -------
+    PositionErrors
+    """
+    gen = as_generator(rng)
+    n_noisy = int(v.positive("n_noisy", n_noisy))
+    force = model.nominal_force if force_n is None else float(v.nonnegative("force_n", force_n))
+    pos = (
+        np.linspace(-9.0, 9.0, 145)
+        if position_mm is None
+        else v.as_real("position_mm", position_mm)
+    )
+    sweeps = ("arc", "axial")
+    shape = (len(sweeps), len(COMPARED), pos.size)
+    noiseless, noisy_rms = np.empty(shape), np.empty(shape)
+    for i, sweep in enumerate(sweeps):
+        arc, axial = (pos, fixed_mm) if sweep == "arc" else (fixed_mm, pos)
+        ideal = render_frame(arc, axial, force, noise=False, model=model)
+        rep = np.repeat(pos, n_noisy)
+        arc, axial = (rep, fixed_mm) if sweep == "arc" else (fixed_mm, rep)
+        noisy = render_frame(arc, axial, force, rng=gen, model=model)
+        for j, (_, scheme, kw) in enumerate(COMPARED):
+            e0 = getattr(locate(ideal, scheme, model=model, **kw), f"{sweep}_mm") - pos
+            en = getattr(locate(noisy, scheme, model=model, **kw), f"{sweep}_mm") - rep
+            noiseless[i, j] = e0
+            noisy_rms[i, j] = np.sqrt(np.nanmean(en.reshape(pos.size, n_noisy) ** 2, axis=1))
+    return PositionErrors(
+        position_mm=pos,
+        sweeps=sweeps,
+        schemes=tuple(label for label, _, _ in COMPARED),
+        noiseless_error_mm=noiseless,
+        noisy_rms_mm=noisy_rms,
+        fixed_mm=float(fixed_mm),
+        force_n=force,
+        n_noisy=n_noisy,
+    )
+
+
+@dataclass(frozen=True)
+class ErrorSweeps:
+    """RMS arc error with read-out noise vs threshold, contact force and noise (Sec. 4.2).
+
+    All over the same ``n`` contacts of :func:`random_contacts`.
+
+    Attributes
+    ----------
+    threshold : numpy.ndarray
+        Thresholds of the thresholded centroid, fraction of the peak element, ``(T,)``.
+    threshold_schemes : tuple of str
+        Rows of ``threshold_rms_mm``: ``("thresholded_centroid",
+        "thresholded_centroid_unsubtracted")`` (threshold subtracted, not subtracted).
+    threshold_rms_mm : numpy.ndarray
+        RMS arc error, mm, ``(2, T)``, at the nominal force and noise.
+    schemes : tuple of str
+        Labels of :data:`COMPARED` (rows of ``force_rms_mm`` and ``noise_rms_mm``).
+    force_n : numpy.ndarray
+        Contact forces, N, ``(F,)``.
+    force_rms_mm : numpy.ndarray
+        RMS arc error per scheme and force, mm, ``(len(schemes), F)``.
+    hertz_half_width_mm : numpy.ndarray
+        Hertz half-width ``b`` at each force, mm, ``(F,)``.
+    noise_counts : numpy.ndarray
+        Read-out noise levels, ADC counts rms, ``(L,)``.
+    noise_rms_mm : numpy.ndarray
+        RMS arc error per scheme and noise level, mm, ``(len(schemes), L)``, at the nominal
+        force (each level has its own calibrated sensor).
+    default_threshold : float
+        ``model.threshold``, the paper's value.
+    n : int
+        Number of contacts.
+    """
+
+    threshold: np.ndarray
+    threshold_schemes: tuple[str, ...]
+    threshold_rms_mm: np.ndarray
+    schemes: tuple[str, ...]
+    force_n: np.ndarray
+    force_rms_mm: np.ndarray
+    hertz_half_width_mm: np.ndarray
+    noise_counts: np.ndarray
+    noise_rms_mm: np.ndarray
+    default_threshold: float
+    n: int
+
+
+def error_sweeps(n: int = 3000, seed: int = 0, *, model: _Model = TACTILE_MODEL) -> ErrorSweeps:
+    """RMS arc error of the schemes vs threshold, grasp force and read-out noise (Sec. 4.2).
+
+    ``n`` contacts of :func:`random_contacts` (seed ``seed``; arc +-6 mm, axial +-2 mm) are
+    rendered with the read-out chain: at the nominal force (noise seed ``seed + 1``) for 37
+    thresholds in [0, 0.9] of the thresholded centroid with and without subtraction; at 14
+    forces over 0.6-10 N (noise seed ``seed + 2`` each) and at 7 noise levels over 0-8
+    counts (noise seed ``seed + 3`` each) for every scheme of :data:`COMPARED`.
+
+    Parameters
+    ----------
+    n : int
+        Number of contacts.
+    seed : int
+        Seed of the contacts; the noise seeds follow from it.
+
+    Returns
+    -------
+    ErrorSweeps
+    """
+    arc, axial, _ = random_contacts(n, seed)
+
+    def rms(frames: np.ndarray, scheme: str, **kwargs) -> float:
+        return _rms_arc(locate(frames, scheme, **kwargs), arc)
+
+    noisy = render_frame(arc, axial, model.nominal_force, rng=seed + 1, model=model)
+    thresholds = np.linspace(0.0, 0.9, 37)
+    threshold_rms = [
+        [
+            rms(noisy, "thresholded_centroid", threshold=t, subtract=sub, model=model)
+            for t in thresholds
+        ]
+        for sub in (True, False)
+    ]
+    forces = np.geomspace(0.6, 10.0, 14)
+    frames_f = [render_frame(arc, axial, f, rng=seed + 2, model=model) for f in forces]
+    levels = np.array([0.0, 0.5, 1.0, 2.0, 3.0, 5.0, 8.0])
+    models = [replace(model, noise_counts=float(level)) for level in levels]
+    frames_n = [render_frame(arc, axial, m.nominal_force, rng=seed + 3, model=m) for m in models]
+    force_rms = [
+        [rms(fr, scheme, model=model, **kw) for fr in frames_f] for _, scheme, kw in COMPARED
+    ]
+    noise_rms = [
+        [rms(fr, scheme, model=m, **kw) for m, fr in zip(models, frames_n, strict=True)]
+        for _, scheme, kw in COMPARED
+    ]
+    return ErrorSweeps(
+        threshold=thresholds,
+        threshold_schemes=("thresholded_centroid", "thresholded_centroid_unsubtracted"),
+        threshold_rms_mm=np.array(threshold_rms),
+        schemes=tuple(label for label, _, _ in COMPARED),
+        force_n=forces,
+        force_rms_mm=np.array(force_rms),
+        hertz_half_width_mm=np.asarray(hertz_half_width_mm(forces, model), dtype=float),
+        noise_counts=levels,
+        noise_rms_mm=np.array(noise_rms),
+        default_threshold=float(model.threshold),
+        n=int(n),
+    )
+
+
 @cache
-def _bias_numeric(area: bool, hertz: bool):
-    """Lambdify the centroid bias ``(1/pi) G'(1/p) sin(2 pi s0 / p)`` for one choice of ``G``."""
+def _bias_numeric(area: bool, hertz: bool) -> NumericFunction:
+    """The centroid bias ``(1/pi) G'(1/p) sin(2 pi s0 / p)`` for one choice of ``G``, numeric.
+
+    ``G = k^`` times ``P^`` (Hertz profile, ``hertz``) times ``B^`` (element box, ``area``):
+    :attr:`~tactstiff.tactile.sensor.TactileDerivation.centroid_bias` with the factors that
+    vanish for a line load or point sampling dropped.
+    """
     dv = derivation()
     g = dv.kernel_ft
     if hertz:
@@ -230,12 +525,24 @@ def _bias_numeric(area: bool, hertz: bool):
     if area:
         g = g * dv.element_ft
     expr = sp.diff(g, dv.f).subs(dv.f, 1 / dv.p) / sp.pi * sp.sin(2 * sp.pi * dv.s0 / dv.p)
-    return sp.lambdify((dv.s0, dv.z, dv.p, dv.w, dv.b), expr, ["scipy", "numpy"])
+    return lambdify_one(
+        "centroid_bias",
+        expr,
+        {"s0": dv.s0, "z": dv.z, "p": dv.p, "w": dv.w, "b": dv.b},
+        "(1/pi) G'(1/p) sin(2 pi s0 / p), first-harmonic centroid bias (Sec. 4.2)",
+        modules=("scipy", "numpy"),
+    )
 
 
-def centroid_bias_closed_form(offset_mm, force_n=0.0, *, point_sampling: bool = False,
-                              model: _Model = TACTILE_MODEL, array: TactileArray = TACTILE_ARRAY,
-                              fingertip: Fingertip = FINGERTIP):  # fmt: skip
+def centroid_bias_closed_form(
+    offset_mm: ArrayLike,
+    force_n: float = 0.0,
+    *,
+    point_sampling: bool = False,
+    model: _Model = TACTILE_MODEL,
+    array: TactileArray = TACTILE_ARRAY,
+    fingertip: Fingertip = FINGERTIP,
+) -> float | np.ndarray:
     """First-harmonic periodic bias of the plain centroid on an infinite array, mm.
 
     Poisson summation gives ``x_hat - x0 ~ (1/pi) G'(1/p) sin(2 pi s0 / p)``, ``G`` the
@@ -258,11 +565,50 @@ def centroid_bias_closed_form(offset_mm, force_n=0.0, *, point_sampling: bool = 
     w = 0.0 if point_sampling else model.element_width / MM
     func = _bias_numeric(w > 0, b > 0)
     z, p = fingertip.cover_thickness / MM, array.pitch / MM
-    return v.scalar_or_array(np.asarray(func(s0, z, p, w, b), dtype=float) * np.ones_like(s0))
+    bias = func(s0=s0, z=z, p=p, w=w, b=b)
+    return v.scalar_or_array(np.asarray(bias, dtype=float) * np.ones_like(s0))
 
 
-def centroid_noise_std(frame, sensor: TactileSensor | None = None, *,
-                       array: TactileArray = TACTILE_ARRAY):  # fmt: skip
+def centroid_bias_model(
+    offset_mm: ArrayLike,
+    force_n: float = 0.0,
+    *,
+    point_sampling: bool = False,
+    rows: int = 201,
+    model: _Model = TACTILE_MODEL,
+    array: TactileArray = TACTILE_ARRAY,
+) -> float | np.ndarray:
+    """Plain-centroid bias of the forward model on a long array, noiseless, mm (Sec. 4.2).
+
+    The simulated counterpart of :func:`centroid_bias_closed_form`: the contact at arc
+    ``offset_mm`` (axial 0) is rendered without noise (:func:`render_frame`) on ``array``
+    with ``rows`` rows (201: no edge effect near the centre) and located by the plain
+    centroid with no detection threshold; the result is estimate minus truth.
+
+    Parameters
+    ----------
+    offset_mm : float or array_like
+        Contact offset from the centre element's centre, mm.
+    force_n : float
+        Contact force, N (a tiny force approximates a line load).
+    point_sampling : bool
+        Elements read the stress at their centre (``element_width`` 0) or integrate it over
+        ``model.element_width`` (False).
+    rows : int
+        Number of rows of the long array.
+    """
+    wide = replace(array, rows=int(v.positive("rows", rows)))
+    line = replace(model, detection_force=0.0)
+    if point_sampling:
+        line = replace(line, element_width=0.0)
+    x0 = v.as_real("offset_mm", offset_mm)
+    frames = render_frame(x0, 0.0, force_n, noise=False, model=line, array=wide)
+    return v.scalar_or_array(locate_centroid(frames, model=line, array=wide).arc_mm - x0)
+
+
+def centroid_noise_std(
+    frame: ArrayLike, sensor: TactileSensor | None = None, *, array: TactileArray = TACTILE_ARRAY
+) -> tuple[float, float]:
     """Linearised standard deviation of the plain centroid from read-out noise, mm.
 
     ``var(x_hat) = sum sigma_i^2 (x_i - x_hat)^2 / (sum f_i)^2`` with the per-element noise
@@ -281,7 +627,7 @@ def centroid_noise_std(frame, sensor: TactileSensor | None = None, *,
     (float, float)
         Standard deviations of the arc and axial estimates, mm.
     """
-    f = _check_frame(frame, array)
+    f = check_frame(frame, array)
     if f.ndim != 2:
         raise ValueError(f"frame must be one ({array.rows}, {array.cols}) frame (got {f.shape})")
     sensor = default_sensor(1, TACTILE_MODEL, array) if sensor is None else sensor

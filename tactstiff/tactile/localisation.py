@@ -10,11 +10,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .. import validation as v
 from ..params import FINGERTIP, MM, TACTILE_ARRAY, TACTILE_MODEL, Fingertip, TactileArray
 from ..params import TactileModel as _Model
-from .sensor import element_centres_mm
+from .sensor import angle_deg_of_arc, element_centres_mm
 
 SCHEMES = ("centroid", "thresholded_centroid", "peak", "fit")
 """Names of the localisation schemes, as accepted by :func:`locate`."""
@@ -46,7 +47,8 @@ class ContactEstimate:
     found: bool | np.ndarray
 
 
-def _check_frame(frame, array: TactileArray) -> np.ndarray:
+def check_frame(frame: ArrayLike, array: TactileArray) -> np.ndarray:
+    """``frame`` as floats of shape ``(rows, cols)`` or ``(N, rows, cols)``, else ValueError."""
     arr = v.as_real("frame", frame)
     shape = (array.rows, array.cols)
     if arr.ndim not in (2, 3) or arr.shape[-2:] != shape:
@@ -59,18 +61,25 @@ def _check_frame(frame, array: TactileArray) -> np.ndarray:
 def _estimate(arc, axial, frames, found, scalar, fingertip) -> ContactEstimate:
     arc = np.where(found, arc, np.nan)
     axial = np.where(found, axial, np.nan)
-    angle = np.degrees(arc * MM / fingertip.sensor_radius)
+    angle = angle_deg_of_arc(arc, fingertip)  # arc_to_angle_deg, NaN where not found
     force = frames.sum(axis=(-1, -2))
     if scalar:
-        return ContactEstimate(float(arc[0]), float(axial[0]), float(angle[0]), float(force[0]),
-                               bool(found[0]))  # fmt: skip
+        return ContactEstimate(
+            float(arc[0]), float(axial[0]), float(angle[0]), float(force[0]), bool(found[0])
+        )
     return ContactEstimate(arc, axial, angle, force, found)
 
 
 def _weighted_centroid(weights, array):
     rows_mm, cols_mm = element_centres_mm(array)
-    basis = np.stack([np.repeat(rows_mm, array.cols), np.tile(cols_mm, array.rows),
-                      np.ones(array.rows * array.cols)], axis=1)  # fmt: skip
+    basis = np.stack(
+        [
+            np.repeat(rows_mm, array.cols),
+            np.tile(cols_mm, array.rows),
+            np.ones(array.rows * array.cols),
+        ],
+        axis=1,
+    )
     moments = weights.reshape(weights.shape[0], -1) @ basis  # one BLAS call: (N, 3)
     total = moments[:, 2]
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -78,14 +87,19 @@ def _weighted_centroid(weights, array):
 
 
 def _prepare(frame, array, model):
-    arr = _check_frame(frame, array)
+    arr = check_frame(frame, array)
     frames = arr[None] if arr.ndim == 2 else arr
     peak = frames.max(axis=(-1, -2))
     return frames, peak, arr.ndim == 2, peak > model.detection_force
 
 
-def locate_centroid(frame, *, model: _Model = TACTILE_MODEL, array: TactileArray = TACTILE_ARRAY,
-                    fingertip: Fingertip = FINGERTIP) -> ContactEstimate:  # fmt: skip
+def locate_centroid(
+    frame: ArrayLike,
+    *,
+    model: _Model = TACTILE_MODEL,
+    array: TactileArray = TACTILE_ARRAY,
+    fingertip: Fingertip = FINGERTIP,
+) -> ContactEstimate:
     """Plain centroid of all elements, ``x = sum x_i f_i / sum f_i`` (negative noise included).
 
     Parameters
@@ -99,7 +113,7 @@ def locate_centroid(frame, *, model: _Model = TACTILE_MODEL, array: TactileArray
 
 
 def locate_thresholded_centroid(
-    frame,
+    frame: ArrayLike,
     threshold: float | None = None,
     *,
     subtract: bool = True,
@@ -137,8 +151,13 @@ def locate_thresholded_centroid(
     return _estimate(arc, axial, frames, found & (total > 0), scalar, fingertip)
 
 
-def locate_peak(frame, *, model: _Model = TACTILE_MODEL, array: TactileArray = TACTILE_ARRAY,
-                fingertip: Fingertip = FINGERTIP) -> ContactEstimate:  # fmt: skip
+def locate_peak(
+    frame: ArrayLike,
+    *,
+    model: _Model = TACTILE_MODEL,
+    array: TactileArray = TACTILE_ARRAY,
+    fingertip: Fingertip = FINGERTIP,
+) -> ContactEstimate:
     """Centre of the largest element (resolution one pitch)."""
     frames, _, scalar, found = _prepare(frame, array, model)
     rows_mm, cols_mm = element_centres_mm(array)
@@ -162,8 +181,13 @@ def _parabolic_peak(profile, centres_mm, pitch_mm):
     return centres_mm[i] + np.clip(delta, -0.5, 0.5) * pitch_mm
 
 
-def locate_fit(frame, *, model: _Model = TACTILE_MODEL, array: TactileArray = TACTILE_ARRAY,
-               fingertip: Fingertip = FINGERTIP) -> ContactEstimate:  # fmt: skip
+def locate_fit(
+    frame: ArrayLike,
+    *,
+    model: _Model = TACTILE_MODEL,
+    array: TactileArray = TACTILE_ARRAY,
+    fingertip: Fingertip = FINGERTIP,
+) -> ContactEstimate:
     """Sub-element parabolic interpolation about the peak of each marginal profile.
 
     The arc comes from the row sums, the axial position from the column sums: a parabola
@@ -186,11 +210,9 @@ _LOCATORS = {
 }
 
 
-def locate(frame, scheme: str = "thresholded_centroid", **kwargs) -> ContactEstimate:
+def locate(frame: ArrayLike, scheme: str = "thresholded_centroid", **kwargs) -> ContactEstimate:
     """Dispatch to ``locate_<scheme>`` (one of :data:`SCHEMES`); ``kwargs`` pass through."""
-    if scheme not in _LOCATORS:
-        raise ValueError(f"scheme must be one of {', '.join(SCHEMES)} (got {scheme!r})")
-    return _LOCATORS[scheme](frame, **kwargs)
+    return _LOCATORS[v.one_of("scheme", scheme, SCHEMES)](frame, **kwargs)
 
 
 # --- orientation from touch (Sec. 3.3) ------------------------------------------------------
@@ -215,7 +237,11 @@ class OrientationEstimate:
     mismatch_deg: float | np.ndarray
 
 
-def orientation_from_touch(angle_1_deg, angle_2_deg, angle_sigma_deg=None) -> OrientationEstimate:
+def orientation_from_touch(
+    angle_1_deg: ArrayLike,
+    angle_2_deg: ArrayLike,
+    angle_sigma_deg: ArrayLike | tuple[ArrayLike, ArrayLike] | None = None,
+) -> OrientationEstimate:
     """Tilt of a parallel-sided object from the contact angles on both round tips (Sec. 3.3).
 
     A flat face with normal ``n = (cos xi, sin xi)`` touches a round tip where ``n`` passes
@@ -231,9 +257,11 @@ def orientation_from_touch(angle_1_deg, angle_2_deg, angle_sigma_deg=None) -> Or
     angle_1_deg, angle_2_deg : float or array_like
         Sensed contact angles on finger 1 and finger 2, degrees in [-90, 90].
     angle_sigma_deg : float, array_like or (float, float), optional
-        Standard uncertainty of each sensed angle, degrees (a pair: per finger). Default: the
-        RMS angle error of the paper's thresholded centroid with read-out noise, from
-        :func:`~tactstiff.tactile.analysis.localisation_errors` (cached).
+        Standard uncertainty of each sensed angle, degrees (a pair: per finger). The estimate's
+        ``sigma_deg`` comes only from this argument: not given (None), it is NaN (unknown).
+        For the model's value pass
+        :func:`tactstiff.tactile.analysis.contact_angle_sigma_deg` (the RMS angle error of the
+        paper's thresholded centroid with read-out noise, a Monte Carlo over random contacts).
 
     Returns
     -------
@@ -242,14 +270,13 @@ def orientation_from_touch(angle_1_deg, angle_2_deg, angle_sigma_deg=None) -> Or
     a1 = v.in_closed_interval("angle_1_deg", angle_1_deg, -90.0, 90.0)
     a2 = v.in_closed_interval("angle_2_deg", angle_2_deg, -90.0, 90.0)
     if angle_sigma_deg is None:
-        from .analysis import _default_angle_sigma_deg  # analysis imports this module
-
-        s1 = s2 = _default_angle_sigma_deg()
+        s1 = s2 = np.nan
     elif isinstance(angle_sigma_deg, tuple):
         s1, s2 = (v.nonnegative("angle_sigma_deg", s) for s in angle_sigma_deg)
     else:
         s1 = s2 = v.nonnegative("angle_sigma_deg", angle_sigma_deg)
     xi = (a1 + a2) / 2
     sigma = np.sqrt(s1**2 + s2**2) / 2 * np.ones_like(xi)
-    return OrientationEstimate(v.scalar_or_array(xi), v.scalar_or_array(sigma),
-                               v.scalar_or_array(a1 - a2))  # fmt: skip
+    return OrientationEstimate(
+        v.scalar_or_array(xi), v.scalar_or_array(sigma), v.scalar_or_array(a1 - a2)
+    )

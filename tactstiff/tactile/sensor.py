@@ -34,13 +34,19 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cache
+from typing import TypeAlias
 
 import numpy as np
 import sympy as sp
+from numpy.typing import ArrayLike
 
 from .. import validation as v
+from ..codegen import NumericFunctions, lambdify_named, lambdify_one
 from ..params import FINGERTIP, MM, TACTILE_ARRAY, TACTILE_MODEL, Fingertip, TactileArray
 from ..params import TactileModel as _Model
+
+RNG: TypeAlias = np.random.Generator | int | None
+"""What every ``rng`` argument accepts: a generator, an integer seed or None (fresh, unseeded)."""
 
 _QUAD_NODES = 8
 """Gauss-Chebyshev (2nd kind) nodes across the Hertz profile (element fractions within 5e-9
@@ -151,8 +157,9 @@ def kernel_derivation() -> KernelDerivation:
     primitive = sp.integrate(kernel, u)
     cdf = sp.simplify(primitive.subs(u, x) - sp.limit(primitive, u, -sp.oo))
     cdf_anti = sp.simplify(sp.integrate(cdf, x))
-    return KernelDerivation(u=u, x=x, z=z, kernel=kernel, kernel_cdf=cdf,
-                            kernel_cdf_antiderivative=cdf_anti)  # fmt: skip
+    return KernelDerivation(
+        u=u, x=x, z=z, kernel=kernel, kernel_cdf=cdf, kernel_cdf_antiderivative=cdf_anti
+    )
 
 
 @cache
@@ -184,28 +191,57 @@ def derivation() -> TactileDerivation:
         return sp.diff(transform, f).subs(f, 1 / p) / sp.pi * phase
 
     return TactileDerivation(
-        u=u, x=x, z=z, f=f, p=p, w=w, b=b, s0=s0, force_per_length=fp, radius=radius,
-        contact_modulus=e_star, kernel=kernel, kernel_cdf=kd.kernel_cdf,
+        u=u,
+        x=x,
+        z=z,
+        f=f,
+        p=p,
+        w=w,
+        b=b,
+        s0=s0,
+        force_per_length=fp,
+        radius=radius,
+        contact_modulus=e_star,
+        kernel=kernel,
+        kernel_cdf=kd.kernel_cdf,
         kernel_cdf_antiderivative=kd.kernel_cdf_antiderivative,
-        kernel_ft=kernel_ft, hertz_half_width=half_width, hertz_peak=peak,
-        pressure_ft=pressure_ft, element_ft=element_ft,
+        kernel_ft=kernel_ft,
+        hertz_half_width=half_width,
+        hertz_peak=peak,
+        pressure_ft=pressure_ft,
+        element_ft=element_ft,
         centroid_bias=bias(kernel_ft * pressure_ft * element_ft),
         centroid_bias_point=sp.simplify(bias(kernel_ft)),
         centroid_bias_area_line=sp.simplify(bias(kernel_ft * element_ft.subs(w, p))),
-    )  # fmt: skip
+    )
 
 
 @cache
-def _numeric():
-    """Lambdify the kernel, its CDF and the CDF's antiderivative (numpy backend)."""
+def _kernel_numeric() -> NumericFunctions:
+    """The Flamant kernel, its CDF and the CDF's antiderivative as named numpy functions.
+
+    ``kernel(u, z)``, ``kernel_cdf(x, z)`` and ``kernel_cdf_antiderivative(x, z)`` evaluate
+    the closed forms of :func:`kernel_derivation` (Sec. 4.2 forward model).
+    """
     dv = kernel_derivation()
-    cdf = sp.lambdify((dv.x, dv.z), dv.kernel_cdf, "numpy")
-    anti = sp.lambdify((dv.x, dv.z), dv.kernel_cdf_antiderivative, "numpy")
-    kern = sp.lambdify((dv.u, dv.z), dv.kernel, "numpy")
-    return cdf, anti, kern
+    integrals = lambdify_named(
+        {"kernel_cdf": dv.kernel_cdf, "kernel_cdf_antiderivative": dv.kernel_cdf_antiderivative},
+        {"x": dv.x, "z": dv.z},
+        docs={
+            "kernel_cdf": "K(x) = int_-oo^x k du, the fraction of a line load left of x",
+            "kernel_cdf_antiderivative": "int K dx, the element integral along the axis",
+        },
+    )
+    kernel = lambdify_one(
+        "kernel",
+        dv.kernel,
+        {"u": dv.u, "z": dv.z},
+        "k(u) = 2 z^3 / (pi (z^2 + u^2)^2), sigma_z per unit line load",
+    )
+    return NumericFunctions({**integrals, "kernel": kernel})
 
 
-def _kernel_cdf(x, z):
+def _kernel_cdf(x: ArrayLike, z: float) -> np.ndarray:
     """Fast form of :attr:`TactileDerivation.kernel_cdf`: ``1/2 + (atan(x/z) + xz/(x^2+z^2))/pi``.
 
     Algebraically equal to the sympy result (checked in the tests); fewer operations on the
@@ -214,30 +250,57 @@ def _kernel_cdf(x, z):
     return 0.5 + (np.arctan(x / z) + x * z / (x * x + z * z)) / np.pi
 
 
-
 # --- geometry -------------------------------------------------------------------------------
 
 
 def element_centres_mm(array: TactileArray = TACTILE_ARRAY) -> tuple[np.ndarray, np.ndarray]:
     """Arc (rows) and axial (columns) element-centre positions, mm from the array centre."""
     pitch = array.pitch / MM
-    return ((np.arange(array.rows) - (array.rows - 1) / 2) * pitch,
-            (np.arange(array.cols) - (array.cols - 1) / 2) * pitch)  # fmt: skip
+    return (
+        (np.arange(array.rows) - (array.rows - 1) / 2) * pitch,
+        (np.arange(array.cols) - (array.cols - 1) / 2) * pitch,
+    )
 
 
-def arc_to_angle_deg(arc_mm, fingertip: Fingertip = FINGERTIP):
-    """Contact angle on the tip, degrees, from the arc on the sensing layer (radius 13.3 mm)."""
-    arc = v.as_real("arc_mm", arc_mm)
-    return v.scalar_or_array(np.degrees(arc * MM / fingertip.sensor_radius))
+def angle_deg_of_arc(arc_mm: np.ndarray, fingertip: Fingertip) -> np.ndarray:
+    """Contact angle ``alpha = arc / R_s``, degrees, unchecked: NaN passes (a contact not found).
+
+    :func:`arc_to_angle_deg` is the checked version for user input.
+    """
+    return np.degrees(arc_mm * MM / fingertip.sensor_radius)
 
 
-def angle_to_arc_mm(angle_deg, fingertip: Fingertip = FINGERTIP):
-    """Arc on the sensing layer, mm from the array centre, of a contact at ``angle_deg``."""
+def arc_to_angle_deg(arc_mm: ArrayLike, fingertip: Fingertip = FINGERTIP) -> float | np.ndarray:
+    """Contact angle on the tip, degrees, from the arc on the sensing layer (radius 13.3 mm).
+
+    ``alpha = arc / R_s`` (Sec. 4.2): the contact and its image on the sensing layer lie on one
+    radius of the tip.
+    """
+    return v.scalar_or_array(angle_deg_of_arc(v.as_real("arc_mm", arc_mm), fingertip))
+
+
+def angle_to_arc_mm(angle_deg: ArrayLike, fingertip: Fingertip = FINGERTIP) -> float | np.ndarray:
+    """Arc on the sensing layer, mm from the array centre, of a contact at ``angle_deg``.
+
+    ``arc = R_s alpha`` (Sec. 4.2), the inverse of :func:`arc_to_angle_deg`; ``angle_deg`` in
+    [-90, 90].
+    """
     a = v.in_closed_interval("angle_deg", angle_deg, -90.0, 90.0)
     return v.scalar_or_array(np.radians(a) * fingertip.sensor_radius / MM)
 
 
-def hertz_half_width_mm(force_n, model: _Model = TACTILE_MODEL, fingertip: Fingertip = FINGERTIP):
+def arc_mm_of_angle_rad(angle_rad: np.ndarray, fingertip: Fingertip = FINGERTIP) -> np.ndarray:
+    """Arc on the sensing layer, mm, of a contact at ``angle_rad`` (radians), unchecked.
+
+    ``arc = R_s alpha`` (Sec. 4.2) for the controller's internal angles (radians, no range
+    check); :func:`angle_to_arc_mm` is the checked version in degrees.
+    """
+    return angle_rad * fingertip.sensor_radius * 1e3  # m -> mm
+
+
+def hertz_half_width_mm(
+    force_n: ArrayLike, model: _Model = TACTILE_MODEL, fingertip: Fingertip = FINGERTIP
+) -> float | np.ndarray:
     """Hertz line-contact half-width ``b = sqrt(4 F' R / (pi E*))``, mm (``R`` = 15.7 mm)."""
     force = v.nonnegative("force_n", force_n)
     fp = force / model.contact_length
@@ -268,7 +331,7 @@ def _arc_profile(contact_mm, half_width_mm, centres_mm, width_mm, z_mm, pitch_mm
     nodes, weights = _gauss_chebyshev(_QUAD_NODES)
     t = contact_mm[:, None] + half_width_mm[:, None] * nodes  # (N, K) load positions
     if width_mm == 0:  # point sampling: sigma at the centre times the element pitch
-        _, _, kern = _numeric()
+        kern = _kernel_numeric().kernel
         vals = kern(centres_mm[None, None, :] - t[:, :, None], z_mm) * pitch_mm
         return np.einsum("k,nkr->nr", weights, vals)
     edges = np.concatenate([centres_mm - width_mm / 2, centres_mm + width_mm / 2])
@@ -281,7 +344,7 @@ def _arc_profile(contact_mm, half_width_mm, centres_mm, width_mm, z_mm, pitch_mm
 
 def _axial_profile(contact_mm, length_mm, centres_mm, width_mm, z_mm, pitch_mm):
     """Fraction of the uniform strip read by each element along the axis, (N, cols)."""
-    _, anti, _ = _numeric()
+    anti = _kernel_numeric().kernel_cdf_antiderivative
     cdf = _kernel_cdf
     a = (contact_mm - length_mm / 2)[:, None]
     c = (contact_mm + length_mm / 2)[:, None]
@@ -289,19 +352,20 @@ def _axial_profile(contact_mm, length_mm, centres_mm, width_mm, z_mm, pitch_mm):
         return (cdf(centres_mm - a, z_mm) - cdf(centres_mm - c, z_mm)) * pitch_mm / length_mm
     lo = centres_mm - width_mm / 2
     hi = centres_mm + width_mm / 2
-    return (anti(hi - a, z_mm) - anti(lo - a, z_mm) - anti(hi - c, z_mm)
-            + anti(lo - c, z_mm)) / length_mm  # fmt: skip
+    return (
+        anti(hi - a, z_mm) - anti(lo - a, z_mm) - anti(hi - c, z_mm) + anti(lo - c, z_mm)
+    ) / length_mm
 
 
 def ideal_frame(
-    arc_mm,
-    axial_mm,
-    force_n,
+    arc_mm: ArrayLike,
+    axial_mm: ArrayLike,
+    force_n: ArrayLike,
     *,
     model: _Model = TACTILE_MODEL,
     array: TactileArray = TACTILE_ARRAY,
     fingertip: Fingertip = FINGERTIP,
-):
+) -> np.ndarray:
     """Noiseless element forces of a line contact, N per element (Hertz + Flamant, Sec. 4.2).
 
     Parameters
@@ -338,7 +402,8 @@ def ideal_frame(
 # --- sensor read-out and calibration --------------------------------------------------------
 
 
-def _generator(rng) -> np.random.Generator:
+def as_generator(rng: RNG) -> np.random.Generator:
+    """A numpy Generator from a Generator, an int seed or None (fresh entropy)."""
     if isinstance(rng, np.random.Generator):
         return rng
     if rng is None or isinstance(rng, (int, np.integer)):
@@ -369,7 +434,9 @@ class TactileSensor:
     model: _Model = TACTILE_MODEL
 
 
-def read_raw(forces, sensor: TactileSensor, *, rng=None, noise: bool = True) -> np.ndarray:
+def read_raw(
+    forces: ArrayLike, sensor: TactileSensor, *, rng: RNG = None, noise: bool = True
+) -> np.ndarray:
     """ADC readings of element forces: ``offset + gain * S * f + noise``, rounded and clipped.
 
     Parameters
@@ -386,11 +453,13 @@ def read_raw(forces, sensor: TactileSensor, *, rng=None, noise: bool = True) -> 
     m = sensor.model
     raw = sensor.offset + sensor.gain * m.counts_per_newton * np.asarray(forces, dtype=float)
     if noise and m.noise_counts > 0:
-        raw = raw + m.noise_counts * _generator(rng).standard_normal(raw.shape)
+        raw = raw + m.noise_counts * as_generator(rng).standard_normal(raw.shape)
     return np.clip(np.rint(raw), 0, m.adc_max)
 
 
-def two_load_calibration(raw_low, raw_high, force_low: float, force_high: float):
+def two_load_calibration(
+    raw_low: ArrayLike, raw_high: ArrayLike, force_low: float, force_high: float
+) -> tuple[np.ndarray, np.ndarray]:
     """Per-element gain and offset from readings at two known uniform loads (Sec. 4.2).
 
     ``S g = (r_high - r_low) / (f_high - f_low)``, ``o = r_low - S g f_low``, from the mean
@@ -420,7 +489,9 @@ def two_load_calibration(raw_low, raw_high, force_low: float, force_high: float)
     return sens, r_lo - sens * lo
 
 
-def make_sensor(rng=None, *, model: _Model = TACTILE_MODEL, array: TactileArray = TACTILE_ARRAY):
+def make_sensor(
+    rng: RNG = None, *, model: _Model = TACTILE_MODEL, array: TactileArray = TACTILE_ARRAY
+) -> TactileSensor:
     """Draw an array's gain/offset pattern and calibrate it from two known loads.
 
     Gains are log-normal (``sigma = model.gain_spread``), offsets normal; the calibration
@@ -432,7 +503,7 @@ def make_sensor(rng=None, *, model: _Model = TACTILE_MODEL, array: TactileArray 
     rng : numpy.random.Generator, int or None
         Source of the pattern and the calibration noise.
     """
-    gen = _generator(rng)
+    gen = as_generator(rng)
     shape = (array.rows, array.cols)
     gain = np.exp(model.gain_spread * gen.standard_normal(shape))
     offset = model.offset_mean_counts + model.offset_spread_counts * gen.standard_normal(shape)
@@ -448,15 +519,16 @@ def make_sensor(rng=None, *, model: _Model = TACTILE_MODEL, array: TactileArray 
 
 
 @cache
-def default_sensor(finger: int = 1, model: _Model = TACTILE_MODEL,
-                   array: TactileArray = TACTILE_ARRAY) -> TactileSensor:  # fmt: skip
+def default_sensor(
+    finger: int = 1, model: _Model = TACTILE_MODEL, array: TactileArray = TACTILE_ARRAY
+) -> TactileSensor:
     """The reproducible sensor of finger 1 or 2 (seed ``model.sensor_seed + finger - 1``)."""
     if finger not in (1, 2):
         raise ValueError(f"finger must be 1 or 2 (got {finger!r})")
     return make_sensor(model.sensor_seed + finger - 1, model=model, array=array)
 
 
-def correct(raw, sensor: TactileSensor) -> np.ndarray:
+def correct(raw: ArrayLike, sensor: TactileSensor) -> np.ndarray:
     """Gain and offset correction: element forces, N, from ADC frames (Sec. 4.2)."""
     m = sensor.model
     return (np.asarray(raw, dtype=float) - sensor.offset_estimate) / (
@@ -465,17 +537,17 @@ def correct(raw, sensor: TactileSensor) -> np.ndarray:
 
 
 def render_frame(
-    arc_mm,
-    axial_mm,
-    force_n,
+    arc_mm: ArrayLike,
+    axial_mm: ArrayLike,
+    force_n: ArrayLike,
     *,
     noise: bool = True,
-    rng=None,
+    rng: RNG = None,
     sensor: TactileSensor | None = None,
     model: _Model = TACTILE_MODEL,
     array: TactileArray = TACTILE_ARRAY,
     fingertip: Fingertip = FINGERTIP,
-):
+) -> np.ndarray:
     """A calibrated tactile frame of a line contact, N per element (Sec. 4.2).
 
     Parameters

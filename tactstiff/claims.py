@@ -1,0 +1,823 @@
+"""The registry of the paper's statements and the toolkit's headline numbers.
+
+Each :class:`Claim` holds what the paper says (section, statement, value), a function that
+computes tactstiff's reproduction, the criterion the reproduction is judged by (a tolerance
+from the paper, a closed form or an independent computation) and, where tactstiff is known
+to depart from the paper, the recorded cause. :func:`evaluate` computes every claim;
+:func:`markdown` renders the table that the README, the overview notebook and the report
+show, and ``tests/test_claims.py`` asserts each claim's verdict: an agreeing claim must keep
+agreeing, and a recorded departure must keep departing (so a regression and an unnoticed fix
+both fail loudly).
+
+Computing every claim runs the Sec. 5 simulations once (cached by the domain modules).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+from functools import cache
+from typing import Any
+
+import numpy as np
+
+# --- criteria -------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Criterion:
+    """How a computed value is judged: ``test(value)``; ``describe()`` states it."""
+
+    describe: Callable[[], str]
+    test: Callable[[Any], bool]
+
+    @property
+    def text(self) -> str:
+        """The criterion as one line of text."""
+        return self.describe()
+
+
+def _limit(limit: float | Callable[[], float]) -> Callable[[], float]:
+    return limit if callable(limit) else (lambda: float(limit))
+
+
+def _unit(unit: str) -> str:
+    return f" {unit}" if unit else ""
+
+
+def within(target: float, tolerance: float, unit: str = "") -> Criterion:
+    """``|value - target| <= tolerance``."""
+    return Criterion(
+        lambda: f"|x − {target:g}| ≤ {tolerance:g}{_unit(unit)}",
+        lambda x: bool(abs(float(x) - target) <= tolerance),
+    )
+
+
+def between(low: float, high: float, unit: str = "") -> Criterion:
+    """``low <= value <= high``."""
+    return Criterion(
+        lambda: f"{low:g} ≤ x ≤ {high:g}{_unit(unit)}", lambda x: bool(low <= float(x) <= high)
+    )
+
+
+def _compare(sign: str, limit, unit: str, what: str, bound: str) -> Callable[[], str]:
+    get = _limit(limit)
+
+    def describe() -> str:
+        value = f"{get():.3g}{_unit(unit)}"
+        return f"{what} {sign} {bound} ({value})" if bound else f"{what} {sign} {value}"
+
+    return describe
+
+
+def below(
+    limit: float | Callable[[], float], unit: str = "", what: str = "x", bound: str = ""
+) -> Criterion:
+    """``value < limit``; ``limit`` may be a function computing it (from the paper's data).
+
+    ``what`` names the computed quantity and ``bound`` the limit in the criterion's text.
+    """
+    get = _limit(limit)
+    return Criterion(_compare("<", get, unit, what, bound), lambda x: bool(float(x) < get()))
+
+
+def above(
+    limit: float | Callable[[], float], unit: str = "", what: str = "x", bound: str = ""
+) -> Criterion:
+    """``value > limit``; ``limit`` may be a function computing it (see :func:`below`)."""
+    get = _limit(limit)
+    return Criterion(_compare(">", get, unit, what, bound), lambda x: bool(float(x) > get()))
+
+
+def holds(text: str) -> Criterion:
+    """The computed value is a boolean: the statement ``text`` holds."""
+    return Criterion(lambda: text, lambda x: bool(x))
+
+
+# --- claims ---------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Value:
+    """A computed reproduction: the number judged and its one-line statement."""
+
+    value: Any
+    text: str
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One statement of the paper (or headline number of the toolkit) and its reproduction.
+
+    Attributes
+    ----------
+    id : str
+        Stable identifier (``sec2-typical-tilt``): the test name.
+    section : str
+        The paper's section (``"2"``, ``"5.1, Fig. 5"``).
+    quantity : str
+        What is compared.
+    paper : str
+        The paper's statement or value as printed (``"not stated"`` for toolkit numbers).
+    criterion : Criterion
+        How the computed value is judged.
+    compute : callable
+        ``() -> Value``: tactstiff's reproduction.
+    how : str
+        The function or command that reproduces it.
+    departure : str
+        Empty when the reproduction agrees; otherwise the recorded cause of the difference
+        (the criterion is then expected to fail).
+    """
+
+    id: str
+    section: str
+    quantity: str
+    paper: str
+    criterion: Criterion
+    compute: Callable[[], Value]
+    how: str
+    departure: str = ""
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """A claim with its computed value and verdict."""
+
+    claim: Claim
+    value: Any
+    text: str
+    passes: bool
+
+    @property
+    def verdict(self) -> str:
+        """``agrees``, ``departs`` (recorded), or a failure that a test reports."""
+        if self.claim.departure:
+            return "departs" if not self.passes else "DEPARTURE NOW AGREES"
+        return "agrees" if self.passes else "FAILS"
+
+    @property
+    def as_expected(self) -> bool:
+        """True when an agreeing claim passes or a recorded departure still departs."""
+        return self.passes != bool(self.claim.departure)
+
+
+# --- shared computations (each once per process) ---------------------------------------------
+
+
+@cache
+def _paper_runs():
+    from . import simulation
+
+    run = simulation.paper_runs()
+    return run, tuple(simulation.summarize(run, k) for k in range(3))
+
+
+@cache
+def _touch():
+    from . import tactile
+
+    return tactile.orientation_error_from_touch()
+
+
+@cache
+def _hold() -> dict[float, float]:
+    from .studies.simulation import hold_errors
+
+    return hold_errors()
+
+
+@cache
+def _budget():
+    from .studies.insertion import insertion_budget
+    from .studies.simulation import grasp_no_tactile
+
+    run, _ = _paper_runs()
+    return insertion_budget(no_tactile=grasp_no_tactile(run), touch=_touch(), hold=_hold())
+
+
+@cache
+def _stiffness_limits():
+    from .simulation import stability
+
+    return stability.paper_stiffness_limits()
+
+
+@cache
+def _tactile_bias():
+    from .studies.tactile import tactile_bias
+
+    return tactile_bias()
+
+
+@cache
+def _schemes():
+    from .studies.tactile import tactile_schemes
+
+    return tactile_schemes()
+
+
+def _chamfer_tilt_deg() -> float:
+    from . import insertion
+    from .params import INSERTION, PEG
+
+    allowance = insertion.chamfer_allowance(PEG.chamfer, PEG.diameter, PEG.clearance)
+    return float(insertion.tilt_for_tip_error(allowance, INSERTION.lever_arm))
+
+
+def _chamfer_arc_mm() -> float:
+    from .params import FINGERTIP
+    from .tactile import angle_to_arc_mm
+
+    return float(angle_to_arc_mm(_chamfer_tilt_deg(), FINGERTIP))
+
+
+def _paper_mu() -> float:
+    from . import budget
+
+    return budget.paper_finger_friction()
+
+
+# --- Sec. 2 ---------------------------------------------------------------------------------
+
+
+def _point_contact() -> Value:
+    from . import friction
+
+    mu = np.array([0.25, 0.5, 1.0, 2.0, 3.0])
+    diff = np.abs(friction.limiting_orientation(mu, np.inf, 1.0) - np.degrees(np.arctan(mu)))
+    return Value(float(diff.max()), f"atan(mu) to {diff.max():.0e} deg (mu 0.25–3)")
+
+
+def _flat_jaws() -> Value:
+    from . import friction
+
+    xi = float(friction.limiting_orientation(3.0, 1e-4, 1.0))
+    return Value(xi, f"{xi:.4f} deg at d/r_f = 1e-4, mu = 3")
+
+
+def _typical() -> Value:
+    from . import friction
+    from .params import PAPER
+
+    xi = float(friction.limiting_orientation(PAPER.typical_mu, 1.0, 1.0))
+    return Value(xi, f"{xi:.2f} deg")
+
+
+def _mu_for_bound() -> Value:
+    from . import friction
+    from .params import FINGERTIP, PEG
+
+    mu = _paper_mu()
+    back = float(friction.limiting_orientation(mu, PEG.handle_width, FINGERTIP.contact_radius))
+    return Value(back, f"mu = {mu:.3f}; eqs 1-2 at that mu give {back:.6f} deg")
+
+
+def _settled_within_bound() -> Value:
+    from . import friction
+    from .params import FINGERTIP, PAPER, PEG
+
+    need = float(
+        friction.friction_for_orientation(
+            PAPER.settled_tilt_deg, PEG.handle_width, FINGERTIP.contact_radius
+        )
+    )
+    return Value(need, f"6.5 deg needs mu ≥ {need:.3f}, below the bound's {_paper_mu():.3f}")
+
+
+def _initial_outside_cone() -> Value:
+    from . import friction
+    from .params import FINGERTIP, PAPER, PEG
+
+    need = float(
+        friction.friction_for_orientation(
+            PAPER.initial_tilt_deg, PEG.handle_width, FINGERTIP.contact_radius
+        )
+    )
+    return Value(need, f"14 deg needs mu ≥ {need:.3f}, above the bound's {_paper_mu():.3f}")
+
+
+# --- Sec. 3 ---------------------------------------------------------------------------------
+
+
+def _E(convention: str) -> np.ndarray:
+    from . import stiffness
+    from .params import STIFFNESS_EXAMPLE as EX
+
+    E = stiffness.stiffness_error(EX.tilt_deg, EX.tip_radius, EX.width, convention=convention)
+    return stiffness.in_length_unit(E, 0.01)  # the paper prints cm
+
+
+def _E_paper() -> Value:
+    from .params import STIFFNESS_EXAMPLE as EX
+
+    E = _E("paper")
+    diff = float(np.abs(E - EX.printed_E).max())
+    same = int((np.round(E, 3) == EX.printed_E).sum())
+    return Value(diff, f"{same}/16 entries equal at 3 dp (max diff {diff:.1e})")
+
+
+def _E_rigid() -> Value:
+    from .params import STIFFNESS_EXAMPLE as EX
+
+    E = _E("rigid")
+    diff = float(np.abs(E - EX.printed_E).max())
+    same = int((np.round(E, 3) == EX.printed_E).sum())
+    return Value(
+        diff,
+        f"{same}/16 entries agree; largest difference {diff:.3f} "
+        f"(E[tau,f_z] = {E[2, 3]:.3f} cm vs printed 0)",
+    )
+
+
+def _E_rigid_closed_form() -> Value:
+    from .params import STIFFNESS_EXAMPLE as EX
+
+    E = _E("rigid")
+    xi, r, d = np.radians(EX.tilt_deg), EX.tip_radius, EX.width
+    closed = (d + 2 * r * np.sin(xi) ** 2) / (d * np.cos(xi))
+    diff = max(abs(E[2, 2] - closed), abs(E[2, 3] - (-2 * r * np.sin(xi) / 0.01)))
+    return Value(float(diff), f"E[tau,theta] = {E[2, 2]:.3f}, E[tau,f_z] = {E[2, 3]:.3f} cm")
+
+
+def _top_rows() -> Value:
+    from . import stiffness
+    from .params import STIFFNESS_EXAMPLE as EX
+
+    Ep = stiffness.stiffness_error(EX.tilt_deg, EX.tip_radius, EX.width, finger="parallel")
+    Es = stiffness.stiffness_error(EX.tilt_deg, EX.tip_radius, EX.width, finger="serial")
+    parallel = float(np.abs(Ep[:2] - np.eye(4)[:2]).max())
+    serial = float(np.abs(Es[:2] - np.eye(4)[:2]).max())
+    ok = parallel < 1e-12 and serial > 1e-3
+    return Value(
+        ok, f"parallel: identity to {parallel:.0e}; serial 2R: E[f_x,f_z] = {Es[0, 3]:.3f}"
+    )
+
+
+# --- Sec. 4.2 -------------------------------------------------------------------------------
+
+
+def _contact_radius() -> Value:
+    from .params import FINGERTIP
+
+    r = FINGERTIP.contact_radius * 1e3
+    return Value(r, f"{r:.1f} mm; the array at R_s = {FINGERTIP.sensor_radius * 1e3:.1f} mm")
+
+
+def _bias(case: str) -> Value:
+    res = _tactile_bias()
+    sel = np.asarray(res.columns()["case"]) == case
+    model = np.asarray(res.columns()["model_bias_um"])[sel]
+    closed = np.asarray(res.columns()["closed_form_um"])[sel]
+    amplitude = float(np.abs(closed).max())
+    rel = float(np.abs(model - closed).max() / amplitude)
+    return Value(rel, f"amplitude {amplitude / 1e3:.4f} mm; model within {100 * rel:.1f} % of it")
+
+
+def _localisation_rms() -> Value:
+    table = _schemes().columns()
+    row = next(
+        i
+        for i, (s, n) in enumerate(zip(table["scheme"], table["noise"], strict=True))
+        if s == "thresholded_centroid" and n
+    )
+    rms = float(table["rms_arc_mm"][row])
+    allow = _chamfer_arc_mm()
+    return Value(
+        rms, f"RMS {rms:.3f} mm arc (the chamfer's {_chamfer_tilt_deg():.2f} deg is {allow:.3f} mm)"
+    )
+
+
+def _touch_tilt() -> Value:
+    t = _touch()
+    return Value(
+        float(t.worst_deg),
+        f"RMS {t.rms_deg:.2f} deg, worst {t.worst_deg:.2f} deg over {t.errors_deg.size} grasps",
+    )
+
+
+# --- Sec. 5.1 -------------------------------------------------------------------------------
+
+
+def _initial_tilt() -> Value:
+    s5 = _paper_runs()[1][0]
+    return Value(s5.initial_tilt_deg, f"{s5.initial_tilt_deg:.2f} deg")
+
+
+def _settled_tilt() -> Value:
+    s5 = _paper_runs()[1][0]
+    return Value(
+        s5.settled_tilt_deg,
+        f"{s5.settled_tilt_deg:.2f} deg on the table, {s5.lifted_tilt_deg:.2f} deg after the lift",
+    )
+
+
+def _persists() -> Value:
+    s5, s5x4, _ = _paper_runs()[1]
+    ok = s5.persistent_error_deg > 2.0 and s5x4.persistent_error_deg > 0.8 * s5.persistent_error_deg
+    return Value(
+        ok,
+        f"mean actual − calculated {s5.persistent_error_deg:.2f} deg in the "
+        f"rotation; {s5x4.persistent_error_deg:.2f} deg at 4x stiffness",
+    )
+
+
+def _tactile_upright() -> Value:
+    s6 = _paper_runs()[1][2]
+    return Value(
+        s6.residual_error_deg,
+        f"{s6.residual_error_deg:+.2f} deg at the end, "
+        f"{s6.tracking_rms_deg:.2f} deg RMS in rotation",
+    )
+
+
+# --- Sec. 5.2 -------------------------------------------------------------------------------
+
+
+def _rate_order(rate: float) -> Value:
+    lim = _stiffness_limits()
+    j = int(np.argmin(np.abs(lim.rates - rate)))
+    ka, kb, kc = lim.k_max[:, j]
+    return Value(bool(ka < kb < kc), f"(a) {ka:.2f}, (b) {kb:.2f}, (c) {kc:.2f} N m/rad")
+
+
+def _filtered_lowest() -> Value:
+    lim = _stiffness_limits()
+    ratio = float((lim.k_max[0] / lim.k_max[2]).max())
+    return Value(
+        ratio, f"(a)/(c) at most {ratio:.2f} over {', '.join(f'{r:g}' for r in lim.rates)} Hz"
+    )
+
+
+def _tip_error() -> Value:
+    from . import insertion
+    from .params import INSERTION, PAPER
+
+    tip = float(insertion.tip_lateral_error(PAPER.insertion_tilt_deg, INSERTION.lever_arm)) * 1e3
+    return Value(tip, f"{tip:.2f} mm with L = {INSERTION.lever_arm * 1e3:.2f} mm")
+
+
+def _chamfer_fails() -> Value:
+    from . import insertion
+    from .params import PAPER
+
+    chk = insertion.check_insertion(PAPER.insertion_tilt_deg)
+    return Value(
+        not chk.crosses_chamfer,
+        f"chamfer fails: allowance {chk.allowance * 1e3:.3f} mm;"
+        f" crossing needs tilt < {_chamfer_tilt_deg():.2f} deg; fits below "
+        f"theta_m = {chk.max_entry_tilt_deg:.2f} deg",
+    )
+
+
+def _no_tactile_fails() -> Value:
+    totals = _budget().totals("worst")
+    cases = {c: r for c, r in totals.items() if c.startswith("no tactile")}
+    ok = all(r["chamfer"] == "fails" for r in cases.values())
+    text = "; ".join(
+        f"{c}: tilt {r['tilt_deg']:.2f} deg, tip {r['tip_error_mm']:.2f} mm"
+        for c, r in cases.items()
+    )
+    return Value(ok, text + " (worst case): chamfer fails")
+
+
+def _tactile_succeeds() -> Value:
+    from . import budget
+    from .params import TACTILE_ARRAY
+
+    rate = float(TACTILE_ARRAY.scan_rate)
+    sr = budget.success_rate(
+        _paper_mu(),
+        tactile=True,
+        scan_rate=rate,
+        trials=100_000,
+        seed=2,
+        touch=_touch(),
+        tracking_error_deg=_hold()[rate],
+    )
+    rss = _budget().totals("rss")["tactile 25 Hz"]
+    return Value(
+        float(sr.low),
+        f"P(success) = {float(sr.probability):.4f} [{float(sr.low):.4f}, {float(sr.high):.4f}];"
+        f" RSS tip {rss['tip_error_mm']:.2f} mm",
+    )
+
+
+def _no_tactile_rate() -> Value:
+    from . import budget
+
+    setup = budget.without_positioning_error()
+    mu = _paper_mu()
+    sr = budget.success_rate(mu, trials=100_000, seed=1, setup=setup)
+    exact = float(budget.no_tactile_success_exact(mu, setup=setup))
+    inside = bool(float(sr.low) <= exact <= float(sr.high))
+    return Value(
+        inside,
+        f"Monte Carlo {float(sr.probability):.4f} [{float(sr.low):.4f}, "
+        f"{float(sr.high):.4f}], closed form {exact:.4f}",
+    )
+
+
+CLAIMS: tuple[Claim, ...] = (
+    Claim(
+        "sec2-point-contact",
+        "2",
+        "limiting tilt, point contact (r_f << d)",
+        "atan(mu)",
+        below(1e-9, "deg", "largest |xi_max − atan(mu)|"),
+        _point_contact,
+        "`friction.limiting_orientation(mu, inf, r_f)`",
+    ),
+    Claim(
+        "sec2-flat-jaws",
+        "2",
+        "limiting tilt, flat jaws (r_f >> d)",
+        "0",
+        below(0.01, "deg"),
+        _flat_jaws,
+        "closed-form limit of eqs 1-2",
+    ),
+    Claim(
+        "sec2-typical-tilt",
+        "2",
+        "limiting tilt, r_f = d, mu = 1",
+        "15–20 deg",
+        between(15.0, 20.0, "deg"),
+        _typical,
+        "`atan(mu d / (d + 2 r_f))`",
+    ),
+    Claim(
+        "sec5.1-friction-for-bound",
+        "5.1",
+        "friction giving Figure 2's 10 deg bound (20 mm handle, 15.7 mm tips)",
+        "10 deg (mu not stated)",
+        within(10.0, 1e-9, "deg"),
+        _mu_for_bound,
+        "`friction.friction_for_orientation(10, 20, 15.7)`",
+    ),
+    Claim(
+        "sec5.1-settled-within-bound",
+        "5.1",
+        "observed 6.5 deg lies inside the 10 deg bound",
+        "6.5 deg < 10 deg",
+        below(_paper_mu, "", "mu needed", "the bound's mu"),
+        _settled_within_bound,
+        "`friction.friction_for_orientation(6.5, 20, 15.7)`",
+    ),
+    Claim(
+        "sec5.1-initial-outside-cone",
+        "5.1",
+        "the 14 deg first-touch tilt lies outside the cone, so it slides back",
+        "14 deg, slides back",
+        above(_paper_mu, "", "mu needed", "the bound's mu"),
+        _initial_outside_cone,
+        "`friction.friction_for_orientation(14, 20, 15.7)`",
+    ),
+    Claim(
+        "sec3.2-E-paper-convention",
+        "3.2",
+        "E for r_f = 1.5 cm, d = 2 cm, tilt 5 deg, the paper's convention",
+        "printed 4x4 (cm, 3 dp)",
+        below(5e-4, "cm", "max |E − printed|"),
+        _E_paper,
+        "`stiffness.stiffness_error(5, 0.015, 0.02, convention='paper')`",
+    ),
+    Claim(
+        "sec3.2-E-rigid",
+        "3.2",
+        "same E, rigid-object geometry",
+        "printed 4x4 (cm, 3 dp)",
+        below(5e-4, "cm", "max |E − printed|"),
+        _E_rigid,
+        "`stiffness.stiffness_error(5, 0.015, 0.02)`",
+        departure="the printed matrix drops the rigid-geometry couplings E[tau,x], E[tau,f_z] "
+        "= -2 r_f sin xi and rounds E[tau,theta] to 1 (notebook 02, entry by "
+        "entry)",
+    ),
+    Claim(
+        "sec3.2-E-rigid-closed-form",
+        "3.2",
+        "rigid E[tau,theta], E[tau,f_z] against their closed forms",
+        "not printed",
+        below(1e-9, "", "largest difference"),
+        _E_rigid_closed_form,
+        "(d + 2 r_f sin² xi)/(d cos xi), −2 r_f sin xi",
+    ),
+    Claim(
+        "sec3.2-top-rows",
+        "3.2",
+        "top rows of E, parallel vs rotating-tip finger",
+        "identity; non-zero if the tips rotate",
+        holds("parallel exactly identity, serial not"),
+        _top_rows,
+        "`stiffness_error(..., finger='serial')` (assumed 70 + 70 mm links)",
+    ),
+    Claim(
+        "sec4.2-contact-radius",
+        "4.2",
+        "fingertip contact radius 12.7 + 0.6 + 2.4 mm",
+        "15.7 mm (1.5 cm in Sec. 3.2)",
+        within(15.7, 1e-9, "mm"),
+        _contact_radius,
+        "`params.FINGERTIP`",
+    ),
+    Claim(
+        "sec4.2-centroid-bias-point",
+        "4.2",
+        "plain-centroid periodic bias, point sampling of a line load (z = 2.4, p = 2 mm)",
+        "-(4π z²/p) e^(-2π z/p) sin(2π x0/p)",
+        below(0.02, "", "max |model − closed form| / amplitude"),
+        lambda: _bias("point sampling, line load"),
+        "`tactile.centroid_bias_closed_form(x0, 0, point_sampling=True)`, 201-row array",
+    ),
+    Claim(
+        "sec4.2-centroid-bias-elements",
+        "4.2",
+        "same bias with 2 mm elements integrating over the pitch",
+        "not stated",
+        below(0.05, "", "max |model − closed form| / amplitude"),
+        lambda: _bias("2 mm elements, line load"),
+        "`tactile.centroid_bias_closed_form(x0, 0)`",
+    ),
+    Claim(
+        "sec4.2-localisation",
+        "4.2",
+        "contact localisation, thresholded centroid, 2 N, with read-out noise",
+        "not stated",
+        below(_chamfer_arc_mm, "mm", "RMS arc error", "the chamfer's tilt as arc"),
+        _localisation_rms,
+        "`studies.tactile.tactile_schemes()` (assumed noise)",
+    ),
+    Claim(
+        "sec3.3-tilt-from-touch",
+        "3.3, 4.2",
+        "tilt error from touch, both fingers, |xi| ≤ 10 deg",
+        "'can effectively determine the initial orientation'",
+        below(_chamfer_tilt_deg, "deg", "worst tilt error", "the chamfer's tilt allowance"),
+        _touch_tilt,
+        "`tactile.orientation_error_from_touch()`, `python -m tactstiff touch-error`",
+    ),
+    Claim(
+        "sec5.1-initial-tilt",
+        "5.1",
+        "tilt when the grasp closes, simulated",
+        "14 deg",
+        within(14.0, 1.0, "deg"),
+        _initial_tilt,
+        "`simulation.paper_runs()` (base offset set from the rigid tipping geometry)",
+    ),
+    Claim(
+        "sec5.1-settled-tilt",
+        "5.1",
+        "settled tilt after the squeeze, simulated",
+        "about 6.5 deg",
+        within(6.5, 1.0, "deg"),
+        _settled_tilt,
+        "`simulation.summarize`",
+        departure="the assumed 0.3 s grasp-force ramp lets the peg creep quasi-statically to "
+        "the cone edge on the table; the result then depends on the assumed hand "
+        "stiffness and table friction",
+    ),
+    Claim(
+        "sec5.1-fig5-error-persists",
+        "5.1, Fig. 5",
+        "no touch: the error persists, more gain does not remove it",
+        "persists",
+        holds("mean > 2 deg, 4x gain keeps > 80 %"),
+        _persists,
+        "`studies.simulation.grasp_no_tactile()`",
+    ),
+    Claim(
+        "sec5.1-fig6-upright",
+        "5.1, Fig. 6",
+        "touch: the controller rolls the peg upright",
+        "near desired",
+        within(0.0, 0.5, "deg"),
+        _tactile_upright,
+        "`studies.simulation.grasp_tactile()` (filtered 25 Hz centroid)",
+    ),
+    Claim(
+        "sec5.2-rate-order-25hz",
+        "5.2",
+        "stiffness limit at 25 Hz: (a) filtered < (b) interpolated < (c) model",
+        "(a) < (b) < (c)",
+        holds("(a) < (b) < (c)"),
+        lambda: _rate_order(25.0),
+        "`simulation.stability.paper_stiffness_limits()`",
+        departure="scheme (b) interpolates with the same rolling model as (c), so at 25 Hz "
+        "its limit is (c)'s within the bisection's resolution",
+    ),
+    Claim(
+        "sec5.2-rate-order-100hz",
+        "5.2",
+        "same at 100 Hz",
+        "(a) < (b) < (c)",
+        holds("(a) < (b) < (c)"),
+        lambda: _rate_order(100.0),
+        "`simulation.stability.paper_stiffness_limits()`",
+    ),
+    Claim(
+        "sec5.2-filtered-lowest",
+        "5.2",
+        "the filtered centroid limits the stiffness most",
+        "could not be increased to the level possible without tactile feedback",
+        below(0.25, "", "largest (a)/(c) over the rates"),
+        _filtered_lowest,
+        "`simulation.stability.paper_stiffness_limits()`",
+    ),
+    Claim(
+        "sec5.2-tip-error",
+        "5.2",
+        "tip error at 6 deg tilt",
+        "4.7 mm",
+        within(4.7, 0.05, "mm"),
+        _tip_error,
+        "`insertion.tip_lateral_error(6, L)`; L inferred from this statement",
+    ),
+    Claim(
+        "sec5.2-chamfer-exceeded",
+        "5.2",
+        "4.7 mm vs the 0.5 mm chamfer",
+        "'far exceeds'",
+        holds("the 6 deg tip error does not cross the chamfer"),
+        _chamfer_fails,
+        "`insertion.check_insertion(6)`",
+    ),
+    Claim(
+        "sec5.2-no-tactile-fails",
+        "5.1-5.2",
+        "no tactile: friction-limited and simulated settled tilt",
+        "insertion needs compensation",
+        holds("both fail the chamfer"),
+        _no_tactile_fails,
+        "`studies.insertion.insertion_budget()`",
+    ),
+    Claim(
+        "sec5.2-tactile-succeeds",
+        "5.2, Fig. 7",
+        "tactile at 25 Hz brings the peg in",
+        "succeeded",
+        above(0.99, "", "lower 95 % bound of P(success)"),
+        _tactile_succeeds,
+        "`budget.success_rate(mu, tactile=True)`, 10^5 grasps",
+    ),
+    Claim(
+        "sec5.2-no-tactile-rate",
+        "5.2",
+        "no-tactile success rate at the bound's mu (beyond the paper)",
+        "not stated",
+        holds("closed form inside the 95 % band"),
+        _no_tactile_rate,
+        "`budget.success_rate`, `budget.no_tactile_success_exact`",
+    ),
+)
+"""Every claim, in paper order."""
+
+
+def claim(claim_id: str) -> Claim:
+    """The claim with identifier ``claim_id``."""
+    for c in CLAIMS:
+        if c.id == claim_id:
+            return c
+    raise ValueError(f"unknown claim {claim_id!r}; choose from {', '.join(c.id for c in CLAIMS)}")
+
+
+def evaluate(claims: Iterable[Claim] = CLAIMS) -> list[Evaluation]:
+    """Compute every claim; return the evaluations in order."""
+    out = []
+    for c in claims:
+        result = c.compute()
+        out.append(Evaluation(c, result.value, result.text, c.criterion.test(result.value)))
+    return out
+
+
+def _cell(text: str) -> str:
+    return str(text).replace("|", "\\|").replace("\n", " ")
+
+
+def markdown(evaluations: Iterable[Evaluation] | None = None) -> str:
+    """The claims table in Markdown, as the README, the overview and the report show it."""
+    evaluations = evaluate() if evaluations is None else evaluations
+    lines = [
+        "| Sec. | quantity | paper | tactstiff | criterion | verdict | how |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for e in evaluations:
+        c = e.claim
+        verdict = e.verdict if not c.departure else f"{e.verdict}: {c.departure}"
+        cells = (c.section, c.quantity, c.paper, e.text, c.criterion.text, verdict, c.how)
+        lines.append("| " + " | ".join(_cell(x) for x in cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def text_table(evaluations: Iterable[Evaluation] | None = None) -> str:
+    """The claims as plain text, one claim per line (``python -m tactstiff claims``)."""
+    evaluations = evaluate() if evaluations is None else evaluations
+    lines = []
+    for e in evaluations:
+        c = e.claim
+        lines.append(
+            f"[{e.verdict}] Sec. {c.section}: {c.quantity}. paper: {c.paper}; "
+            f"tactstiff: {e.text}; criterion: {c.criterion.text}"
+        )
+    return "\n".join(lines)

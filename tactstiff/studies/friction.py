@@ -1,0 +1,112 @@
+"""Sec. 2 studies: the orientation uncertainty friction leaves in a two-finger grasp (Fig. 2)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, ClassVar
+
+import numpy as np
+
+from .. import friction
+from ..params import PAPER
+
+if TYPE_CHECKING:
+    from ..plots.style import Figure
+
+FIG2_RATIOS = (np.inf, 10.0, 5.0, 2.0, 1.0, 0.5, 0.2, 0.0)
+"""Object-width to tip-radius ratios d/r_f drawn in Figure 2 (inf: point contact, 0: flat jaw)."""
+
+FLAT_JAW_RATIO = 1e-12
+"""``d / r_f`` evaluated for the flat-jaw limit ``d / r_f -> 0`` (``r_f >> d``)."""
+
+
+@dataclass(frozen=True)
+class OrientationUncertainty:
+    """Figure 2: limiting object orientation vs friction coefficient, per ``d / r_f`` (eqs 1-2).
+
+    Attributes
+    ----------
+    mu : numpy.ndarray, shape (n_mu,)
+        Friction coefficients, 0 to ``mu_max``.
+    ratios : tuple of float
+        Object-width to fingertip-radius ratios ``d / r_f``, one curve each; ``inf`` is the
+        point-contact limit ``atan(mu)``, ``0`` the flat parallel-jaw limit (evaluated at
+        ``d / r_f`` = :data:`FLAT_JAW_RATIO`).
+    limiting_orientation_deg : numpy.ndarray, shape (n_ratios, n_mu)
+        ``xi_max(mu)`` for each ratio, degrees.
+    typical_mu : float
+        The paper's typical friction coefficient (Sec. 2: ``mu ~ 1``).
+    typical_deg : float
+        ``xi_max`` at ``r_f = d`` and ``typical_mu``, degrees (18.4 deg).
+    paper_band_deg : tuple of float
+        The range the paper states for that hand, ``(low, high)`` degrees (15-20 deg).
+    mu_max : float
+        Upper end of the friction-coefficient axis.
+    parameters : dict
+        The inputs, as written to the JSON sidecar.
+    """
+
+    stem: ClassVar[str] = "fig2_orientation_uncertainty"
+    mu: np.ndarray
+    ratios: tuple[float, ...]
+    limiting_orientation_deg: np.ndarray
+    typical_mu: float
+    typical_deg: float
+    paper_band_deg: tuple[float, float]
+    mu_max: float
+    parameters: dict
+
+    def columns(self) -> dict[str, Sequence]:
+        """CSV table: one row per (ratio, mu), ratio-major."""
+        n = self.mu.size
+        return {
+            "d_over_rf": [r for r in self.ratios for _ in range(n)],
+            "mu": np.tile(self.mu, len(self.ratios)),
+            "limiting_orientation_deg": self.limiting_orientation_deg.ravel(),
+        }
+
+    def plot(self, ax=None) -> Figure:
+        """Draw Figure 2 (:func:`tactstiff.plots.friction.plot_orientation_uncertainty`)."""
+        from ..plots.friction import plot_orientation_uncertainty
+
+        return plot_orientation_uncertainty(self, ax)
+
+
+def orientation_uncertainty(
+    mu_max: float = 2.0, ratios: Sequence[float] = FIG2_RATIOS
+) -> OrientationUncertainty:
+    """Figure 2: limiting object orientation vs friction coefficient, per d/r_f (eqs 1-2).
+
+    Parameters
+    ----------
+    mu_max : float
+        Upper end of the friction-coefficient axis (201 points from 0).
+    ratios : sequence of float
+        Object-width to fingertip-radius ratios ``d / r_f``; ``inf`` is the point-contact
+        limit ``atan(mu)``, ``0`` the flat parallel-jaw limit (zero).
+
+    Returns
+    -------
+    OrientationUncertainty
+    """
+    ratios = tuple(ratios)
+    mu = np.linspace(0.0, mu_max, 201)
+    curves = []
+    for ratio in ratios:
+        # d / r_f with r_f = 1: inf is the point contact, 0 the flat jaws (r_f >> d)
+        width = FLAT_JAW_RATIO if ratio == 0 else ratio
+        curves.append(friction.limiting_orientation(mu, width, 1.0))
+    lo, hi = PAPER.typical_band_deg
+    typical = friction.limiting_orientation(PAPER.typical_mu, 1.0, 1.0)
+    parameters = {"mu_max": mu_max, "ratios": [str(r) for r in ratios], "equation": "eqs 1-2"}
+    return OrientationUncertainty(
+        mu=mu,
+        ratios=ratios,
+        limiting_orientation_deg=np.array(curves).reshape(len(ratios), mu.size),
+        typical_mu=PAPER.typical_mu,
+        typical_deg=typical,
+        paper_band_deg=(lo, hi),
+        mu_max=mu_max,
+        parameters=parameters,
+    )

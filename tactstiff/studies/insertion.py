@@ -1,0 +1,408 @@
+"""Sec. 5.2 studies: the insertion tolerance budget, tip error vs tilt, and the success rate.
+
+The measured inputs flow in memory from the other studies (the pipeline passes them):
+
+* ``no_tactile``: the Figure 5 result (:func:`tactstiff.studies.simulation.grasp_no_tactile`)
+  or the :class:`tactstiff.simulation.Run` it came from, for the settled no-tactile tilt;
+* ``touch``: the measured tilt error from touch,
+  :func:`tactstiff.tactile.orientation_error_from_touch`;
+* ``hold``: scan rate (Hz) -> the simulated hold error (deg),
+  :func:`tactstiff.simulation.tracking_error_deg`.
+
+Each is computed here through the same domain function when it is not given.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import asdict, dataclass
+from typing import TYPE_CHECKING, ClassVar
+
+import numpy as np
+
+from .. import budget as bud
+from .. import insertion
+from .. import validation as v
+from ..params import FINGERTIP, INSERTION, PAPER, PEG, TACTILE_ARRAY
+from .simulation import GraspNoTactile
+
+if TYPE_CHECKING:
+    from ..plots.style import Figure
+    from ..simulation import Run
+    from ..tactile import OrientationError
+
+BUDGET_RATES_HZ = (TACTILE_ARRAY.scan_rate, TACTILE_ARRAY.improved_scan_rate)
+"""Tactile scan rates of the budget's and the success rate's tactile cases (25, 200 Hz)."""
+
+
+def _settled(no_tactile: GraspNoTactile | Run | None) -> bud.Sourced:
+    """The settled no-tactile tilt from the Figure 5 result, its run, or the paper's run."""
+    if no_tactile is None:
+        return bud.settled_tilt()
+    if isinstance(no_tactile, GraspNoTactile):
+        cols = no_tactile.columns()
+        return bud.settled_tilt(
+            actual_deg=cols["actual_deg"], calculated_deg=cols["calculated_deg"]
+        )
+    return bud.settled_tilt(no_tactile)
+
+
+def _hold(hold: Mapping[float, float] | None) -> dict[float, float]:
+    """Hold error (deg) per budget rate: the given ones, the missing ones simulated."""
+    hold = {} if hold is None else {float(r): float(e) for r, e in hold.items()}
+    return {r: bud.tracking_tilt_error(r, hold.get(r)).value for r in BUDGET_RATES_HZ}
+
+
+# --- the tolerance budget ---
+
+
+@dataclass(frozen=True)
+class InsertionBudget:
+    """Sec. 5.2: the peg-insertion tolerance budget (a table, no figure).
+
+    The pipeline writes ``data/insertion_budget.csv`` (:meth:`columns`), its JSON sidecar
+    (:attr:`parameters`) and ``data/insertion_budget.md`` (:meth:`markdown`).
+
+    Attributes
+    ----------
+    rows : tuple of dict
+        The rows of :func:`tactstiff.budget.insertion_budget` (keys
+        :data:`tactstiff.budget.BUDGET_COLUMNS`; lengths in mm, tilts in degrees).
+    cases : mapping of str to tactstiff.budget.ErrorContributions
+        The error sources of each case (:func:`tactstiff.budget.default_cases`).
+    settled : tactstiff.budget.Sourced
+        The settled no-tactile tilt, deg (:func:`tactstiff.budget.settled_tilt`).
+    touch : tactstiff.budget.TouchError
+        The tilt error from touch, deg.
+    hold : dict of float to float
+        Scan rate (Hz) -> hold error of the tactile controller, deg.
+    parameters : dict
+        Peg and setup parameters (the JSON sidecar).
+    """
+
+    stem: ClassVar[str] = "insertion_budget"
+
+    rows: tuple[dict, ...]
+    cases: Mapping[str, bud.ErrorContributions]
+    settled: bud.Sourced
+    touch: bud.TouchError
+    hold: dict[float, float]
+    parameters: dict
+
+    def columns(self) -> dict[str, Sequence]:
+        """The budget table, :data:`tactstiff.budget.BUDGET_COLUMNS`."""
+        return {k: [r[k] for r in self.rows] for k in bud.BUDGET_COLUMNS}
+
+    def markdown(self) -> str:
+        """The budget as a Markdown table (:func:`tactstiff.budget.budget_markdown`)."""
+        return bud.budget_markdown(self.rows)
+
+    def totals(self, mode: str = "worst") -> dict[str, Mapping]:
+        """The ``total (mode)`` row of each case, by case; ``mode`` "worst" or "rss"."""
+        return bud.budget_totals(self.rows, v.one_of("mode", mode, ("worst", "rss")))
+
+
+def insertion_budget(
+    no_tactile: GraspNoTactile | Run | None = None,
+    touch: OrientationError | None = None,
+    hold: Mapping[float, float] | None = None,
+) -> InsertionBudget:
+    """Sec. 5.2: tolerance budget of the insertion for the paper's cases.
+
+    No tactile sensing (the friction-cone limit of Sec. 2, and the settled tilt of the
+    Figure 5 run), tactile sensing at 25 and 200 Hz (the touch error and the hold error);
+    worst-case and root-sum-square totals, checked against the chamfer, the entry limit
+    ``theta_m`` and Whitney's wedging tilt (:func:`tactstiff.budget.insertion_budget`).
+
+    Parameters
+    ----------
+    no_tactile : GraspNoTactile or tactstiff.simulation.Run, optional
+        The Figure 5 result or its run (default :func:`tactstiff.simulation.paper_runs`).
+    touch : tactstiff.tactile.OrientationError, optional
+        Measured tilt error from touch (default
+        :func:`tactstiff.tactile.orientation_error_from_touch`).
+    hold : mapping of float to float, optional
+        Scan rate (25.0, 200.0 Hz) -> hold error (deg); missing rates are simulated with
+        :func:`tactstiff.simulation.tracking_error_deg`.
+
+    Returns
+    -------
+    InsertionBudget
+    """
+    settled = _settled(no_tactile)
+    touch_error = bud.touch_tilt_error(measured=touch)
+    hold = _hold(hold)
+    cases = bud.default_cases(touch=touch_error, hold=hold, settled=settled)
+    parameters = {
+        "peg": asdict(PEG),
+        "setup": asdict(INSERTION),
+        "units": "mm, deg",
+        "conditions": "Sec. 5.2; Whitney (1982)",
+    }
+    return InsertionBudget(
+        rows=tuple(bud.insertion_budget(cases)),
+        cases=cases,
+        settled=settled,
+        touch=touch_error,
+        hold=hold,
+        parameters=parameters,
+    )
+
+
+# --- tip error vs tilt ---
+
+
+@dataclass(frozen=True)
+class TipError:
+    """Sec. 5.2: tip lateral error vs orientation error, the chamfer band and the budgets.
+
+    Attributes
+    ----------
+    tilt_deg : numpy.ndarray
+        ``(400,)``: orientation error, deg (geometric, 0.02 to 30).
+    tip_error_m : numpy.ndarray
+        ``(400,)``: ``L sin(theta)`` (Sec. 5.2), m.
+    lever_arm_m, positioning_error_m : float
+        ``L`` (inferred from the paper's 6 deg -> 4.7 mm) and the assumed finger positioning
+        error, m.
+    allowance_m : float
+        Chamfer allowance ``w + (D - d)/2``, m.
+    theta_m_deg, wedging_tilt_deg : float
+        Entry limit ``acos(d/D)`` and Whitney's wedging tilt ``c / mu``, deg.
+    slot_friction : float
+        Peg-slot friction of the wedging tilt.
+    paper_tilt_deg, paper_tip_error_m : float
+        The paper's point, 6 deg -> 4.7 mm.
+    totals : mapping of str to mapping
+        Worst-case total row of each budget case (:meth:`InsertionBudget.totals`).
+    parameters : dict
+        The JSON sidecar.
+    """
+
+    stem: ClassVar[str] = "sec52_tip_error"
+
+    tilt_deg: np.ndarray
+    tip_error_m: np.ndarray
+    lever_arm_m: float
+    positioning_error_m: float
+    allowance_m: float
+    theta_m_deg: float
+    wedging_tilt_deg: float
+    slot_friction: float
+    paper_tilt_deg: float
+    paper_tip_error_m: float
+    totals: Mapping[str, Mapping]
+    parameters: dict
+
+    def columns(self) -> dict[str, Sequence]:
+        """The curve ``L sin(theta)``: tilt (deg) and tip error (mm)."""
+        return {"tilt_deg": self.tilt_deg, "tip_error_mm": self.tip_error_m * 1e3}
+
+    def plot(self, ax=None) -> Figure:
+        """Draw the figure (:func:`tactstiff.plots.insertion.plot_tip_error`)."""
+        from ..plots.insertion import plot_tip_error
+
+        return plot_tip_error(self, ax)
+
+
+def tip_error(budget: InsertionBudget | None = None) -> TipError:
+    """Sec. 5.2: tip lateral error ``L sin(theta)`` against the orientation error.
+
+    With the chamfer allowance ``w + (D - d)/2``, the paper's 6 deg / 4.7 mm point, the entry
+    limit ``theta_m`` and Whitney's wedging tilt, and the worst-case total of each case of the
+    budget.
+
+    Parameters
+    ----------
+    budget : InsertionBudget, optional
+        The budget whose totals are marked (default :func:`insertion_budget`).
+
+    Returns
+    -------
+    TipError
+    """
+    budget = insertion_budget() if budget is None else budget
+    tilt = np.geomspace(0.02, 30.0, 400)
+    tip = insertion.tip_lateral_error(tilt, INSERTION.lever_arm)
+    allowance = insertion.chamfer_allowance(PEG.chamfer, PEG.diameter, PEG.clearance)
+    theta_m = insertion.max_entry_tilt(PEG.diameter, PEG.clearance)
+    theta_w = insertion.wedging_tilt(PEG.diameter, PEG.clearance, INSERTION.slot_friction)
+    parameters = {
+        "lever_arm_m": INSERTION.lever_arm,
+        "allowance_m": allowance,
+        "theta_m_deg": theta_m,
+        "wedging_tilt_deg": theta_w,
+        "equation": "Sec. 5.2",
+    }
+    return TipError(
+        tilt_deg=tilt,
+        tip_error_m=tip,
+        lever_arm_m=INSERTION.lever_arm,
+        positioning_error_m=INSERTION.positioning_error,
+        allowance_m=allowance,
+        theta_m_deg=theta_m,
+        wedging_tilt_deg=theta_w,
+        slot_friction=INSERTION.slot_friction,
+        paper_tilt_deg=PAPER.insertion_tilt_deg,
+        paper_tip_error_m=PAPER.insertion_tip_error,
+        totals=budget.totals("worst"),
+        parameters=parameters,
+    )
+
+
+# --- Monte Carlo success rate ---
+
+SUCCESS_CASES = ("no tactile", *(f"tactile {r:g} Hz" for r in BUDGET_RATES_HZ))
+"""Cases of :func:`insertion_success`: no tactile sensing, tactile at :data:`BUDGET_RATES_HZ`."""
+
+
+@dataclass(frozen=True)
+class InsertionSuccess:
+    """Sec. 5.2: Monte Carlo probability of a successful insertion, with 95 % Wilson bands.
+
+    Two sweeps: the finger friction ``mu`` at the paper's ``d/r_f``, and ``d/r_f`` at the
+    friction that gives the paper's 10 deg bound; three cases each (:data:`SUCCESS_CASES`).
+
+    Attributes
+    ----------
+    trials : int
+        Sampled grasps per point.
+    seeds : tuple of int
+        Seed of each case (the same in both sweeps).
+    cases : tuple of str
+        Case labels.
+    mu : numpy.ndarray
+        ``(34,)``: friction coefficients of the first sweep.
+    d_over_rf : numpy.ndarray
+        ``(30,)``: handle width over tip radius of the second sweep.
+    mu_paper : float
+        Friction of the paper's 10 deg bound (:func:`tactstiff.budget.paper_finger_friction`).
+    d_over_rf_paper : float
+        The paper's 20 mm / 15.7 mm.
+    by_mu, by_d_over_rf : tuple of tactstiff.budget.SuccessRate
+        Monte Carlo result of each case along each sweep.
+    exact_by_mu, exact_by_d_over_rf : numpy.ndarray
+        Closed-form no-tactile success without positioning error along each sweep
+        (:func:`tactstiff.budget.no_tactile_success_exact`).
+    floor : float
+        Failure probability drawn for zero failures: half a count, ``0.5 / trials``.
+    parameters : dict
+        The JSON sidecar.
+    """
+
+    stem: ClassVar[str] = "sec52_insertion_success"
+
+    trials: int
+    seeds: tuple[int, ...]
+    cases: tuple[str, ...]
+    mu: np.ndarray
+    d_over_rf: np.ndarray
+    mu_paper: float
+    d_over_rf_paper: float
+    by_mu: tuple[bud.SuccessRate, ...]
+    by_d_over_rf: tuple[bud.SuccessRate, ...]
+    exact_by_mu: np.ndarray
+    exact_by_d_over_rf: np.ndarray
+    floor: float
+    parameters: dict
+
+    def columns(self) -> dict[str, Sequence]:
+        """One row per (sweep, case, point): probability and its Wilson band."""
+        columns = {"sweep": [], "x": [], "case": [], "probability": [], "low": [], "high": []}
+        for sweep, x, rates in (
+            ("mu", self.mu, self.by_mu),
+            ("d_over_rf", self.d_over_rf, self.by_d_over_rf),
+        ):
+            for label, r in zip(self.cases, rates, strict=True):
+                for key, val in (
+                    ("x", x),
+                    ("probability", r.probability),
+                    ("low", r.low),
+                    ("high", r.high),
+                ):
+                    columns[key] += list(val)
+                columns["sweep"] += [sweep] * x.size
+                columns["case"] += [label] * x.size
+        return columns
+
+    def plot(self, ax=None) -> Figure:
+        """Draw the figure (:func:`tactstiff.plots.insertion.plot_insertion_success`)."""
+        from ..plots.insertion import plot_insertion_success
+
+        return plot_insertion_success(self, ax)
+
+
+def peg_ratio() -> float:
+    """The paper's handle width over tip radius, d/r_f (2 cm / 15.7 mm, Sec. 4.1-4.2)."""
+    return PEG.handle_width / FINGERTIP.contact_radius
+
+
+def insertion_success(
+    trials: int = 100_000,
+    touch: OrientationError | None = None,
+    hold: Mapping[float, float] | None = None,
+) -> InsertionSuccess:
+    """Sec. 5.2: Monte Carlo probability of a successful insertion (the analytic chain).
+
+    Against the finger friction coefficient at the paper's ``d/r_f`` = 20/15.7, and against
+    ``d/r_f`` at the friction that gives the paper's 10 deg bound; without tactile sensing
+    (with the closed form) and with it at 25 and 200 Hz (:func:`tactstiff.budget.success_rate`,
+    seed = the case's index).
+
+    Parameters
+    ----------
+    trials : int
+        Sampled grasps per point (10^5).
+    touch : tactstiff.tactile.OrientationError, optional
+        Measured tilt error from touch, resampled by the tactile cases (default
+        :func:`tactstiff.tactile.orientation_error_from_touch`).
+    hold : mapping of float to float, optional
+        Scan rate (25.0, 200.0 Hz) -> hold error (deg); missing rates are simulated with
+        :func:`tactstiff.simulation.tracking_error_deg`.
+
+    Returns
+    -------
+    InsertionSuccess
+    """
+    trials = int(v.positive("trials", trials))
+    mu = np.linspace(0.01, 2.0, 34)
+    ratio = np.geomspace(0.2, 10.0, 30)
+    mu_paper = bud.paper_finger_friction()
+    touch_error = bud.touch_tilt_error(measured=touch)
+    hold = _hold(hold)
+    kinds = [{"tactile": False}] + [
+        {"tactile": True, "scan_rate": r, "touch": touch_error, "tracking_error_deg": hold[r]}
+        for r in BUDGET_RATES_HZ
+    ]
+    seeds = tuple(range(len(kinds)))
+    sweeps = {}
+    for sweep, x in (("mu", mu), ("d_over_rf", ratio)):
+        args = {"mu": x} if sweep == "mu" else {"mu": mu_paper, "d_over_rf": x}
+        sweeps[sweep] = (
+            tuple(
+                bud.success_rate(**args, **kw, trials=trials, seed=k)
+                for k, kw in zip(seeds, kinds, strict=True)
+            ),
+            bud.no_tactile_success_exact(**args, setup=bud.without_positioning_error()),
+        )
+    parameters = {
+        "trials": trials,
+        "seeds": list(seeds),
+        "mu_paper": mu_paper,
+        "model": "analytic chain, tactstiff.budget.success_rate",
+    }
+    return InsertionSuccess(
+        trials=trials,
+        seeds=seeds,
+        cases=SUCCESS_CASES,
+        mu=mu,
+        d_over_rf=ratio,
+        mu_paper=mu_paper,
+        d_over_rf_paper=peg_ratio(),
+        by_mu=sweeps["mu"][0],
+        by_d_over_rf=sweeps["d_over_rf"][0],
+        exact_by_mu=sweeps["mu"][1],
+        exact_by_d_over_rf=sweeps["d_over_rf"][1],
+        floor=0.5 / trials,
+        parameters=parameters,
+    )

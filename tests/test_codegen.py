@@ -1,0 +1,47 @@
+"""The code-generation layer: named numeric functions from sympy expressions."""
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from tactstiff.codegen import lambdify_named, lambdify_one
+
+
+@pytest.fixture
+def funcs():
+    x, y = sp.symbols("x y", real=True)
+    return lambdify_named(
+        {"f": sp.sin(x) * y + sp.sin(x) ** 2, "m": sp.Matrix([[x, y], [x * y, 1]])},
+        {"x": x, "y": y},
+        docs={"f": "eq 1 of nothing"},
+    )
+
+
+def test_keyword_and_positional_calls_agree(funcs):
+    assert funcs.f(0.3, 2.0) == funcs.f(x=0.3, y=2.0) == funcs["f"](0.3, y=2.0)
+    assert funcs.f(0.3, 2.0) == pytest.approx(np.sin(0.3) * 2 + np.sin(0.3) ** 2, rel=1e-15)
+
+
+def test_matrix_broadcasts_to_rows_cols(funcs):
+    out = funcs.m(np.array([1.0, 2.0, 3.0]), 4.0)
+    assert out.shape == (3, 2, 2)
+    np.testing.assert_array_equal(out[:, 1, 1], 1.0)  # constant entries broadcast too
+    np.testing.assert_array_equal(out[:, 1, 0], [4.0, 8.0, 12.0])
+
+
+def test_names_docs_and_errors(funcs):
+    assert sorted(funcs) == ["f", "m"] and len(funcs) == 2
+    assert funcs.f.__name__ == "f" and "eq 1 of nothing" in funcs.f.__doc__
+    assert funcs.f.arg_names == ("x", "y")
+    with pytest.raises(TypeError, match="unexpected argument 'z'"):
+        funcs.f(x=1.0, y=1.0, z=2.0)
+    with pytest.raises(TypeError, match="missing y"):
+        funcs.f(1.0)
+    with pytest.raises(AttributeError):
+        _ = funcs.nope
+
+
+def test_lambdify_one():
+    t = sp.Symbol("t")
+    g = lambdify_one("g", sp.cos(t), {"t": t}, "cosine")
+    assert g(t=0.0) == 1.0 and g.__name__ == "g"

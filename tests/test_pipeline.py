@@ -1,0 +1,114 @@
+"""The pipeline: the registry of outputs, in-memory inputs, byte-identical files, atomic writes."""
+
+import json
+
+import numpy as np
+import pytest
+
+from tactstiff import friction, io, pipeline
+from tactstiff.__main__ import main
+
+FIG2 = "fig2_orientation_uncertainty"
+
+
+def test_registry_names_every_committed_output():
+    committed = {p.stem for p in io.FIGURES_DIR.glob("*.png")}
+    figures = {n for n, o in pipeline.OUTPUTS.items() if o.files == "figure"}
+    assert figures == committed
+    tables = {n for n, o in pipeline.OUTPUTS.items() if o.files == "table"}
+    assert tables == {p.stem for p in io.DATA_DIR.glob("*.md")}
+
+
+def test_every_dependency_is_a_node_and_the_graph_has_no_cycle():
+    seen: set[str] = set()
+
+    def visit(name, path=()):
+        assert name not in path, f"cycle {(*path, name)}"
+        for dep in pipeline.NODES[name].needs.values():
+            assert dep in pipeline.NODES
+            visit(dep, (*path, name))
+        seen.add(name)
+
+    for name in pipeline.NODES:
+        visit(name)
+    assert seen == set(pipeline.NODES)
+
+
+def test_only_one_output_writes_its_four_files_identical_to_the_committed(tmp_path):
+    names = pipeline.run(
+        [FIG2], figures_dir=tmp_path / "f", data_dir=tmp_path / "d", progress=False
+    )
+    assert names == [FIG2]
+    written = sorted(p.name for p in (tmp_path / "f").iterdir()) + sorted(
+        p.name for p in (tmp_path / "d").iterdir()
+    )
+    assert written == [f"{FIG2}.png", f"{FIG2}.svg", f"{FIG2}.csv", f"{FIG2}.json"]
+    for sub, folder in (("f", io.FIGURES_DIR), ("d", io.DATA_DIR)):
+        for path in (tmp_path / sub).iterdir():
+            assert path.read_bytes() == (folder / path.name).read_bytes(), path.name
+
+
+def test_written_table_holds_the_package_values(tmp_path):
+    pipeline.run([FIG2], figures_dir=tmp_path, data_dir=tmp_path, progress=False)
+    table = io.read_csv(tmp_path / f"{FIG2}.csv")
+    finite = np.isfinite(table["d_over_rf"]) & (table["d_over_rf"] > 0)
+    expected = friction.limiting_orientation(table["mu"][finite], table["d_over_rf"][finite], 1.0)
+    np.testing.assert_allclose(table["limiting_orientation_deg"][finite], expected, rtol=1e-9)
+    sidecar = json.loads((tmp_path / f"{FIG2}.json").read_text())
+    assert sidecar["columns"] == ["d_over_rf", "mu", "limiting_orientation_deg"]
+    assert sidecar["parameters"]["equation"] == "eqs 1-2"
+
+
+def test_reruns_are_byte_identical(tmp_path):
+    for sub in ("a", "b"):
+        pipeline.run([FIG2], figures_dir=tmp_path / sub, data_dir=tmp_path / sub, progress=False)
+    for path in sorted((tmp_path / "a").iterdir()):
+        assert path.read_bytes() == (tmp_path / "b" / path.name).read_bytes(), path.name
+
+
+def test_progress_line_per_output_with_time(tmp_path, capsys):
+    pipeline.run([FIG2], figures_dir=tmp_path, data_dir=tmp_path)
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(f"[1/1] {FIG2}: ") and err[0].endswith(" s")
+
+
+def test_dependencies_flow_in_memory(monkeypatch):
+    calls = []
+
+    def study(run):
+        calls.append(run)
+        return "RESULT"
+
+    node = pipeline.Output("fig5_grasp_no_tactile", study, needs={"run": "paper_runs"})
+    monkeypatch.setitem(pipeline.NODES, node.name, node)
+    cache = {"paper_runs": "RUN"}
+    assert pipeline.compute(node.name, cache) == "RESULT"
+    assert pipeline.compute(node.name, cache) == "RESULT"
+    assert calls == ["RUN"]  # took the cached run, once; nothing simulated, nothing read
+
+
+def test_unknown_output_is_one_clear_error(tmp_path):
+    with pytest.raises(ValueError, match=r"unknown output 'fig9'.*fig2_orientation_uncertainty"):
+        pipeline.run(["fig9"], figures_dir=tmp_path, data_dir=tmp_path)
+    assert not list(tmp_path.iterdir())  # nothing written
+
+
+def test_cli_only_and_out(tmp_path, capsys):
+    assert main(["figures", "--only", FIG2, "--out", str(tmp_path), "--quiet"]) == 0
+    assert (tmp_path / "figures" / f"{FIG2}.png").exists()
+    assert (tmp_path / "data" / f"{FIG2}.csv").exists()
+    assert main(["figures", "--only", "nope", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: --only: unknown output 'nope'") and err.count("\n") == 1
+
+
+def test_readme_markers_are_required(tmp_path):
+    readme = tmp_path / "README.md"
+    readme.write_text("# no table here\n")
+    with pytest.raises(ValueError, match="markers"):
+        pipeline.write_readme_table(readme, evaluations=[])
+    readme.write_text(f"a\n{pipeline.README_START}\nold\n{pipeline.README_END}\nb\n")
+    pipeline.write_readme_table(readme, evaluations=[])
+    text = readme.read_text()
+    assert "old" not in text and text.startswith("a\n") and text.endswith("b\n")
+    assert "| Sec. | quantity | paper | tactstiff |" in pipeline.readme_table(text)
