@@ -204,7 +204,8 @@ def test_serial_contact_jacobian_is_fd_of_a_point_on_the_distal_link():
 
 def test_import_runs_no_sympy_derivation_and_tip_forces_only_the_grasp_map():
     code = (
-        "import tactstiff, tactstiff.grasp as g, tactstiff.stiffness as s, tactstiff.plots, tactstiff.pipeline, tactstiff.claims, "
+        "import tactstiff, tactstiff.grasp as g, tactstiff.stiffness as s, tactstiff.plots, "
+        "tactstiff.pipeline, tactstiff.claims, "
         "tactstiff.__main__, tactstiff.studies.friction, tactstiff.studies.stiffness; "
         "caches = (g.derivation, g.finger_derivation, g._grasp_map_numeric, "
         "g._contacts_numeric, g._finger_numeric, s.derivation, s._numeric); "
