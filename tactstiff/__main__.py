@@ -185,8 +185,9 @@ def _cmd_simulate(args) -> str:
             f"  tilt when the grasp closes   {r.initial_tilt_deg:6.2f} deg   (paper 14)",
             f"  after the squeeze            {r.settled_tilt_deg:6.2f} deg   (paper about 6.5)",
             f"  after the lift               {r.lifted_tilt_deg:6.2f} deg",
-            f"  actual - calculated, rotation {r.persistent_error_deg:+6.2f} deg (mean)",
-            f"  actual - desired at the end  {r.residual_error_deg:+6.2f} deg",
+            f"  actual - calculated, lift    {r.lifted_error_deg:+6.2f} deg",
+            f"  actual - calculated, end     {r.persistent_error_deg:+6.2f} deg (final hold)",
+            f"  actual - desired, end        {r.residual_error_deg:+6.2f} deg (final hold)",
             f"  tracking RMS during rotation {r.tracking_rms_deg:6.2f} deg",
         ]
     )
@@ -194,15 +195,21 @@ def _cmd_simulate(args) -> str:
 
 def _cmd_stiffness_limit(args) -> str:
     from .simulation import damper_dominated_bound, sampled_data_limit
-    from .simulation.stability import axis_parameters
+    from .simulation.sensing import SCAN, SNAPSHOT
+    from .simulation.stability import axis_parameters, max_stable_stiffness
 
-    k = sampled_data_limit(args.scheme, args.rate)
+    lim = max_stable_stiffness((args.scheme,), (args.rate,))
+    low, high = float(lim.k_max[0, 0]), float(lim.k_unstable[0, 0])
+    rows = sampled_data_limit(args.scheme, args.rate, scan=SCAN)
+    snapshot = sampled_data_limit(args.scheme, args.rate, scan=SNAPSHOT)
     _, b = axis_parameters()
     bound = damper_dominated_bound(b, 1 / args.rate, 1)
     return (
-        f"largest stable rotational stiffness, one-axis sampled-data model, {args.scheme} at "
-        f"{args.rate:g} Hz: {k:.4g} N m/rad (damper-dominated bound (2b/T) sin(pi/6) = "
-        f"{bound:.4g}; Sec. 5.2)"
+        f"largest stable rotational stiffness, {args.scheme} at {args.rate:g} Hz (Sec. 5.2): "
+        f"{low:.3g}-{high:.3g} N m/rad (full model, noise-free: the held grasp's spectral "
+        f"radius per frame crosses 1; unstable mode {float(lim.frequency_hz[0, 0]):.3g} Hz); "
+        f"one-axis sampled-data model {rows:.4g} N m/rad with the rows read over the frame, "
+        f"{snapshot:.4g} with a snapshot (damper-dominated bound (2b/T) sin(pi/6) = {bound:.4g})"
     )
 
 

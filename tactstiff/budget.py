@@ -2,13 +2,36 @@
 
 Combines the conditions of :mod:`tactstiff.insertion` with the error sources the other parts
 of the toolkit measure: the tilt error of orientation from touch (:mod:`tactstiff.tactile`,
-Sec. 3.3, 4.2), the hold error of the tactile controller and the persistent no-tactile error
-(:mod:`tactstiff.simulation`, Sec. 5.1), and the friction-cone limit (:mod:`tactstiff.friction`,
-Sec. 2). Three cases: no tactile sensing, tactile at 25 Hz, tactile at 200 Hz.
+Sec. 3.3, 4.2), the hold error of the tactile controller split into a static bias and a random
+jitter, and the persistent no-tactile error (:mod:`tactstiff.simulation`, Sec. 5.1), and the
+friction-cone limit (:mod:`tactstiff.friction`, Sec. 2). Three cases: no tactile sensing,
+tactile at 25 Hz, tactile at 200 Hz.
+
+The error sources and how each enters:
+
+* **touch error** ``e = xi_hat - xi``: a stated percentile of ``|e|`` with its bootstrap
+  interval in the budget (:func:`tactstiff.tactile.analysis.touch_error_bound`, at the
+  budget's coverage, :func:`coverage_percentile`); resampled, with its sign, in the Monte
+  Carlo;
+* **hold bias** ``b``: the mean over seeds of actual - desired over the final hold
+  (:func:`tactstiff.simulation.hold_error`), signed, with its cause: in the budget at its
+  magnitude, added linearly in both totals (a systematic error does not average out); in the
+  Monte Carlo a constant shift of the residual tilt with the sign it has (its 95 % interval as
+  a sensitivity, :func:`failure_causes`). The bias is mostly the stiffness controller's
+  deflection, calculated - desired; it also holds the simulated grasp's own tactile estimate
+  error, actual - calculated (``HoldError.estimate_error_deg``), one draw of what the touch
+  error describes, so that one grasp's error is counted twice: conservative by that amount;
+* **hold jitter** ``s``: the mean over seeds of the RMS about each trial's mean: in the budget
+  at ``coverage x s``; in the Monte Carlo zero-mean normal with RMS ``s``;
+* **finger positioning error**: a bound (assumed), uniform within it in the Monte Carlo.
+
+After compensation the peg's tilt off the slot axis is actual - desired
+``= -e + b + jitter``: the controller drives its estimate ``xi_hat`` to the desired
+orientation, so the true tilt is off by minus the touch error.
 
 The measured inputs flow in memory: every function that needs one takes it as an argument
 (``touch``: the measured touch error, ``hold``: the simulated hold error per scan rate,
-``settled``: the settled no-tactile tilt of the Figure 5 run) and computes it through the
+``settled``: the persistent no-tactile tilt of the Figure 5 run) and computes it through the
 domain function only when it is not given. Nothing here reads or writes files
 (:mod:`tactstiff.studies.insertion` builds the budget table, the pipeline writes it).
 """
@@ -18,6 +41,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from functools import cache
+from math import erf, sqrt
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -37,8 +61,9 @@ from .insertion import (
 from .params import FINGERTIP, INSERTION, MM, PEG, TACTILE_ARRAY, Insertion, Peg
 
 if TYPE_CHECKING:
-    from .simulation import Run
+    from .simulation import HoldError, Run
     from .tactile import OrientationError
+    from .tactile.analysis import ErrorBound
 
 # --- error sources measured by the other modules --------------------------------------------
 
@@ -51,6 +76,18 @@ class Sourced:
     source: str
 
 
+def coverage_percentile(coverage: float = INSERTION.coverage) -> float:
+    """Percentile of ``|error|`` a normal error covers at ``coverage`` standard deviations.
+
+    ``100 erf(k / sqrt 2)``: 99.73 at the budget's ``k = 3`` (``Insertion.coverage``). The
+    measured touch error enters the budget at this percentile of its own distribution
+    (:func:`touch_tilt_error`), so it stands on the same footing as the random errors known
+    only as an RMS, which enter at ``k x RMS``.
+    """
+    k = float(v.positive("coverage", coverage))
+    return 100.0 * erf(k / sqrt(2.0))
+
+
 @dataclass(frozen=True)
 class TouchError:
     """Error of the tilt sensed by touch, degrees (see :func:`touch_tilt_error`).
@@ -60,20 +97,28 @@ class TouchError:
     rms_deg : float
         RMS error.
     bound_deg : float
-        Budget entry: the worst error measured by ``tactstiff.tactile``, or ``coverage x RMS``.
+        Budget entry: the :func:`coverage_percentile` of the measured ``|error|``
+        (``bound.value_deg``), or ``coverage x RMS`` for a given RMS.
     samples_deg : numpy.ndarray or None
-        Measured errors the Monte Carlo resamples; None: it draws normal errors of ``rms_deg``.
+        Measured signed errors ``xi_hat - xi`` the Monte Carlo resamples; None: it draws
+        normal errors of ``rms_deg``.
     source : str
+    bound : tactstiff.tactile.analysis.ErrorBound or None
+        The measured percentile with its 95 % bootstrap interval; None for a given RMS.
     """
 
     rms_deg: float
     bound_deg: float
     samples_deg: np.ndarray | None
     source: str
+    bound: ErrorBound | None = None
 
 
-MEASURED_TOUCH_SOURCE = "measured: tactile.orientation_error_from_touch()"
-"""Budget source of a touch error from :func:`tactstiff.tactile.orientation_error_from_touch`."""
+MEASURED_TOUCH_SOURCE = (
+    "measured: tactile.touch_error_bound(tactile.orientation_error_from_touch())"
+)
+"""Budget source of a touch error from :func:`tactstiff.tactile.orientation_error_from_touch`
+(the percentile and its interval follow it in :attr:`TouchError.source`)."""
 
 
 @cache
@@ -100,8 +145,10 @@ def touch_tilt_error(
         times that RMS; the Monte Carlo then draws normal errors.
     measured : tactstiff.tactile.OrientationError, optional
         The measured tilt error from touch (:func:`tactstiff.tactile.orientation_error_from_touch`:
-        the paper's thresholded centroid, both fingers, noisy frames): its RMS, worst error and
-        the finite samples. With neither argument it is measured here (once per session).
+        the paper's thresholded centroid, both fingers, noisy frames): its RMS, the
+        :func:`coverage_percentile` of its ``|error|`` with a bootstrap interval
+        (:func:`tactstiff.tactile.analysis.touch_error_bound`) and the finite samples. With
+        neither argument it is measured here (once per session).
     setup : Insertion
         Supplies ``coverage``.
 
@@ -110,13 +157,20 @@ def touch_tilt_error(
     TouchError
     """
     if localisation_error_rms is None:
+        from .tactile.analysis import touch_error_bound
+
         from_touch = _measured_touch_error() if measured is None else measured
         samples = np.asarray(from_touch.errors_deg, dtype=float)
+        samples = samples[np.isfinite(samples)]
+        bound = touch_error_bound(samples, percentile=coverage_percentile(setup.coverage))
+        low, high = bound.ci_deg
         return TouchError(
             float(from_touch.rms_deg),
-            float(from_touch.worst_deg),
-            samples[np.isfinite(samples)],
-            MEASURED_TOUCH_SOURCE,
+            bound.value_deg,
+            samples,
+            f"{MEASURED_TOUCH_SOURCE}: {bound.percentile:.2f}th percentile of |error| "
+            f"{bound.value_deg:.3f} deg, 95 % [{low:.3f}, {high:.3f}], {bound.n} grasps",
+            bound,
         )
     from .tactile import arc_to_angle_deg
 
@@ -137,73 +191,128 @@ def _as_touch(touch: TouchError | OrientationError | None, setup: Insertion) -> 
     return touch_tilt_error(measured=touch, setup=setup)
 
 
-def tracking_tilt_error(scan_rate: float, hold_error_deg: float | None = None) -> Sourced:
-    """Orientation error the tactile controller leaves while holding the peg for the
-    approach, degrees: :func:`tactstiff.simulation.tracking_error_deg` at ``scan_rate``.
+def hold_tilt_error(scan_rate: float, hold: HoldError | None = None) -> HoldError:
+    """The hold error of the tactile controller at ``scan_rate`` (Sec. 5.1-5.2).
 
-    ``hold_error_deg``, if given, is that simulated hold error already computed (the
-    insertion study computes it once per rate and passes it on); otherwise it is simulated
-    here.
+    The orientation error actual - desired over the final hold before the insertion, split
+    into its static bias (signed, with its cause) and its random jitter, each the mean over
+    seeded replicates with a 95 % interval (:func:`tactstiff.simulation.hold_error`).
+    ``hold``, if given, is that result already computed (the insertion studies compute it
+    once per rate and pass it on); otherwise it is simulated here.
+
+    Raises
+    ------
+    ValueError
+        If ``hold`` was simulated at another rate, or its jitter is negative.
     """
     rate = float(v.positive("scan_rate", scan_rate))
-    if hold_error_deg is None:
+    if hold is None:
         from . import simulation
 
-        hold_error_deg = simulation.tracking_error_deg(rate)
-    value = float(v.nonnegative("hold_error_deg", hold_error_deg))
-    return Sourced(value, f"tactstiff.simulation.tracking_error_deg({rate:g})")
+        hold = simulation.hold_error(rate)
+    if not np.isclose(float(hold.rate_hz), rate, rtol=1e-12, atol=0.0):
+        raise ValueError(f"hold was simulated at {hold.rate_hz:g} Hz, not at {rate:g} Hz")
+    v.as_real("hold.bias_deg", hold.bias_deg)
+    v.nonnegative("hold.jitter_deg", hold.jitter_deg)
+    return hold
 
 
-SETTLED_DECIMATION = 5
-"""The Figure 5 table keeps every 5th servo sample (100 Hz); :func:`settled_tilt` uses its rows."""
+def _hold_source(hold: HoldError, what: str) -> str:
+    """Budget source text of the hold bias or jitter."""
+    n = len(hold.seeds)
+    if what == "bias":
+        low, high = hold.bias_ci_deg
+        return (
+            f"simulation.hold_error({hold.rate_hz:g}): mean actual - desired over the final "
+            f"hold {hold.bias_deg:+.3f} deg, 95 % [{low:+.3f}, {high:+.3f}] over {n} seeds; "
+            f"cause: {hold.cause}"
+        )
+    low, high = hold.jitter_ci_deg
+    return (
+        f"simulation.hold_error({hold.rate_hz:g}): RMS about each trial's mean "
+        f"{hold.jitter_deg:.3f} deg, 95 % [{low:.3f}, {high:.3f}] over {n} seeds"
+    )
+
+
+SETTLED_SOURCE = "simulated Figure 5 run: mean actual - desired over the final hold"
+"""Budget source of :func:`settled_tilt` (its split follows in :attr:`Sourced.source`)."""
 
 
 def settled_tilt(
     run: Run | None = None,
     *,
+    time_s: ArrayLike | None = None,
     actual_deg: ArrayLike | None = None,
+    desired_deg: ArrayLike | None = None,
     calculated_deg: ArrayLike | None = None,
 ) -> Sourced:
-    """The persistent no-tactile orientation error after grasping, degrees (Sec. 5.1).
+    """The persistent no-tactile tilt when the peg reaches the slot, degrees (Sec. 5.1).
 
-    The largest ``|actual - calculated|`` orientation over the last half of the Figure 5
-    table's rows (trial 0 of :func:`tactstiff.simulation.paper_runs`, every
-    :data:`SETTLED_DECIMATION`-th sample), i.e. after the lift, through the rotation, to the
-    hold before insertion.
+    "Persistent" means still there at the end: the mean of actual - desired orientation over
+    the final hold of the Figure 5 run (the last :data:`tactstiff.simulation.FINAL_HOLD`
+    seconds, after the rotation, when the hand would carry the peg to the slot), signed. That
+    is the peg's tilt off the slot axis (the desired orientation is vertical there), the same
+    quantity as the tactile cases' hold error, so every case of the budget answers one
+    question. It is the sum of the kinematic error the hand does not sense, actual -
+    calculated (Figure 5's gap), and the stiffness controller's deflection, calculated -
+    desired; both are reported in the source when ``calculated_deg`` is known. Not the
+    largest error after the lift: the contacts slip during the rotation and part of it goes.
 
     Parameters
     ----------
     run : tactstiff.simulation.Run, optional
         The simulated run; its trial 0 is the no-tactile grasp. Default
         :func:`tactstiff.simulation.paper_runs`.
-    actual_deg, calculated_deg : array_like, optional
-        Instead of ``run``: the Figure 5 table's 100 Hz columns (the
-        :class:`tactstiff.studies.simulation.GraspNoTactile` result's ``columns()``).
+    time_s, actual_deg, desired_deg : array_like, optional
+        Instead of ``run``: the Figure 5 trial's time (s) and orientations (deg), equally
+        long (the :class:`tactstiff.studies.simulation.GraspNoTactile` fields).
+    calculated_deg : array_like, optional
+        The controller's estimate, for the split in the source.
 
     Returns
     -------
     Sourced
-        The tilt and where it comes from.
+        The signed tilt and where it comes from.
     """
-    if (actual_deg is None) != (calculated_deg is None):
-        raise ValueError("give both actual_deg and calculated_deg, or neither")
-    if actual_deg is not None:
+    from .simulation import FINAL_HOLD
+
+    given = [x is not None for x in (time_s, actual_deg, desired_deg)]
+    if any(given):
+        if not all(given):
+            raise ValueError("give time_s, actual_deg and desired_deg together, or none")
         if run is not None:
-            raise ValueError("give either run or actual_deg/calculated_deg, not both")
+            raise ValueError("give either run or time_s/actual_deg/desired_deg, not both")
+        t = np.asarray(v.as_real("time_s", time_s), dtype=float).ravel()
         act = np.asarray(v.as_real("actual_deg", actual_deg), dtype=float).ravel()
-        calc = np.asarray(v.as_real("calculated_deg", calculated_deg), dtype=float).ravel()
-        if act.shape != calc.shape or act.size == 0:
-            raise ValueError("actual_deg and calculated_deg must be non-empty and equally long")
+        des = np.asarray(v.as_real("desired_deg", desired_deg), dtype=float).ravel()
+        calc = None
+        if calculated_deg is not None:
+            calc = np.asarray(v.as_real("calculated_deg", calculated_deg), dtype=float).ravel()
+        if t.size == 0 or act.shape != t.shape or des.shape != t.shape:
+            raise ValueError(
+                "time_s, actual_deg and desired_deg must be non-empty and equally long"
+            )
+        if calc is not None and calc.shape != t.shape:
+            raise ValueError("calculated_deg must be as long as time_s")
     else:
         if run is None:
             from . import simulation
 
             run = simulation.paper_runs()
-        act = run.actual_deg[::SETTLED_DECIMATION, 0]
-        calc = run.calculated_deg[::SETTLED_DECIMATION, 0]
-    err = np.abs(act - calc)
-    source = "simulated Figure 5 run: largest |actual - calculated| after the lift"
-    return Sourced(float(np.max(err[err.size // 2 :])), source)
+        t = np.asarray(run.time_s, dtype=float)
+        act = np.asarray(run.actual_deg, dtype=float)[:, 0]
+        des = np.asarray(run.desired_deg, dtype=float)[:, 0]
+        calc = np.asarray(run.calculated_deg, dtype=float)[:, 0]
+    hold = t >= t[-1] - FINAL_HOLD
+    tilt = float(np.mean((act - des)[hold]))
+    source = f"{SETTLED_SOURCE} ({FINAL_HOLD:g} s)"
+    if calc is not None:
+        kin = float(np.mean((act - calc)[hold]))
+        source += (
+            f" = actual - calculated {kin:+.2f} deg (not sensed) + calculated - desired "
+            f"{tilt - kin:+.2f} deg (stiffness deflection)"
+        )
+    return Sourced(tilt, source)
 
 
 def friction_limited_tilt(mu: float | None = None, *, peg: Peg = PEG) -> Sourced:
@@ -241,21 +350,26 @@ class ErrorContributions:
     """The error sources of one case (tilts in degrees, ``positioning_error`` in m).
 
     ``random`` names the entries that are RMS values of random errors; the budget multiplies
-    them by ``Insertion.coverage``. The rest are bounds.
+    them by ``Insertion.coverage``. ``systematic`` names the entries that are fixed, signed
+    offsets: they add linearly (at their magnitude) in both totals. The rest are bounds of
+    random errors: added in the worst case, root-sum-squared in the RSS total.
     """
 
     initial_tilt_deg: float = 0.0
     localisation_tilt_deg: float = 0.0
-    tracking_tilt_deg: float = 0.0
+    hold_bias_deg: float = 0.0
+    hold_jitter_deg: float = 0.0
     positioning_error: float = 0.0
     sources: Mapping[str, str] = field(default_factory=dict)
-    random: tuple[str, ...] = ()
+    random: tuple[str, ...] = ("hold_jitter_deg",)
+    systematic: tuple[str, ...] = ("hold_bias_deg",)
 
 
 CONTRIBUTIONS = {
     "initial_tilt_deg": "initial orientation uncertainty",
     "localisation_tilt_deg": "contact localisation (as tilt)",
-    "tracking_tilt_deg": "tracking error during approach",
+    "hold_bias_deg": "hold bias (static, signed)",
+    "hold_jitter_deg": "hold jitter (random)",
     "positioning_error": "finger positioning error",
 }
 """Budget rows, in order: field of :class:`ErrorContributions` -> row label."""
@@ -267,16 +381,18 @@ def default_cases(
     peg: Peg = PEG,
     setup: Insertion = INSERTION,
     touch: TouchError | OrientationError | None = None,
-    hold: Mapping[float, float] | None = None,
+    hold: Mapping[float, HoldError] | None = None,
     settled: Sourced | None = None,
 ) -> dict[str, ErrorContributions]:
     """The paper's cases, every number computed by the package.
 
     * ``no tactile, friction limit``: the tilt can be anything up to the Sec. 2 limit and is
       not sensed (Sec. 5.1);
-    * ``no tactile, settled``: the simulated settled tilt (:func:`settled_tilt`);
+    * ``no tactile, settled``: the simulated persistent tilt (:func:`settled_tilt`), a
+      systematic entry;
     * ``tactile 25 Hz`` / ``tactile 200 Hz``: the tilt is sensed and compensated, leaving the
-      touch error and the stale-data tracking error at the paper's and the improved scan rate.
+      touch error (its :func:`coverage_percentile`), the hold bias and the hold jitter at the
+      paper's and the improved scan rate.
 
     Parameters
     ----------
@@ -286,40 +402,46 @@ def default_cases(
         Geometry and error parameters (SI).
     touch : TouchError or tactstiff.tactile.OrientationError, optional
         The measured touch error (default measured by :func:`touch_tilt_error`).
-    hold : mapping of float to float, optional
-        Scan rate (Hz) -> simulated hold error (deg,
-        :func:`tactstiff.simulation.tracking_error_deg`); missing rates are simulated.
+    hold : mapping of float to tactstiff.simulation.HoldError, optional
+        Scan rate (Hz) -> simulated hold error (:func:`tactstiff.simulation.hold_error`);
+        missing rates are simulated.
     settled : Sourced, optional
-        The settled no-tactile tilt (default :func:`settled_tilt` of the paper's run).
+        The persistent no-tactile tilt (default :func:`settled_tilt` of the paper's run).
     """
     pos = setup.positioning_error
     pos_src = "assumed (Insertion.positioning_error)"
     limit = friction_limited_tilt(mu, peg=peg)
     settled = settled_tilt() if settled is None else settled
     touch = _as_touch(touch, setup)
-    hold = {} if hold is None else hold
+    hold = {} if hold is None else {float(r): h for r, h in hold.items()}
     cases = {
         "no tactile, friction limit": ErrorContributions(
             initial_tilt_deg=limit.value,
             positioning_error=pos,
             sources={"initial_tilt_deg": limit.source, "positioning_error": pos_src},
+            random=(),
+            systematic=(),
         ),
         "no tactile, settled": ErrorContributions(
             initial_tilt_deg=settled.value,
             positioning_error=pos,
             sources={"initial_tilt_deg": settled.source, "positioning_error": pos_src},
+            random=(),
+            systematic=("initial_tilt_deg",),
         ),
     }
     for rate in (TACTILE_ARRAY.scan_rate, TACTILE_ARRAY.improved_scan_rate):
-        track = tracking_tilt_error(rate, hold.get(rate))
+        h = hold_tilt_error(rate, hold.get(float(rate)))
         cases[f"tactile {rate:g} Hz"] = ErrorContributions(
             localisation_tilt_deg=touch.bound_deg,
-            tracking_tilt_deg=track.value,
+            hold_bias_deg=float(h.bias_deg),
+            hold_jitter_deg=float(h.jitter_deg),
             positioning_error=pos,
             sources={
                 "initial_tilt_deg": "sensed and compensated (Sec. 3.3)",
                 "localisation_tilt_deg": touch.source,
-                "tracking_tilt_deg": track.source,
+                "hold_bias_deg": _hold_source(h, "bias"),
+                "hold_jitter_deg": _hold_source(h, "jitter"),
                 "positioning_error": pos_src,
             },
         )
@@ -348,17 +470,20 @@ def insertion_budget(
     setup: Insertion = INSERTION,
     combine: str | Sequence[str] = ("worst", "rss"),
     touch: TouchError | OrientationError | None = None,
-    hold: Mapping[float, float] | None = None,
+    hold: Mapping[float, HoldError] | None = None,
     settled: Sourced | None = None,
 ) -> list[dict]:
     """Tolerance budget of the insertion: one row per error source and a total per case.
 
     Each tilt contribution moves the tip by ``L sin(tilt)`` (Sec. 5.2); the positioning error
     moves it directly. Random entries (``ErrorContributions.random``) enter at
-    ``setup.coverage`` times their RMS. The total tilt is the sum of the tilt entries
-    (``"worst"``) or their root-sum-square (``"rss"``); the total tip error adds the
-    positioning error the same way. The total row is checked against the chamfer allowance,
-    the entry limit ``theta_m`` and Whitney's wedging tilt (see the condition functions).
+    ``setup.coverage`` times their RMS; systematic entries (``ErrorContributions.systematic``,
+    the hold bias, the persistent no-tactile tilt) keep their sign on their row. The total
+    tilt adds every entry's magnitude (``"worst"``), or adds the systematic magnitudes to the
+    root-sum-square of the rest (``"rss"``: a fixed offset does not average out); the total
+    tip error adds the positioning error the same way (linearly, or in quadrature). The total
+    row is checked against the chamfer allowance, the entry limit ``theta_m`` and Whitney's
+    wedging tilt (see the condition functions).
 
     Parameters
     ----------
@@ -375,8 +500,8 @@ def insertion_budget(
     Returns
     -------
     list of dict
-        Rows with the keys :data:`BUDGET_COLUMNS`; lengths in mm; the pass/fail columns are
-        empty strings on the contribution rows.
+        Rows with the keys :data:`BUDGET_COLUMNS`; lengths in mm (tip errors as magnitudes);
+        the pass/fail columns are empty strings on the contribution rows.
     """
     modes = (combine,) if isinstance(combine, str) else tuple(combine)
     if not modes:
@@ -388,18 +513,20 @@ def insertion_budget(
     allowance = chamfer_allowance(peg.chamfer, peg.diameter, peg.clearance)
     rows = []
     for case, contrib in cases.items():
-        tilts, tips = [], []
+        fixed, spread, positioning = [], [], 0.0
         for name, label in CONTRIBUTIONS.items():
-            value = abs(float(v.as_real(name, getattr(contrib, name))))
+            value = float(v.as_real(name, getattr(contrib, name)))
             if name in contrib.random:
-                value *= setup.coverage
+                value = abs(value) * setup.coverage
                 label = f"{label}, {setup.coverage:g} x RMS"
+            elif name not in contrib.systematic:
+                value = abs(value)
             if name == "positioning_error":
                 tilt, tip = 0.0, value
+                positioning = value
             else:
                 tilt, tip = value, abs(tip_lateral_error(value, setup.lever_arm))
-                tilts.append(tilt)
-            tips.append(tip)
+                (fixed if name in contrib.systematic else spread).append(abs(value))
             rows.append(
                 dict(
                     case=case,
@@ -415,15 +542,15 @@ def insertion_budget(
                 )
             )
         for mode in modes:
-            rows.append(_total_row(case, mode, tilts, tips[-1], allowance, peg, setup))
+            rows.append(_total_row(case, mode, fixed, spread, positioning, allowance, peg, setup))
     return rows
 
 
 _ADD = {"worst": lambda xs: float(np.sum(xs)), "rss": lambda xs: float(np.hypot.reduce(xs))}
 
 
-def _total_row(case, mode, tilts, positioning, allowance, peg, setup) -> dict:
-    total_tilt = _ADD[mode](tilts)
+def _total_row(case, mode, fixed, spread, positioning, allowance, peg, setup) -> dict:
+    total_tilt = float(np.sum(fixed)) + _ADD[mode]([0.0, *spread])
     check = check_insertion(total_tilt, peg=peg, setup=setup)
     total_tip = _ADD[mode]([check.tip_error, positioning])
     return dict(
@@ -467,10 +594,11 @@ def budget_markdown(rows: Sequence[Mapping]) -> str:
             s = "" if x == "" else format(x, fmt)
             return f"**{s}**" if bold and s else s
 
+        signed = "+.2f" if r["tilt_deg"] != "" and float(r["tilt_deg"]) < 0 else ".2f"
         cells = [
             r["case"],
             r["contribution"],
-            num(r["tilt_deg"], ".2f"),
+            num(r["tilt_deg"], signed),
             num(r["tip_error_mm"], ".3f"),
             num(r["allowance_mm"], ".3f", False),
             num(r["margin_mm"], "+.3f"),
@@ -483,20 +611,26 @@ def budget_markdown(rows: Sequence[Mapping]) -> str:
 
 
 def allowable_localisation_error(
-    *, tracking_tilt_deg: float = 0.0, peg: Peg = PEG, setup: Insertion = INSERTION
+    *,
+    hold_bias_deg: float = 0.0,
+    hold_jitter_deg: float = 0.0,
+    peg: Peg = PEG,
+    setup: Insertion = INSERTION,
 ) -> float:
     """Largest RMS contact-localisation error (m of arc) for which the tactile case passes.
 
-    Inverts the budget: the tilt left for touch is ``asin((allowance - e_pos) / L)`` minus the
-    tracking error, divided by ``setup.coverage``; times ``sqrt(2)`` (two fingers) and the
-    array's radius.
+    Inverts the worst-case budget: the tilt left for touch is ``asin((allowance - e_pos) /
+    L)`` minus the hold bias's magnitude and ``setup.coverage`` times the hold jitter, divided
+    by ``setup.coverage``; times ``sqrt(2)`` (two fingers) and the array's radius.
     """
     allowance = chamfer_allowance(peg.chamfer, peg.diameter, peg.clearance)
     room = allowance - setup.positioning_error
     if room <= 0:
         return 0.0
+    bias = abs(float(v.as_real("hold_bias_deg", hold_bias_deg)))
+    jitter = float(v.nonnegative("hold_jitter_deg", hold_jitter_deg))
     tilt = np.radians(tilt_for_tip_error(min(room, setup.lever_arm), setup.lever_arm))
-    tilt -= np.radians(float(v.nonnegative("tracking_tilt_deg", tracking_tilt_deg)))
+    tilt -= np.radians(bias + setup.coverage * jitter)
     return max(0.0, float(tilt / setup.coverage * np.sqrt(2) * FINGERTIP.sensor_radius))
 
 
@@ -521,13 +655,44 @@ def wilson_interval(
 
 @dataclass(frozen=True)
 class SuccessRate:
-    """Monte Carlo success probability with its Wilson 95 % band (arrays over the sweep)."""
+    """Monte Carlo outcome of sampled grasps, arrays over the sweep.
+
+    Every grasp ends in one of three outcomes: a successful insertion, a failed insertion
+    (the peg was sensed, or not needed to be, and missed the chamfer or could not enter), or
+    *not sensed* (tactile cases only: the contact lay beyond the array's edge, the hand
+    knows it has no tilt reading and regrasps instead of inserting; see :func:`success_rate`).
+
+    Attributes
+    ----------
+    probability, low, high : numpy.ndarray
+        Fraction of grasps that insert on the first attempt, with its Wilson 95 % band.
+    successes : numpy.ndarray
+        Number of successful insertions.
+    trials : int
+        Grasps per point.
+    not_sensed : numpy.ndarray
+        Number of grasps not sensed (zeros without tactile sensing).
+    """
 
     probability: np.ndarray
     low: np.ndarray
     high: np.ndarray
     successes: np.ndarray
     trials: int
+    not_sensed: np.ndarray
+
+    @property
+    def failed(self) -> np.ndarray:
+        """Number of failed insertions: ``trials - successes - not_sensed``."""
+        return self.trials - self.successes - self.not_sensed
+
+    @property
+    def success_after_regrasp(self) -> np.ndarray:
+        """Success fraction when every not-sensed grasp is retried until sensed,
+        ``successes / (trials - not_sensed)`` (NaN where nothing was sensed)."""
+        sensed = self.trials - self.not_sensed
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(sensed > 0, self.successes / sensed, np.nan)
 
 
 def array_half_range_deg() -> float:
@@ -536,6 +701,62 @@ def array_half_range_deg() -> float:
 
     half_arc_mm = TACTILE_ARRAY.rows * TACTILE_ARRAY.pitch / 2 / MM
     return float(arc_to_angle_deg(half_arc_mm, FINGERTIP))
+
+
+def not_sensed_exact(mu: ArrayLike, *, d_over_rf: ArrayLike | None = None) -> np.ndarray:
+    """Closed-form fraction of grasps whose tilt lies beyond the array's edge.
+
+    With the tilt uniform in ``+-xi_max(mu, d, r_f)`` (eqs 1-2), ``1 - min(1, h / xi_max)``
+    with ``h`` the array's half-range (:func:`array_half_range_deg`, 34.46 deg): zero up to
+    the friction whose cone reaches the array's edge (``mu`` = 1.76 at the paper's ``d/r_f``).
+    Checks the not-sensed counts of :func:`success_rate`.
+    """
+    r_f = FINGERTIP.contact_radius
+    ratio = PEG.handle_width / r_f if d_over_rf is None else d_over_rf
+    mu, ratio = np.broadcast_arrays(
+        v.nonnegative("mu", mu), v.positive("d_over_rf", ratio, allow_inf=True)
+    )
+    xi_max = np.asarray(friction.limiting_orientation(mu, ratio * r_f, r_f), dtype=float)
+    h = array_half_range_deg()
+    with np.errstate(divide="ignore"):
+        return 1.0 - np.minimum(1.0, np.where(xi_max > 0, h / xi_max, np.inf))
+
+
+def _point_seed(seed: int, mu: float, ratio: float) -> np.random.SeedSequence:
+    """The random stream of one Monte Carlo point, from its identity ``(seed, mu, d/r_f)``:
+    a point computed alone equals the same point inside a sweep."""
+    bits = np.array([mu, ratio], dtype=np.float64).view(np.uint32)
+    return np.random.SeedSequence([int(seed), *(int(b) for b in bits)])
+
+
+def _hold_terms(
+    scan_rate: float,
+    hold: HoldError | None,
+    hold_bias_deg: float | None,
+    hold_jitter_deg: float | None,
+) -> tuple[float, float]:
+    """Signed hold bias and jitter RMS (deg): the given values, else from the hold error."""
+    if hold_bias_deg is None or hold_jitter_deg is None:
+        h = hold_tilt_error(scan_rate, hold)
+        hold_bias_deg = h.bias_deg if hold_bias_deg is None else hold_bias_deg
+        hold_jitter_deg = h.jitter_deg if hold_jitter_deg is None else hold_jitter_deg
+    bias = float(v.as_real("hold_bias_deg", hold_bias_deg))
+    return bias, float(v.nonnegative("hold_jitter_deg", hold_jitter_deg))
+
+
+def _touch_samples(
+    touch: TouchError | OrientationError | None, touch_error_deg: float | None, setup: Insertion
+) -> tuple[float, np.ndarray | None]:
+    """RMS (rad) and signed samples (rad, or None: normal errors of that RMS) of the touch error."""
+    samples = None
+    if touch_error_deg is None:
+        measured = _as_touch(touch, setup)
+        sigma, samples = measured.rms_deg, measured.samples_deg
+    else:
+        sigma = touch_error_deg
+    sigma = np.radians(float(v.nonnegative("touch_error_deg", sigma)))
+    samples = None if samples is None or samples.size == 0 else np.radians(samples)
+    return float(sigma), samples
 
 
 def success_rate(
@@ -550,23 +771,42 @@ def success_rate(
     setup: Insertion = INSERTION,
     touch: TouchError | OrientationError | None = None,
     touch_error_deg: float | None = None,
-    tracking_error_deg: float | None = None,
+    hold: HoldError | None = None,
+    hold_bias_deg: float | None = None,
+    hold_jitter_deg: float | None = None,
+    initial_tilt_deg: float | None = None,
     require_no_wedging: bool = False,
 ) -> SuccessRate:
     """Probability that a grasp ends in a successful insertion, by Monte Carlo (Sec. 5.2).
 
     The analytic chain, per sampled grasp: initial tilt uniform in ``+-xi_max(mu, d, r_f)``
     (eqs 1-2: every tilt inside the friction cones is an equilibrium, and nothing in the paper
-    favours one); without tactile sensing it stays (Sec. 5.1); with it, the tilt is sensed and
-    compensated unless it lies beyond the array (:func:`array_half_range_deg`), leaving a touch
-    error resampled from the errors ``tactstiff.tactile`` measured (or normal with the RMS of
-    :func:`touch_tilt_error` without them) plus a uniform stale-data error within
-    ``+-`` :func:`tracking_tilt_error`. The tip error adds a uniform positioning error within
-    ``+-setup.positioning_error``. Success: the tip crosses the chamfer and the tilt is below
-    ``theta_m`` (and, if asked, below the wedging tilt). The analytic chain rather than the
-    batched simulation: every step has a closed form, so 10^5 grasps per point take
-    milliseconds and the result has no time-step error; the simulation supplies the tracking
-    error that enters it.
+    favours one), or the given ``initial_tilt_deg``; without tactile sensing it stays
+    (Sec. 5.1). With it, the tilt is sensed and compensated, leaving actual - desired
+    ``= -e + b + s z``: minus a touch error ``e`` resampled, with its sign, from the errors
+    ``tactstiff.tactile`` measured (or normal with the RMS of :func:`touch_tilt_error`
+    without them), plus the hold bias ``b`` (a constant shift with its sign) and the hold
+    jitter (zero-mean normal of RMS ``s``), both from :func:`tactstiff.simulation.hold_error`.
+    The tip error adds a uniform positioning error within ``+-setup.positioning_error``.
+    Success: the tip crosses the chamfer and the tilt is below ``theta_m`` (and, if asked,
+    below the wedging tilt).
+
+    Tilts beyond the array's edge (``|tilt|`` above :func:`array_half_range_deg`, 34.46 deg:
+    friction above 1.76 at the paper's ``d/r_f``) put the contact off the sensing rows. The
+    hand then has no tilt reading and knows it (no element above the detection threshold, or
+    the peak on the edge row), so it does not insert: the grasp is counted as *not sensed*,
+    a third outcome (``SuccessRate.not_sensed``), neither a success nor a failed insertion;
+    a hand that regrasps until it senses the tilt succeeds with
+    ``SuccessRate.success_after_regrasp``. The touch errors are those of tilts within the
+    Sec. 5.1 friction bound (10 deg, contacts a pitch inside the array); the edge rows'
+    larger errors at tilts near 34 deg are not modelled.
+
+    The analytic chain rather than the batched simulation: every step has a closed form, so
+    10^5 grasps per point take milliseconds and the result has no time-step error; the
+    simulation supplies the hold error that enters it. Each point's random stream comes from
+    its identity ``(seed, mu, d/r_f)``, and the draws do not depend on the error sizes, so
+    cases run with one seed share their grasps (common random numbers: the 25 and 200 Hz
+    cases differ only by their hold errors).
 
     Parameters
     ----------
@@ -582,15 +822,19 @@ def success_rate(
     trials : int
         Grasps per point (10^5).
     seed : int
-        Seed of :func:`numpy.random.default_rng`; points use independent streams.
+        Seed of the points' streams (with each point's ``mu`` and ``d/r_f``).
     touch : TouchError or tactstiff.tactile.OrientationError, optional
         The measured touch error whose samples are resampled (default measured by
         :func:`touch_tilt_error`).
     touch_error_deg : float, optional
         Override the touch error: normal with this RMS instead of the samples.
-    tracking_error_deg : float, optional
-        The hold error bound at ``scan_rate`` (default simulated by
-        :func:`tracking_tilt_error`).
+    hold : tactstiff.simulation.HoldError, optional
+        The hold error at ``scan_rate`` (default simulated by :func:`hold_tilt_error`).
+    hold_bias_deg, hold_jitter_deg : float, optional
+        Override the hold bias (signed) or jitter RMS, degrees (e.g. an end of the bias's
+        interval, as a sensitivity).
+    initial_tilt_deg : float, optional
+        A fixed initial tilt instead of the uniform draw (the persistent no-tactile tilt).
     require_no_wedging : bool
         Count a grasp whose tilt could wedge as a failure.
 
@@ -605,45 +849,46 @@ def success_rate(
         v.nonnegative("mu", mu), v.positive("d_over_rf", ratio, allow_inf=True)
     )
     xi_max = np.radians(np.asarray(friction.limiting_orientation(mu, ratio * r_f, r_f)))
+    fixed = None
+    if initial_tilt_deg is not None:
+        fixed = np.radians(float(v.as_real("initial_tilt_deg", initial_tilt_deg)))
     if tactile:
-        samples = None
-        if touch_error_deg is None:
-            measured = _as_touch(touch, setup)
-            sigma, samples = measured.rms_deg, measured.samples_deg
-        else:
-            sigma = touch_error_deg
-        sigma = np.radians(float(v.nonnegative("touch_error_deg", sigma)))
-        samples = None if samples is None or samples.size == 0 else np.radians(samples)
-        if tracking_error_deg is None:
-            track = tracking_tilt_error(scan_rate).value
-        else:
-            track = tracking_error_deg
-        track = np.radians(float(v.nonnegative("tracking_error_deg", track)))
+        sigma, samples = _touch_samples(touch, touch_error_deg, setup)
+        bias, jitter = (
+            np.radians(x) for x in _hold_terms(scan_rate, hold, hold_bias_deg, hold_jitter_deg)
+        )
+        edge = np.radians(array_half_range_deg())
     allowance = chamfer_allowance(peg.chamfer, peg.diameter, peg.clearance)
     theta_m = np.radians(max_entry_tilt(peg.diameter, peg.clearance))
     theta_w = np.radians(wedging_tilt(peg.diameter, peg.clearance, setup.slot_friction))
-    seeds = np.random.SeedSequence(seed).spawn(mu.size)
     successes = np.empty(mu.size, dtype=np.int64)
-    for i, (s, limit) in enumerate(zip(seeds, xi_max.ravel(), strict=True)):
-        rng = np.random.default_rng(s)
-        tilt = rng.uniform(-limit, limit, trials)
+    not_sensed = np.zeros(mu.size, dtype=np.int64)
+    points = zip(mu.ravel(), ratio.ravel(), xi_max.ravel(), strict=True)
+    for i, (m, q, limit) in enumerate(points):
+        rng = np.random.default_rng(_point_seed(seed, float(m), float(q)))
+        unit = rng.random(trials)
+        tilt = np.full(trials, fixed) if fixed is not None else limit * (2 * unit - 1)
+        shift = setup.positioning_error * (2 * rng.random(trials) - 1)
+        sensed = np.ones(trials, dtype=bool)
         if tactile:
-            seen = np.abs(tilt) <= np.radians(array_half_range_deg())
             if samples is None:
-                sensed = rng.normal(0.0, sigma, trials)
+                e = sigma * rng.standard_normal(trials)
             else:
-                sensed = rng.choice(samples, trials)
-            residual = sensed + rng.uniform(-track, track, trials)
-            tilt = np.where(seen, residual, tilt)
-        tip = setup.lever_arm * np.sin(tilt)
-        tip = tip + rng.uniform(-setup.positioning_error, setup.positioning_error, trials)
-        ok = (np.abs(tip) <= allowance) & (np.abs(tilt) < theta_m)
+                e = samples[rng.integers(0, samples.size, trials)]
+            sensed = np.abs(tilt) <= edge
+            tilt = np.where(sensed, bias - e + jitter * rng.standard_normal(trials), tilt)
+            not_sensed[i] = trials - np.count_nonzero(sensed)
+        tip = setup.lever_arm * np.sin(tilt) + shift
+        ok = sensed & (np.abs(tip) <= allowance) & (np.abs(tilt) < theta_m)
         if require_no_wedging:
             ok &= np.abs(tilt) <= theta_w
         successes[i] = np.count_nonzero(ok)
     successes = successes.reshape(mu.shape)
+    not_sensed = not_sensed.reshape(mu.shape)
     low, high = wilson_interval(successes, trials)
-    return SuccessRate(successes / trials, np.asarray(low), np.asarray(high), successes, trials)
+    return SuccessRate(
+        successes / trials, np.asarray(low), np.asarray(high), successes, trials, not_sensed
+    )
 
 
 def no_tactile_success_exact(
@@ -674,3 +919,207 @@ def no_tactile_success_exact(
 def without_positioning_error(setup: Insertion = INSERTION) -> Insertion:
     """``setup`` with the positioning error set to zero (for the closed-form checks)."""
     return replace(setup, positioning_error=0.0)
+
+
+# --- failures by cause ----------------------------------------------------------------------
+
+FAILURE_CAUSES = ("not sensed", "touch tail", "hold bias", "hold jitter")
+"""The causes of :func:`failure_causes`, in the order they are added."""
+
+
+@dataclass(frozen=True)
+class FailureCauses:
+    """``1 - P(success)`` of a tactile case split by cause (Sec. 5.2), see :func:`failure_causes`.
+
+    Attributes
+    ----------
+    mu, d_over_rf, scan_rate_hz : float
+        The grasp's friction and width ratio, and the tactile scan rate.
+    causes : tuple of str
+        :data:`FAILURE_CAUSES`.
+    probability : numpy.ndarray
+        ``(4,)``: each cause's share of ``1 - P(success)``; they add up to ``failure``. The
+        bias and jitter shares are increments and can be negative (a shift towards the
+        lighter tail of the touch error rescues grasps).
+    ci : numpy.ndarray
+        ``(4, 2)``: 95 % bootstrap interval of each share over the touch-error samples (the
+        not-sensed share is exact).
+    failure : float
+        ``1 - P(success)``, not-sensed grasps included.
+    failure_ci : (float, float)
+        Its 95 % bootstrap interval.
+    failure_boot : numpy.ndarray
+        ``(n_boot,)``: the bootstrap replicates of ``failure``. Two calls with the same touch
+        samples, ``n_boot`` and ``seed`` resample the same grasps, so the difference of their
+        replicates is a paired bootstrap of the difference (e.g. 200 Hz minus 25 Hz).
+    bias_deg, bias_ci_deg, jitter_deg : float, (float, float), float
+        The hold bias (signed) with its interval over seeds, and the jitter RMS.
+    failure_at_bias_ci : (float, float)
+        ``failure`` with the bias at each end of its interval (the sensitivity).
+    n_touch : int
+        Number of touch-error samples.
+    """
+
+    mu: float
+    d_over_rf: float
+    scan_rate_hz: float
+    causes: tuple[str, ...]
+    probability: np.ndarray
+    ci: np.ndarray
+    failure: float
+    failure_ci: tuple[float, float]
+    failure_boot: np.ndarray
+    bias_deg: float
+    bias_ci_deg: tuple[float, float]
+    jitter_deg: float
+    failure_at_bias_ci: tuple[float, float]
+    n_touch: int
+
+    def table(self) -> dict[str, list]:
+        """One row per cause: ``cause, probability, low, high`` (and a ``total`` row)."""
+        return {
+            "cause": [*self.causes, "total"],
+            "probability": [*map(float, self.probability), self.failure],
+            "low": [*map(float, self.ci[:, 0]), self.failure_ci[0]],
+            "high": [*map(float, self.ci[:, 1]), self.failure_ci[1]],
+        }
+
+
+_JITTER_NODES = np.linspace(-6.0, 6.0, 241)
+"""Standard-normal nodes of the jitter integral (trapezoid weights, 0.05 sigma apart)."""
+
+
+def _success_given_tilt(tilt: np.ndarray, peg: Peg, setup: Insertion) -> np.ndarray:
+    """Exact probability over the uniform positioning error that a tilt (rad) inserts."""
+    allowance = chamfer_allowance(peg.chamfer, peg.diameter, peg.clearance)
+    theta_m = np.radians(max_entry_tilt(peg.diameter, peg.clearance))
+    tip = setup.lever_arm * np.sin(tilt)
+    p = setup.positioning_error
+    if p > 0:
+        inside = np.clip(np.minimum(allowance - tip, p) - np.maximum(-allowance - tip, -p), 0, None)
+        ok = inside / (2 * p)
+    else:
+        ok = (np.abs(tip) <= allowance).astype(float)
+    return np.where(np.abs(tilt) < theta_m, ok, 0.0)
+
+
+def failure_causes(
+    mu: float | None = None,
+    *,
+    d_over_rf: float | None = None,
+    scan_rate: float = TACTILE_ARRAY.scan_rate,
+    touch: TouchError | OrientationError | None = None,
+    hold: HoldError | None = None,
+    hold_bias_deg: float | None = None,
+    hold_bias_ci_deg: tuple[float, float] | None = None,
+    hold_jitter_deg: float | None = None,
+    peg: Peg = PEG,
+    setup: Insertion = INSERTION,
+    n_boot: int = 1000,
+    seed: int = 0,
+) -> FailureCauses:
+    """Why a tactile grasp fails: ``1 - P(success)`` split into its causes (Sec. 5.2).
+
+    The same chain as :func:`success_rate`, computed exactly instead of sampled: the
+    positioning error is integrated in closed form, the jitter by quadrature, the touch error
+    averaged over its measured samples. The causes are added one at a time, each share the
+    increase of ``1 - P(success)`` it brings:
+
+    1. *not sensed*: ``1 - min(1, h / xi_max)``, the tilt beyond the array's edge
+       (:func:`not_sensed_exact`);
+    2. *touch tail*: the sensed grasps that fail with the touch error alone (``-e``, with the
+       positioning error): its tail beyond the allowance;
+    3. *hold bias*: the extra failures when the residual is shifted by the signed bias
+       (``-e + b``): a shift moves the touch error's tail over the allowance on one side;
+    4. *hold jitter*: the extra failures of the zero-mean normal jitter (``-e + b + s z``).
+
+    The intervals are bootstrap intervals over the touch-error samples (the tail rests on a
+    few of them); ``failure_at_bias_ci`` repeats the total at the ends of the bias's interval
+    over the simulation's seeds.
+
+    Parameters
+    ----------
+    mu : float, optional
+        Finger-handle friction (default :func:`paper_finger_friction`).
+    d_over_rf : float, optional
+        Handle width over tip radius (default the paper's 20 / 15.7).
+    scan_rate : float
+        Tactile update rate, Hz.
+    touch : TouchError or tactstiff.tactile.OrientationError, optional
+        The measured touch error (default :func:`touch_tilt_error`); it must have samples.
+    hold : tactstiff.simulation.HoldError, optional
+        The hold error at ``scan_rate`` (default simulated by :func:`hold_tilt_error`).
+    hold_bias_deg, hold_bias_ci_deg, hold_jitter_deg : optional
+        Override the bias (signed), its interval, or the jitter RMS, degrees.
+    peg, setup : Peg, Insertion
+    n_boot : int
+        Bootstrap resamples of the touch errors.
+    seed : int
+        Seed of the bootstrap.
+
+    Returns
+    -------
+    FailureCauses
+    """
+    mu = paper_finger_friction() if mu is None else float(v.nonnegative("mu", mu))
+    ratio = PEG.handle_width / FINGERTIP.contact_radius if d_over_rf is None else d_over_rf
+    ratio = float(v.positive("d_over_rf", ratio, allow_inf=True))
+    _, samples = _touch_samples(touch, None, setup)
+    if samples is None:
+        raise ValueError("touch must carry measured samples (a TouchError from a measurement)")
+    bias_deg, jitter_deg = _hold_terms(scan_rate, hold, hold_bias_deg, hold_jitter_deg)
+    if hold_bias_ci_deg is None:
+        if hold is None and hold_bias_deg is not None:
+            hold_bias_ci_deg = (bias_deg, bias_deg)
+        else:
+            hold_bias_ci_deg = tuple(hold_tilt_error(scan_rate, hold).bias_ci_deg)
+    lo_b, hi_b = (float(x) for x in v.as_real("hold_bias_ci_deg", hold_bias_ci_deg))
+    sensed = 1.0 - float(not_sensed_exact(mu, d_over_rf=ratio))
+    nodes = _JITTER_NODES
+    weights = np.exp(-0.5 * nodes**2)
+    weights /= weights.sum()
+
+    def stages(b_deg: float) -> np.ndarray:
+        b, s = np.radians(b_deg), np.radians(jitter_deg)
+        f0 = _success_given_tilt(-samples, peg, setup)
+        f1 = _success_given_tilt(b - samples, peg, setup)
+        f2 = _success_given_tilt(b - samples[:, None] + s * nodes, peg, setup) @ weights
+        return np.stack([f0, f1, f2])
+
+    f = stages(bias_deg)
+
+    def shares(means: np.ndarray) -> np.ndarray:
+        m0, m1, m2 = means
+        return np.stack(
+            [
+                np.full_like(m0, 1.0 - sensed),
+                sensed * (1.0 - m0),
+                sensed * (m0 - m1),
+                sensed * (m1 - m2),
+            ]
+        )
+
+    probability = shares(f.mean(axis=1))
+    gen = np.random.default_rng(seed)
+    idx = gen.integers(0, samples.size, (int(v.positive("n_boot", n_boot)), samples.size))
+    boot = shares(np.stack([row[idx].mean(axis=1) for row in f]))
+    ci = np.percentile(boot, [2.5, 97.5], axis=1).T
+    total_boot = boot.sum(axis=0)
+    failure = float(probability.sum())
+    at_ci = tuple(float(1.0 - sensed * stages(b)[2].mean()) for b in (lo_b, hi_b))
+    return FailureCauses(
+        mu=mu,
+        d_over_rf=ratio,
+        scan_rate_hz=float(scan_rate),
+        causes=FAILURE_CAUSES,
+        probability=probability,
+        ci=ci,
+        failure=failure,
+        failure_ci=tuple(float(x) for x in np.percentile(total_boot, [2.5, 97.5])),
+        failure_boot=total_boot,
+        bias_deg=bias_deg,
+        bias_ci_deg=(lo_b, hi_b),
+        jitter_deg=jitter_deg,
+        failure_at_bias_ci=at_ci,
+        n_touch=int(samples.size),
+    )

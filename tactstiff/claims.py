@@ -181,8 +181,8 @@ def _touch():
 
 
 @cache
-def _hold() -> dict[float, float]:
-    from .studies.simulation import hold_errors
+def _hold() -> dict:
+    from .studies.insertion import hold_errors
 
     return hold_errors()
 
@@ -389,63 +389,162 @@ def _localisation_rms() -> Value:
 
 
 def _touch_tilt() -> Value:
+    from .tactile.analysis import touch_error_bound
+
     t = _touch()
+    bound = touch_error_bound(t.errors_deg)
+    low, high = bound.ci_deg
     return Value(
-        float(t.worst_deg),
-        f"RMS {t.rms_deg:.2f} deg, worst {t.worst_deg:.2f} deg over {t.errors_deg.size} grasps",
+        float(high),
+        f"RMS {t.rms_deg:.3g} deg; {bound.percentile:g}th percentile {bound.value_deg:.3g} deg "
+        f"[{low:.3g}, {high:.3g}] over {bound.n} grasps",
     )
 
 
 # --- Sec. 5.1 -------------------------------------------------------------------------------
 
 
+@cache
+def _fig5():
+    from .studies.simulation import grasp_no_tactile
+
+    return grasp_no_tactile(_paper_runs()[0])
+
+
+@cache
+def _fig6():
+    from .studies.simulation import grasp_tactile
+
+    return grasp_tactile(_paper_runs()[0])
+
+
 def _initial_tilt() -> Value:
-    s5 = _paper_runs()[1][0]
+    s5 = _fig5().summary
     return Value(s5.initial_tilt_deg, f"{s5.initial_tilt_deg:.2f} deg")
 
 
 def _settled_tilt() -> Value:
-    s5 = _paper_runs()[1][0]
+    s5 = _fig5().summary
     return Value(
         s5.settled_tilt_deg,
-        f"{s5.settled_tilt_deg:.2f} deg on the table, {s5.lifted_tilt_deg:.2f} deg after the lift",
+        f"{s5.settled_tilt_deg:.2f} deg at the end of the squeeze (grasp force stepped at "
+        f"contact), {s5.lifted_tilt_deg:.2f} deg after the lift",
     )
 
 
 def _persists() -> Value:
-    s5, s5x4, _ = _paper_runs()[1]
-    ok = s5.persistent_error_deg > 2.0 and s5x4.persistent_error_deg > 0.8 * s5.persistent_error_deg
+    r = _fig5()
+    s5, s4 = r.summary, r.summary_4x_gain
     return Value(
-        ok,
-        f"mean actual − calculated {s5.persistent_error_deg:.2f} deg in the "
-        f"rotation; {s5x4.persistent_error_deg:.2f} deg at 4x stiffness",
+        min(s5.persistence, s4.persistence),
+        f"actual − calculated {s5.lifted_error_deg:.2f} deg after the lift, "
+        f"{s5.persistent_error_deg:.2f} deg over the final hold; at 4x stiffness "
+        f"{s4.lifted_error_deg:.2f} → {s4.persistent_error_deg:.2f} deg",
+    )
+
+
+def _offset_closed_form() -> Value:
+    r = _fig5()
+    ratios = r.offset_ratio
+    worst = float(max(abs(x - 1.0) for x in ratios))
+    return Value(
+        worst,
+        f"simulated / closed form {ratios[0]:.3f} (1x), {ratios[1]:.3f} (4x); offset "
+        f"{r.summary.calculated_offset_deg:.3f} deg at 1x",
+    )
+
+
+def _friction_margin() -> Value:
+    r = _fig5()
+    margin = min(r.min_friction_margin, r.min_friction_margin_4x_gain)
+    return Value(
+        margin,
+        f"smallest margin 1 − |f_t|/(mu f_n) {margin:.3f} from the end of the lift to the end "
+        "(the lift itself slides once, as the weight moves from the table to the tips)",
     )
 
 
 def _tactile_upright() -> Value:
-    s6 = _paper_runs()[1][2]
+    r = _fig6()
+    low, high = r.end_error_ci_deg
     return Value(
-        s6.residual_error_deg,
-        f"{s6.residual_error_deg:+.2f} deg at the end, "
-        f"{s6.tracking_rms_deg:.2f} deg RMS in rotation",
+        max(abs(low), abs(high)),
+        f"|actual − desired| over the final hold {r.end_error_mean_deg:.3f} deg "
+        f"[{low:.3f}, {high:.3f}], mean of {r.seeds.size} seeds",
     )
 
 
 # --- Sec. 5.2 -------------------------------------------------------------------------------
 
 
+def _rate_index(rate: float) -> int:
+    lim = _stiffness_limits()
+    return int(np.argmin(np.abs(lim.rates - rate)))
+
+
 def _rate_order(rate: float) -> Value:
     lim = _stiffness_limits()
-    j = int(np.argmin(np.abs(lim.rates - rate)))
-    ka, kb, kc = lim.k_max[:, j]
-    return Value(bool(ka < kb < kc), f"(a) {ka:.2f}, (b) {kb:.2f}, (c) {kc:.2f} N m/rad")
+    j = _rate_index(rate)
+    lo, hi = lim.k_max[:, j], lim.k_unstable[:, j]
+    text = ", ".join(
+        f"{name} {a:.3g}–{b:.3g}" for name, a, b in zip(("(a)", "(b)", "(c)"), lo, hi, strict=True)
+    )
+    # strict order: each scheme's bracket lies wholly below the next one's
+    ordered = bool(hi[0] < lo[1] and hi[1] < lo[2])
+    return Value(ordered, f"{text} N m/rad (5 % brackets)")
+
+
+def _model_rate_free() -> Value:
+    lim = _stiffness_limits()
+    k = lim.schemes.index("model")
+    overlap = bool(lim.k_max[k].max() <= lim.k_unstable[k].min())
+    return Value(
+        overlap,
+        f"(c) {lim.k_max[k].min():.3g}–{lim.k_unstable[k].max():.3g} N m/rad at "
+        f"{', '.join(f'{r:g}' for r in lim.rates)} Hz",
+    )
+
+
+def _interpolated_faster() -> Value:
+    lim = _stiffness_limits()
+    k = lim.schemes.index("tactile_interpolated")
+    j25, j200 = _rate_index(25.0), _rate_index(200.0)
+    return Value(
+        float(lim.k_unstable[k, j200] / lim.k_max[k, j25]),
+        f"(b) {lim.k_max[k, j25]:.3g}–{lim.k_unstable[k, j25]:.3g} at 25 Hz, "
+        f"{lim.k_max[k, j200]:.3g}–{lim.k_unstable[k, j200]:.3g} N m/rad at 200 Hz",
+    )
+
+
+@cache
+def _jitter():
+    from .simulation import stability
+
+    return stability.paper_jitter()
+
+
+def _jitter_faster() -> Value:
+    jit = _jitter()
+    mean, low, high = jit.mean_interval()
+    k = list(jit.schemes).index("tactile_filtered")
+    rates = list(jit.rates)
+    j25, j200 = rates.index(25.0), rates.index(200.0)
+    better = bool(high[k, j200, 0] < low[k, j25, 0])
+    return Value(
+        better,
+        f"(a) at 0.06 N m/rad: {1e3 * mean[k, j25, 0]:.2f} [{1e3 * low[k, j25, 0]:.2f}, "
+        f"{1e3 * high[k, j25, 0]:.2f}] mdeg RMS at 25 Hz, {1e3 * mean[k, j200, 0]:.2f} "
+        f"[{1e3 * low[k, j200, 0]:.2f}, {1e3 * high[k, j200, 0]:.2f}] at 200 Hz, "
+        f"{jit.seeds.shape[-1]} seeds",
+    )
 
 
 def _filtered_lowest() -> Value:
     lim = _stiffness_limits()
-    ratio = float((lim.k_max[0] / lim.k_max[2]).max())
+    ratio = float((lim.k_unstable[0] / lim.k_max[2]).max())
     return Value(
-        ratio, f"(a)/(c) at most {ratio:.2f} over {', '.join(f'{r:g}' for r in lim.rates)} Hz"
+        ratio,
+        f"(a)/(c) at most {ratio:.2f} over {', '.join(f'{r:g}' for r in lim.rates)} Hz",
     )
 
 
@@ -481,25 +580,20 @@ def _no_tactile_fails() -> Value:
     return Value(ok, text + " (worst case): chamfer fails")
 
 
-def _tactile_succeeds() -> Value:
-    from . import budget
-    from .params import TACTILE_ARRAY
+@cache
+def _tip_error_study():
+    from .studies.insertion import tip_error
 
-    rate = float(TACTILE_ARRAY.scan_rate)
-    sr = budget.success_rate(
-        _paper_mu(),
-        tactile=True,
-        scan_rate=rate,
-        trials=100_000,
-        seed=2,
-        touch=_touch(),
-        tracking_error_deg=_hold()[rate],
-    )
+    return tip_error(_budget())
+
+
+def _tactile_succeeds() -> Value:
+    p, low, high = _tip_error_study().monte_carlo["tactile 25 Hz"]
     rss = _budget().totals("rss")["tactile 25 Hz"]
     return Value(
-        float(sr.low),
-        f"P(success) = {float(sr.probability):.4f} [{float(sr.low):.4f}, {float(sr.high):.4f}];"
-        f" RSS tip {rss['tip_error_mm']:.2f} mm",
+        float(low),
+        f"P(success) = {float(p):.5f} [{float(low):.5f}, {float(high):.5f}]; "
+        f"RSS tip {rss['tip_error_mm']:.3g} mm",
     )
 
 
@@ -653,7 +747,12 @@ CLAIMS: tuple[Claim, ...] = (
         "3.3, 4.2",
         "tilt error from touch, both fingers, |xi| ≤ 10 deg",
         "'can effectively determine the initial orientation'",
-        below(_chamfer_tilt_deg, "deg", "worst tilt error", "the chamfer's tilt allowance"),
+        below(
+            _chamfer_tilt_deg,
+            "deg",
+            "upper 95 % bound of the 3-sigma (99.73 %) tilt error",
+            "the chamfer's tilt allowance",
+        ),
         _touch_tilt,
         "`tactile.orientation_error_from_touch()`, `python -m tactstiff touch-error`",
     ),
@@ -669,59 +768,107 @@ CLAIMS: tuple[Claim, ...] = (
     Claim(
         "sec5.1-settled-tilt",
         "5.1",
-        "settled tilt after the squeeze, simulated",
+        "tilt at the end of the squeeze, before the lift, simulated",
         "about 6.5 deg",
-        within(6.5, 1.0, "deg"),
+        between(5.8, 7.5, "deg"),
         _settled_tilt,
-        "`simulation.summarize`",
-        departure="the assumed 0.3 s grasp-force ramp lets the peg creep quasi-statically to "
-        "the cone edge on the table; the result then depends on the assumed hand "
-        "stiffness and table friction",
+        "`studies.simulation.grasp_no_tactile()`; rise time and k_xy sensitivity: "
+        "`simulation.squeeze_sensitivity`",
     ),
     Claim(
         "sec5.1-fig5-error-persists",
         "5.1, Fig. 5",
-        "no touch: the error persists, more gain does not remove it",
+        "no touch: the kinematic error persists to the end, also at 4x stiffness",
         "persists",
-        holds("mean > 2 deg, 4x gain keeps > 80 %"),
+        above(0.7, "", "error over the final hold / error after the lift"),
         _persists,
         "`studies.simulation.grasp_no_tactile()`",
+    ),
+    Claim(
+        "sec5.1-fig5-calculated-offset",
+        "5.1, Fig. 5",
+        "no touch: the calculated orientation's offset from desired, against its closed form "
+        "(the squeeze couple 2 r_f f_z sin e of E[tau,f_z] over k_theta)",
+        "not stated (the printed E sets E[tau,f_z] to 0)",
+        below(0.1, "", "largest |simulated / closed form − 1| at 1x and 4x"),
+        _offset_closed_form,
+        "`simulation.calculated_offset_deg`",
+    ),
+    Claim(
+        "sec5.1-fig5-inside-cone",
+        "5.1",
+        "the carried peg stays inside the weight-narrowed friction cones (rotation ±1.5 deg)",
+        "the grasp holds the peg by friction",
+        above(0.0, "", "smallest friction margin"),
+        _friction_margin,
+        "`simulation.friction_margin`",
     ),
     Claim(
         "sec5.1-fig6-upright",
         "5.1, Fig. 6",
         "touch: the controller rolls the peg upright",
         "near desired",
-        within(0.0, 0.5, "deg"),
+        below(0.5, "deg", "largest |end of the 95 % interval|"),
         _tactile_upright,
-        "`studies.simulation.grasp_tactile()` (filtered 25 Hz centroid)",
+        "`studies.simulation.grasp_tactile()` (filtered 25 Hz centroid, 32 seeds)",
     ),
     Claim(
         "sec5.2-rate-order-25hz",
         "5.2",
         "stiffness limit at 25 Hz: (a) filtered < (b) interpolated < (c) model",
         "(a) < (b) < (c)",
-        holds("(a) < (b) < (c)"),
+        holds("the brackets are strictly ordered"),
         lambda: _rate_order(25.0),
-        "`simulation.stability.paper_stiffness_limits()`",
-        departure="scheme (b) interpolates with the same rolling model as (c), so at 25 Hz "
-        "its limit is (c)'s within the bisection's resolution",
+        "`simulation.stability.paper_stiffness_limits()` (noise-free spectral radius per frame)",
+        departure="(a) is far below (b) as the paper says, but (b) reaches (c): at 25 Hz both "
+        "are limited by the 500 Hz servo loop, not by touch, so their brackets coincide",
     ),
     Claim(
         "sec5.2-rate-order-100hz",
         "5.2",
         "same at 100 Hz",
         "(a) < (b) < (c)",
-        holds("(a) < (b) < (c)"),
+        holds("the brackets are strictly ordered"),
         lambda: _rate_order(100.0),
         "`simulation.stability.paper_stiffness_limits()`",
+    ),
+    Claim(
+        "sec5.2-model-rate-free",
+        "5.2",
+        "the model scheme (c) does not depend on the tactile rate",
+        "(c) uses no tactile data after the first contact",
+        holds("the brackets at every rate overlap"),
+        _model_rate_free,
+        "`simulation.stability.paper_stiffness_limits()`",
+    ),
+    Claim(
+        "sec5.2-faster-sensor-stiffer",
+        "5.2",
+        "the improved 200 Hz sensor allows a stiffer interpolated scheme (b) than 25 Hz",
+        "'should attain 200 Hz' to raise the stiffness",
+        above(1.0, "", "upper bracket at 200 Hz / lower bracket at 25 Hz"),
+        _interpolated_faster,
+        "`simulation.stability.stick_spring_sensitivity()`",
+        departure="each frame feeds the peg's rotation on the compliant tip-handle stick "
+        "springs back one frame late; the unstable mode (about 35 Hz) comes closer to the frame "
+        "rate as it rises, and a stiffer stick spring moves the 200 Hz limit up (1e4 / 2e4 / 4e4 "
+        "N/m: 1.41 / 2.15 / 3.13 N m/rad)",
+    ),
+    Claim(
+        "sec5.2-faster-sensor-precise",
+        "5.2",
+        "the improved 200 Hz sensor reduces the noise-driven jitter of scheme (a)",
+        "not stated (beyond the paper)",
+        holds("the 95 % intervals at 25 and 200 Hz are disjoint, 200 Hz lower"),
+        _jitter_faster,
+        "`simulation.stability.paper_jitter()`",
     ),
     Claim(
         "sec5.2-filtered-lowest",
         "5.2",
         "the filtered centroid limits the stiffness most",
         "could not be increased to the level possible without tactile feedback",
-        below(0.25, "", "largest (a)/(c) over the rates"),
+        below(0.25, "", "largest (a) upper / (c) lower bracket over the rates"),
         _filtered_lowest,
         "`simulation.stability.paper_stiffness_limits()`",
     ),

@@ -370,16 +370,39 @@ class SimulationModel:
         Fingertip force that counts as contact, N (assumed; the paper notes the first, lighter
         contact went unnoticed, Sec. 5.1).
     grasp_force : float
-        Commanded grasp (squeeze) force, N (assumed).
+        Commanded grasp (squeeze) force, N (assumed 2 N, not given in the paper): the
+        :attr:`TactileModel.nominal_force` the Sec. 4.2 sensor model and its touch-error
+        statistics are computed at, so the simulated grasp is the one the sensor was analysed
+        for. It sets how much of the friction cone the carried peg's weight takes, ``W / 2F``
+        = 0.20 of ``mu`` = 0.45 at 2 N (0.13 at 3 N), and with it the rotation the contacts
+        allow (``rotation_amplitude_deg``); a harder squeeze leaves more cone but deflects the
+        soft rotational stiffness further (``2 r_f F sin e / k_theta``,
+        :func:`tactstiff.simulation.calculated_offset_deg`) and rolls the peg on the table to
+        a larger tilt relative to the tip line, so no force gives both the paper's "about
+        6.5 degrees" and a large rotation inside the cone. The squeeze leaves 7.2 deg at
+        2 N, 6.6 deg at 3 N (:func:`tactstiff.simulation.squeeze_sensitivity`).
     grasp_rise_time : float
-        Time for the grasp force to rise from the contact threshold to ``grasp_force``, s.
+        Time for the commanded grasp force to rise from the contact threshold to
+        ``grasp_force``, s (assumed 4 ms: two 500 Hz servo ticks). The hand switches to
+        stiffness control when both fingertip force sensors read contact (Sec. 5.1) and
+        commands its grasp-force set-point there, a step, which the finger's drive, its mass
+        and the cover's compliance deliver within a couple of servo ticks. The squeeze starts
+        outside the cone (14 deg) and the peg slides: a step makes it overshoot into the cone
+        about as far as it started outside (a free peg settles at 6.56 deg), the paper's
+        "about 6.5 degrees", while a slow ramp lets it creep quasi-statically towards the
+        cone's edge. On the table at 2 N: 7.20 / 7.22 / 7.30 / 7.90 / 9.55 / 11.82 deg for
+        2 ms / 4 ms / 10 ms / 30 ms / 0.1 s / 0.3 s (the 0.3 s ramp assumed before gave
+        10.1 deg at 3 N). The hand's Cartesian stiffness matters as much: ``k_xy`` = 100 /
+        300 / 1000 N/m gives 4.0 / 7.2 / 10.9 deg
+        (:func:`tactstiff.simulation.squeeze_sensitivity`).
     k_xy, b_xy : float
         Commanded object translational stiffness (N/m) and damping (N s/m).
     k_theta, b_theta : float
         Commanded object rotational stiffness (N m/rad) and damping (N m s/rad).
     k_theta_tactile : float
         Rotational stiffness used with the filtered 25 Hz tactile centroid (Fig. 6): half the
-        one-axis sampled-data limit of that loop (0.12 N m/rad, see
+        one-axis sampled-data limit of that loop with a snapshot frame (0.12 N m/rad), a
+        fifth of the full model's noise-free limit (0.29 N m/rad; both in
         ``simulation.stability``), since "the stiffness gains could not be increased to the
         level possible without tactile feedback" (Sec. 5.2).
     settle_time : float
@@ -391,10 +414,22 @@ class SimulationModel:
         gives no timing).
     rotation_amplitude_deg : float
         Desired rotation, degrees either side of vertical ("symmetric about the vertical axis",
-        Sec. 5.1; the amplitude is not given). Rolling on the round tips turns the object
-        (d + 2 r_f)/d = 2.57 times faster than the line between the tips, so the tilt relative
-        to that line grows by 0.61 deg per degree of rotation; a grasp that settled ~5 deg off
-        square reaches the 10 deg cone after ~8 deg and then slides. 6 deg keeps it inside.
+        Sec. 5.1; the amplitude is not given): assumed 1.5 deg, chosen so both contacts stay
+        inside their friction cones through the whole rotation of the carried peg. Rolling on
+        the round tips turns the peg (d + 2 r_f)/d = 2.57 times faster than the line between
+        the tips, so its tilt relative to that line moves 0.61 deg per degree of rotation
+        (:func:`tactstiff.simulation.relative_tilt_rate`). Carried, the contacts also
+        hold the weight, which narrows the cone: the relative tilt they hold is the Figure 2
+        limit for ``mu - W / 2F``, 5.7 deg at 2 N (10 deg without the weight;
+        :func:`tactstiff.simulation.usable_relative_tilt_deg`). The lift itself slides the
+        Figure 5 grasp once, from 7.2 to 3.7 deg, as the table hands the weight to the tips;
+        it then sits 4.1 deg off square to the tip line, so the rotation towards its lean
+        reaches the cone after ``(5.7 - 4.1) / 0.61`` = 2.6 deg quasi-statically (about
+        2.1 deg in the simulation, with the rotation's inertia and damping torques;
+        :func:`tactstiff.simulation.max_rotation_amplitude_deg`). 1.5 deg leaves 3.6 % of
+        the cone at the nearer contact (:func:`tactstiff.simulation.friction_margin`) and the
+        kinematic error to the end; at 6 deg the contacts slide and 62 % of it is lost in
+        the rotation.
     rotation_time : float
         Duration of the rotation 0 -> +A -> -A -> 0, s.
     tactile_latency_frames : int
@@ -431,8 +466,8 @@ class SimulationModel:
     approach_kp: float = 400.0
     approach_kd: float = 6.0
     contact_threshold: float = 0.25
-    grasp_force: float = 3.0
-    grasp_rise_time: float = 0.3
+    grasp_force: float = 2.0
+    grasp_rise_time: float = 0.004
     k_xy: float = 300.0
     b_xy: float = 5.0
     k_theta: float = 0.3
@@ -442,7 +477,7 @@ class SimulationModel:
     lift_height: float = 30.0 * MM
     lift_time: float = 1.0
     rotation_pause: float = 0.25
-    rotation_amplitude_deg: float = 6.0
+    rotation_amplitude_deg: float = 1.5
     rotation_time: float = 4.0
     tactile_latency_frames: int = 1
     hold_grasp_orientation: bool = True

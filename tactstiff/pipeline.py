@@ -96,11 +96,11 @@ _NODES = (
         needs={"run": "paper_runs"},
         section="Sec. 5.1, Fig. 6",
     ),
-    Output("sec52_stiffness_vs_rate", "studies.simulation:stiffness_vs_rate", section="Sec. 5.2"),
+    Output("sec52_stiffness_vs_rate", "studies.stability:stiffness_vs_rate", section="Sec. 5.2"),
     Output(
         "touch_error", "tactile:orientation_error_from_touch", files="none", section="Sec. 3.3, 4.2"
     ),
-    Output("hold_error", "studies.simulation:hold_errors", files="none", section="Sec. 5.1-5.2"),
+    Output("hold_error", "studies.insertion:hold_errors", files="none", section="Sec. 5.1-5.2"),
     Output(
         "insertion_budget",
         "studies.insertion:insertion_budget",

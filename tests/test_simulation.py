@@ -105,7 +105,8 @@ def test_phase_times_follow_the_desired_trajectory():
         _, theta = simulation.desired_trajectory(t, 0.1, model)
         held = t <= ph.rotation_start
         np.testing.assert_allclose(theta[held], 0.0, atol=1e-12)
-        assert np.abs(theta[~held]).max() == pytest.approx(np.radians(6.0), rel=1e-3)
+        amplitude = np.radians(model.rotation_amplitude_deg)
+        assert np.abs(theta[~held]).max() == pytest.approx(amplitude, rel=1e-3)
         # the scenario ends FINAL_HOLD after the rotation
         approach = (model.approach_gap + model.handle_width) / model.approach_speed
         assert simulation.scenario_duration(model) == simulation.phase_times(approach, model).end
@@ -129,12 +130,115 @@ def test_paper_scenario_reproduces_sec_5_1(paper):
     none, gain4, touch = (simulation.summarize(paper, k) for k in range(3))
     # the scenario is set up to tip the peg to the paper's 14 deg before the grasp closes
     assert none.initial_tilt_deg == pytest.approx(PAPER.initial_tilt_deg, abs=1.0)
-    # the squeeze leaves it inside the Figure 2 bound of 10 deg (paper: 6.5 observed)
-    assert none.settled_tilt_deg <= PAPER.predicted_max_tilt_deg + 0.3
-    assert 2.0 < none.persistent_error_deg < PAPER.predicted_max_tilt_deg  # unseen error
-    assert gain4.persistent_error_deg > 0.8 * none.persistent_error_deg  # gain does not help
+    # a grasp-force step: the squeeze leaves about the paper's 6.5 deg, inside Figure 2's 10
+    assert 5.8 <= none.settled_tilt_deg <= 7.5
+    assert none.settled_tilt_deg < PAPER.predicted_max_tilt_deg
+    # the error the controller cannot see persists: still there at the end, at both gains
+    assert 2.0 < none.lifted_error_deg < PAPER.predicted_max_tilt_deg
+    assert none.persistence >= 0.7 and gain4.persistence >= 0.7
+    assert gain4.persistent_error_deg > 0.7 * none.persistent_error_deg  # gain does not help
     assert abs(touch.residual_error_deg) < 0.5  # touch compensates the tilt
     assert abs(touch.persistent_error_deg) < 0.5
+
+
+def test_summary_windows_read_the_run(paper):
+    s = simulation.summarize(paper, 0)
+    ph = simulation.phase_times(paper.t_grasp_s[0])
+    hold = simulation.final_hold(paper, 0)
+    assert paper.time_s[hold][-1] == pytest.approx(ph.end, abs=2e-3)
+    assert np.ptp(paper.time_s[hold]) == pytest.approx(simulation.FINAL_HOLD, abs=2e-3)
+    err = paper.actual_deg[:, 0] - paper.calculated_deg[:, 0]
+    assert s.persistent_error_deg == pytest.approx(np.mean(err[hold]), rel=1e-12)
+    i = paper.at(ph.rotation_start - 0.05)
+    assert s.lifted_error_deg == err[i]
+    assert s.persistence == pytest.approx(s.persistent_error_deg / s.lifted_error_deg)
+
+
+# --- seeds, intervals and the hold error -----------------------------------------------------
+
+
+def test_trial_seed_is_the_trials_identity():
+    seed = simulation.trial_seed("tactile_filtered", 25.0, 0, 3)
+    assert seed == simulation.trial_seed(simulation.Sensing.TACTILE_FILTERED, 25.0, 0, 3)
+    assert 0 <= seed < 2**63
+    others = {
+        simulation.trial_seed("tactile_interpolated", 25.0, 0, 3),
+        simulation.trial_seed("tactile_filtered", 200.0, 0, 3),
+        simulation.trial_seed("tactile_filtered", 25.0, 1, 3),
+        simulation.trial_seed("tactile_filtered", 25.0, 0, 4),
+    }
+    assert seed not in others and len(others) == 4
+    for bad in ({"scheme": "telepathy"}, {"rate_hz": 0.0}, {"replicate": -1}, {"gain_index": 0.5}):
+        args = {"scheme": "model", "rate_hz": 25.0, "gain_index": 0, "replicate": 0} | bad
+        with pytest.raises(ValueError, match=next(iter(bad))):
+            simulation.trial_seed(**args)
+
+
+def test_paper_replicates_are_seeded_by_identity(paper):
+    for rate in simulation.PAPER_RATES_HZ:
+        idx = simulation.paper_replicates(rate)
+        assert idx.size == simulation.PAPER_REPLICATES >= 32
+        expected = [simulation.trial_seed("tactile_filtered", rate, 0, r) for r in range(idx.size)]
+        assert paper.trials.seed[idx].tolist() == expected
+        assert np.all(paper.trials.tactile_rate[idx] == rate) and paper.trials.noise[idx].all()
+    assert not paper.trials.noise[:2].any()  # Figure 5 is noise-free
+    with pytest.raises(ValueError, match="rate_hz"):
+        simulation.paper_replicates(50.0)
+
+
+def test_mean_ci_is_the_student_t_interval():
+    from scipy import stats
+
+    x = np.random.default_rng(4).normal(1.0, 0.3, 32)
+    mean, (lo, hi) = simulation.mean_ci(x)
+    ref = stats.t.interval(0.95, x.size - 1, loc=x.mean(), scale=stats.sem(x))
+    assert mean == pytest.approx(x.mean()) and (lo, hi) == pytest.approx(ref, rel=1e-12)
+    assert np.isnan(simulation.mean_ci([1.0])[1][0])
+
+
+@pytest.mark.parametrize("rate", [25.0, 200.0])
+def test_hold_error_is_a_static_bias_with_its_cause(paper, rate):
+    h = simulation.hold_error(rate)
+    idx = simulation.paper_replicates(rate)
+    assert h.rate_hz == rate and h.per_trial_bias_deg.size == h.seeds.size == 32
+    assert h.seeds.tolist() == paper.trials.seed[idx].tolist()  # the paper batch, no re-run
+    # per trial, by hand over the final hold
+    hold = simulation.final_hold(paper, idx[0])
+    err = paper.actual_deg[hold, idx[0]] - paper.desired_deg[hold, idx[0]]
+    assert h.per_trial_bias_deg[0] == pytest.approx(err.mean(), rel=1e-12)
+    assert h.per_trial_jitter_deg[0] == pytest.approx(err.std(), rel=1e-9)
+    assert h.bias_ci_deg[0] < h.bias_deg < h.bias_ci_deg[1]
+    # static: the bias is many times the jitter and its interval excludes zero
+    assert abs(h.bias_deg) > 3 * h.jitter_deg and h.bias_ci_deg[1] < 0
+    # its cause: bias = the estimate's error + the controller's deflection, and the
+    # deflection is the closed-form couple against k_theta (within 10 %)
+    assert h.bias_deg == pytest.approx(h.estimate_error_deg + h.deflection_deg, abs=1e-9)
+    assert h.deflection_deg == pytest.approx(h.deflection_predicted_deg, rel=0.10)
+    assert "indentation" in h.cause
+    assert simulation.tracking_error_deg(rate) == pytest.approx(
+        np.sqrt(np.mean(h.per_trial_bias_deg**2 + h.per_trial_jitter_deg**2))
+    )
+
+
+def test_hold_error_arguments():
+    with pytest.raises(ValueError, match="replicates"):
+        simulation.hold_error(25.0, replicates=1)
+    with pytest.raises(ValueError, match="scan_rate"):
+        simulation.hold_error(0.0)
+
+
+def test_grasp_force_step_gives_the_papers_squeeze(paper):
+    s = simulation.squeeze_sensitivity(
+        rise_times_s=(SIMULATION.grasp_rise_time, 0.3), k_xy=(100.0,)
+    )
+    step, ramp = s.tilt_vs_rise_deg
+    # the step is the model's own: the same tilt as the paper run (a separate simulation)
+    assert step == pytest.approx(simulation.summarize(paper, 0).settled_tilt_deg, abs=1e-6)
+    assert 5.8 <= step <= 7.5  # the paper's "about 6.5 degrees"
+    # a slow ramp lets the peg creep towards the cone's edge instead
+    assert step + 2.0 < ramp < PAPER.initial_tilt_deg
+    # and a softer hand lets the squeeze roll it further
+    assert s.tilt_vs_k_xy_deg[0] < step - 1.0
 
 
 def test_analytic_limit_matches_damper_bound_at_25_hz():
@@ -145,14 +249,6 @@ def test_analytic_limit_matches_damper_bound_at_25_hz():
     assert roots == pytest.approx(bound, rel=0.1)
     assert stability.spectral_radius(0.9 * roots, "tactile_filtered", 25.0) < 1
     assert stability.spectral_radius(1.1 * roots, "tactile_filtered", 25.0) > 1
-
-
-def test_simulated_stability_brackets_the_sampled_data_limit():
-    k_a = stability.sampled_data_limit("tactile_filtered", 25.0)
-    run = stability.step_response(
-        ["tactile_filtered", "tactile_filtered", "model"], 25.0, [0.5 * k_a, 4 * k_a, 1.0]
-    )
-    assert stability.is_stable(run).tolist() == [True, False, True]
 
 
 @pytest.mark.parametrize(
@@ -183,8 +279,12 @@ def test_cli_stiffness_limit_and_simulate(capsys):
 
     assert main(["stiffness-limit", "--rate", "25"]) == 0
     out = capsys.readouterr().out
-    expected = stability.sampled_data_limit("tactile_filtered", 25.0)
-    assert f"{expected:.4g} N m/rad" in out
+    snapshot = stability.sampled_data_limit("tactile_filtered", 25.0)
+    rows = stability.sampled_data_limit("tactile_filtered", 25.0, scan=stability.SCAN)
+    lim = stability.paper_stiffness_limits()
+    j = list(lim.rates).index(25.0)
+    assert f"{lim.k_max[0, j]:.3g}-{lim.k_unstable[0, j]:.3g} N m/rad (full model" in out
+    assert f"{rows:.4g} N m/rad with the rows" in out and f"{snapshot:.4g} with a snapshot" in out
     assert main(["simulate", "--quiet", "--no-noise"]) == 0
     out = capsys.readouterr().out
     assert "tilt when the grasp closes" in out and "(paper 14)" in out

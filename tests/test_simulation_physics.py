@@ -49,3 +49,26 @@ def test_clockwise_degrees_round_trip():
     theta = physics.theta_from_clockwise_deg(deg)
     assert (theta[deg > 0] < 0).all()  # clockwise: towards finger 2, negative theta
     np.testing.assert_array_equal(physics.clockwise_deg(theta), deg)
+
+
+def test_sliding_the_peg_along_its_faces_leaves_the_contact_forces():
+    # the neutral direction of the held grasp (stability.NEUTRAL_MODES): with the stick
+    # stretches kept, moving the peg along its own faces changes no contact force, only the
+    # torque about the centre of mass, by -delta e_y x F
+    from tactstiff.simulation import stability
+
+    trials = simulation.make_trials(["none"] * 2, noise=False)
+    s = simulation.grasped_state(trials, [0.0, 3.0])
+    s.stick_tip[:] = [[1.5e-5, 2.0e-5], [-1.0e-5, 2.5e-5]]  # some tangential load
+    before = physics.contact_wrench(s, trials.mu, SIMULATION)
+    delta = 0.7e-3
+    moved = s.copy()
+    e_y = np.array([-np.sin(s.theta), np.cos(s.theta)])  # the peg's axis, along the faces
+    moved.com += delta * e_y
+    after = physics.contact_wrench(moved, trials.mu, SIMULATION)
+    for key in ("force_peg", "force_tip", "normal", "point"):
+        np.testing.assert_allclose(after[key], before[key], rtol=0, atol=1e-12)
+    f = before["force_peg"]
+    expected = -delta * (e_y[0] * f[1] - e_y[1] * f[0])
+    np.testing.assert_allclose(after["torque_peg"] - before["torque_peg"], expected, atol=1e-12)
+    assert stability.NEUTRAL_MODES == {"tactile_filtered": 2, "tactile_interpolated": 2, "model": 3}

@@ -7,15 +7,28 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 from matplotlib.figure import Figure
+from scipy.stats import binomtest
 
 from tactstiff import budget, friction, simulation
 from tactstiff.params import FINGERTIP, INSERTION, PEG
+from tactstiff.simulation import HoldError
 from tactstiff.studies import insertion as studies
 from tactstiff.studies.simulation import grasp_no_tactile
 from tactstiff.tactile import OrientationError
 
-TOUCH = OrientationError(0.2, 0.55, 0.01, 0.9, np.array([0.1, -0.3, np.nan, 0.2, 0.05]))
-HOLD = {25.0: 0.07, 200.0: 0.14}
+
+def hold(rate, bias, jitter, cause="test cause"):
+    n = 32
+    return HoldError(
+        rate, bias, (bias - 0.01, bias + 0.01), jitter, (0.9 * jitter, 1.1 * jitter),
+        np.full(n, bias), np.full(n, jitter), np.arange(n), cause,
+    )  # fmt: skip
+
+
+RNG = np.random.default_rng(11)
+TOUCH = OrientationError(0.15, 0.5, 0.0, 0.999, np.append(RNG.normal(0.0, 0.15, 999), np.nan))
+HOLD = {25.0: hold(25.0, -0.07, 0.02), 200.0: hold(200.0, -0.14, 0.01)}
+K = INSERTION.coverage
 
 
 @pytest.fixture(scope="module")
@@ -28,35 +41,41 @@ def table(fig5):
     return studies.insertion_budget(fig5, TOUCH, HOLD)
 
 
-def test_budget_settled_tilt_from_the_figure5_table(fig5, table):
-    cols = fig5.columns()
-    err = np.abs(cols["actual_deg"] - cols["calculated_deg"])
-    assert table.settled.value == np.max(err[err.size // 2 :])
-    # the run itself gives the same number (trial 0, every 5th sample)
+def test_budget_settled_tilt_is_the_figure5_error_over_the_final_hold(fig5, table):
+    hold_ = fig5.time_s >= fig5.time_s[-1] - simulation.FINAL_HOLD
+    expected = np.mean((fig5.actual_deg - fig5.desired_deg)[hold_])
+    assert table.settled.value == pytest.approx(expected, rel=1e-12)
+    # the run itself gives the same number (trial 0)
     run = simulation.paper_runs()
     assert studies.insertion_budget(run, TOUCH, HOLD).settled.value == table.settled.value
     row = table.totals()["no tactile, settled"]
-    assert row["tilt_deg"] == table.settled.value
+    assert row["tilt_deg"] == pytest.approx(abs(table.settled.value), rel=1e-12)
+    assert row["chamfer"] == "fails"
 
 
 def test_budget_uses_the_given_touch_and_hold(table):
     assert table.hold == HOLD
-    assert table.touch.bound_deg == 0.55 and table.touch.rms_deg == 0.2
-    np.testing.assert_array_equal(table.touch.samples_deg, [0.1, -0.3, 0.2, 0.05])
-    for rate, hold in HOLD.items():
+    finite = TOUCH.errors_deg[np.isfinite(TOUCH.errors_deg)]
+    np.testing.assert_array_equal(table.touch.samples_deg, finite)
+    bound = np.percentile(np.abs(finite), budget.coverage_percentile())
+    assert table.touch.bound_deg == pytest.approx(bound, rel=1e-12) and table.touch.rms_deg == 0.15
+    for rate, h in HOLD.items():
         case = table.cases[f"tactile {rate:g} Hz"]
-        assert (case.localisation_tilt_deg, case.tracking_tilt_deg) == (0.55, hold)
+        assert case.localisation_tilt_deg == table.touch.bound_deg
+        assert (case.hold_bias_deg, case.hold_jitter_deg) == (h.bias_deg, h.jitter_deg)
     worst = table.totals("worst")["tactile 25 Hz"]
-    assert worst["tilt_deg"] == pytest.approx(0.55 + 0.07, rel=1e-12)
+    assert worst["tilt_deg"] == pytest.approx(bound + 0.07 + K * 0.02, rel=1e-12)
+    assert table.parameters["hold"]["25"]["bias_deg"] == -0.07
+    assert table.parameters["touch"]["percentile"] == pytest.approx(99.73, abs=1e-3)
 
 
 def test_budget_table_files(table):
     cols = table.columns()
     assert tuple(cols) == budget.BUDGET_COLUMNS
-    assert len(cols["case"]) == 4 * 6  # four cases: four contributions and two totals each
+    assert len(cols["case"]) == 4 * 7  # four cases: five contributions and two totals each
     assert table.markdown() == budget.budget_markdown(table.rows)
     assert table.markdown().count("\n") == len(table.rows) + 2
-    assert table.parameters == {
+    assert {k: table.parameters[k] for k in ("peg", "setup", "units", "conditions")} == {
         "peg": asdict(PEG),
         "setup": asdict(INSERTION),
         "units": "mm, deg",
@@ -70,15 +89,17 @@ def test_budget_table_files(table):
 
 
 def test_budget_accepts_a_run_like_object():
-    act = np.zeros((20, 3))
-    act[10:, 0] = 2.5
-    run = SimpleNamespace(actual_deg=act, calculated_deg=np.zeros((20, 3)))
-    assert studies.insertion_budget(run, TOUCH, HOLD).settled.value == 2.5
+    t = np.linspace(0.0, 2.0, 21)
+    act = np.zeros((21, 3))
+    act[15:, 0] = 2.5
+    z = np.zeros((21, 3))
+    run = SimpleNamespace(time_s=t, actual_deg=act, desired_deg=z, calculated_deg=z)
+    assert studies.insertion_budget(run, TOUCH, HOLD).settled.value == pytest.approx(2.5)
 
 
 @pytest.fixture(scope="module")
 def tip(table):
-    return studies.tip_error(table)
+    return studies.tip_error(table, trials=20_000)
 
 
 def test_tip_error_curve_is_l_sin_theta(tip, table):
@@ -90,8 +111,41 @@ def test_tip_error_curve_is_l_sin_theta(tip, table):
     assert np.cos(np.radians(tip.theta_m_deg)) == pytest.approx(
         PEG.diameter / (PEG.diameter + PEG.clearance), rel=1e-12
     )
-    assert tip.totals == table.totals("worst")
+    assert tip.totals == table.totals("worst") and tip.totals_rss == table.totals("rss")
     assert tip.parameters["lever_arm_m"] == INSERTION.lever_arm
+
+
+def test_tip_error_verdicts_from_the_monte_carlo(tip, table):
+    mu = budget.paper_finger_friction()
+    assert set(tip.monte_carlo) == set(table.cases) == set(tip.verdicts)
+    # the friction-limit case: the no-tactile closed form (positioning only shifts the window)
+    exact = float(budget.no_tactile_success_exact(mu, setup=budget.without_positioning_error()))
+    p = tip.monte_carlo["no tactile, friction limit"][0]
+    lo999, hi999 = budget.wilson_interval(round(p * tip.trials), tip.trials, confidence=0.999)
+    assert lo999 <= exact <= hi999
+    # the settled tilt is fixed and beyond theta_m: it never enters
+    assert abs(table.settled.value) > tip.theta_m_deg
+    assert tip.monte_carlo["no tactile, settled"][0] == 0.0
+    # the tactile cases are the success rate at the budget's own inputs (seed 1)
+    for rate in HOLD:
+        r = budget.success_rate(
+            mu,
+            tactile=True,
+            scan_rate=rate,
+            trials=tip.trials,
+            seed=1,
+            touch=table.touch,
+            hold=HOLD[rate],
+        )
+        assert tip.monte_carlo[f"tactile {rate:g} Hz"] == (
+            float(r.probability),
+            float(r.low),
+            float(r.high),
+        )
+    for case, (_, low, _) in tip.monte_carlo.items():
+        assert tip.verdicts[case] == ("inserts" if low >= studies.SUCCESS_LEVEL else "fails")
+    assert tip.verdicts["tactile 25 Hz"] == "inserts"
+    assert tip.verdicts["no tactile, friction limit"] == "fails"
 
 
 @pytest.fixture(scope="module")
@@ -108,34 +162,70 @@ def test_success_no_tactile_closed_form_inside_the_wilson_band(success):
     ):
         mc = rates[0]
         inside = (mc.low <= exact) & (exact <= mc.high + 1e-12)
-        assert inside.mean() >= 0.9  # a 95 % band
+        # a 95 % band: not implausibly few points inside
+        assert binomtest(int(inside.sum()), inside.size, 0.95, alternative="less").pvalue > 1e-3
         low, high = budget.wilson_interval(mc.successes, success.trials, confidence=0.9999)
         assert np.all((low <= exact) & (exact <= high + 1e-12))
 
 
-def test_success_tactile_cases_resample_the_given_touch_error(success):
+def test_success_tactile_cases_and_the_array_edge(success):
     # tactile beats no tactile at the paper's friction (index of mu nearest mu_paper)
     i = np.argmin(np.abs(success.mu - success.mu_paper))
     no, t25, t200 = (r.probability[i] for r in success.by_mu)
     assert t25 > 0.99 and t200 > 0.99 and no < 0.2
+    # beyond the edge friction the tactile grasps not sensed follow the closed form
+    beyond = success.mu > success.mu_edge
+    assert beyond.sum() >= 3 and np.all(success.not_sensed_exact_by_mu[~beyond] == 0)
+    for r in success.by_mu[1:]:
+        np.testing.assert_array_equal(r.not_sensed[~beyond], 0)
+        low, high = budget.wilson_interval(r.not_sensed, r.trials, confidence=0.9999)
+        exact = success.not_sensed_exact_by_mu
+        assert np.all((low <= exact + 1e-12) & (exact <= high + 1e-12))
+    assert np.all(success.by_mu[0].not_sensed == 0)
+    assert success.mu_edge == pytest.approx(
+        friction.friction_for_orientation(
+            success.half_range_deg, PEG.handle_width, FINGERTIP.contact_radius
+        )
+    )
     # all-zero touch and hold errors: every sensed grasp passes
     perfect = OrientationError(0.0, 0.0, 0.0, 1.0, np.zeros(3))
-    r = studies.insertion_success(trials=2000, touch=perfect, hold={25.0: 0.0, 200.0: 0.0})
-    xi_max = friction.limiting_orientation(success.mu, PEG.handle_width, FINGERTIP.contact_radius)
-    on_array = xi_max <= budget.array_half_range_deg()  # every grasp is sensed
-    assert on_array.sum() > 20
-    np.testing.assert_array_equal(r.by_mu[1].probability[on_array], 1.0)
+    zero = {r: hold(r, 0.0, 0.0) for r in (25.0, 200.0)}
+    r = studies.insertion_success(trials=2000, touch=perfect, hold=zero)
+    np.testing.assert_array_equal(r.by_mu[1].successes + r.by_mu[1].not_sensed, 2000)
+
+
+def test_success_causes_explain_the_rate_dependence(success):
+    for rate, h in HOLD.items():
+        fc = success.causes[f"tactile {rate:g} Hz"]
+        assert (fc.mu, fc.scan_rate_hz, fc.bias_deg) == (success.mu_paper, rate, h.bias_deg)
+        assert fc.probability.sum() == pytest.approx(fc.failure, rel=1e-12)
+    c25, c200 = success.causes["tactile 25 Hz"], success.causes["tactile 200 Hz"]
+    # same touch errors at both rates: the touch-tail share is identical
+    assert c25.probability[1] == c200.probability[1]
+    # the larger bias at 200 Hz brings the larger bias share
+    assert c200.probability[2] > c25.probability[2]
 
 
 def test_success_columns_and_parameters(success):
     cols = success.columns()
     n = 3 * (success.mu.size + success.d_over_rf.size)
-    assert list(cols) == ["sweep", "x", "case", "probability", "low", "high"]
+    assert list(cols) == [
+        "sweep",
+        "x",
+        "case",
+        "probability",
+        "low",
+        "high",
+        "failed",
+        "not_sensed",
+    ]
     assert all(len(c) == n for c in cols.values())
+    total = np.array(cols["probability"]) + np.array(cols["failed"]) + np.array(cols["not_sensed"])
+    np.testing.assert_allclose(total, 1.0, rtol=1e-12)
     assert cols["sweep"][0] == "mu" and cols["sweep"][-1] == "d_over_rf"
     assert cols["case"][: success.mu.size] == ["no tactile"] * success.mu.size
     assert success.cases == ("no tactile", "tactile 25 Hz", "tactile 200 Hz")
-    assert success.parameters["seeds"] == [0, 1, 2] and success.parameters["trials"] == 20_000
+    assert success.parameters["seeds"] == [0, 1, 1] and success.parameters["trials"] == 20_000
     assert success.mu_paper == budget.paper_finger_friction()
     assert success.floor == 0.5 / 20_000
 
@@ -146,19 +236,23 @@ def test_success_columns_and_parameters(success):
 def test_plot_tip_error(tip):
     fig = tip.plot()
     assert isinstance(fig, Figure)
-    (ax,) = fig.axes
+    ax = fig.axes[0]
     assert ax.get_title().startswith("Sec. 5.2")
     assert ax.get_xlabel() and ax.get_ylabel()
+    texts = [t.get_text() for leg in ax.findobj(plt.matplotlib.legend.Legend) for t in leg.texts]
+    for case, verdict in tip.verdicts.items():
+        assert any(t.startswith(f"{case}: {verdict.upper()}") for t in texts)
     plt.close(fig)
 
 
 def test_plot_insertion_success(success):
     fig = success.plot()
     assert isinstance(fig, Figure)
-    left, right = fig.axes
+    left, middle, causes = fig.axes
     assert fig.get_suptitle().startswith("Sec. 5.2")
-    assert left.get_xlabel() and left.get_ylabel() and right.get_xlabel()
+    assert left.get_xlabel() and left.get_ylabel() and middle.get_xlabel()
+    assert causes.get_ylabel() and "cause" in causes.get_title()
     plt.close(fig)
-    fig, axes = plt.subplots(1, 2)
+    fig, axes = plt.subplots(1, 3)
     assert success.plot(axes) is fig
     plt.close(fig)

@@ -155,9 +155,25 @@ def test_error_sweeps_data(results):
 
 def test_schemes_data(results):
     r = results["schemes"]
-    table = tactile.scheme_comparison(200, 0)
-    assert r.columns() == table
+    assert tuple(r.columns()) == studies.SCHEME_COLUMNS
+    table = tactile.scheme_comparison(200, 0)  # the same contacts, noise and grasps
+    assert r.table["scheme"] == table["scheme"] and r.table["noise"] == table["noise"]
+    for key in ("rms_arc_mm", "rms_axial_mm", "rms_tilt_deg", "found_fraction"):
+        np.testing.assert_allclose(r.table[key], table[key], rtol=1e-12)
     assert list(r.schemes) == LABELS
+    assert r.percentile == pytest.approx(99.73, abs=1e-3)
+    # the bound of the noiseless peak arc error, from the frames directly
+    arc, axial, force = tactile.random_contacts(200, np.random.default_rng(0))
+    peak = tactile.locate_peak(tactile.render_frame(arc, axial, force, noise=False))
+    row = r.table["scheme"].index("peak")  # the noiseless block comes first
+    err = np.abs(peak.arc_mm - arc)
+    assert r.table["bound_arc_mm"][row] == pytest.approx(np.percentile(err, r.percentile))
+    for key, unit in (("arc", "mm"), ("axial", "mm"), ("tilt", "deg")):
+        low = np.array(r.table[f"bound_{key}_low_{unit}"])
+        bound = np.array(r.table[f"bound_{key}_{unit}"])
+        high = np.array(r.table[f"bound_{key}_high_{unit}"])
+        assert np.all((low <= bound) & (bound <= high))
+        assert np.all(np.array(r.table[f"rms_{key}_{unit}"]) <= bound)
     tip = PEG.chamfer + PEG.clearance / 2  # chamfer width plus the radial clearance
     allow = np.degrees(np.arcsin(tip / INSERTION.lever_arm))
     assert r.tilt_allowance_deg == pytest.approx(allow, rel=1e-12)
@@ -226,3 +242,18 @@ def test_plots_draw_into_given_axes(results):
     fig = results["frames"].plot()
     assert isinstance(fig, Figure) and len(fig.axes) == 6  # three panels, three colorbars
     plt.close(fig)
+
+
+def test_geometry_legends_do_not_overlap(results):
+    import matplotlib.pyplot as plt
+
+    fig = results["geometry"].plot()
+    try:
+        fig.canvas.draw()
+        renderer = fig.canvas.get_renderer()
+        boxes = [a.get_legend().get_window_extent(renderer) for a in fig.axes]
+        assert len(boxes) == 2 and not boxes[0].overlaps(boxes[1])
+        for a in fig.axes:  # each legend stays under its own panel
+            assert a.get_legend().get_window_extent(renderer).y1 < a.get_window_extent(renderer).y0
+    finally:
+        plt.close(fig)

@@ -516,3 +516,73 @@ def test_error_sweeps_match_direct_rendering():
         np.sqrt(np.nanmean((est.arc_mm - arc) ** 2)), rel=1e-12
     )
     np.testing.assert_allclose(res.hertz_half_width_mm, hertz_half_width(res.force_n), rtol=1e-12)
+
+
+# --- the touch-error bound ---------------------------------------------------------------------
+
+
+def test_touch_error_bound_is_the_stated_percentile_of_the_magnitude():
+    rng = np.random.default_rng(3)
+    errors = rng.normal(0.0, 1.0, 5000)
+    errors[::50] = np.nan  # not found: dropped
+    b = tactile_analysis.touch_error_bound(errors, percentile=99.0)
+    finite = np.abs(errors[np.isfinite(errors)])
+    assert b.value_deg == pytest.approx(np.percentile(finite, 99.0), rel=1e-12)
+    assert (b.percentile, b.n) == (99.0, finite.size)
+    # the 99th percentile of |N(0, 1)| is 2.5758
+    assert b.ci_deg[0] < 2.5758 < b.ci_deg[1] and b.ci_deg[1] - b.ci_deg[0] < 0.3
+    default = tactile_analysis.TOUCH_BOUND_PERCENTILE
+    assert default == pytest.approx(99.730020, abs=1e-6)  # 3 sigma of a normal, two-sided
+    assert tactile_analysis.touch_error_bound(errors) == tactile_analysis.touch_error_bound(
+        errors, percentile=default, n_boot=2000, seed=0
+    )
+
+
+def test_touch_error_bound_interval_is_the_exact_bootstrap_of_an_order_statistic():
+    """n = 1001, p = 99: the statistic is the 991st smallest |error| exactly (no interpolation).
+    Its bootstrap distribution is binomial: P(x*_(991) <= x_(r)) = P(Bin(n, (r+1)/n) >= 991)."""
+    from scipy.stats import binom
+
+    n = 1001
+    x = np.sort(np.abs(np.random.default_rng(6).normal(size=n)))
+    b = tactile_analysis.touch_error_bound(x, percentile=99.0, n_boot=40_000, seed=2)
+    assert b.value_deg == x[990]
+    cdf = binom.sf(990, n, (np.arange(n) + 1) / n)
+    for q, end in ((0.025, b.ci_deg[0]), (0.975, b.ci_deg[1])):
+        r = int(np.searchsorted(cdf, q))  # the exact bootstrap quantile is x[r]
+        assert x[r - 1] <= end <= x[r + 1]
+
+
+def test_touch_error_bound_interval_matches_brute_force_resampling():
+    """The order-statistic draws have the distribution of np.percentile over resamples."""
+    x = np.random.default_rng(7).standard_t(4, 800)
+    for pct in (90.0, 99.5):
+        b = tactile_analysis.touch_error_bound(x, percentile=pct, n_boot=20_000, seed=1)
+        idx = np.random.default_rng(9).integers(0, x.size, (20_000, x.size))
+        brute = np.percentile(np.percentile(np.abs(x)[idx], pct, axis=1), [2.5, 97.5])
+        np.testing.assert_allclose(b.ci_deg, brute, rtol=0.03)
+
+
+def test_touch_error_bound_of_the_measured_touch_error():
+    err = tactile.orientation_error_from_touch()
+    b = tactile_analysis.touch_error_bound()
+    assert b == tactile_analysis.touch_error_bound(err.errors_deg)
+    assert b.n == np.isfinite(err.errors_deg).sum() == 4000
+    # below the largest draw, above the RMS; the chamfer's 0.64 deg lies above the interval
+    assert err.rms_deg < b.ci_deg[0] <= b.value_deg <= b.ci_deg[1] <= err.worst_deg
+    assert b.ci_deg[1] < 0.64
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "name"),
+    [
+        ({"errors_deg": [0.1], "percentile": 99.0}, "at least 2"),
+        ({"errors_deg": [0.1, np.inf]}, "errors_deg"),
+        ({"errors_deg": [0.1, 0.2], "percentile": 0.0}, "percentile"),
+        ({"errors_deg": [0.1, 0.2], "percentile": 100.5}, "percentile"),
+        ({"errors_deg": [0.1, 0.2], "n_boot": 0}, "n_boot"),
+    ],
+)
+def test_touch_error_bound_bad_input(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        tactile_analysis.touch_error_bound(**kwargs)

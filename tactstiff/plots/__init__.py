@@ -4,6 +4,6 @@ One module per part of the paper, mirroring :mod:`tactstiff.studies`; :mod:`.sty
 shared rcParams. Usually reached through a result's ``plot()``; the pipeline saves them.
 """
 
-from . import friction, insertion, simulation, stiffness, style, tactile
+from . import friction, insertion, simulation, stability, stiffness, style, tactile
 
-__all__ = ["friction", "insertion", "simulation", "stiffness", "style", "tactile"]
+__all__ = ["friction", "insertion", "simulation", "stability", "stiffness", "style", "tactile"]

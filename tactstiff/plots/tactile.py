@@ -13,6 +13,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, Rectangle, Wedge
 
 from .style import style
@@ -96,8 +97,9 @@ def plot_tactile_geometry(result: TactileGeometry, ax: AxesArg = None) -> Figure
     with style():
         if ax is None:
             fig, (ax, ax2) = plt.subplots(
-                1, 2, figsize=(11.0, 5.0), gridspec_kw={"width_ratios": [1.25, 1]}
+                1, 2, figsize=(11.0, 6.6), gridspec_kw={"width_ratios": [1.25, 1]}
             )
+            fig.subplots_adjust(left=0.07, right=0.98, top=0.9, bottom=0.3)  # legends below
         else:
             ax, ax2 = _axes(ax, (2,))
             fig = ax.figure
@@ -127,7 +129,8 @@ def plot_tactile_geometry(result: TactileGeometry, ax: AxesArg = None) -> Figure
                     hi - 0.4,
                     width=0.85,
                     color=cmap(i / (n_rows - 1)),
-                    label=f"{n_rows} sensing rows, {pitch:g} mm arc pitch, {r_s - r_core:g} mm"
+                    label=f"{n_rows} sensing rows, {pitch:g} mm arc pitch, "
+                    f"on a {r_s - r_core:g} mm layer"
                     if i == 0
                     else None,
                 )
@@ -157,7 +160,7 @@ def plot_tactile_geometry(result: TactileGeometry, ax: AxesArg = None) -> Figure
         ax.set_xlabel("x (mm), grasp plane")
         ax.set_ylabel("y (mm)")
         ax.set_title("cross-section of the fingertip, to scale")
-        ax.legend(loc="upper left", bbox_to_anchor=(0.0, -0.13), ncol=2, fontsize=8)
+        ax.legend(loc="upper left", bbox_to_anchor=(0.0, -0.13), fontsize=8)
         # unrolled array with a contact footprint
         arc0, ax0, force = result.contact_arc_mm, result.contact_axial_mm, result.force_n
         b = result.hertz_half_width_mm
@@ -425,10 +428,12 @@ def plot_tactile_error_sweeps(result: TactileErrorSweeps, ax: AxesArg = None) ->
 
 
 def plot_tactile_schemes(result: TactileSchemes, ax: AxesArg = None) -> Figure:
-    """Sec. 4.2: scheme comparison, RMS and worst arc and tilt error, with and without noise.
+    """Sec. 4.2: scheme comparison, RMS and bound of the arc and tilt error, noise off and on.
 
-    Bars per scheme (noiseless, hatched: with read-out noise; pale: worst, solid: RMS) on a
-    log scale, with the Sec. 5.2 chamfer tilt allowance (and its arc on the sensing layer).
+    Bars per scheme (noiseless, hatched: with read-out noise; solid: RMS; pale: the bound,
+    the stated percentile of ``|error|``, with its 95 % bootstrap interval as an error bar)
+    on a log scale, with the Sec. 5.2 chamfer tilt allowance (and its arc on the sensing
+    layer).
 
     Parameters
     ----------
@@ -440,22 +445,27 @@ def plot_tactile_schemes(result: TactileSchemes, ax: AxesArg = None) -> Figure:
     labels = list(result.schemes)
     noise = np.array(table["noise"])
     k = np.arange(len(labels))
+    pct = f"{result.percentile:.4g}th percentile"
     with style():
         if ax is None:
-            fig, axes = plt.subplots(1, 2, figsize=(12.0, 4.8), gridspec_kw={"wspace": 0.3})
+            fig, axes = plt.subplots(1, 2, figsize=(12.0, 5.8), gridspec_kw={"wspace": 0.3})
+            fig.subplots_adjust(left=0.07, right=0.98, top=0.88, bottom=0.27)  # legend below
         else:
             axes = _axes(ax, (2,))
             fig = axes[0].figure
-        for ax, (rms_key, worst_key) in zip(
-            axes, (("rms_arc_mm", "worst_arc_mm"), ("rms_tilt_deg", "worst_tilt_deg")), strict=True
-        ):
+        for ax, (key, unit) in zip(axes, (("arc", "mm"), ("tilt", "deg")), strict=True):
             for j, (noisy, hatch) in enumerate(((False, ""), (True, "//"))):
                 sel = noise == noisy
-                rms = np.array(table[rms_key])[sel]
-                worst = np.array(table[worst_key])[sel]
+                rms = np.array(table[f"rms_{key}_{unit}"])[sel]
+                bound = np.array(table[f"bound_{key}_{unit}"])[sel]
+                low = np.array(table[f"bound_{key}_low_{unit}"])[sel]
+                high = np.array(table[f"bound_{key}_high_{unit}"])[sel]
                 colors = [SCHEME_STYLE[lab][0] for lab in labels]
                 x = k + (j - 0.5) * 0.38
-                ax.bar(x, worst, 0.36, color=colors, alpha=0.3, hatch=hatch, ec="k", lw=0.5)
+                ax.bar(x, bound, 0.36, color=colors, alpha=0.3, hatch=hatch, ec="k", lw=0.5)
+                ax.errorbar(
+                    x, bound, [bound - low, high - bound], fmt="none", ecolor="k", lw=0.8, capsize=2
+                )
                 ax.bar(x, rms, 0.36, color=colors, hatch=hatch, ec="k", lw=0.5)
                 for xi, r in zip(x, rms, strict=True):
                     ax.text(xi, r, f"{r:.2f}", ha="center", va="bottom", fontsize=7)
@@ -468,8 +478,8 @@ def plot_tactile_schemes(result: TactileSchemes, ax: AxesArg = None) -> Figure:
             ax.set_yticks([0.02, 0.05, 0.1, 0.2, 0.5, 1, 2, 5])
             ax.set_ylim(lims)
             ax.grid(axis="x", visible=False)
-        axes[0].set_ylabel("arc error (mm): solid RMS, pale worst")
-        axes[1].set_ylabel("tilt ξ error from two fingers (deg): solid RMS, pale worst")
+        axes[0].set_ylabel("arc error (mm)")
+        axes[1].set_ylabel("tilt ξ error from two fingers (deg)")
         allow = result.tilt_allowance_deg
         axes[1].axhline(
             allow, color="k", ls="--", lw=1, label=f"{allow:.2f}° chamfer tilt allowance (Sec. 5.2)"
@@ -481,13 +491,23 @@ def plot_tactile_schemes(result: TactileSchemes, ax: AxesArg = None) -> Figure:
             lw=1,
             label=f"{allow:.2f}° as arc on the sensing layer",
         )
-        for ax in axes:
-            handles, _ = ax.get_legend_handles_labels()
-            handles += [
-                Patch(fc="w", ec="k", label="noiseless"),
-                Patch(fc="w", ec="k", hatch="//", label="with read-out noise"),
-            ]
-            ax.legend(handles=handles, loc="upper left", fontsize=8)
+        handles = [h for a in axes for h in a.get_legend_handles_labels()[0]]
+        handles += [
+            Patch(fc="0.35", ec="k", label="solid: RMS"),
+            Patch(fc="0.35", alpha=0.3, ec="k", label=f"pale: {pct} of |error|"),
+            Line2D(
+                [], [], color="k", lw=0.8, marker="_", ms=6, label="its 95 % bootstrap interval"
+            ),
+            Patch(fc="w", ec="k", label="noiseless"),
+            Patch(fc="w", ec="k", hatch="//", label="with read-out noise"),
+        ]
+        fig.legend(
+            handles=handles,
+            loc="lower center",
+            bbox_to_anchor=(0.5, 0.01),
+            ncol=4,
+            fontsize=8.5,
+        )
         rows, cols = result.array_shape
         axes[0].set_title(f"contact localisation, {result.n} contacts across the array")
         axes[1].set_title(

@@ -3,14 +3,18 @@
 Cartesian object stiffness control, eq 7, with the grasp force as the 4th wrench component
 (``dx_obj[3] = 1``) and gravity compensation; tip forces from the grasp map of
 :mod:`tactstiff.grasp` (eq 4). The object location ``x_obj = g(f(q))`` (eq 6) comes from one
-of the :class:`~.sensing.Sensing` schemes; the tactile ones render and localise
-:mod:`tactstiff.tactile` frames at the scan rate and receive them after
-``tactile_latency_frames`` frames.
+of the :class:`~.sensing.Sensing` schemes. The tactile ones read the arrays row by row at the
+scan rate (:class:`~.sensing.ScanTiming`: each row rendered from the contact at its own read
+time), localise the finished frame (:mod:`tactstiff.tactile`) and receive it
+``tactile_latency_frames`` frame periods after its scan started. Scheme (a) filters the sensed
+orientation; scheme (b) moves the last frame on with the width-free small-displacement model
+(:func:`small_displacement_rotation` with :func:`sensed_contact_separation`); scheme (c)
+integrates the rolling model with the known width (:func:`rolling_rate`) from the first frame.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from enum import IntEnum
 from typing import TYPE_CHECKING
 
@@ -20,13 +24,14 @@ from numpy.typing import ArrayLike
 from .. import grasp, tactile
 from ..params import FINGERTIP, HAND, SIMULATION, TACTILE_ARRAY, SimulationModel
 from .physics import State, theta_from_clockwise_deg
-from .sensing import SENSING, Sensing, filter_gain, frame_due, is_tactile
+from .sensing import SCAN, SENSING, ScanTiming, Sensing, filter_gain, frame_due, is_tactile
 
 if TYPE_CHECKING:
     from .scenario import Trials
 
 __all__ = [
     "FINAL_HOLD",
+    "FRAME_FIELDS",
     "SENSING",
     "ControllerState",
     "Mode",
@@ -36,7 +41,10 @@ __all__ = [
     "controller_tick",
     "desired_trajectory",
     "phase_times",
+    "read_frames",
     "rolling_rate",
+    "sensed_contact_separation",
+    "small_displacement_rotation",
 ]
 
 FINAL_HOLD = 0.5
@@ -174,6 +182,18 @@ def approach_half_span(
     return m.handle_width / 2 + m.tip_radius + m.approach_gap - m.approach_speed * t
 
 
+FRAME_FIELDS = ("theta", "r12_x", "r12_y", "tip1_x", "tip1_y", "tip2_x", "tip2_y", "rolled")
+"""What a finished tactile frame gives the controller (rows of ``ControllerState.held``):
+the sensed orientation (Sec. 3.3), the contact separation ``r12`` from the two sensed
+contacts, the tip centres and the rolled angle at the frame's time stamp
+(:meth:`~.sensing.ScanTiming.reference_offset`)."""
+
+_F_THETA, _F_R12, _F_TIPS, _F_ROLLED = 0, slice(1, 3), slice(3, 7), 7
+_ONE_ROW = replace(TACTILE_ARRAY, rows=1)  # one row of the array, centred on the arc origin
+_PREV_FIELDS = 8  # theta, normal 1, normal 2, tip1 x, y, tip2 x, y, rolled at the last tick
+_P_THETA, _P_NORMAL, _P_TIPS, _P_ROLLED = 0, slice(1, 3), slice(3, 7), 7
+
+
 @dataclass
 class ControllerState:
     """Controller memory, arrays over trials (angles in rad, counter-clockwise).
@@ -191,11 +211,24 @@ class ControllerState:
     theta_est : (N,) array
         Last estimate (its contacts give ``r12`` for the rolling model).
     rolled : (N,) array
-        Integrated rolling angle from the joint velocities (the rolling model).
-    pipeline : (latency, 2, N) array
-        Scanned, not yet delivered: sensed orientation and rolled angle at the scan.
-    held : (2, N) array
-        Delivered tactile orientation and the rolled angle at its scan time.
+        Rolling angle from the tip displacements each servo period (the rolling model).
+    prev : (8, N) array
+        At the last servo tick: true orientation, the two tip normal forces, the tip centres
+        and ``rolled``, to place the rows read between two ticks (:class:`~.sensing.ScanTiming`)
+        and to advance the rolling model by the tips' displacement.
+    ticked : (N,) bool array
+        Whether ``prev`` holds a servo tick (False before the first).
+    rows : (2, 2, 2, R, N) array
+        The frames being scanned (slot ``k % 2`` for frame ``k``): contact arc on the sensing
+        layer (mm) and normal force (N) on each tip at the read time of each row.
+    ref : (2, 5, N) array
+        Tip centres and ``rolled`` at each scanned frame's time stamp.
+    pipeline : (latency + 1, 8, N) array
+        Finished frames (:data:`FRAME_FIELDS`) not yet delivered, slot ``k % (latency + 1)``.
+    pipeline_frame : (latency + 1, N) int array
+        Index of the frame in each pipeline slot (-1: empty).
+    held : (8, N) array
+        The last delivered frame (:data:`FRAME_FIELDS`).
     have_frame : (N,) bool array
         Whether a frame has been delivered.
     filtered : (N,) array
@@ -206,6 +239,10 @@ class ControllerState:
         Whether ``model_offset`` is set.
     command : (2, 2, N) array
         Finger forces, N.
+    latency : int
+        Frame periods from the start of a frame's scan to its delivery.
+    scan : ScanTiming
+        When the rows are read.
     """
 
     mode: np.ndarray
@@ -214,16 +251,23 @@ class ControllerState:
     des_pending: np.ndarray
     theta_est: np.ndarray
     rolled: np.ndarray
+    prev: np.ndarray
+    ticked: np.ndarray
+    rows: np.ndarray
+    ref: np.ndarray
     pipeline: np.ndarray
+    pipeline_frame: np.ndarray
     held: np.ndarray
     have_frame: np.ndarray
     filtered: np.ndarray
     model_offset: np.ndarray
     model_ready: np.ndarray
     command: np.ndarray
+    latency: int = 1
+    scan: ScanTiming = SCAN
 
     @classmethod
-    def start(cls, n: int, latency: int) -> ControllerState:
+    def start(cls, n: int, latency: int, scan: ScanTiming = SCAN) -> ControllerState:
         """Memory of ``n`` trials in the approach, with ``latency`` frames of delay.
 
         Parameters
@@ -231,13 +275,24 @@ class ControllerState:
         n : int
             Number of trials.
         latency : int
-            Frames between a scan and its delivery to the controller.
+            Frame periods from the start of a frame's scan to its delivery to the controller
+            (the model's ``tactile_latency_frames``); the scan must end by then.
+        scan : ScanTiming
+            When the rows are read (default :data:`~.sensing.SCAN`).
 
         Returns
         -------
         ControllerState
         """
+        latency = int(latency)
+        last_row = scan.row_offsets(TACTILE_ARRAY.rows)[-1]
+        if latency < 0 or last_row > latency:
+            raise ValueError(
+                f"tactile latency must be >= 0 frames and the scan (rows read over "
+                f"{scan.scan_fraction:g} of the frame) must end by the delivery (got {latency})"
+            )
         z = np.zeros(n)
+        rows = TACTILE_ARRAY.rows
         return cls(
             mode=np.full(n, int(Mode.APPROACH)),
             t_switch=np.full(n, np.inf),
@@ -245,20 +300,47 @@ class ControllerState:
             des_pending=np.zeros(n, bool),
             theta_est=z.copy(),
             rolled=z.copy(),
-            pipeline=np.full((latency, 2, n), np.nan),
-            held=np.zeros((2, n)),
+            prev=np.zeros((_PREV_FIELDS, n)),
+            ticked=np.zeros(n, bool),
+            rows=np.zeros((2, 2, 2, rows, n)),
+            ref=np.zeros((2, 5, n)),
+            pipeline=np.full((latency + 1, len(FRAME_FIELDS), n), np.nan),
+            pipeline_frame=np.full((latency + 1, n), -1, dtype=np.int64),
+            held=np.zeros((len(FRAME_FIELDS), n)),
             have_frame=np.zeros(n, bool),
             filtered=z.copy(),
             model_offset=z.copy(),
             model_ready=np.zeros(n, bool),
             command=np.zeros((2, 2, n)),
+            latency=latency,
+            scan=scan,
         )
+
+    def take(self, index: ArrayLike) -> ControllerState:
+        """The trials selected by ``index`` (a copy; for replicating a trial's memory).
+
+        Parameters
+        ----------
+        index : array_like of int
+            Trial indices, repeats allowed.
+
+        Returns
+        -------
+        ControllerState
+        """
+        idx = np.atleast_1d(index)
+        arrays = {
+            f: np.array(getattr(self, f)[..., idx])
+            for f in self.__dataclass_fields__
+            if f not in ("latency", "scan")
+        }
+        return ControllerState(**arrays, latency=self.latency, scan=self.scan)
 
 
 def rolling_rate(
     tip: np.ndarray, tip_vel: np.ndarray, theta: ArrayLike, width: float
 ) -> np.ndarray:
-    """Object angular velocity if both contacts roll without slipping (rad/s).
+    """Object angular velocity if both contacts roll without slipping (rad/s; scheme (c)).
 
     The tips translate, so the object's material points at the contacts move with the tip
     centres: ``omega = (r12 x (v2 - v1)) / |r12|^2``, ``r12 = p2 - p1`` the vector between the
@@ -287,58 +369,210 @@ def rolling_rate(
     return _cross(r12, tip_vel[1] - tip_vel[0]) / np.sum(r12 * r12, axis=0)
 
 
-def _tactile_scan(theta, normal, trials, gens, idx) -> np.ndarray:
-    """Render and localise frames on both tips for trials ``idx``: sensed angles, rad (2, k).
+def sensed_contact_separation(
+    tip: np.ndarray, angle_1: ArrayLike, angle_2: ArrayLike, tip_radius: float
+) -> np.ndarray:
+    """Vector between the two contacts from the sensed contact angles (scheme (b), Sec. 5.2).
 
-    Noise-free trials are rendered in one vectorised call; a noisy trial draws from its own
-    generator so its result does not depend on the rest of the batch.
+    A flat face touches a round tip of radius ``r_f`` where the face normal passes through
+    the tip centre (Sec. 2), so the sensed contact angles ``alpha_i`` place the contacts at
+    ``p1 = c1 + r_f n(alpha_1)`` and ``p2 = c2 - r_f n(alpha_2)``, ``n(a) = (cos a, sin a)``:
+    ``r12 = p2 - p1`` needs the tip centres (joint encoders) and the tip radius, not the
+    object's width ("does not require a priori knowledge of the object width").
+
+    Parameters
+    ----------
+    tip : (finger, xy, N) array
+        Tip centres, m.
+    angle_1, angle_2 : array_like
+        Sensed contact angles on finger 1 and 2, rad, counter-clockwise (broadcast to the
+        trials).
+    tip_radius : float
+        Contact radius of the tips, m.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(2, N)``, m.
     """
-    out = np.full((2, idx.size), np.nan)
-    # a flat face touches each round tip at the face-normal angle: theta on both (Sec. 3.3)
-    arc_mm = tactile.arc_mm_of_angle_rad(np.clip(theta[idx], -1.5, 1.5), FINGERTIP)
+    a1, a2 = (
+        np.broadcast_to(np.asarray(a, dtype=float), tip.shape[2:]) for a in (angle_1, angle_2)
+    )
+    n1 = np.array([np.cos(a1), np.sin(a1)])
+    n2 = np.array([np.cos(a2), np.sin(a2)])
+    return (tip[1] - tip_radius * n2) - (tip[0] + tip_radius * n1)
+
+
+def small_displacement_rotation(r12: np.ndarray, d_tip: np.ndarray) -> np.ndarray:
+    """Object rotation for small tip displacements with the contacts rolling (scheme (b)).
+
+    Linearised about a sensed grasp: the object's material points at the contacts move with
+    the translating tip centres, so a displacement ``dc_i`` of the tips turns the object by
+    ``(r12 x (dc2 - dc1)) / |r12|^2`` for the sensed contact separation ``r12``
+    (:func:`sensed_contact_separation`). Exact to first order in the displacement; with
+    velocities in place of displacements it gives the rate.
+
+    Parameters
+    ----------
+    r12 : (2, N) array
+        Contact separation at the sensed frame, m.
+    d_tip : (finger, xy, N) array
+        Tip displacements (m) or velocities (m/s) since the frame.
+
+    Returns
+    -------
+    numpy.ndarray
+        Rotation, rad (or rad/s), counter-clockwise; shape ``(N,)``.
+    """
+    return _cross(r12, d_tip[1] - d_tip[0]) / np.sum(r12 * r12, axis=0)
+
+
+def read_frames(
+    frames: np.ndarray, sensor: tactile.TactileSensor, z: np.ndarray | None
+) -> np.ndarray:
+    """Calibrated frames of the read-out chain with given standard-normal noise (Sec. 4.2).
+
+    :func:`tactstiff.tactile.read_raw` then :func:`tactstiff.tactile.correct`, vectorised
+    over trials that each draw ``z`` from their own generator (so a trial's noise does not
+    depend on the batch): ``offset + gain S f + noise z``, rounded and clipped to the ADC,
+    corrected with the calibrated gain and offset.
+
+    Parameters
+    ----------
+    frames : (..., rows, cols) array
+        Element forces, N.
+    sensor : tactstiff.tactile.TactileSensor
+        The array read.
+    z : array like ``frames`` or None
+        Standard-normal draws (None: no read-out noise; quantisation still applies).
+
+    Returns
+    -------
+    numpy.ndarray
+        Element forces, N.
+    """
+    m = sensor.model
+    raw = sensor.offset + sensor.gain * m.counts_per_newton * np.asarray(frames, dtype=float)
+    if z is not None and m.noise_counts > 0:
+        raw = raw + m.noise_counts * z
+    return tactile.correct(np.clip(np.rint(raw), 0, m.adc_max), sensor)
+
+
+def _record_rows(j, s, normal, c: ControllerState, trials, idx) -> np.ndarray:
+    """Record the rows read since the last tick for tactile trials ``idx``; return the frame
+    index each of them finished this tick (-1: none)."""
+    servo = HAND.servo_rate
+    t, t_prev = j / servo, (j - 1) / servo
+    rate = trials.tactile_rate[idx]
+    arc = tactile.arc_mm_of_angle_rad(np.clip(s.theta[idx], -1.5, 1.5), FINGERTIP)
+    arc_prev = tactile.arc_mm_of_angle_rad(np.clip(c.prev[_P_THETA, idx], -1.5, 1.5), FINGERTIP)
+    now = np.array([arc, normal[0, idx], normal[1, idx]])
+    before = np.array([arc_prev, c.prev[_P_NORMAL.start, idx], c.prev[_P_NORMAL.start + 1, idx]])
+    offsets = c.scan.row_offsets(TACTILE_ARRAY.rows)
+    finished = np.full(idx.size, -1, dtype=np.int64)
+    for r, off in enumerate(offsets):
+        k = np.floor(t * rate - off + 1e-9)
+        tau = (k + off) / rate
+        got = (k >= 0) & (tau > t_prev + 1e-12)
+        if not got.any():
+            continue
+        w = np.clip((tau - t_prev) * servo, 0.0, 1.0)[got]
+        val = before[:, got] + w * (now[:, got] - before[:, got])  # arc, normal 1, normal 2
+        slot, cols = k[got].astype(np.int64) % 2, idx[got]
+        c.rows[slot, 0, :, r, cols] = val[0][:, None]  # the same contact arc on both tips
+        c.rows[slot, 1, 0, r, cols] = val[1]
+        c.rows[slot, 1, 1, r, cols] = val[2]
+        if r == offsets.size - 1:
+            finished[got] = k[got].astype(np.int64)
+    # the frame's time stamp: tip centres and rolled angle there
+    off = c.scan.reference_offset(TACTILE_ARRAY.rows)
+    k = np.floor(t * rate - off + 1e-9)
+    tau = (k + off) / rate
+    got = (k >= 0) & (tau > t_prev + 1e-12)
+    if got.any():
+        w = np.clip((tau - t_prev) * servo, 0.0, 1.0)[got]
+        cols = idx[got]
+        cur = np.concatenate([s.tip[:, :, cols].reshape(4, -1), c.rolled[None, cols]])
+        old = c.prev[_P_TIPS.start :, cols]
+        c.ref[k[got].astype(np.int64) % 2, :, cols] = (old + w * (cur - old)).T
+    return finished
+
+
+def _render_rows(c: ControllerState, trials, gens, idx, slot) -> np.ndarray:
+    """Assemble and localise the finished frames in ``slot`` of trials ``idx``: the sensed
+    contact angle on each tip, rad, (2, k) (NaN where no contact is found)."""
+    rows, cols = TACTILE_ARRAY.rows, TACTILE_ARRAY.cols
+    k = idx.size
+    out = np.full((2, k), np.nan)
     noisy = trials.noise[idx]
+    z = np.zeros((k, 2, rows, cols))
+    for q in np.flatnonzero(noisy):  # each noisy trial draws from its own generator
+        z[q] = gens[idx[q]].standard_normal((2, rows, cols))
+    centres, _ = tactile.element_centres_mm(TACTILE_ARRAY)
     for tip in range(2):
-        sensor = tactile.default_sensor(tip + 1)
-        frames = np.empty((idx.size, TACTILE_ARRAY.rows, TACTILE_ARRAY.cols))
-        if (~noisy).any():
-            frames[~noisy] = tactile.render_frame(
-                arc_mm[~noisy], 0.0, normal[tip, idx[~noisy]], noise=False
-            )
-        for k in np.flatnonzero(noisy):
-            frames[k] = tactile.render_frame(
-                arc_mm[k], 0.0, normal[tip, idx[k]], rng=gens[idx[k]], sensor=sensor
-            )
+        arc = c.rows[slot, 0, tip, :, idx]  # (k, rows): contact at each row's read time
+        force = np.maximum(c.rows[slot, 1, tip, :, idx], 0.0)
+        # row r as it read the contact at its own time: the forward model is invariant along
+        # the arc, so it is the one-row array's reading of the contact shifted by -y_r
+        frames = tactile.ideal_frame(
+            (arc - centres).ravel(), 0.0, force.ravel(), array=_ONE_ROW
+        ).reshape(k, rows, cols)
+        if noisy.any():
+            sensor = tactile.default_sensor(tip + 1)
+            frames[noisy] = read_frames(frames[noisy], sensor, z[noisy, tip])
         est = tactile.locate_thresholded_centroid(frames)
         out[tip] = np.where(est.found, np.radians(est.angle_deg), np.nan)
     return out
 
 
-def _scan_and_deliver(tick, s, normal, c: ControllerState, trials, gens):
-    """Scan the arrays that are due and deliver frames after the latency (Sec. 5.2)."""
-    due = np.flatnonzero(is_tactile(trials.sensing) & frame_due(tick, trials.tactile_rate))
-    if not due.size:
-        return
-    angles = _tactile_scan(s.theta, normal, trials, gens, due)
-    ok = np.isfinite(angles).all(axis=0)
-    theta = np.full(due.size, np.nan)
-    theta[ok] = np.radians(
-        tactile.orientation_from_touch(
-            np.degrees(angles[0, ok]), np.degrees(angles[1, ok]), angle_sigma_deg=0.0
-        ).xi_deg
-    )
-    sample = np.array([theta, c.rolled[due]])
-    if c.pipeline.shape[0]:
-        delivered = c.pipeline[0][:, due]
-        c.pipeline[:-1, :, due] = c.pipeline[1:, :, due]
-        c.pipeline[-1, :, due] = sample.T
-    else:
-        delivered = sample
-    ok = np.isfinite(delivered[0])
-    upd = due[ok]
-    first = upd[~c.have_frame[upd]]
-    c.held[:, upd] = delivered[:2, ok]
-    c.have_frame[upd] = True
-    c.filtered[first] = c.held[0, first]  # start the filter at the first reading
+def _scan_and_deliver(tick, s, normal, c: ControllerState, trials, gens, m) -> None:
+    """Read the rows that are due, finish frames, deliver them after the latency (Sec. 5.2)."""
+    # scheme (c) uses only its first frame: once its model is started it reads no more
+    done_model = (trials.sensing == Sensing.MODEL) & c.model_ready
+    idx = np.flatnonzero(is_tactile(trials.sensing) & ~done_model)
+    if idx.size:
+        finished = _record_rows(tick, s, normal, c, trials, idx)
+        done = finished >= 0
+        if done.any():
+            fi, frame = idx[done], finished[done]
+            slot = frame % 2
+            angles = np.full((2, fi.size), np.nan)
+            for sl in (0, 1):
+                q = slot == sl
+                if q.any():
+                    angles[:, q] = _render_rows(c, trials, gens, fi[q], sl)
+            ok = np.isfinite(angles).all(axis=0)
+            theta = np.full(fi.size, np.nan)
+            theta[ok] = np.radians(
+                tactile.orientation_from_touch(
+                    np.degrees(angles[0, ok]), np.degrees(angles[1, ok]), angle_sigma_deg=0.0
+                ).xi_deg
+            )
+            ref = c.ref[slot, :, fi].T  # (5, k): tip centres, rolled at the time stamp
+            tips = ref[:4].reshape(2, 2, -1)
+            r12 = sensed_contact_separation(tips, angles[0], angles[1], m.tip_radius)
+            result = np.concatenate([theta[None], r12, ref[:4], ref[4:]])
+            p = frame % c.pipeline.shape[0]
+            c.pipeline[p, :, fi] = result.T
+            c.pipeline_frame[p, fi] = frame
+        # deliver the frame scanned ``latency`` frame periods ago
+        due = idx[frame_due(tick, trials.tactile_rate[idx])]
+        if due.size:
+            k = np.floor(tick * trials.tactile_rate[due] / HAND.servo_rate + 1e-9).astype(int)
+            k -= c.latency
+            p = k % c.pipeline.shape[0]
+            delivered = c.pipeline[p, :, due].T
+            ok = (k >= 0) & (c.pipeline_frame[p, due] == k) & np.isfinite(delivered[_F_THETA])
+            upd = due[ok]
+            first = upd[~c.have_frame[upd]]
+            c.held[:, upd] = delivered[:, ok]
+            c.have_frame[upd] = True
+            c.filtered[first] = c.held[_F_THETA, first]  # start the filter at the first reading
+    c.prev[_P_THETA] = s.theta
+    c.prev[_P_NORMAL] = normal
+    c.prev[_P_TIPS] = s.tip.reshape(4, -1)
+    c.prev[_P_ROLLED] = c.rolled
+    c.ticked[:] = True
 
 
 def controller_tick(
@@ -388,11 +622,22 @@ def controller_tick(
     line = tips[1] - tips[0]
     beta = np.arctan2(line[1], line[0])  # tilt of the line between the tip centres
     roll_rate = rolling_rate(tips, tip_vel, c.theta_est, m.handle_width)
-    c.rolled += roll_rate / HAND.servo_rate
+    # the rolling model advances by the rotation of the tips' displacement over the last servo
+    # period (the joint encoders' increments, Sec. 5.2 "rolling kinematics from joint angles")
+    d_tip = np.where(c.ticked, tips - c.prev[_P_TIPS].reshape(2, 2, -1), 0.0)
+    c.rolled += rolling_rate(tips, d_tip, c.theta_est, m.handle_width)
 
-    _scan_and_deliver(tick, s, normal, c, trials, gens)
-    c.filtered += filter_gain() * (c.held[0] - c.filtered) * c.have_frame
-    interpolated = c.held[0] + c.rolled - c.held[1]
+    _scan_and_deliver(tick, s, normal, c, trials, gens, m)
+    held_theta = c.held[_F_THETA]
+    c.filtered += filter_gain() * (held_theta - c.filtered) * c.have_frame
+    # scheme (b): the last frame moved on by the small-displacement model of the tip
+    # displacements since its time stamp, with the sensed contact separation (no width)
+    r12 = c.held[_F_R12]
+    d_tip = tips - c.held[_F_TIPS].reshape(2, 2, -1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        interpolated = held_theta + small_displacement_rotation(r12, d_tip)
+        interpolated_rate = small_displacement_rotation(r12, tip_vel)
+    line_rate = small_displacement_rotation(line, tip_vel)
     # rolling model (no tactile and scheme (c)): orientation = offset + rolled angle. Without
     # touch the offset assumes contact at phi = 0 when the grasp closes (Sec. 5.1); scheme (c)
     # takes it from the first tactile frame after the grasp.
@@ -401,13 +646,14 @@ def controller_tick(
     start_none = (code == Sensing.NONE) & closing
     start_touch = (code == Sensing.MODEL) & (c.mode == Mode.GRASP) & c.have_frame & ~c.model_ready
     c.model_offset = np.where(start_none, beta - c.rolled, c.model_offset)
-    c.model_offset = np.where(start_touch, c.held[0] - c.held[1], c.model_offset)
+    c.model_offset = np.where(start_touch, held_theta - c.held[_F_ROLLED], c.model_offset)
     c.model_ready |= start_none | start_touch
     rolling_model = np.where(c.model_ready, c.model_offset + c.rolled, beta)
 
     perfect = code == Sensing.PERFECT
+    interp = code == Sensing.TACTILE_INTERPOLATED
     theta_est = np.select(
-        [code == Sensing.TACTILE_FILTERED, code == Sensing.TACTILE_INTERPOLATED, perfect],
+        [code == Sensing.TACTILE_FILTERED, interp, perfect],
         [
             np.where(c.have_frame, c.filtered, beta),
             np.where(c.have_frame, interpolated, beta),
@@ -415,7 +661,8 @@ def controller_tick(
         ],
         rolling_model,
     )
-    theta_rate = np.where(perfect, s.omega, roll_rate)
+    interp_rate = np.where(c.have_frame, interpolated_rate, line_rate)
+    theta_rate = np.select([perfect, interp], [s.omega, interp_rate], roll_rate)
     c.theta_est = theta_est
     # contacts where the estimated face normal passes through each tip centre (Sec. 2)
     face_normal = np.array([np.cos(theta_est), np.sin(theta_est)])

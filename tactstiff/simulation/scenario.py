@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cache
 
 import numpy as np
@@ -22,6 +22,7 @@ from .physics import (
     State,
     advance_state,
     clockwise_deg,
+    contact_wrench,
     model_vector,
     theta_from_clockwise_deg,
 )
@@ -295,8 +296,16 @@ class Run:
         Desired orientation, the controller's estimate (eq 6) and the true peg orientation.
     grasp_force_n : (T, N) array
         Mean of the two tip normal forces.
+    contact_normal_n : (T, 2, N) array
+        Normal force of each tip on the handle (finger 1, finger 2), N.
+    contact_tangential_n : (T, 2, N) array
+        Friction force of each tip on the handle along the face, towards the peg's top
+        (``+y`` of the body frame), N; the friction-cone check of
+        :func:`~.margins.friction_margin` compares it with ``mu`` times the normal force.
     contact_point_m : (T, 2, 2, N) array
         True contact point on each tip (finger, xy), m, in the hand frame.
+    tip_m : (T, 2, 2, N) array
+        Tip centres (finger, xy), m, in the hand frame.
     lift_m : (T, N) array
         Desired lift of the centre of compliance.
     peg_height_m : (T, N) array
@@ -314,7 +323,10 @@ class Run:
     calculated_deg: np.ndarray
     actual_deg: np.ndarray
     grasp_force_n: np.ndarray
+    contact_normal_n: np.ndarray
+    contact_tangential_n: np.ndarray
     contact_point_m: np.ndarray
+    tip_m: np.ndarray
     lift_m: np.ndarray
     peg_height_m: np.ndarray
     t_grasp_s: np.ndarray
@@ -329,16 +341,20 @@ class Run:
 class _Recorder:
     """Collects the traces of a batch, one row per recorded servo tick."""
 
+    _PER_TRIAL = ("des", "calc", "act", "force", "lift", "base")
+    _PER_CONTACT = ("normal", "tangential")
+    _PER_POINT = ("point", "tip")
+
     def __init__(self) -> None:
         self.rows: dict[str, list] = {
-            k: [] for k in ("t", "des", "calc", "act", "force", "point", "lift", "base")
+            k: [] for k in ("t", *self._PER_TRIAL, *self._PER_CONTACT, *self._PER_POINT)
         }
 
     def add(
         self,
         t: float,
         s: State,
-        normal: np.ndarray,
+        mu: np.ndarray,
         theta_des: np.ndarray,
         theta_est: np.ndarray,
         lift: np.ndarray,
@@ -346,12 +362,19 @@ class _Recorder:
     ) -> None:
         """Record one servo tick (angles in rad, counter-clockwise)."""
         r = self.rows
+        w = contact_wrench(s, mu, m)
+        # friction force on the peg along the face tangent t = (-sin, cos): -(tip force . t)
+        c, sn = np.cos(s.theta), np.sin(s.theta)
+        tangential = -(-w["force_tip"][:, 0] * sn + w["force_tip"][:, 1] * c)
         r["t"].append(t)
         r["des"].append(theta_des)
         r["calc"].append(theta_est)
         r["act"].append(s.theta.copy())
-        r["force"].append(normal.mean(axis=0))
-        r["point"].append(contact_points(s, m))
+        r["force"].append(w["normal"].mean(axis=0))
+        r["normal"].append(w["normal"])
+        r["tangential"].append(tangential)
+        r["point"].append(w["point"])
+        r["tip"].append(s.tip.copy())
         r["lift"].append(lift)
         r["base"].append(_base_centre(s, m)[1])
 
@@ -360,16 +383,22 @@ class _Recorder:
         r = {k: np.array(v) for k, v in self.rows.items()}
         diverged = np.full(trials.n, np.inf) if diverged is None else diverged
         dead = r["t"][:, None] >= diverged[None, :]
-        for k in ("des", "calc", "act", "force", "lift", "base"):
+        for k in self._PER_TRIAL:
             r[k] = np.where(dead, np.nan, r[k])
-        r["point"] = np.where(dead[:, None, None, :], np.nan, r["point"])
+        for k in self._PER_CONTACT:
+            r[k] = np.where(dead[:, None, :], np.nan, r[k])
+        for k in self._PER_POINT:
+            r[k] = np.where(dead[:, None, None, :], np.nan, r[k])
         return Run(
             time_s=r["t"],
             desired_deg=clockwise_deg(r["des"]),
             calculated_deg=clockwise_deg(r["calc"]),
             actual_deg=clockwise_deg(r["act"]),
             grasp_force_n=r["force"],
+            contact_normal_n=r["normal"],
+            contact_tangential_n=r["tangential"],
             contact_point_m=r["point"],
+            tip_m=r["tip"],
             lift_m=r["lift"],
             peg_height_m=r["base"],
             t_grasp_s=t_grasp,
@@ -468,7 +497,7 @@ def simulate(
         t = tick / HAND.servo_rate
         theta_est, theta_des, lift = controller_tick(tick, t, s, normal, ctl, trials, gens, model)
         if tick % record_every == 0:
-            rec.add(t, s, normal, theta_des, theta_est, lift, model)
+            rec.add(t, s, mu, theta_des, theta_est, lift, model)
         advance_state(s, sub, ctl.command, mu, p, normal)
         _freeze_diverged(s, start, normal, ctl, diverged, t + 1 / HAND.servo_rate)
         bar(1)
@@ -564,7 +593,7 @@ def squeeze(
         command[:, 1] = hold_stiffness * (height - s.tip[:, 1]) - hold_damping * s.tip_vel[:, 1]
         command[:, 1] += m.finger_mass * m.gravity
         if k % sub == 0:
-            rec.add(t, s, normal, nan, nan, np.zeros(trials.n), m)
+            rec.add(t, s, mu, nan, nan, np.zeros(trials.n), m)
         advance_state(s, 1, command, mu, p, normal)
     return rec.run(np.zeros(trials.n), trials)
 
@@ -579,26 +608,119 @@ def _progress(total: int, enabled: bool, desc: str):
     return lambda k: bar.close() if k is None else bar.update(k)
 
 
+# --- seeds and intervals -----------------------------------------------------------------------
+
+
+def trial_seed(scheme: str | int, rate_hz: float, gain_index: int, replicate: int) -> int:
+    """Seed of a trial's tactile noise from the trial's identity, never its batch position.
+
+    ``numpy.random.SeedSequence([scheme, rate in mHz, gain_index, replicate])``: a trial is
+    the same draw whichever batch it runs in and whatever runs beside it, so a scheme run
+    alone and in a full batch sees the same noise, and the gains of one (scheme, rate,
+    replicate) share it (common random numbers across gains).
+
+    Parameters
+    ----------
+    scheme : str or int
+        Sensing scheme, a name of :data:`~.sensing.SENSING` or a
+        :class:`~.sensing.Sensing` value.
+    rate_hz : float
+        Tactile update rate, Hz (its identity is the rate rounded to 1 mHz).
+    gain_index : int
+        Index of the trial's gain in its study's list of gains (0 for a single gain).
+    replicate : int
+        Replicate number, from 0.
+
+    Returns
+    -------
+    int
+        A non-negative 63-bit seed for :func:`numpy.random.default_rng`.
+
+    Raises
+    ------
+    ValueError
+        Naming the argument that is out of range.
+    """
+    try:
+        code = int(SENSING[scheme]) if isinstance(scheme, str) else int(Sensing(int(scheme)))
+    except (KeyError, ValueError):
+        raise ValueError(f"scheme must be one of {sorted(SENSING)} (got {scheme!r})") from None
+    rate = float(rate_hz)
+    if not (np.isfinite(rate) and rate > 0):
+        raise ValueError(f"rate_hz must be finite and > 0 (got {rate_hz!r})")
+    parts = {"gain_index": gain_index, "replicate": replicate}
+    for name, value in parts.items():
+        if int(value) != value or value < 0:
+            raise ValueError(f"{name} must be an integer >= 0 (got {value!r})")
+    entropy = [code, round(rate * 1000), int(gain_index), int(replicate)]
+    state = np.random.SeedSequence(entropy).generate_state(1, dtype=np.uint64)[0]
+    return int(state >> np.uint64(1))
+
+
+def mean_ci(values: ArrayLike, level: float = 0.95) -> tuple[float, tuple[float, float]]:
+    """Mean of ``values`` with its Student-t confidence interval.
+
+    Parameters
+    ----------
+    values : array_like
+        Independent per-trial numbers (NaN are dropped).
+    level : float
+        Confidence level (0.95: the 95 % interval).
+
+    Returns
+    -------
+    mean : float
+    interval : (float, float)
+        ``mean -+ t_{(1+level)/2, n-1} s / sqrt(n)``; NaN for fewer than two values.
+    """
+    from scipy.special import stdtrit
+
+    x = np.asarray(values, dtype=float).ravel()
+    x = x[np.isfinite(x)]
+    if x.size < 2:
+        m = float(x.mean()) if x.size else float("nan")
+        return m, (float("nan"), float("nan"))
+    m = float(x.mean())
+    half = float(stdtrit(x.size - 1, 0.5 + level / 2) * x.std(ddof=1) / np.sqrt(x.size))
+    return m, (m - half, m + half)
+
+
 # --- the paper's experiment (Figs 5 and 6) ----------------------------------------------------
+
+
+READ_BEFORE = 0.05
+"""The Sec. 5.1 tilts are read this long (s) before the lift and before the rotation start."""
 
 
 @dataclass(frozen=True)
 class GraspSummary:
-    """The numbers of Sec. 5.1 for one trial of a :class:`Run` (degrees from vertical).
+    """The numbers of Sec. 5.1 for one trial of a :class:`Run` (degrees from vertical,
+    clockwise).
+
+    "After the squeeze" is :data:`READ_BEFORE` before the lift, "after the lift" as long
+    before the rotation starts, "at the end" the mean over the final hold
+    (:data:`~.controller.FINAL_HOLD`).
 
     Attributes
     ----------
     initial_tilt_deg : float
         Tilt when the second finger touches and the grasp closes (paper: 14).
     settled_tilt_deg : float
-        Tilt once the grasp force has risen, before lifting (paper: about 6.5).
+        Tilt after the squeeze, on the table before the lift (paper: about 6.5).
     lifted_tilt_deg : float
-        Tilt after the lift, before the rotation.
+        Tilt after the lift.
+    lifted_error_deg : float
+        Kinematic error, actual minus calculated orientation, after the lift (no tactile:
+        the error the controller cannot see, Figure 5 event 2).
     persistent_error_deg : float
-        Mean of actual minus calculated orientation over the rotation (no tactile: the
-        error the controller cannot see).
+        The same at the end of the run ("persists", Figure 5 event 3: still there at the end).
+    persistence : float
+        ``persistent_error_deg / lifted_error_deg``: the part of the error left at the end.
+    calculated_offset_deg : float
+        Calculated minus desired orientation after the lift: the stiffness controller's
+        steady deflection (:func:`~.margins.calculated_offset_deg`).
     residual_error_deg : float
-        Actual minus desired orientation at the end of the run.
+        Actual minus desired orientation at the end (signed).
     tracking_rms_deg : float
         RMS of actual minus desired orientation over the rotation.
     """
@@ -606,9 +728,38 @@ class GraspSummary:
     initial_tilt_deg: float
     settled_tilt_deg: float
     lifted_tilt_deg: float
+    lifted_error_deg: float
     persistent_error_deg: float
+    persistence: float
+    calculated_offset_deg: float
     residual_error_deg: float
     tracking_rms_deg: float
+
+
+def final_hold(
+    run: Run, trial: int | None = None, model: SimulationModel = SIMULATION
+) -> np.ndarray:
+    """Which samples of ``run`` lie in the final hold after the rotation.
+
+    Parameters
+    ----------
+    run : Run
+        A simulated batch.
+    trial : int, optional
+        One trial (default every trial).
+    model : SimulationModel
+        The timing the run used.
+
+    Returns
+    -------
+    numpy.ndarray of bool
+        ``(T,)`` for one trial, ``(T, N)`` for all: the last
+        :data:`~.controller.FINAL_HOLD` seconds before each trial's scenario ends.
+    """
+    end = np.asarray(phase_times(run.t_grasp_s, model).end)
+    t = run.time_s[:, None]
+    hold = (t >= end[None, :] - FINAL_HOLD - 1e-9) & (t <= end[None, :] + 1e-9)
+    return hold if trial is None else hold[:, trial]
 
 
 def summarize(run: Run, trial: int = 0, model: SimulationModel = SIMULATION) -> GraspSummary:
@@ -626,37 +777,88 @@ def summarize(run: Run, trial: int = 0, model: SimulationModel = SIMULATION) -> 
     Returns
     -------
     GraspSummary
-        The tilts are read 50 ms before the lift and before the rotation start.
     """
     t, k = run.time_s, trial
     if not np.isfinite(run.t_grasp_s[k]):
         raise ValueError(f"trial {k} never closed its grasp")
     phases = phase_times(run.t_grasp_s[k], model)
-    before = 0.05  # s: tilts read just before the lift and the rotation start
     rot = (t >= phases.rotation_start) & (t <= phases.rotation_end)
+    hold = final_hold(run, k, model)
+    if not hold.any():
+        raise ValueError(f"the run ends before trial {k}'s final hold")
     act, calc, des = run.actual_deg[:, k], run.calculated_deg[:, k], run.desired_deg[:, k]
+    lifted = run.at(phases.rotation_start - READ_BEFORE)
+    lifted_error = float(act[lifted] - calc[lifted])
+    persistent = float(np.mean((act - calc)[hold]))
     return GraspSummary(
         initial_tilt_deg=float(act[run.at(phases.grasp)]),
-        settled_tilt_deg=float(act[run.at(phases.lift_start - before)]),
-        lifted_tilt_deg=float(act[run.at(phases.rotation_start - before)]),
-        persistent_error_deg=float(np.mean((act - calc)[rot])),
-        residual_error_deg=float(act[-1] - des[-1]),
+        settled_tilt_deg=float(act[run.at(phases.lift_start - READ_BEFORE)]),
+        lifted_tilt_deg=float(act[lifted]),
+        lifted_error_deg=lifted_error,
+        persistent_error_deg=persistent,
+        persistence=persistent / lifted_error if abs(lifted_error) > 1e-9 else float("nan"),
+        calculated_offset_deg=float(calc[lifted] - des[lifted]),
+        residual_error_deg=float(np.mean((act - des)[hold])),
         tracking_rms_deg=float(np.sqrt(np.mean((act - des)[rot] ** 2))),
     )
 
 
 PAPER_TRIALS = ("no tactile", "no tactile, 4x gain", "tactile")
-"""Trials of :func:`paper_runs`: Figure 5, Figure 5 with four times the rotational
-stiffness, and Figure 6."""
+"""The kinds of trial of :func:`paper_runs`, in batch order: trial 0 is Figure 5, trial 1 the
+same grasp at four times the rotational stiffness, and from trial 2 on
+:data:`PAPER_REPLICATES` seeded replicates of tactile scheme (a) at each rate of
+:data:`PAPER_RATES_HZ` (:func:`paper_replicates`); Figure 6 draws the first one at 25 Hz."""
+
+PAPER_REPLICATES = 32
+"""Seeded replicates of the tactile trials of :func:`paper_runs` at each rate: the Figure 6
+statistics and the hold errors (:func:`hold_error`) are means over them with 95 % intervals."""
+
+PAPER_RATES_HZ = (TACTILE_ARRAY.scan_rate, TACTILE_ARRAY.improved_scan_rate)
+"""Tactile rates of :func:`paper_runs`' replicates: the paper's 25 Hz and the 200 Hz an
+improved sensor "should attain" (Sec. 5.2)."""
 
 
-@cache
+def paper_replicates(rate_hz: float = TACTILE_ARRAY.scan_rate) -> np.ndarray:
+    """Indices in :func:`paper_runs` of the tactile replicates at ``rate_hz``.
+
+    Parameters
+    ----------
+    rate_hz : float
+        One of :data:`PAPER_RATES_HZ`.
+
+    Returns
+    -------
+    numpy.ndarray of int
+        :data:`PAPER_REPLICATES` indices, replicate 0 first.
+    """
+    rates = [float(r) for r in PAPER_RATES_HZ]
+    if float(rate_hz) not in rates:
+        raise ValueError(f"rate_hz must be one of {rates} Hz (got {rate_hz!r})")
+    start = 2 + rates.index(float(rate_hz)) * PAPER_REPLICATES
+    return np.arange(start, start + PAPER_REPLICATES)
+
+
+def _replicate_trials(rate_hz: float, replicates: int, model: SimulationModel) -> Trials:
+    """Tactile scheme (a) at ``rate_hz`` and the Figure 6 gain, seeded by identity."""
+    scheme = Sensing.TACTILE_FILTERED
+    return make_trials(
+        scheme,
+        k_theta=model.k_theta_tactile,
+        tactile_rate=rate_hz,
+        seed=[trial_seed(scheme, rate_hz, 0, r) for r in range(replicates)],
+        model=model,
+    )
+
+
 def paper_runs(model: SimulationModel = SIMULATION) -> Run:
-    """Figures 5 and 6 in one batch (seeded; cached).
+    """Figures 5 and 6 and the tactile replicates in one batch (seeded by identity; cached).
 
-    Trials :data:`PAPER_TRIALS`: no tactile sensing at gain ``k_theta`` and at four times
-    it, and tactile scheme (a), the filtered 25 Hz thresholded centroid, at
-    ``k_theta_tactile``.
+    Trials (:data:`PAPER_TRIALS`): no tactile sensing at gain ``k_theta`` and at four times
+    it (noise-free: without touch there is no sensor noise), then
+    :data:`PAPER_REPLICATES` replicates of tactile scheme (a), the filtered thresholded
+    centroid, at ``k_theta_tactile``, at each rate of :data:`PAPER_RATES_HZ`, each seeded
+    :func:`trial_seed` ``("tactile_filtered", rate, 0, replicate)``. One batch shares the
+    servo loop's per-tick cost.
 
     Parameters
     ----------
@@ -667,24 +869,205 @@ def paper_runs(model: SimulationModel = SIMULATION) -> Run:
     -------
     Run
     """
-    trials = make_trials(
-        [Sensing.NONE, Sensing.NONE, Sensing.TACTILE_FILTERED],
-        k_theta=[model.k_theta, 4 * model.k_theta, model.k_theta_tactile],
-        seed=[0, 1, 2],
+    return _paper_runs(model)
+
+
+@cache
+def _paper_runs(model: SimulationModel) -> Run:
+    """:func:`paper_runs`, cached on the model alone (however the caller spelt it)."""
+    none = [Sensing.NONE, Sensing.NONE]
+    figure5 = make_trials(
+        none,
+        k_theta=[model.k_theta, 4 * model.k_theta],
+        noise=False,
+        seed=[trial_seed(Sensing.NONE, TACTILE_ARRAY.scan_rate, g, 0) for g in (0, 1)],
         model=model,
+    )
+    batches = [figure5] + [
+        _replicate_trials(rate, PAPER_REPLICATES, model) for rate in PAPER_RATES_HZ
+    ]
+    trials = Trials(
+        *(np.concatenate([getattr(b, f) for b in batches]) for f in Trials.__dataclass_fields__)
     )
     return simulate(trials, model=model)
 
 
+# --- the hold error before the insertion --------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class HoldError:
+    """Orientation error of the tactile controller over the final hold, before the insertion
+    (Sec. 5.1-5.2): a static bias and a random jitter, each over seeded replicates.
+
+    Attributes
+    ----------
+    rate_hz : float
+        Tactile scan rate, Hz.
+    bias_deg : float
+        Mean over the replicates of each trial's mean actual - desired orientation over the
+        final hold (:data:`~.controller.FINAL_HOLD`), signed, degrees clockwise.
+    bias_ci_deg : (float, float)
+        Its 95 % interval (:func:`mean_ci`).
+    jitter_deg : float
+        Mean over the replicates of each trial's RMS about its own mean over the hold.
+    jitter_ci_deg : (float, float)
+        Its 95 % interval.
+    per_trial_bias_deg, per_trial_jitter_deg : numpy.ndarray
+        The per-trial numbers, one per replicate.
+    seeds : numpy.ndarray
+        Each replicate's seed (:func:`trial_seed`).
+    cause : str
+        Why there is a static bias, with the measured split.
+    deflection_deg : float
+        Mean calculated - desired over the hold: the stiffness controller's deflection.
+    deflection_predicted_deg : float
+        The same from the closed form at the held state
+        (:func:`~.margins.calculated_offset_deg`: squeeze coupling, the cover's indentation,
+        the tip line's tilt, the weight).
+    estimate_error_deg : float
+        Mean actual - calculated over the hold: the tactile estimate's error.
+    """
+
+    rate_hz: float
+    bias_deg: float
+    bias_ci_deg: tuple[float, float]
+    jitter_deg: float
+    jitter_ci_deg: tuple[float, float]
+    per_trial_bias_deg: np.ndarray
+    per_trial_jitter_deg: np.ndarray
+    seeds: np.ndarray
+    cause: str
+    deflection_deg: float = float("nan")
+    deflection_predicted_deg: float = float("nan")
+    estimate_error_deg: float = float("nan")
+
+
+def _replicate_run(
+    rate_hz: float, replicates: int, model: SimulationModel
+) -> tuple[Run, np.ndarray]:
+    """The run holding the replicates and their indices: :func:`paper_runs` when it has them."""
+    if float(rate_hz) in [float(r) for r in PAPER_RATES_HZ] and replicates <= PAPER_REPLICATES:
+        return paper_runs(model), paper_replicates(rate_hz)[:replicates]
+    return _own_replicates(float(rate_hz), int(replicates), model), np.arange(int(replicates))
+
+
 @cache
+def _own_replicates(rate_hz: float, replicates: int, model: SimulationModel) -> Run:
+    return simulate(_replicate_trials(rate_hz, replicates, model), model=model)
+
+
+def hold_error(
+    scan_rate: float = 25.0,
+    *,
+    replicates: int = PAPER_REPLICATES,
+    model: SimulationModel = SIMULATION,
+) -> HoldError:
+    """Hold error of tactile scheme (a) at ``scan_rate`` over seeded replicates (cached).
+
+    Each replicate runs the Sec. 5.1 scenario (grasp, lift, rotation, final hold) at the
+    Figure 6 gain ``k_theta_tactile``; over its final hold the mean of actual - desired is
+    its bias and the RMS about that mean its jitter. At the rates of :data:`PAPER_RATES_HZ`
+    the replicates are those of :func:`paper_runs` (no extra simulation); other rates run
+    their own batch with the same identity seeds.
+
+    The bias is static, and its cause is measured: it is split into the controller's
+    deflection (calculated - desired) and the tactile estimate's error (actual -
+    calculated), and the deflection is compared with the closed form of
+    :func:`~.margins.calculated_offset_deg` at the held state.
+
+    Parameters
+    ----------
+    scan_rate : float
+        Tactile scan rate, Hz.
+    replicates : int
+        Number of seeded replicates (>= 2).
+    model : SimulationModel
+        Physical and controller parameters.
+
+    Returns
+    -------
+    HoldError
+    """
+    if int(replicates) != replicates or replicates < 2:
+        raise ValueError(f"replicates must be an integer >= 2 (got {replicates!r})")
+    rate = float(scan_rate)
+    if not (np.isfinite(rate) and 0 < rate <= HAND.servo_rate):
+        raise ValueError(f"scan_rate must lie in (0, {HAND.servo_rate:g}] Hz (got {scan_rate!r})")
+    return _hold_error(rate, int(replicates), model)
+
+
+@cache
+def _hold_error(scan_rate: float, replicates: int, model: SimulationModel) -> HoldError:
+    """:func:`hold_error`, cached on its normalised arguments."""
+    from . import margins
+
+    run, idx = _replicate_run(scan_rate, replicates, model)
+    hold = final_hold(run, None, model)[:, idx]
+    act, des = run.actual_deg[:, idx], run.desired_deg[:, idx]
+    calc = run.calculated_deg[:, idx]
+
+    def held_mean(x):
+        return np.array([np.mean(x[hold[:, j], j]) for j in range(idx.size)])
+
+    err = act - des
+    bias = held_mean(err)
+    jitter = np.sqrt(held_mean((err - bias[None, :]) ** 2))
+    deflection = held_mean(calc - des)
+    estimate = held_mean(act - calc)
+    tip_line = held_mean(act - margins.relative_tilt_deg(run)[:, idx])
+    force = held_mean(run.contact_normal_n[:, :, idx].mean(axis=1))
+    predicted = margins.calculated_offset_deg(
+        held_mean(act),
+        held_mean(calc),
+        model.k_theta_tactile,
+        force,
+        tip_line_deg=tip_line,
+        model=model,
+    )
+    squeeze_only = margins.calculated_offset_deg(
+        held_mean(act), held_mean(calc), model.k_theta_tactile, force, model=model
+    )
+    b, b_ci = mean_ci(bias)
+    j, j_ci = mean_ci(jitter)
+    relative = float(np.mean(held_mean(margins.relative_tilt_deg(run)[:, idx])))
+    indent = float(np.mean(force)) / model.contact_stiffness
+    indentation = float(np.mean(predicted - squeeze_only))
+    cause = (
+        f"the squeeze, commanded along the contact line the controller assumes with the "
+        f"cover's {indent * 1e3:.2f} mm indentation ignored, makes a couple on the peg, held "
+        f"{abs(relative):.2f} deg off square to the tip line where rolling it upright left "
+        f"it, that k_theta = {model.k_theta_tactile:g} N m/rad yields to: {indentation:+.3f} deg "
+        f"(closed form). The tactile estimate's error, actual - calculated "
+        f"{np.mean(estimate):+.3f} deg, adds little: the squeeze couple of that error "
+        f"({np.mean(squeeze_only):+.3f} deg) pulls the peg onto the estimate. Measured: "
+        f"calculated - desired {np.mean(deflection):+.3f} deg against "
+        f"{np.mean(predicted):+.3f} deg in closed form"
+    )
+    return HoldError(
+        rate_hz=float(scan_rate),
+        bias_deg=b,
+        bias_ci_deg=b_ci,
+        jitter_deg=j,
+        jitter_ci_deg=j_ci,
+        per_trial_bias_deg=bias,
+        per_trial_jitter_deg=jitter,
+        seeds=run.trials.seed[idx].copy(),
+        cause=cause,
+        deflection_deg=float(np.mean(deflection)),
+        deflection_predicted_deg=float(np.mean(predicted)),
+        estimate_error_deg=float(np.mean(estimate)),
+    )
+
+
 def tracking_error_deg(
     scan_rate: float = TACTILE_ARRAY.scan_rate, model: SimulationModel = SIMULATION
 ) -> float:
-    """Orientation error left when the peg approaches the slot (insertion budget, Sec. 5.2).
+    """RMS of actual - desired orientation over the final hold, degrees (Sec. 5.1-5.2).
 
-    RMS of actual minus desired orientation over the final hold after the Sec. 5.1 rotation
-    (:data:`~.controller.FINAL_HOLD`), with tactile scheme (a) at ``scan_rate`` and the
-    Figure 6 gain. Seeded; cached.
+    Over every replicate of :func:`hold_error` (bias and jitter together,
+    ``sqrt(mean(bias_i^2 + jitter_i^2))``); kept for callers that want one number.
+    :func:`hold_error` splits it into its static bias and its jitter.
 
     Parameters
     ----------
@@ -698,13 +1081,92 @@ def tracking_error_deg(
     float
         Degrees.
     """
-    trials = make_trials(
-        Sensing.TACTILE_FILTERED,
-        k_theta=model.k_theta_tactile,
-        tactile_rate=scan_rate,
-        seed=2,
+    h = hold_error(float(scan_rate), model=model)
+    return float(np.sqrt(np.mean(h.per_trial_bias_deg**2 + h.per_trial_jitter_deg**2)))
+
+
+# --- what sets the squeeze's tilt ---------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class SqueezeSensitivity:
+    """Tilt the squeeze leaves on the table against two assumed parameters (Sec. 5.1).
+
+    Attributes
+    ----------
+    rise_time_s : (R,) array
+        Grasp-force rise times, s (:attr:`~tactstiff.params.SimulationModel.grasp_rise_time`).
+    tilt_vs_rise_deg : (R,) array
+        Tilt :data:`READ_BEFORE` before the lift, degrees, at the model's ``k_xy``.
+    k_xy : (K,) array
+        Commanded Cartesian stiffness of the hand, N/m.
+    tilt_vs_k_xy_deg : (K,) array
+        The same tilt at the model's rise time.
+    model : SimulationModel
+        The model varied.
+    """
+
+    rise_time_s: np.ndarray
+    tilt_vs_rise_deg: np.ndarray
+    k_xy: np.ndarray
+    tilt_vs_k_xy_deg: np.ndarray
+    model: SimulationModel
+
+
+RISE_TIMES_S = (0.002, 0.004, 0.01, 0.03, 0.1, 0.3)
+"""Grasp-force rise times of :func:`squeeze_sensitivity`, s: one servo tick to a 0.3 s ramp."""
+
+K_XY_N_PER_M = (100.0, 300.0, 1000.0)
+"""Cartesian stiffnesses of :func:`squeeze_sensitivity`, N/m."""
+
+
+def _squeezed_tilt(model: SimulationModel) -> float:
+    """Tilt of the no-tactile grasp :data:`READ_BEFORE` before the lift, degrees."""
+    trials = make_trials("none", noise=False, model=model)
+    approach = (model.approach_gap + model.handle_width) / model.approach_speed
+    run = simulate(trials, duration=approach + model.settle_time, model=model)
+    t = phase_times(run.t_grasp_s[0], model).lift_start - READ_BEFORE
+    return float(run.actual_deg[run.at(t), 0])
+
+
+@cache
+def squeeze_sensitivity(
+    rise_times_s: tuple[float, ...] = RISE_TIMES_S,
+    k_xy: tuple[float, ...] = K_XY_N_PER_M,
+    model: SimulationModel = SIMULATION,
+) -> SqueezeSensitivity:
+    """Tilt after the squeeze against the grasp-force rise time and ``k_xy`` (cached).
+
+    The squeeze starts outside the friction cone (14 deg, Sec. 5.1) and the peg slides. How
+    far it slides depends on how fast the force rises: a step overshoots into the cone (a
+    free peg squeezed by a step settles at 6.56 deg, as far inside the 10 deg edge as it
+    started outside), a slow ramp lets it creep quasi-statically to the edge. On the table
+    the base's friction and the hand's Cartesian stiffness ``k_xy`` take part too. One
+    no-tactile run to the lift per value (about 0.5 s each), one parameter at a time.
+
+    Parameters
+    ----------
+    rise_times_s : tuple of float
+        Rise times, s.
+    k_xy : tuple of float
+        Cartesian stiffnesses, N/m.
+    model : SimulationModel
+        The model varied.
+
+    Returns
+    -------
+    SqueezeSensitivity
+    """
+    rise = np.array([float(r) for r in rise_times_s])
+    kxy = np.array([float(k) for k in k_xy])
+    if np.any(~(rise > 0)) or np.any(~(kxy > 0)):
+        raise ValueError("rise_times_s and k_xy must be > 0")
+    return SqueezeSensitivity(
+        rise_time_s=rise,
+        tilt_vs_rise_deg=np.array(
+            [_squeezed_tilt(replace(model, grasp_rise_time=r)) for r in rise]
+        ),
+        k_xy=kxy,
+        tilt_vs_k_xy_deg=np.array([_squeezed_tilt(replace(model, k_xy=k)) for k in kxy]),
         model=model,
     )
-    run = simulate(trials, model=model)
-    hold = run.time_s >= run.time_s[-1] - FINAL_HOLD
-    return float(np.sqrt(np.mean((run.actual_deg - run.desired_deg)[hold, 0] ** 2)))

@@ -4,12 +4,14 @@
 object's orientation (eq 6). Trials store a scheme as its integer value (the ``sensing`` array
 of :class:`~tactstiff.simulation.Trials`, plain ints in JSON); :data:`SENSING` maps the names
 that :func:`~tactstiff.simulation.make_trials` and the command line accept to the members.
-The tactile schemes scan the arrays at the tactile rate (:func:`frame_due`) and, for scheme
-(a), smooth the sensed orientation with the one-pole filter of :func:`filter_gain`.
+The tactile schemes scan the arrays at the tactile rate (:func:`frame_due`), one row after
+another across the frame (:class:`ScanTiming`, :func:`row_times`), and, for scheme (a), smooth
+the sensed orientation with the one-pole filter of :func:`filter_gain`.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from enum import IntEnum
 
 import numpy as np
@@ -26,16 +28,25 @@ class Sensing(IntEnum):
     grasp closes, as in the paper's Figure 5 experiment (Sec. 5.1)."""
 
     TACTILE_FILTERED = 1
-    """Scheme (a): the scanned thresholded centroid through a one-pole 100 Hz filter, fed
-    directly to the controller (Sec. 5.2; the Figure 6 experiment, Sec. 5.1)."""
+    """Scheme (a): "the centroid signal was digitally filtered at 100 Hz using a one-pole low
+    pass filter ... this contact centroid information was directly incorporated into the
+    controller" (Sec. 5.2; the Figure 6 experiment, Sec. 5.1): the thresholded centroid of
+    each delivered frame through the filter."""
 
     TACTILE_INTERPOLATED = 2
-    """Scheme (b): the scanned samples, with the small-displacement rolling model
-    interpolating between frames (Sec. 5.2)."""
+    """Scheme (b): "updates the tactile sensory information at 25 Hz, while using a small
+    displacement model to interpolate between the sensed data points ... a model of the
+    object which does not require a priori knowledge of the object width" (Sec. 5.2). Each
+    delivered frame gives the orientation and, from the two sensed contacts and the tip
+    centres, the contact separation ``r12``; between frames the orientation moves by
+    ``r12 x (dc2 - dc1) / |r12|^2`` for the tip displacements ``dc`` since the frame
+    (:func:`~.controller.small_displacement_rotation`)."""
 
     MODEL = 3
-    """Scheme (c): rolling kinematics from the joint velocities, its offset taken from the
-    first tactile frame after the grasp (Sec. 5.2)."""
+    """Scheme (c): "the pure model based scheme" (Sec. 5.2): rolling kinematics with the known
+    object width (:func:`~.controller.rolling_rate`), advanced each servo period by the
+    tips' displacement (the joint encoders), its offset taken from the first tactile frame
+    after the grasp; it reads no frame after that."""
 
     PERFECT = 4
     """The true contact locations: a reference no sensor achieves (not in the paper)."""
@@ -69,11 +80,110 @@ def is_tactile(sensing: ArrayLike) -> np.ndarray:
     return np.isin(sensing, [int(scheme) for scheme in TACTILE_SCHEMES])
 
 
-def frame_due(tick: ArrayLike, rate: ArrayLike, servo_rate: float = HAND.servo_rate) -> np.ndarray:
-    """Whether a tactile scan is due at servo tick ``tick`` (Sec. 4.2, 5.2).
+@dataclass(frozen=True)
+class ScanTiming:
+    """When the rows of a tactile frame are read (Sec. 4.2, 5.2).
 
-    Frame ``k`` is scanned at the first servo tick at or after ``k / rate``; tick 0 always
-    scans.
+    "Due to limitations in the tactile array scanning electronics and the time required for
+    sensor signal processing, the rate for determining the contact locations is currently
+    limited to 25 Hz" (Sec. 5.2): the array is multiplexed, so its rows are not read at one
+    instant. Row ``r`` (of ``R``) of frame ``k`` is read at ``(k + f r / R) / rate``: the scan
+    occupies the fraction ``f`` of the frame period, one row after another, the same row on
+    both fingers at once. The finished frame reaches the controller
+    ``tactile_latency_frames`` frame periods after its scan started (the model's
+    ``tactile_latency_frames``, 1: when the next scan starts), so its rows are between
+    ``(1 - f (R-1)/R)`` and 1 frame old when it arrives. The controller time-stamps a frame
+    at the mean of its row times (:meth:`reference_offset`): a contact near the array's
+    centre is read then.
+
+    Attributes
+    ----------
+    scan_fraction : float
+        ``f``: fraction of the frame period the scan of the rows occupies, in [0, 1].
+        *Assumed* 1: the scanning electronics are what limit the rate (Sec. 5.2), so the
+        rows are spread over the whole frame and the centroid is updated as the rows come
+        in. ``f = 0`` is the snapshot model (every row read at the frame's start, one frame
+        of latency); the sensitivity of the stiffness limits to ``f`` is
+        :func:`tactstiff.simulation.stability.scan_sensitivity`.
+    """
+
+    scan_fraction: float = 1.0
+
+    def __post_init__(self) -> None:
+        if not 0.0 <= self.scan_fraction <= 1.0:
+            raise ValueError(f"scan_fraction must lie in [0, 1] (got {self.scan_fraction!r})")
+
+    def row_offsets(self, rows: int = TACTILE_ARRAY.rows) -> np.ndarray:
+        """Read time of each row after the frame's start, in frame periods: ``f r / R``.
+
+        Parameters
+        ----------
+        rows : int
+            Rows of the array ``R``.
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape ``(rows,)``, in ``[0, f)``.
+        """
+        return self.scan_fraction * np.arange(rows) / rows
+
+    def reference_offset(self, rows: int = TACTILE_ARRAY.rows) -> float:
+        """The frame's time stamp after its start, in frame periods: the mean row time,
+        ``f (R - 1) / (2 R)``.
+
+        Parameters
+        ----------
+        rows : int
+            Rows of the array ``R``.
+
+        Returns
+        -------
+        float
+        """
+        return float(self.scan_fraction * (rows - 1) / (2 * rows))
+
+
+SCAN = ScanTiming()
+"""The sensor's scan timing (:class:`ScanTiming`): rows spread over the whole frame."""
+
+SNAPSHOT = ScanTiming(0.0)
+"""Every row read at the frame's start: the timing of the one-axis sampled-data model
+(:func:`~tactstiff.simulation.stability.spectral_radius`) and of the closed-form bound."""
+
+
+def row_times(
+    frame: ArrayLike, rate: ArrayLike, timing: ScanTiming = SCAN, rows: int = TACTILE_ARRAY.rows
+) -> np.ndarray:
+    """Read times of the rows of tactile frame ``frame`` (s; :class:`ScanTiming`, Sec. 5.2).
+
+    Parameters
+    ----------
+    frame : array_like of int
+        Frame index ``k`` (frame ``k`` starts at ``k / rate``).
+    rate : array_like of float
+        Tactile frame rate, Hz.
+    timing : ScanTiming
+        When the rows are read.
+    rows : int
+        Rows of the array.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``frame`` and ``rate`` broadcast, with a trailing axis of ``rows``.
+    """
+    k = np.asarray(frame, dtype=float)[..., None]
+    return (k + timing.row_offsets(rows)) / np.asarray(rate, dtype=float)[..., None]
+
+
+def frame_due(tick: ArrayLike, rate: ArrayLike, servo_rate: float = HAND.servo_rate) -> np.ndarray:
+    """Whether a tactile frame period starts at servo tick ``tick`` (Sec. 4.2, 5.2).
+
+    Frame ``k`` starts at ``k / rate`` (its rows are then read over the frame,
+    :class:`ScanTiming`); at the first servo tick at or after that time the controller
+    receives the frame that started ``tactile_latency_frames`` periods earlier. Tick 0 always
+    starts a frame.
 
     Parameters
     ----------

@@ -1,46 +1,166 @@
-"""How slow tactile updates limit the object stiffness (Sec. 5.2), by simulation and analysis.
+"""How slow tactile updates limit the object stiffness (Sec. 5.2), by linearising the full
+simulated loop, and the noise-driven precision that remains below the limit.
 
-The paper used tactile data three ways: (a) the filtered 25 Hz centroid fed directly to the
-controller, (b) 25 Hz samples with a small-displacement rolling model interpolating between
-them, and (c) a pure model-based scheme (rolling kinematics from joint angles). It reports
-(a) < (b) < (c) for the highest usable stiffness. Here:
+The paper used tactile data three ways: (a) "this contact centroid information was directly
+incorporated into the controller" after a one-pole 100 Hz filter, (b) "updates the tactile
+sensory information at 25 Hz, while using a small displacement model to interpolate between
+the sensed data points ... which does not require a priori knowledge of the object width",
+and (c) "the pure model based scheme" (rolling kinematics with the known width). It reports
+that (b)'s "stiffness gain could be set higher than the previous filtered sensing method, but
+it did not approach that of the pure model based scheme": (a) < (b) < (c).
 
-* :func:`max_stable_stiffness` finds, by batched simulation and bisection on the gain, the
-  largest rotational stiffness each scheme holds stable at each tactile rate;
-* :func:`sampled_data_limit` finds the same limit for a one-axis sampled-data model (ZOH at
-  the servo rate, frame scan and delay, one-pole filter) from the discrete-time
-  characteristic roots, and :func:`damper_dominated_bound` gives the closed-form bound for a
-  damper-dominated axis.
+Stability here means no growth: the held grasp (peg clear of the table, desired orientation
+vertical, :func:`hold_model`) is an equilibrium of the noise-free sampled-data loop, and it is
+stable when every perturbation decays. :func:`loop_growth` linearises the *full* simulated
+model (contacts with stick springs, fingers, 500 Hz controller, row-by-row tactile scan,
+localisation, latency) about that equilibrium: it perturbs each state component, simulates
+one period of the tactile and servo schedules noise-free (all perturbations in one batch),
+builds the monodromy matrix by central differences and takes its spectral radius, with the
+equilibrium's neutral directions removed (:data:`NEUTRAL_MODES`). :func:`max_stable_stiffness`
+brackets the gain at which the radius crosses 1 to 5 %. :func:`jitter` measures, separately,
+the RMS orientation jitter the sensor noise drives at a fixed stable gain, over seeds derived
+from each trial's identity (:func:`noise_seed`).
+
+The one-axis sampled-data model (:func:`sampled_data_limit`, :func:`damper_dominated_bound`)
+stays as the analytic comparison.
 """
 
 from __future__ import annotations
 
+import contextlib
+import itertools
+from collections.abc import Iterator
 from dataclasses import dataclass, replace
 from functools import cache
 from math import gcd
 
+import numba
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..params import HAND, SIMULATION, SimulationModel
+from ..params import HAND, SIMULATION, TACTILE_ARRAY, SimulationModel
 from ..validation import one_of
-from .scenario import Run, grasped_state, make_trials, simulate
-from .sensing import SENSING, TACTILE_SCHEMES, Sensing, filter_gain, frame_due
+from .controller import FRAME_FIELDS, ControllerState, controller_tick
+from .physics import State, advance_state, clockwise_deg, model_vector
+from .scenario import Run, Trials, grasped_state, make_trials, simulate, trial_seed
+from .sensing import (
+    SCAN,
+    SENSING,
+    SNAPSHOT,
+    TACTILE_SCHEMES,
+    ScanTiming,
+    Sensing,
+    filter_gain,
+    frame_due,
+)
 
 SCHEMES = tuple(scheme.name.lower() for scheme in TACTILE_SCHEMES)
 """Names of the paper's three ways of using tactile data (Sec. 5.2), in its order (a), (b),
 (c): ``("tactile_filtered", "tactile_interpolated", "model")``."""
 
+RATES_HZ = (25.0, 50.0, 100.0, 200.0)
+"""Tactile rates of the stiffness study, Hz: the paper's 25 Hz, the improved sensor's 200 Hz
+(Sec. 5.2) and two between. Each period of the tactile and servo schedules divides
+:data:`WARMUP_TICKS`."""
+
 STEP_DEG = 2.0
-"""Initial tilt of the stiffness study's step response, degrees (:func:`step_response`)."""
+"""Initial tilt of :func:`step_response`, degrees."""
+
+WARMUP_TICKS = 200
+"""Servo ticks (0.4 s) the held grasp settles, noise-free at :data:`WARMUP_GAIN`, before the
+equilibrium is refined by Newton iterations on the period map (:func:`loop_growth`)."""
+
+WARMUP_GAIN = 0.03
+"""Rotational stiffness of the warm-up, N m/rad: stable for every scheme and rate studied."""
+
+NEUTRAL_MODES = {"tactile_filtered": 2, "tactile_interpolated": 2, "model": 3}
+"""Eigenvalues exactly 1 of the held grasp's monodromy matrix, per scheme: the equilibrium is
+not isolated. Friction fixes only the stretch of the tangential stick springs, not where on the
+faces the tips hold, so the peg may sit anywhere along its faces (1) and the two tips at any
+offset from each other along the faces (2), with the same forces; scheme (c) integrates the
+rolling model, so any offset of its estimate is held as well (3). These directions neither
+grow nor decay; :func:`loop_growth` removes the eigenvalues nearest 1 in this number and
+reports how far from 1 they were (``neutral_error``)."""
+
+GAIN_RANGE = (0.03, 30.0)
+"""Gains the stability bracket searches, N m/rad."""
+
+BRACKET_RATIO = 1.05
+"""Each stiffness limit is bracketed to 5 %: ``k_max_high / k_max_low <= 1.05``."""
+
+JITTER_GAINS = (SIMULATION.k_theta_tactile,)
+"""Gains of the jitter study, N m/rad: the Figure 6 gain, stable for every scheme and rate."""
+
+JITTER_SEEDS = 32
+"""Replicates (noise seeds) per scheme, rate and gain of :func:`jitter`."""
+
+JITTER_SETTLE_S, JITTER_WINDOW_S = 0.2, 1.0
+"""The jitter run starts at the noise-free equilibrium, lets the noise act for
+``JITTER_SETTLE_S`` and measures over the next ``JITTER_WINDOW_S`` (about 12 closed-loop
+time constants ``b / k`` at the Figure 6 gain)."""
+
+SERVO = HAND.servo_rate
+
+_WARM: dict = {}  # (scheme, rate, model, scan) -> settled (State, ControllerState), per session
 
 
-# --- simulation ---------------------------------------------------------------------------
+@contextlib.contextmanager
+def _session() -> Iterator[None]:
+    """One public computation: its own warm-ups (memoised only inside it, so a result never
+    depends on what ran before), and the compiled contact kernel on one thread (these batches
+    are small, and on a busy two-core machine a parallel launch per servo tick costs
+    milliseconds of waiting for the second core)."""
+    before = numba.get_num_threads()
+    numba.set_num_threads(1)
+    _WARM.clear()
+    try:
+        yield
+    finally:
+        _WARM.clear()
+        numba.set_num_threads(before)
+
+
+# --- trials and their identity ----------------------------------------------------------
+
+
+def noise_seed(scheme: str, rate: float, replicate: int) -> int:
+    """Seed of a trial's tactile noise from its identity (scheme, rate, gain, replicate).
+
+    :func:`~.scenario.trial_seed` with gain index 0 for every gain: the trials of one scheme,
+    rate and replicate share their noise across gains (common random numbers), so a change
+    with the gain is not a re-draw; nothing depends on the trial's position in a batch.
+
+    Parameters
+    ----------
+    scheme : str
+        A name of :data:`~.sensing.SENSING`.
+    rate : float
+        Tactile rate, Hz.
+    replicate : int
+        Replicate index, >= 0.
+
+    Returns
+    -------
+    int
+    """
+    return trial_seed(scheme, rate, 0, replicate)
+
+
+STABILITY_DT = 1 / (64 * HAND.servo_rate)
+"""Integration step of the stiffness study, s (31.25 us: 64 steps per servo period).
+
+The limits of schemes (b) and (c) are set by a mode at the servo's Nyquist rate (250 Hz),
+where the contacts' semi-implicit Euler integration at the model's 0.5 ms step is not
+converged: their brackets fall from 6.4 N m/rad at 0.5 ms to 5.6 at 0.25 ms, 5.2 at
+0.125 ms and 5.0-5.2 at 62.5, 31.25 and 15.6 us, towards the one-axis servo limit (5.1). The
+limits of scheme (a) and of (b) at 100-200 Hz do not move with the step. Checked in
+``tests/test_stability.py`` (half the step moves no bracket by more than one 5 % step)."""
 
 
 def hold_model(model: SimulationModel = SIMULATION) -> SimulationModel:
-    """The model for the stiffness study: grasp held (no lift), desired orientation vertical,
-    full grasp force from the start.
+    """The model of the stiffness study: grasp held (no lift), desired orientation vertical,
+    full grasp force from the start, integrated at :data:`STABILITY_DT` (when finer than
+    the model's step).
 
     Parameters
     ----------
@@ -51,7 +171,13 @@ def hold_model(model: SimulationModel = SIMULATION) -> SimulationModel:
     -------
     SimulationModel
     """
-    return replace(model, settle_time=1e6, hold_grasp_orientation=False, grasp_rise_time=1e-3)
+    return replace(
+        model,
+        settle_time=1e6,
+        hold_grasp_orientation=False,
+        grasp_rise_time=1e-3,
+        dt=min(model.dt, STABILITY_DT),
+    )
 
 
 def step_response(
@@ -62,7 +188,7 @@ def step_response(
     step_deg: float = STEP_DEG,
     duration: float = 2.5,
     noise: bool = True,
-    seed: int = 0,
+    replicate: ArrayLike = 0,
     model: SimulationModel = SIMULATION,
     progress: bool = False,
 ) -> Run:
@@ -71,21 +197,21 @@ def step_response(
     Parameters
     ----------
     schemes : str or array_like
-        Sensing scheme names (:data:`~.sensing.SENSING`) or values.
+        Sensing scheme names (:data:`~.sensing.SENSING`).
     rates : array_like
         Tactile scan rates, Hz.
     gains : array_like
-        Rotational stiffness, N m/rad. ``schemes``, ``rates`` and ``gains`` broadcast to one
-        trial axis.
+        Rotational stiffness, N m/rad. ``schemes``, ``rates``, ``gains`` and ``replicate``
+        broadcast to one trial axis.
     step_deg : float
         Initial tilt, degrees.
     duration : float
         Simulated time, s.
     noise : bool
-        Whether the tactile frames carry the sensor's read-out noise; trial ``i`` is seeded
-        ``seed + i``, so the result is reproducible.
-    seed : int
-        Seed of the first trial.
+        Whether the tactile frames carry the sensor's read-out noise, seeded from each trial's
+        identity (:func:`noise_seed`).
+    replicate : array_like of int
+        Replicate index of each trial (its noise seed).
     model : SimulationModel
         The model before :func:`hold_model`.
     progress : bool
@@ -96,95 +222,555 @@ def step_response(
     Run
     """
     m = hold_model(model)
-    shape = np.broadcast(np.asarray(schemes, dtype=object), rates, gains).shape
-    seeds = seed + np.arange(int(np.prod(shape))).reshape(shape)
+    b = np.broadcast_arrays(np.asarray(schemes, dtype=object), rates, gains, replicate)
+    names, rates, gains, reps = (np.asarray(x).ravel() for x in b)
+    seeds = [
+        noise_seed(str(n), float(r), int(q)) for n, r, q in zip(names, rates, reps, strict=True)
+    ]
     trials = make_trials(
-        schemes, k_theta=gains, tactile_rate=rates, noise=noise, seed=seeds, model=m
+        list(names), k_theta=gains, tactile_rate=rates, noise=noise, seed=seeds, model=m
     )
     state = grasped_state(trials, step_deg, m)
     return simulate(trials, duration=duration, model=m, state=state, progress=progress)
 
 
-def is_stable(
-    run: Run,
-    step_deg: float = STEP_DEG,
-    *,
-    window: float = 0.4,
-    fraction: float = 0.25,
-    overshoot: float = 2.5,
-) -> np.ndarray:
-    """Stability criterion for :func:`step_response`.
+# --- the period map of the held grasp ---------------------------------------------------------
 
-    Stable when the run did not diverge, the orientation error never exceeded
-    ``overshoot`` times the step, over the last ``window`` seconds it varies by less than
-    ``fraction`` of the step (peak to peak: a steady offset left by friction is not
-    instability), and both tips still touch the peg.
+_MECH = (
+    *(("s", "com", (i,)) for i in range(2)),
+    *(("s", "vel", (i,)) for i in range(2)),
+    ("s", "theta", ()),
+    ("s", "omega", ()),
+    *(("s", "tip", (f, x)) for f in range(2) for x in range(2)),
+    *(("s", "tip_vel", (f, x)) for f in range(2) for x in range(2)),
+    *(("s", "stick_tip", (i,)) for i in range(2)),
+    *(("c", "command", (f, x)) for f in range(2) for x in range(2)),
+    ("c", "theta_est", ()),
+)
+_FRAME = range(7)  # frame fields without the rolled angle (FRAME_FIELDS[:7])
+_PREV = range(7)  # previous-tick values without the rolled angle
+
+
+def _period_ticks(rate: float) -> int:
+    """Servo ticks after which the tactile and servo schedules repeat."""
+    r, s = round(rate * 1000), round(SERVO * 1000)
+    return s // gcd(r, s)
+
+
+def _layout(scheme: str, c: ControllerState, trial: int, tick: int, rate: float) -> list:
+    """The state components of one trial after the controller tick ``tick``: those the rest
+    of the loop reads (memory written before it is read, or never read, is left out)."""
+    lay = list(_MECH)
+    if SENSING[scheme] is Sensing.MODEL:
+        return [*lay, ("c", "rolled", ()), *(("c", "prev", (i,)) for i in range(3, 7))]
+    lay += [("c", "filtered", ()), *(("c", "held", (i,)) for i in _FRAME)]
+    lay += [("c", "prev", (i,)) for i in _PREV]
+    t = tick / SERVO
+    k = int(np.floor(t * rate + 1e-9))  # the frame being scanned
+    offsets = c.scan.row_offsets(TACTILE_ARRAY.rows)
+    read = (k + offsets) / rate <= t + 1e-12
+    if not read.all():  # rows already read of an unfinished frame
+        for r in np.flatnonzero(read):
+            lay += [("c", "rows", (k % 2, q, tip, int(r))) for q in range(2) for tip in range(2)]
+        if (k + c.scan.reference_offset(TACTILE_ARRAY.rows)) / rate <= t + 1e-12:
+            lay += [("c", "ref", (k % 2, q)) for q in range(4)]
+    slots = c.pipeline.shape[0]
+    for f in range(k - c.latency + 1, k + 1):  # finished, not yet delivered
+        if f >= 0 and c.pipeline_frame[f % slots, trial] == f:
+            lay += [("c", "pipeline", (f % slots, q)) for q in _FRAME]
+    return lay
+
+
+def _shift(entry: tuple, frames: int, slots: int) -> tuple:
+    """The same component ``frames`` frames later (frame memory lives in slot ``k % n``)."""
+    obj, field, sub = entry
+    if field in ("rows", "ref"):
+        return obj, field, ((sub[0] + frames) % 2, *sub[1:])
+    if field == "pipeline":
+        return obj, field, ((sub[0] + frames) % slots, *sub[1:])
+    return entry
+
+
+def _step(entry: tuple) -> float:
+    """Central-difference step of a component: 1e-8 m, 1e-7 rad, 1e-6 m/s, rad/s or N."""
+    _, field, sub = entry
+    if field in ("vel", "tip_vel", "omega", "command"):
+        return 1e-6
+    if field in ("com", "tip", "stick_tip", "ref"):
+        return 1e-8
+    if field in ("held", "pipeline") and sub[-1] > 0:
+        return 1e-8  # r12 and tip centres
+    if field == "prev":
+        return 1e-6 if sub[0] in (1, 2) else (1e-8 if sub[0] > 2 else 1e-7)
+    if field == "rows":
+        return 1e-5 if sub[1] == 0 else 1e-6  # arc, mm; force, N
+    return 1e-7
+
+
+def _read(s: State, c: ControllerState, lay: list, idx: np.ndarray) -> np.ndarray:
+    return np.array([getattr(s if o == "s" else c, f)[(*sub, idx)] for o, f, sub in lay])
+
+
+def _write(s: State, c: ControllerState, lay: list, idx: np.ndarray, x: np.ndarray) -> None:
+    for (o, f, sub), v in zip(lay, x, strict=True):
+        getattr(s if o == "s" else c, f)[(*sub, idx)] = v
+
+
+def _run(
+    s: State,
+    c: ControllerState,
+    trials: Trials,
+    m: SimulationModel,
+    tick0: int,
+    ticks: int,
+    at=None,
+    gens: list | None = None,
+) -> np.ndarray:
+    """Advance ``ticks`` servo periods from just after the controller tick ``tick0``,
+    noise-free unless ``gens`` gives the noisy trials their generators; ``s`` and ``c`` updated
+    in place; ``at(k)`` is called after the k-th tick.
+
+    Returns the tick (after ``tick0``) at which each trial left the valid range (non-finite,
+    spinning or flung away; ``ticks + 1`` if never): such a trial is put back to its starting
+    state and its command zeroed, so the batch runs on.
+    """
+    p = model_vector(m)
+    mu = np.ascontiguousarray(trials.mu, dtype=float)
+    sub = round(1 / (m.dt * SERVO))
+    normal = np.zeros((2, trials.n))
+    gens = [None] * trials.n if gens is None else gens
+    start = s.copy()
+    failed = np.full(trials.n, ticks + 1)
+    for j in range(tick0 + 1, tick0 + ticks + 1):
+        advance_state(s, sub, c.command, mu, p, normal)
+        with np.errstate(invalid="ignore"):
+            bad = ~(np.isfinite(s.theta) & (np.abs(s.theta) < 1.0) & (np.abs(s.omega) < 1e3))
+            bad |= ~(np.abs(s.tip - start.tip) < 0.05).all(axis=(0, 1))
+        if bad.any():
+            for f in State.__dataclass_fields__:
+                getattr(s, f)[..., bad] = getattr(start, f)[..., bad]
+            normal[:, bad] = 0.0
+            failed = np.where(bad & (failed > ticks), j - tick0, failed)
+        controller_tick(j, j / SERVO, s, normal, c, trials, gens, m)
+        c.command[..., failed <= ticks] = 0.0
+        if at is not None:
+            at(j - tick0)
+    return failed
+
+
+def _start(trials: Trials, m: SimulationModel, scan: ScanTiming) -> tuple:
+    """The held grasp at tick 0: vertical peg between level tips, first controller tick run."""
+    s = grasped_state(trials, 0.0, m)
+    c = ControllerState.start(trials.n, m.tactile_latency_frames, scan)
+    normal = np.zeros((2, trials.n))
+    advance_state(s, 0, c.command, np.ascontiguousarray(trials.mu), model_vector(m), normal)
+    controller_tick(0, 0.0, s, normal, c, trials, [None] * trials.n, m)
+    return s, c
+
+
+def _warm(scheme: str, rate: float, model: SimulationModel, scan: ScanTiming) -> tuple:
+    """The held grasp of one scheme and rate after :data:`WARMUP_TICKS` at
+    :data:`WARMUP_GAIN` (memoised in the :func:`_session`; :func:`_warm_up` computes several
+    in one batch)."""
+    key = (scheme, float(rate), model, scan)
+    if key not in _WARM:
+        _warm_up([(scheme, rate)], model, scan)
+    return _WARM[key]
+
+
+def _warm_up(pairs: list, model: SimulationModel, scan: ScanTiming) -> None:
+    """Settle the held grasp of every ``(scheme, rate)`` not yet memoised, in one batch (each
+    trial is independent of the others, so the result is that of a batch of one)."""
+    todo = sorted(
+        {(s, float(r)) for s, r in pairs} - {k[:2] for k in _WARM if k[2:] == (model, scan)}
+    )
+    if not todo:
+        return
+    m = hold_model(model)
+    # scheme (c) settles under the filtered centroid, then starts its rolling model from the
+    # last frame delivered: its offset is that of a settled grasp, not of the first transient
+    model_pair = np.array([SENSING[s] is Sensing.MODEL for s, _ in todo])
+    trials = make_trials(
+        [SCHEMES[0] if mp else s for (s, _), mp in zip(todo, model_pair, strict=True)],
+        k_theta=WARMUP_GAIN,
+        tactile_rate=[r for _, r in todo],
+        noise=False,
+        model=m,
+    )
+    s, c = _start(trials, m, scan)
+    _run(s, c, trials, m, 0, WARMUP_TICKS)
+    theta, rolled = FRAME_FIELDS.index("theta"), FRAME_FIELDS.index("rolled")
+    c.model_offset[model_pair] = c.held[theta, model_pair] - c.held[rolled, model_pair]
+    c.model_ready[model_pair] = True
+    c.theta_est[model_pair] = c.model_offset[model_pair] + c.rolled[model_pair]
+    for i, (scheme, rate) in enumerate(todo):
+        _WARM[(scheme, rate, model, scan)] = (s.take([i]), c.take([i]))
+
+
+def _evaluate(items: list, model: SimulationModel, scan: ScanTiming, jacobian: bool) -> list:
+    """Period map (and, with ``jacobian``, its central-difference Jacobian) of each item
+    ``(scheme, rate, gain, x)``, all in one noise-free batch; each item is read after its own
+    period (:func:`_period_ticks`)."""
+    m = hold_model(model)
+    idx, blocks, states, ctrls = [], [], [], []
+    for q, (scheme, rate, _, x) in enumerate(items):
+        s0, c0 = _warm(scheme, rate, model, scan)
+        lay = _layout(scheme, c0, 0, WARMUP_TICKS, rate)
+        steps = np.array([_step(e) for e in lay])
+        cols = 2 * len(lay) + 1 if jacobian else 1
+        xs = np.repeat(np.asarray(x, dtype=float)[:, None], cols, axis=1)
+        if jacobian:
+            xs[np.arange(len(lay)), 1 + 2 * np.arange(len(lay))] += steps
+            xs[np.arange(len(lay)), 2 + 2 * np.arange(len(lay))] -= steps
+        s, c = s0.take(np.zeros(cols, int)), c0.take(np.zeros(cols, int))
+        _write(s, c, lay, np.arange(cols), xs)
+        blocks.append((q, lay, steps, len(idx), cols, _period_ticks(rate)))
+        idx += [q] * cols
+        states.append(s)
+        ctrls.append(c)
+    out: list = [None] * len(items)
+    if not items:
+        return out
+    s, c = _concat_states(states), _concat_controllers(ctrls)
+    trials = make_trials(
+        [items[q][0] for q in idx],
+        k_theta=[items[q][2] for q in idx],
+        tactile_rate=[items[q][1] for q in idx],
+        noise=False,
+        model=m,
+    )
+
+    def read(ticks: int) -> None:
+        for q, lay, steps, first, cols, period in blocks:
+            if period != ticks:
+                continue
+            frames = round(ticks * items[q][1] / SERVO)
+            end = [_shift(e, frames, c.pipeline.shape[0]) for e in lay]
+            x_end = _read(s, c, end, np.arange(first, first + cols))
+            jac = (x_end[:, 1::2] - x_end[:, 2::2]) / (2 * steps) if jacobian else None
+            out[q] = (lay, steps, x_end[:, 0], jac, ticks)
+
+    failed = _run(s, c, trials, m, WARMUP_TICKS, max(b[5] for b in blocks), read)
+    for q, _, _, first, cols, period in blocks:  # left the valid range within its period
+        if (failed[first : first + cols] <= period).any():
+            out[q] = None
+    return out
+
+
+def _evaluate_safe(items: list, model, scan, jacobian: bool) -> list:
+    """:func:`_evaluate`, with an item whose state leaves the valid range (non-finite forces)
+    returned as None instead of stopping the batch."""
+    ok = [q for q, it in enumerate(items) if np.isfinite(it[3]).all()]
+    out: list = [None] * len(items)
+    try:
+        for q, r in zip(ok, _evaluate([items[q] for q in ok], model, scan, jacobian), strict=True):
+            out[q] = r
+    except ValueError:
+        for q in ok:
+            try:
+                out[q] = _evaluate([items[q]], model, scan, jacobian)[0]
+            except ValueError:
+                out[q] = None
+    return out
+
+
+def _concat_states(parts: list) -> State:
+    fields = State.__dataclass_fields__
+    return State(*(np.concatenate([getattr(p, f) for p in parts], axis=-1) for f in fields))
+
+
+def _concat_controllers(parts: list) -> ControllerState:
+    fields = [f for f in ControllerState.__dataclass_fields__ if f not in ("latency", "scan")]
+    arrays = {f: np.concatenate([getattr(p, f) for p in parts], axis=-1) for f in fields}
+    return ControllerState(**arrays, latency=parts[0].latency, scan=parts[0].scan)
+
+
+@dataclass(frozen=True)
+class LoopGrowth:
+    """Growth of perturbations of the held grasp, noise-free, per gain (:func:`loop_growth`).
+
+    Attributes
+    ----------
+    scheme : str
+        Sensing scheme (:data:`SCHEMES`).
+    rate_hz : float
+        Tactile rate, Hz.
+    gains : (G,) array
+        Rotational stiffness, N m/rad.
+    radius : (G,) array
+        Spectral radius of the monodromy matrix over one tactile frame (the period's radius
+        to the power ``1 / frames``), neutral modes removed: < 1 stable, > 1 unstable.
+    growth_rate : (G,) array
+        ``ln(radius) * rate``: exponential growth (> 0) or decay (< 0) rate of the slowest
+        mode, 1/s.
+    frequency_hz : (G,) array
+        Frequency of that mode from its eigenvalue's argument over the period, Hz (0 for a
+        real eigenvalue; aliased above half the period's rate).
+    neutral_error : (G,) array
+        Largest distance from 1 of the :data:`NEUTRAL_MODES` eigenvalues removed.
+    residual : (G,) array
+        Largest change of the refined equilibrium over one period, in units of each
+        component's difference step (an equilibrium: << 1).
+    """
+
+    scheme: str
+    rate_hz: float
+    gains: np.ndarray
+    radius: np.ndarray
+    growth_rate: np.ndarray
+    frequency_hz: np.ndarray
+    neutral_error: np.ndarray
+    residual: np.ndarray
+
+
+TRUST = 1e5
+"""Largest Newton step per component, in units of its difference step (1 mm, 0.01 rad,
+0.1 m/s, 0.1 N): keeps the iteration inside the region where the period map is smooth."""
+
+
+def _newton(steps, x, f, jac, neutral: int) -> np.ndarray:
+    """A Newton step towards the fixed point ``x = F(x)`` in step-scaled coordinates.
+
+    ``I - J`` is singular along the ``neutral`` directions of the equilibrium family
+    (:data:`NEUTRAL_MODES`): its smallest ``neutral`` singular values are dropped (no step
+    along the family), and the step is kept inside :data:`TRUST`.
+    """
+    js = jac * steps[None, :] / steps[:, None]
+    u, sv, vt = np.linalg.svd(np.eye(steps.size) - js)
+    keep = sv.size - neutral
+    dy = vt[:keep].T @ ((u[:, :keep].T @ ((f - x) / steps)) / sv[:keep])
+    dy *= min(1.0, TRUST / max(float(np.max(np.abs(dy))), 1e-300))
+    return x + steps * dy
+
+
+EQUILIBRIUM_TOLERANCE = 0.05
+"""An equilibrium moves less than this over one period, in units of each component's
+difference step (so the Jacobian is taken at the equilibrium to second order)."""
+
+NEWTON_ITERATIONS = 6
+"""Most Newton iterations on the period map per gain."""
+
+CLEARLY_UNSTABLE = 1.5
+"""A radius per frame above this is unstable whatever the residual of the equilibrium: the
+Newton iteration stops there (near an equilibrium the radius moves by far less)."""
+
+
+def _warm_vector(scheme: str, rate: float, model: SimulationModel, scan: ScanTiming):
+    s0, c0 = _warm(scheme, rate, model, scan)
+    return _read(s0, c0, _layout(scheme, c0, 0, WARMUP_TICKS, rate), np.zeros(1, int))[:, 0]
+
+
+def _growth(items: list, guesses: list, model: SimulationModel, scan: ScanTiming) -> list[tuple]:
+    """For each ``(scheme, rate, gain)`` from its initial guess: radius, growth rate,
+    frequency, neutral error, equilibrium residual (:class:`LoopGrowth` fields) and the
+    equilibrium.
+
+    Newton iterations, each a batch of the period map with its central-difference Jacobian,
+    until the residual is below :data:`EQUILIBRIUM_TOLERANCE`; the eigenvalues are those of
+    the last Jacobian. Each item iterates on its own, so its result does not depend on the
+    others in the batch.
+    """
+    x = [np.array(g, dtype=float) for g in guesses]
+    result: list = [None] * len(items)
+    todo = list(range(len(items)))
+    for it in range(NEWTON_ITERATIONS):
+        ev = _evaluate_safe([(*items[q], x[q]) for q in todo], model, scan, jacobian=True)
+        left = []
+        for q, e in zip(todo, ev, strict=True):
+            if e is None or not np.isfinite(e[3]).all():
+                result[q] = None  # the iteration left the smooth region: no equilibrium found
+                continue
+            _, steps, f, jac, ticks = e
+            resid = float(np.max(np.abs((f - x[q]) / steps)))
+            result[q] = _spectrum(items[q], steps, jac, ticks, resid, x[q].copy())
+            clearly_unstable = result[q][0] > CLEARLY_UNSTABLE
+            if resid > EQUILIBRIUM_TOLERANCE and not clearly_unstable:
+                if it < NEWTON_ITERATIONS - 1:
+                    x[q] = _newton(steps, x[q], f, jac, NEUTRAL_MODES[items[q][0]])
+                    left.append(q)
+        todo = left
+        if not todo:
+            break
+    nan = (np.nan, np.nan, np.nan, np.nan, np.inf, None)
+    return [nan if r is None else r for r in result]
+
+
+def _spectrum(item: tuple, steps, jac, ticks: int, resid: float, x) -> tuple:
+    """Radius per frame, growth rate, frequency and neutral error of one monodromy matrix."""
+    scheme, rate, _ = item
+    lam = np.linalg.eigvals(jac * steps[None, :] / steps[:, None])
+    neutral = NEUTRAL_MODES[scheme]
+    order = np.argsort(np.abs(lam - 1.0))
+    rest = lam[order[neutral:]]
+    top = rest[np.argmax(np.abs(rest))]
+    period = ticks / SERVO
+    return (
+        float(np.abs(top)) ** (SERVO / (ticks * rate)),
+        float(np.log(np.abs(top)) / period),
+        float(abs(np.angle(top)) / (2 * np.pi * period)),
+        float(np.max(np.abs(lam[order[:neutral]] - 1.0))),
+        resid,
+        x,
+    )
+
+
+def _predict(gain: float, known: list) -> np.ndarray:
+    """Initial guess of the equilibrium at ``gain`` from the equilibria ``(gain, x)`` found:
+    linear in ``1 / gain`` (the estimate's offset is a torque over the stiffness) through the
+    two nearest (extrapolating at most 1.5 intervals), or the nearest alone."""
+    latest = dict(known)  # one equilibrium per gain, the last found
+    near = sorted(latest.items(), key=lambda gx: abs(np.log(gx[0] / gain)))[:2]
+    if len(near) < 2 or near[0][0] == gain:
+        return near[0][1]
+    (g1, x1), (g2, x2) = near
+    w = np.clip((1 / gain - 1 / g1) / (1 / g2 - 1 / g1), -1.5, 2.5)
+    return x1 + w * (x2 - x1)
+
+
+def _sweep(pairs: list, gains: np.ndarray, model, scan) -> tuple:
+    """:func:`_growth` of every pair at every gain. The two lowest gains run first, one after
+    the other (the first from the warm-up); every other gain then starts from the
+    equilibrium predicted linearly in ``1 / gain`` from those two (:func:`_predict`), all in
+    one batch."""
+    order = np.argsort(gains)
+    _warm_up(pairs, model, scan)
+    known = [[(WARMUP_GAIN, _warm_vector(s, r, model, scan))] for s, r in pairs]
+    res: list = [[None] * gains.size for _ in pairs]
+    levels = [[j] for j in order[:2]] + ([list(order[2:])] if gains.size > 2 else [])
+    for level in levels:
+        items, guesses, where = [], [], []
+        for i in range(len(pairs)):
+            for j in level:
+                items.append((*pairs[i], float(gains[j])))
+                guesses.append(_predict(float(gains[j]), known[i]))
+                where.append((i, j))
+        out = _growth(items, guesses, model, scan)
+        for (i, j), o in zip(where, out, strict=True):
+            res[i][j] = o
+            if o[4] <= EQUILIBRIUM_TOLERANCE:
+                known[i].append((float(gains[j]), o[5]))
+    return res, known
+
+
+def loop_growth(
+    scheme: str,
+    rate: float,
+    gains: ArrayLike,
+    *,
+    model: SimulationModel = SIMULATION,
+    scan: ScanTiming = SCAN,
+) -> LoopGrowth:
+    """Spectral radius of the held grasp's sampled-data loop, linearised from the full model.
+
+    The grasp settles noise-free for :data:`WARMUP_TICKS` at :data:`WARMUP_GAIN`
+    (:func:`hold_model`); at each gain the equilibrium is refined by chord-Newton steps on the
+    period map ``x -> F(x)`` over one period of the tactile and servo schedules (20 servo
+    ticks at 25 Hz, 5 at 100 and 200 Hz), and ``F`` is differentiated by central differences
+    in every state component the loop reads (mechanical state, finger commands, the
+    controller's estimate, filter, delivered and scanned frames). The monodromy matrix's
+    eigenvalues, without the :data:`NEUTRAL_MODES`, give the radius per frame and the growth
+    rate of the slowest mode.
 
     Parameters
     ----------
-    run : Run
-        From :func:`step_response`.
-    step_deg : float
-        The step the run started from, degrees.
-    window : float
-        Final window, s.
-    fraction : float
-        Largest peak-to-peak error over the window, as a fraction of the step.
-    overshoot : float
-        Largest error, as a multiple of the step.
+    scheme : str
+        A name of :data:`SCHEMES`.
+    rate : float
+        Tactile rate, Hz (its period with the 500 Hz servo must divide
+        :data:`WARMUP_TICKS`).
+    gains : array_like
+        Rotational stiffness, N m/rad.
+    model : SimulationModel
+        The model before :func:`hold_model`.
+    scan : ScanTiming
+        When the tactile rows are read.
 
     Returns
     -------
-    numpy.ndarray of bool
-        One per trial.
+    LoopGrowth
     """
-    error = run.actual_deg - run.desired_deg
-    late = run.time_s >= run.time_s[-1] - window
-    with np.errstate(invalid="ignore"):
-        bounded = np.nanmax(np.abs(error), axis=0) <= overshoot * step_deg
-        settled = np.ptp(error[late], axis=0) < fraction * step_deg
-        holding = run.grasp_force_n[late].min(axis=0) > 0
-    return np.isinf(run.diverged_s) & bounded & settled & holding
+    one_of("scheme", scheme, SCHEMES)
+    _check_rate(rate)
+    gains = np.atleast_1d(np.asarray(gains, dtype=float))
+    with _session():
+        res, _ = _sweep([(scheme, float(rate))], gains, model, scan)
+    cols = np.array([o[:5] for o in res[0]]).T
+    return LoopGrowth(scheme, float(rate), gains, *cols)
+
+
+def _check_rate(rate: float) -> None:
+    ticks = _period_ticks(float(rate))
+    if WARMUP_TICKS % ticks:
+        raise ValueError(
+            f"rate {rate:g} Hz repeats with the {SERVO:g} Hz servo every {ticks} ticks, which "
+            f"does not divide the {WARMUP_TICKS}-tick warm-up; use e.g. 25, 50, 100, 200 Hz"
+        )
 
 
 @dataclass(frozen=True)
 class StiffnessLimits:
-    """Largest stable rotational stiffness per scheme and tactile rate (N m/rad).
+    """Largest stable rotational stiffness per scheme and tactile rate (N m/rad, Sec. 5.2).
+
+    Stable: every perturbation of the noise-free held grasp decays (:func:`loop_growth`).
 
     Attributes
     ----------
     schemes : tuple of str
-        Scheme names (:data:`SCHEMES`).
+        Scheme names (:data:`SCHEMES`), ``S`` of them.
     rates : (R,) array
         Tactile rates, Hz.
     k_max : (S, R) array
-        ``k_max[i, j]``: the largest stable gain for ``schemes[i]`` at ``rates[j]``.
-    bracket : (S, R) array
-        The unstable gain above each limit (the bisection's upper end).
+        Lower end of each bracket: the largest gain found stable, every grid gain below it
+        stable too.
+    k_unstable : (S, R) array
+        Upper end: the smallest gain found unstable (``k_unstable / k_max <= 1.05``).
+    radius_low, radius_high : (S, R) arrays
+        Spectral radius per frame at the two ends (< 1 and >= 1).
+    frequency_hz : (S, R) array
+        Frequency of the mode that goes unstable, at ``k_unstable``, Hz.
+    restabilises : (S, R) bool array
+        Whether a gain of the initial grid above ``k_unstable`` was stable again.
+    grid : (G,) array
+        The initial geometric grid of gains, N m/rad.
+    grid_radius : (S, R, G) array
+        Radius per frame on that grid.
     """
 
     schemes: tuple
     rates: np.ndarray
     k_max: np.ndarray
-    bracket: np.ndarray
+    k_unstable: np.ndarray
+    radius_low: np.ndarray
+    radius_high: np.ndarray
+    frequency_hz: np.ndarray
+    restabilises: np.ndarray
+    grid: np.ndarray
+    grid_radius: np.ndarray
+
+    @property
+    def bracket(self) -> np.ndarray:
+        """The upper end of each bracket (``k_unstable``), N m/rad."""
+        return self.k_unstable
 
 
 def max_stable_stiffness(
     schemes: tuple[str, ...] = SCHEMES,
-    rates: ArrayLike = (25.0, 100.0, 200.0),
+    rates: ArrayLike = RATES_HZ,
     *,
-    k_range: tuple[float, float] = (0.01, 30.0),
-    grid: int = 8,
-    rounds: int = 3,
-    noise: bool = True,
+    k_range: tuple[float, float] = GAIN_RANGE,
+    grid: int = 12,
+    ratio: float = BRACKET_RATIO,
     model: SimulationModel = SIMULATION,
-    progress: bool = False,
+    scan: ScanTiming = SCAN,
 ) -> StiffnessLimits:
-    """Bisect (on a geometric grid, all configurations in one batch) for the stability limit.
+    """Bracket the gain at which the held grasp's spectral radius crosses 1, per scheme and rate.
 
-    Each round runs ``grid`` gains for every (scheme, rate) pair in one batched simulation
-    (:func:`step_response`, criterion :func:`is_stable`) and narrows each bracket to the
-    interval between the last stable and first unstable gain.
+    Each gain is judged by the radius of :func:`loop_growth` (its equilibrium continued from
+    the lower gains, linearly in ``1 / gain``). A geometric grid of ``grid`` gains over
+    ``k_range``, then rounds of interior points between the largest stable gain below the
+    first unstable one and that gain, until the bracket ratio is at most ``ratio``. Each
+    (scheme, rate) pair is refined on its own, so its limit does not depend on which other
+    pairs share the batch. About 3 s for the paper's three schemes at four rates.
 
     Parameters
     ----------
@@ -193,50 +779,104 @@ def max_stable_stiffness(
     rates : array_like
         Tactile rates, Hz.
     k_range : (float, float)
-        Initial bracket, N m/rad.
+        Gains searched, N m/rad; the lowest must be stable.
     grid : int
-        Gains per bracket and round.
-    rounds : int
-        Bisection rounds.
-    noise : bool
-        Noisy tactile frames (seeded per round).
+        Gains of the initial grid.
+    ratio : float
+        Largest bracket ratio ``k_unstable / k_max``.
     model : SimulationModel
         The model before :func:`hold_model`.
-    progress : bool
-        Print the round.
+    scan : ScanTiming
+        When the tactile rows are read.
 
     Returns
     -------
     StiffnessLimits
     """
-    schemes = tuple(schemes)
-    rates = np.asarray(rates, dtype=float)
-    lo = np.full((len(schemes), rates.size), float(k_range[0]))
-    hi = np.full_like(lo, float(k_range[1]))
-    s_idx, r_idx = np.meshgrid(np.arange(len(schemes)), np.arange(rates.size), indexing="ij")
-    for k in range(rounds):
-        if progress:
-            print(f"stiffness limits: round {k + 1}/{rounds}", flush=True)
-        frac = np.linspace(0.0, 1.0, grid)
-        gains = np.exp(np.log(lo)[..., None] + (np.log(hi) - np.log(lo))[..., None] * frac)
-        names = np.array(schemes, dtype=object)[s_idx][..., None].repeat(grid, axis=-1)
-        trial_rates = np.broadcast_to(rates[r_idx][..., None], gains.shape).ravel()
-        run = step_response(
-            names.ravel(), trial_rates, gains.ravel(), noise=noise, seed=100 * k, model=model
-        )
-        stable = is_stable(run).reshape(gains.shape)
-        # largest gain below which every grid gain is stable
-        first_bad = np.where(stable.all(axis=-1), grid, np.argmin(stable, axis=-1))
-        last_good = np.take_along_axis(gains, np.maximum(first_bad - 1, 0)[..., None], -1)[..., 0]
-        bad = np.take_along_axis(gains, np.minimum(first_bad, grid - 1)[..., None], -1)[..., 0]
-        lo, hi = np.where(first_bad > 0, last_good, lo / 4), np.where(first_bad < grid, bad, hi * 4)
-    return StiffnessLimits(schemes, rates, lo, hi)
+    schemes = tuple(one_of("scheme", s, SCHEMES) for s in schemes)
+    rates = np.atleast_1d(np.asarray(rates, dtype=float))
+    for r in rates:
+        _check_rate(r)
+    pairs = [(s, float(r)) for s in schemes for r in rates]
+    gains = np.geomspace(k_range[0], k_range[1], grid)
+    with _session():
+        return _bracket(schemes, rates, pairs, gains, ratio, model, scan)
+
+
+def _bracket(schemes, rates, pairs, gains, ratio, model, scan) -> StiffnessLimits:
+    """The search of :func:`max_stable_stiffness`."""
+    grid = gains.size
+    res, known = _sweep(pairs, gains, model, scan)
+    radius = np.array([[o[0] for o in row] for row in res])
+    freq = np.array([[o[2] for o in row] for row in res])
+    unstable = ~(radius < 1.0)  # unstable, or no equilibrium found
+    if unstable[:, 0].any():
+        raise ValueError(f"the lowest gain {gains[0]:g} N m/rad is not stable for every pair")
+    n = len(pairs)
+    first = np.where(unstable.any(axis=1), np.argmax(unstable, axis=1), grid)
+    last = np.minimum(first, grid - 1)
+    lo = gains[first - 1].copy()
+    hi = np.where(first < grid, gains[last], np.inf)
+    r_lo = radius[np.arange(n), first - 1]
+    r_hi = np.where(first < grid, radius[np.arange(n), last], np.nan)
+    f_hi = np.where(first < grid, freq[np.arange(n), last], np.nan)
+    restab = np.array([(radius[i, first[i] :] < 1.0).any() for i in range(n)])
+    while True:
+        open_ = np.isfinite(hi) & (hi / lo > ratio)
+        if not open_.any():
+            break
+        # interior points: one round reaches the ratio, or narrows the bracket 5x
+        n_in = np.clip(np.ceil(np.log(hi / lo) / np.log(ratio)) - 1, 1, 4).astype(int)
+        items, guesses, owner = [], [], []
+        for i in np.flatnonzero(open_):
+            for g in np.geomspace(lo[i], hi[i], n_in[i] + 2)[1:-1]:
+                items.append((*pairs[i], float(g)))
+                guesses.append(_predict(float(g), known[i]))
+                owner.append(i)
+        out = _growth(items, guesses, model, scan)
+        owner = np.array(owner)
+        for i in np.flatnonzero(open_):
+            mine = np.flatnonzero(owner == i)
+            g = np.array([items[q][2] for q in mine])
+            rad = np.array([out[q][0] for q in mine])
+            for q in mine:
+                if out[q][4] <= EQUILIBRIUM_TOLERANCE:
+                    known[i].append((items[q][2], out[q][5]))
+            bad = ~(rad < 1.0)
+            if bad.any():
+                j = int(np.argmax(bad))
+                hi[i], r_hi[i], f_hi[i] = g[j], rad[j], out[mine[j]][2]
+                if j > 0:
+                    lo[i], r_lo[i] = g[j - 1], rad[j - 1]
+            else:
+                lo[i], r_lo[i] = g[-1], rad[-1]
+    shape = (len(schemes), rates.size)
+    return StiffnessLimits(
+        schemes,
+        rates,
+        lo.reshape(shape),
+        hi.reshape(shape),
+        r_lo.reshape(shape),
+        r_hi.reshape(shape),
+        f_hi.reshape(shape),
+        restab.reshape(shape),
+        gains,
+        radius.reshape(*shape, grid),
+    )
+
+
+STABILITY_CRITERION = (
+    "noise-free held grasp; stable if the spectral radius of the loop over one tactile frame, "
+    "linearised from the full simulated model (neutral equilibrium directions removed), is < 1; "
+    "each limit bracketed to 5 %"
+)
+"""The stability criterion of :func:`max_stable_stiffness` (sidecar text)."""
 
 
 @cache
 def paper_stiffness_limits(model: SimulationModel = SIMULATION) -> StiffnessLimits:
-    """:func:`max_stable_stiffness` for the paper's three schemes at 25, 100 and 200 Hz
-    (Sec. 5.2; cached: about 20 s).
+    """:func:`max_stable_stiffness` for the paper's three schemes at :data:`RATES_HZ`
+    (Sec. 5.2; cached; about 3 s).
 
     Parameters
     ----------
@@ -248,6 +888,457 @@ def paper_stiffness_limits(model: SimulationModel = SIMULATION) -> StiffnessLimi
     StiffnessLimits
     """
     return max_stable_stiffness(model=model)
+
+
+# --- evidence: the decay or growth in a run, and the sensitivities --------------------------
+
+
+@dataclass(frozen=True)
+class HoldResponse:
+    """Noise-free response of the held grasp to a small tilt (:func:`hold_response`).
+
+    Attributes
+    ----------
+    time_s : (T,) array
+        Time since the perturbation, s, at the 500 Hz servo rate.
+    deviation_deg : (T, N) array
+        Peg orientation minus its equilibrium value, degrees, one column per gain.
+    gains : (N,) array
+        Rotational stiffness, N m/rad.
+    growth_rate : (N,) array
+        The monodromy matrix's prediction for each gain, 1/s (:func:`loop_growth`).
+    """
+
+    time_s: np.ndarray
+    deviation_deg: np.ndarray
+    gains: np.ndarray
+    growth_rate: np.ndarray
+
+
+def hold_response(
+    scheme: str,
+    rate: float,
+    gains: ArrayLike,
+    *,
+    tilt_deg: float = 1e-3,
+    duration: float = 4.0,
+    model: SimulationModel = SIMULATION,
+    scan: ScanTiming = SCAN,
+) -> HoldResponse:
+    """Tilt the peg of the noise-free held equilibrium by ``tilt_deg`` and simulate on.
+
+    The equilibrium at each gain is the one :func:`loop_growth` finds; the tilt is small
+    enough that the loop stays linear (the contacts keep sticking), so the deviation grows or
+    decays at the rate of the slowest mode, which :func:`envelope_growth_rate` measures
+    independently of the monodromy matrix. Scheme (c)'s estimate is tilted with the peg: a
+    tilt of the peg alone would move it along its family of equilibria (a new offset of the
+    rolling model, :data:`NEUTRAL_MODES`), which neither grows nor decays.
+
+    Parameters
+    ----------
+    scheme : str
+        A name of :data:`SCHEMES`.
+    rate : float
+        Tactile rate, Hz.
+    gains : array_like
+        Rotational stiffness, N m/rad.
+    tilt_deg : float
+        Initial tilt of the peg away from its equilibrium, degrees.
+    duration : float
+        Simulated time, s.
+    model : SimulationModel
+        The model before :func:`hold_model`.
+    scan : ScanTiming
+        When the tactile rows are read.
+
+    Returns
+    -------
+    HoldResponse
+    """
+    one_of("scheme", scheme, SCHEMES)
+    _check_rate(rate)
+    gains = np.atleast_1d(np.asarray(gains, dtype=float))
+    with _session():
+        res, _ = _sweep([(scheme, float(rate))], gains, model, scan)
+        s0, c0 = _warm(scheme, rate, model, scan)
+        lay = _layout(scheme, c0, 0, WARMUP_TICKS, rate)
+        n = gains.size
+        s, c = s0.take(np.zeros(n, int)), c0.take(np.zeros(n, int))
+        _write(s, c, lay, np.arange(n), np.array([o[5] for o in res[0]]).T)
+        base = s.theta.copy()
+        s.theta -= np.radians(tilt_deg)  # clockwise, as the interface counts
+        if SENSING[scheme] is Sensing.MODEL:  # tilt its estimate too: not along the family
+            s_est = np.radians(tilt_deg)
+            c.rolled -= s_est
+            c.theta_est -= s_est
+        m = hold_model(model)
+        trials = make_trials(scheme, k_theta=gains, tactile_rate=rate, noise=False, model=m)
+        ticks = round(duration * SERVO)
+        trace = np.empty((ticks, n))
+
+        def at(j: int) -> None:
+            trace[j - 1] = s.theta - base
+
+        _run(s, c, trials, m, WARMUP_TICKS, ticks, at)
+    return HoldResponse(
+        np.arange(1, ticks + 1) / SERVO,
+        clockwise_deg(trace),
+        gains,
+        np.array([o[1] for o in res[0]]),
+    )
+
+
+def envelope_growth_rate(
+    time_s: ArrayLike,
+    deviation: ArrayLike,
+    *,
+    window: float = 0.1,
+    start: float = 0.1,
+    saturation: float = np.inf,
+) -> np.ndarray:
+    """Exponential growth rate of a signal's envelope, 1/s (> 0 grows, < 0 decays).
+
+    The envelope is the largest ``|deviation|`` in consecutive windows; the rate is the
+    least-squares slope of its logarithm against the window centres, over the windows from
+    ``start`` up to the first whose envelope exceeds ``saturation`` (where a growing
+    oscillation would leave the linear range).
+
+    Parameters
+    ----------
+    time_s : (T,) array_like
+        Time, s.
+    deviation : (T,) or (T, N) array_like
+        The signal, any unit.
+    window : float
+        Window length, s (longer than the oscillation's period).
+    start : float
+        Time the fit starts, s (after the faster modes have died out).
+    saturation : float
+        Envelope above which the fit stops, in the unit of ``deviation``.
+
+    Returns
+    -------
+    numpy.ndarray
+        One rate per column.
+    """
+    t = np.asarray(time_s, dtype=float)
+    x = np.asarray(deviation, dtype=float).reshape(t.size, -1)
+    edges = np.arange(start, t[-1] + 1e-12, window)
+    rates = []
+    for col in x.T:
+        centres, env = [], []
+        for lo, hi in itertools.pairwise(edges):
+            sel = (t >= lo) & (t < hi)
+            peak = float(np.abs(col[sel]).max())
+            if peak > saturation:
+                break
+            centres.append((lo + hi) / 2)
+            env.append(peak)
+        if len(env) < 2:
+            raise ValueError("fewer than two windows below the saturation: shorten the window")
+        rates.append(np.polyfit(centres, np.log(env), 1)[0])
+    return np.array(rates)
+
+
+@dataclass(frozen=True)
+class Sensitivity:
+    """Stiffness limits as one model parameter varies (:func:`stick_spring_sensitivity`,
+    :func:`scan_sensitivity`).
+
+    Attributes
+    ----------
+    parameter : str
+        The parameter varied.
+    values : (V,) array
+        Its values.
+    limits : tuple of StiffnessLimits
+        :func:`max_stable_stiffness` at each value.
+    """
+
+    parameter: str
+    values: np.ndarray
+    limits: tuple
+
+    @property
+    def k_max(self) -> np.ndarray:
+        """``(V, S, R)``: lower bracket ends, N m/rad."""
+        return np.array([lim.k_max for lim in self.limits])
+
+    @property
+    def frequency_hz(self) -> np.ndarray:
+        """``(V, S, R)``: frequency of the mode that goes unstable, Hz."""
+        return np.array([lim.frequency_hz for lim in self.limits])
+
+
+STICK_SPRING_VALUES = (1.0e4, 2.0e4, 4.0e4)
+"""Tangential stick-spring stiffnesses of :func:`stick_spring_sensitivity`, N/m: half, the
+model's and twice (stiffer still, the 500 Hz servo loop itself goes unstable at every gain:
+at 8e4 N/m the held grasp oscillates at the servo's Nyquist rate)."""
+
+
+def stick_spring_sensitivity(
+    values: ArrayLike = STICK_SPRING_VALUES,
+    schemes: tuple[str, ...] = ("tactile_interpolated",),
+    rates: ArrayLike = (25.0, 200.0),
+    *,
+    model: SimulationModel = SIMULATION,
+) -> Sensitivity:
+    """Stiffness limits against the tangential stick-spring stiffness (Sec. 5.2 evidence).
+
+    Scheme (b) re-anchors its estimate to each delivered frame. The frame sees the true
+    orientation, including the peg's rotation on the compliant stick springs that the
+    width-free kinematic model cannot see, one frame late; the faster the frames, the more of
+    that compliant mode enters the loop with the delay. If that is why (b)'s limit falls with
+    the rate, a stiffer stick spring raises the 200 Hz limit towards the 25 Hz one.
+
+    Parameters
+    ----------
+    values : array_like
+        ``tangential_stiffness``, N/m.
+    schemes : tuple of str
+        Schemes.
+    rates : array_like
+        Tactile rates, Hz.
+    model : SimulationModel
+        The model whose ``tangential_stiffness`` is varied.
+
+    Returns
+    -------
+    Sensitivity
+    """
+    values = np.atleast_1d(np.asarray(values, dtype=float))
+    limits = tuple(
+        max_stable_stiffness(schemes, rates, model=replace(model, tangential_stiffness=float(v)))
+        for v in values
+    )
+    return Sensitivity("tangential_stiffness", values, limits)
+
+
+SCAN_FRACTIONS = (0.0, 0.5, 1.0)
+"""Scan fractions of :func:`scan_sensitivity`: the snapshot, half the frame, the whole frame."""
+
+
+def scan_sensitivity(
+    fractions: ArrayLike = SCAN_FRACTIONS,
+    schemes: tuple[str, ...] = ("tactile_filtered", "tactile_interpolated"),
+    rates: ArrayLike = (25.0, 200.0),
+    *,
+    model: SimulationModel = SIMULATION,
+) -> Sensitivity:
+    """Stiffness limits against the assumed :attr:`~.sensing.ScanTiming.scan_fraction`.
+
+    Parameters
+    ----------
+    fractions : array_like
+        Fractions of the frame period the row scan occupies, in [0, 1].
+    schemes : tuple of str
+        Schemes.
+    rates : array_like
+        Tactile rates, Hz.
+    model : SimulationModel
+        The model.
+
+    Returns
+    -------
+    Sensitivity
+    """
+    fractions = np.atleast_1d(np.asarray(fractions, dtype=float))
+    limits = tuple(
+        max_stable_stiffness(schemes, rates, model=model, scan=ScanTiming(float(f)))
+        for f in fractions
+    )
+    return Sensitivity("scan_fraction", fractions, limits)
+
+
+# --- noise-driven precision ------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Jitter:
+    """Orientation jitter driven by the tactile read-out noise at fixed stable gains (Sec. 5.2).
+
+    Each trial starts at the noise-free held equilibrium of its scheme, rate and gain, runs
+    :data:`JITTER_SETTLE_S` with the noise on, then records the peg's true orientation over
+    :data:`JITTER_WINDOW_S`. Scheme (c) draws its rolling model's offset from the first noisy
+    frame (then reads no more), so its noise is a static offset, not jitter.
+
+    Attributes
+    ----------
+    schemes : tuple of str
+        ``S`` schemes.
+    rates : (R,) array
+        Tactile rates, Hz.
+    gains : (G,) array
+        Rotational stiffness, N m/rad.
+    seeds : (S, R, G, n) int array
+        Each trial's seed (:func:`noise_seed`: scheme, rate and replicate, the same at every
+        gain).
+    rms_deg : (S, R, G, n) array
+        Per trial: RMS of the orientation about its own mean over the window, degrees.
+    offset_deg : (S, R, G, n) array
+        Per trial: mean orientation error (actual minus desired) over the window, degrees.
+    """
+
+    schemes: tuple
+    rates: np.ndarray
+    gains: np.ndarray
+    seeds: np.ndarray
+    rms_deg: np.ndarray
+    offset_deg: np.ndarray
+
+    def mean_interval(self, level: float = 0.95) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Mean RMS jitter over the replicates and its ``level`` Student-t interval, degrees.
+
+        Parameters
+        ----------
+        level : float
+            Confidence level of the two-sided interval.
+
+        Returns
+        -------
+        mean, low, high : (S, R, G) arrays
+        """
+        return _t_interval(self.rms_deg, level)
+
+    def offset_interval(self, level: float = 0.95) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Mean static offset over the replicates and its ``level`` Student-t interval, deg.
+
+        Parameters
+        ----------
+        level : float
+            Confidence level.
+
+        Returns
+        -------
+        mean, low, high : (S, R, G) arrays
+        """
+        return _t_interval(self.offset_deg, level)
+
+
+def _t_interval(x: np.ndarray, level: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Mean over the last axis and its Student-t interval (as :func:`~.scenario.mean_ci`)."""
+    from scipy.special import stdtrit
+
+    n = x.shape[-1]
+    mean = x.mean(axis=-1)
+    half = stdtrit(n - 1, 0.5 + level / 2) * x.std(axis=-1, ddof=1) / np.sqrt(n)
+    return mean, mean - half, mean + half
+
+
+def jitter(
+    schemes: tuple[str, ...] = SCHEMES,
+    rates: ArrayLike = RATES_HZ,
+    gains: ArrayLike = JITTER_GAINS,
+    replicates: int = JITTER_SEEDS,
+    *,
+    first_replicate: int = 0,
+    model: SimulationModel = SIMULATION,
+    scan: ScanTiming = SCAN,
+) -> Jitter:
+    """RMS orientation jitter from the tactile read-out noise, per scheme, rate and gain.
+
+    Every (scheme, rate, gain, replicate) is one trial of one batch, seeded from its
+    identity (:func:`noise_seed`); the same replicate has the same noise at every gain
+    (common random numbers), so a change with the gain is not a re-draw.
+
+    Parameters
+    ----------
+    schemes : tuple of str
+        Scheme names.
+    rates : array_like
+        Tactile rates, Hz.
+    gains : array_like
+        Rotational stiffness, N m/rad; each must be stable for every scheme and rate.
+    replicates : int
+        Noise seeds per (scheme, rate, gain).
+    first_replicate : int
+        Index of the first replicate (the replicates are ``first_replicate`` onwards).
+    model : SimulationModel
+        The model before :func:`hold_model`.
+    scan : ScanTiming
+        When the tactile rows are read.
+
+    Returns
+    -------
+    Jitter
+    """
+    schemes = tuple(one_of("scheme", s, SCHEMES) for s in schemes)
+    rates = np.atleast_1d(np.asarray(rates, dtype=float))
+    gains = np.atleast_1d(np.asarray(gains, dtype=float))
+    for r in rates:
+        _check_rate(r)
+    combos = [(s, float(r), float(g)) for s in schemes for r in rates for g in gains]
+    with _session():
+        _warm_up([c[:2] for c in combos], model, scan)
+        guesses = [_warm_vector(s, r, model, scan) for s, r, _ in combos]
+        eq = _growth(combos, guesses, model, scan)
+        if not all(o[0] < 1.0 for o in eq):
+            bad = [c for c, o in zip(combos, eq, strict=True) if not o[0] < 1.0]
+            raise ValueError(f"the jitter gains must be stable; unstable: {bad}")
+        return _noisy_hold(
+            schemes, rates, gains, replicates, first_replicate, combos, eq, model, scan
+        )
+
+
+def _noisy_hold(schemes, rates, gains, n, first, combos, eq, model, scan) -> Jitter:
+    """The noisy runs of :func:`jitter` from the noise-free equilibria ``eq``."""
+    m = hold_model(model)
+    states, ctrls, names, k, r, seeds = [], [], [], [], [], []
+    for (scheme, rate, gain), o in zip(combos, eq, strict=True):
+        s0, c0 = _warm(scheme, rate, model, scan)
+        s, c = s0.take(np.zeros(n, int)), c0.take(np.zeros(n, int))
+        _write(s, c, _layout(scheme, c0, 0, WARMUP_TICKS, rate), np.arange(n), o[5][:, None])
+        if SENSING[scheme] is Sensing.MODEL:  # its offset comes from the next, noisy frame
+            c.model_ready[:] = False
+            c.have_frame[:] = False
+            c.pipeline_frame[:] = -1
+        states.append(s)
+        ctrls.append(c)
+        names += [scheme] * n
+        k += [gain] * n
+        r += [rate] * n
+        seeds += [noise_seed(scheme, rate, first + q) for q in range(n)]
+    s, c = _concat_states(states), _concat_controllers(ctrls)
+    trials = make_trials(names, k_theta=k, tactile_rate=r, noise=True, seed=seeds, model=m)
+    gens = [np.random.default_rng(int(q)) for q in seeds]
+    settle = round(JITTER_SETTLE_S * SERVO)
+    window = round(JITTER_WINDOW_S * SERVO)
+    record = np.empty((window, trials.n))
+
+    def at(j: int) -> None:
+        if j > settle:
+            record[j - settle - 1] = s.theta
+
+    failed = _run(s, c, trials, m, WARMUP_TICKS, settle + window, at, gens)
+    if (failed <= settle + window).any():
+        raise ValueError("a noisy hold left the valid range: lower the jitter gains")
+    deg = clockwise_deg(record)  # desired orientation: vertical (hold_model)
+    shape = (len(schemes), rates.size, gains.size, n)
+    return Jitter(
+        schemes,
+        rates,
+        gains,
+        np.array(seeds, dtype=np.int64).reshape(shape),
+        deg.std(axis=0).reshape(shape),
+        deg.mean(axis=0).reshape(shape),
+    )
+
+
+@cache
+def paper_jitter(model: SimulationModel = SIMULATION) -> Jitter:
+    """:func:`jitter` for the paper's three schemes at :data:`RATES_HZ` and
+    :data:`JITTER_GAINS`, :data:`JITTER_SEEDS` seeds each (Sec. 5.2; cached; about 2.5 s).
+
+    Parameters
+    ----------
+    model : SimulationModel
+        The model before :func:`hold_model`.
+
+    Returns
+    -------
+    Jitter
+    """
+    return jitter(model=model)
 
 
 # --- one-axis sampled-data analysis ----------------------------------------------------------
@@ -290,15 +1381,19 @@ def spectral_radius(
     *,
     model: SimulationModel = SIMULATION,
     latency_frames: int | None = None,
+    scan: ScanTiming = SNAPSHOT,
 ) -> float:
     """Largest characteristic-root magnitude of the one-axis loop over one hyperperiod.
 
-    State ``[theta, omega, filter, held, pipeline...]``. Each 500 Hz tick: a frame due at this
-    tick delivers the oldest pipeline sample (scanned ``latency`` frames ago) to ``held`` and
-    scans ``theta``; the one-pole filter steps towards ``held``; the torque
-    ``-K est - B omega`` is held over the tick (ZOH) on ``I theta'' = tau``. ``est`` is the
-    filter output for scheme (a) and ``theta`` itself for (b) and (c): with rigid rolling the
-    interpolating model is exact, so in this model (b) equals (c).
+    State ``[theta, omega, filter, held, theta at the last tick, pipeline...]``. Each 500 Hz
+    tick: a frame due at this tick delivers the oldest pipeline sample to ``held``; the frame
+    whose time stamp (:meth:`~.sensing.ScanTiming.reference_offset`: the frame's start for the
+    snapshot, the mean row time for a spread scan) fell since the last tick is sampled,
+    interpolated linearly between the two ticks; the one-pole filter steps towards ``held``;
+    the torque ``-K est - B omega`` is held over the tick (ZOH) on ``I theta'' = tau``.
+    ``est`` is the filter output for scheme (a) and ``theta`` itself for (b) and (c): with
+    rigid rolling and no compliance the interpolating models are exact, so in this model (b)
+    equals (c).
 
     Parameters
     ----------
@@ -311,7 +1406,10 @@ def spectral_radius(
     model : SimulationModel
         Axis parameters (:func:`axis_parameters`) and tactile latency.
     latency_frames : int, optional
-        Frames of delay (default ``model.tactile_latency_frames``).
+        Frame periods from the frame's start to its delivery (default
+        ``model.tactile_latency_frames``).
+    scan : ScanTiming
+        When the frame samples the axis (default :data:`~.sensing.SNAPSHOT`: at its start).
 
     Returns
     -------
@@ -320,9 +1418,11 @@ def spectral_radius(
     filtered = SENSING[one_of("scheme", scheme, SENSING)] is Sensing.TACTILE_FILTERED
     inertia, damping = axis_parameters(model)
     n = model.tactile_latency_frames if latency_frames is None else int(latency_frames)
+    if n < 1 and scan.scan_fraction > 0:
+        raise ValueError("a spread scan needs at least one frame of latency")
     T = 1 / HAND.servo_rate
     alpha = filter_gain(HAND.servo_rate)
-    TH, OM, F, H, PIPE = 0, 1, 2, 3, 4  # theta, omega, filter, held, oldest pipeline sample
+    TH, OM, F, H, PR, PIPE = 0, 1, 2, 3, 4, 5  # ..., theta at the last tick, oldest sample
     size = PIPE + n
     ticks = _hyperperiod_ticks(rate, HAND.servo_rate)
     if ticks > 2000:
@@ -330,19 +1430,24 @@ def spectral_radius(
             f"rate {rate:g} Hz has a hyperperiod of {ticks} servo ticks with the "
             f"{HAND.servo_rate:g} Hz servo; use a rate like 25, 100, 200 or 250 Hz"
         )
+    ref = scan.reference_offset(TACTILE_ARRAY.rows)
+    eye = np.eye(size)
     M = np.eye(size)
     for j in range(ticks):
         A = np.eye(size)
-        if frame_due(j, rate, HAND.servo_rate):
-            S = np.zeros((size, size))
-            S[TH, TH] = S[OM, OM] = S[F, F] = 1
-            if n:
-                S[H, PIPE] = 1  # oldest scanned sample delivered
-                for q in range(PIPE, size - 1):
-                    S[q, q + 1] = 1
-                S[size - 1, TH] = 1  # scan now
-            else:
-                S[H, TH] = 1
+        if frame_due(j, rate, HAND.servo_rate) and n:
+            S = np.eye(size)
+            S[H] = eye[PIPE]  # oldest sample delivered
+            for q in range(PIPE, size - 1):
+                S[q] = eye[q + 1]
+            A = S @ A
+        k = np.floor(j * T * rate - ref + 1e-9)
+        tau_s = (k + ref) / rate  # time stamp of the latest frame
+        if tau_s > (j - 1) * T + 1e-12:
+            w = min(max((tau_s - (j - 1) * T) / T, 0.0), 1.0)
+            S = np.eye(size)
+            sample = (1 - w) * eye[PR] + w * eye[TH]
+            S[H if n == 0 else size - 1] = sample
             A = S @ A
         Fm = np.eye(size)
         Fm[F, F], Fm[F, H] = 1 - alpha, alpha
@@ -352,7 +1457,8 @@ def spectral_radius(
         tau = -k_theta * est
         tau[OM] -= damping
         P = np.eye(size)
-        P[TH] += T * np.eye(size)[OM] + T**2 / (2 * inertia) * tau
+        P[PR] = eye[TH]
+        P[TH] += T * eye[OM] + T**2 / (2 * inertia) * tau
         P[OM] += T / inertia * tau
         M = P @ A @ M
     return float(np.max(np.abs(np.linalg.eigvals(M))))
@@ -364,10 +1470,12 @@ def sampled_data_limit(
     *,
     model: SimulationModel = SIMULATION,
     k_range: tuple[float, float] = (1e-4, 1e3),
+    scan: ScanTiming = SNAPSHOT,
 ) -> float:
     """Largest stiffness with all characteristic roots inside the unit circle (Sec. 5.2).
 
-    Bisection on a geometric scale over ``k_range`` of :func:`spectral_radius`.
+    Bisection on a geometric scale over ``k_range`` of :func:`spectral_radius` (to a relative
+    1e-6).
 
     Parameters
     ----------
@@ -379,6 +1487,8 @@ def sampled_data_limit(
         Axis parameters and tactile latency.
     k_range : (float, float)
         Search bracket, N m/rad.
+    scan : ScanTiming
+        When the frame samples the axis (:func:`spectral_radius`).
 
     Returns
     -------
@@ -386,11 +1496,15 @@ def sampled_data_limit(
         N m/rad.
     """
     lo, hi = k_range
-    if spectral_radius(hi, scheme, rate, model=model) < 1:
+
+    def stable(k: float) -> bool:
+        return spectral_radius(k, scheme, rate, model=model, scan=scan) < 1
+
+    if stable(hi):
         return float(hi)
-    for _ in range(60):
+    while hi / lo > 1 + 1e-6:
         mid = np.sqrt(lo * hi)
-        lo, hi = (mid, hi) if spectral_radius(mid, scheme, rate, model=model) < 1 else (lo, mid)
+        lo, hi = (mid, hi) if stable(mid) else (lo, mid)
     return float(lo)
 
 

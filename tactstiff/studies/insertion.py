@@ -3,11 +3,11 @@
 The measured inputs flow in memory from the other studies (the pipeline passes them):
 
 * ``no_tactile``: the Figure 5 result (:func:`tactstiff.studies.simulation.grasp_no_tactile`)
-  or the :class:`tactstiff.simulation.Run` it came from, for the settled no-tactile tilt;
+  or the :class:`tactstiff.simulation.Run` it came from, for the persistent no-tactile tilt;
 * ``touch``: the measured tilt error from touch,
   :func:`tactstiff.tactile.orientation_error_from_touch`;
-* ``hold``: scan rate (Hz) -> the simulated hold error (deg),
-  :func:`tactstiff.simulation.tracking_error_deg`.
+* ``hold``: scan rate (Hz) -> the simulated hold error, its static bias and its jitter
+  (:class:`tactstiff.simulation.HoldError`, :func:`tactstiff.simulation.hold_error`).
 
 Each is computed here through the same domain function when it is not given.
 """
@@ -28,7 +28,7 @@ from .simulation import GraspNoTactile
 
 if TYPE_CHECKING:
     from ..plots.style import Figure
-    from ..simulation import Run
+    from ..simulation import HoldError, Run
     from ..tactile import OrientationError
 
 BUDGET_RATES_HZ = (TACTILE_ARRAY.scan_rate, TACTILE_ARRAY.improved_scan_rate)
@@ -36,21 +36,60 @@ BUDGET_RATES_HZ = (TACTILE_ARRAY.scan_rate, TACTILE_ARRAY.improved_scan_rate)
 
 
 def _settled(no_tactile: GraspNoTactile | Run | None) -> bud.Sourced:
-    """The settled no-tactile tilt from the Figure 5 result, its run, or the paper's run."""
+    """The persistent no-tactile tilt from the Figure 5 result, its run, or the paper's run."""
     if no_tactile is None:
         return bud.settled_tilt()
     if isinstance(no_tactile, GraspNoTactile):
-        cols = no_tactile.columns()
         return bud.settled_tilt(
-            actual_deg=cols["actual_deg"], calculated_deg=cols["calculated_deg"]
+            time_s=no_tactile.time_s,
+            actual_deg=no_tactile.actual_deg,
+            desired_deg=no_tactile.desired_deg,
+            calculated_deg=no_tactile.calculated_deg,
         )
     return bud.settled_tilt(no_tactile)
 
 
-def _hold(hold: Mapping[float, float] | None) -> dict[float, float]:
-    """Hold error (deg) per budget rate: the given ones, the missing ones simulated."""
-    hold = {} if hold is None else {float(r): float(e) for r, e in hold.items()}
-    return {r: bud.tracking_tilt_error(r, hold.get(r)).value for r in BUDGET_RATES_HZ}
+def hold_errors(rates: Sequence[float] = BUDGET_RATES_HZ) -> dict[float, HoldError]:
+    """The hold error of the tactile controller per scan rate (Sec. 5.1-5.2), the budget's and
+    the success rate's ``hold`` input: rate (Hz) -> :func:`tactstiff.simulation.hold_error`
+    (its static bias and its jitter over seeded replicates; cached there)."""
+    from ..simulation import hold_error
+
+    return {float(r): hold_error(float(r)) for r in rates}
+
+
+def _hold(hold: Mapping[float, HoldError] | None) -> dict[float, HoldError]:
+    """Hold error per budget rate: the given ones, the missing ones simulated."""
+    hold = {} if hold is None else {float(r): h for r, h in hold.items()}
+    return {r: bud.hold_tilt_error(r, hold.get(r)) for r in BUDGET_RATES_HZ}
+
+
+def _hold_parameters(hold: Mapping[float, HoldError]) -> dict:
+    """The hold errors for a JSON sidecar: rate -> bias and jitter with their intervals."""
+    return {
+        f"{r:g}": {
+            "bias_deg": float(h.bias_deg),
+            "bias_ci_deg": [float(x) for x in h.bias_ci_deg],
+            "jitter_deg": float(h.jitter_deg),
+            "jitter_ci_deg": [float(x) for x in h.jitter_ci_deg],
+            "replicates": len(h.seeds),
+            "cause": h.cause,
+        }
+        for r, h in hold.items()
+    }
+
+
+def _bound_parameters(touch: bud.TouchError) -> dict:
+    """The touch-error bound for a JSON sidecar."""
+    if touch.bound is None:
+        return {"bound_deg": touch.bound_deg, "rms_deg": touch.rms_deg}
+    return {
+        "bound_deg": touch.bound.value_deg,
+        "bound_ci_deg": list(touch.bound.ci_deg),
+        "percentile": touch.bound.percentile,
+        "n": touch.bound.n,
+        "rms_deg": touch.rms_deg,
+    }
 
 
 # --- the tolerance budget ---
@@ -71,13 +110,13 @@ class InsertionBudget:
     cases : mapping of str to tactstiff.budget.ErrorContributions
         The error sources of each case (:func:`tactstiff.budget.default_cases`).
     settled : tactstiff.budget.Sourced
-        The settled no-tactile tilt, deg (:func:`tactstiff.budget.settled_tilt`).
+        The persistent no-tactile tilt, deg, signed (:func:`tactstiff.budget.settled_tilt`).
     touch : tactstiff.budget.TouchError
-        The tilt error from touch, deg.
-    hold : dict of float to float
-        Scan rate (Hz) -> hold error of the tactile controller, deg.
+        The tilt error from touch, deg, with its stated-percentile bound.
+    hold : dict of float to tactstiff.simulation.HoldError
+        Scan rate (Hz) -> hold error of the tactile controller (bias and jitter, deg).
     parameters : dict
-        Peg and setup parameters (the JSON sidecar).
+        Peg and setup parameters, the touch bound and the hold errors (the JSON sidecar).
     """
 
     stem: ClassVar[str] = "insertion_budget"
@@ -86,7 +125,7 @@ class InsertionBudget:
     cases: Mapping[str, bud.ErrorContributions]
     settled: bud.Sourced
     touch: bud.TouchError
-    hold: dict[float, float]
+    hold: dict[float, HoldError]
     parameters: dict
 
     def columns(self) -> dict[str, Sequence]:
@@ -105,14 +144,15 @@ class InsertionBudget:
 def insertion_budget(
     no_tactile: GraspNoTactile | Run | None = None,
     touch: OrientationError | None = None,
-    hold: Mapping[float, float] | None = None,
+    hold: Mapping[float, HoldError] | None = None,
 ) -> InsertionBudget:
     """Sec. 5.2: tolerance budget of the insertion for the paper's cases.
 
-    No tactile sensing (the friction-cone limit of Sec. 2, and the settled tilt of the
-    Figure 5 run), tactile sensing at 25 and 200 Hz (the touch error and the hold error);
-    worst-case and root-sum-square totals, checked against the chamfer, the entry limit
-    ``theta_m`` and Whitney's wedging tilt (:func:`tactstiff.budget.insertion_budget`).
+    No tactile sensing (the friction-cone limit of Sec. 2, and the persistent tilt of the
+    Figure 5 run over its final hold), tactile sensing at 25 and 200 Hz (the touch error at
+    the budget's coverage percentile, the hold bias and the hold jitter); worst-case and
+    root-sum-square totals, checked against the chamfer, the entry limit ``theta_m`` and
+    Whitney's wedging tilt (:func:`tactstiff.budget.insertion_budget`).
 
     Parameters
     ----------
@@ -121,9 +161,9 @@ def insertion_budget(
     touch : tactstiff.tactile.OrientationError, optional
         Measured tilt error from touch (default
         :func:`tactstiff.tactile.orientation_error_from_touch`).
-    hold : mapping of float to float, optional
-        Scan rate (25.0, 200.0 Hz) -> hold error (deg); missing rates are simulated with
-        :func:`tactstiff.simulation.tracking_error_deg`.
+    hold : mapping of float to tactstiff.simulation.HoldError, optional
+        Scan rate (25.0, 200.0 Hz) -> hold error; missing rates are simulated with
+        :func:`tactstiff.simulation.hold_error`.
 
     Returns
     -------
@@ -138,6 +178,9 @@ def insertion_budget(
         "setup": asdict(INSERTION),
         "units": "mm, deg",
         "conditions": "Sec. 5.2; Whitney (1982)",
+        "touch": _bound_parameters(touch_error),
+        "hold": _hold_parameters(hold),
+        "settled": {"tilt_deg": settled.value, "source": settled.source},
     }
     return InsertionBudget(
         rows=tuple(bud.insertion_budget(cases)),
@@ -151,10 +194,45 @@ def insertion_budget(
 
 # --- tip error vs tilt ---
 
+SUCCESS_LEVEL = 0.99
+"""A case "inserts" when the lower 95 % bound of its Monte Carlo P(success) is at least this
+(the Sec. 5.2 "succeeded" read as 99 of 100 grasps)."""
+
+MC_SEEDS = {"no tactile": 0, "tactile": 1}
+"""Monte Carlo seed of the no-tactile and of the tactile cases; the tactile cases share one
+(common random numbers: 25 and 200 Hz differ only by their hold errors)."""
+
+
+def _case_success(
+    case: str, budget: InsertionBudget, mu: float, trials: int
+) -> bud.SuccessRate | None:
+    """Monte Carlo success of one budget case at friction ``mu`` (None for an unknown case)."""
+    if case == "no tactile, friction limit":
+        return bud.success_rate(mu, trials=trials, seed=MC_SEEDS["no tactile"])
+    if case == "no tactile, settled":
+        return bud.success_rate(
+            mu,
+            trials=trials,
+            seed=MC_SEEDS["no tactile"],
+            initial_tilt_deg=budget.settled.value,
+        )
+    for rate in budget.hold:
+        if case == f"tactile {rate:g} Hz":
+            return bud.success_rate(
+                mu,
+                tactile=True,
+                scan_rate=rate,
+                trials=trials,
+                seed=MC_SEEDS["tactile"],
+                touch=budget.touch,
+                hold=budget.hold[rate],
+            )
+    return None
+
 
 @dataclass(frozen=True)
 class TipError:
-    """Sec. 5.2: tip lateral error vs orientation error, the chamfer band and the budgets.
+    """Sec. 5.2: tip lateral error vs orientation error, the chamfer band and the verdicts.
 
     Attributes
     ----------
@@ -175,6 +253,18 @@ class TipError:
         The paper's point, 6 deg -> 4.7 mm.
     totals : mapping of str to mapping
         Worst-case total row of each budget case (:meth:`InsertionBudget.totals`).
+    totals_rss : mapping of str to mapping
+        Root-sum-square total row of each case.
+    monte_carlo : mapping of str to (float, float, float)
+        Each case's Monte Carlo P(success) at ``mu_paper`` with its Wilson 95 % band
+        ``(p, low, high)`` (:func:`tactstiff.budget.success_rate`; the settled no-tactile case
+        at its fixed persistent tilt).
+    verdicts : mapping of str to str
+        ``"inserts"`` when the band's low end reaches :data:`SUCCESS_LEVEL`, else ``"fails"``.
+    mu_paper : float
+        Friction of the paper's 10 deg bound, where the Monte Carlo is run.
+    trials : int
+        Sampled grasps per case.
     parameters : dict
         The JSON sidecar.
     """
@@ -192,6 +282,11 @@ class TipError:
     paper_tilt_deg: float
     paper_tip_error_m: float
     totals: Mapping[str, Mapping]
+    totals_rss: Mapping[str, Mapping]
+    monte_carlo: Mapping[str, tuple[float, float, float]]
+    verdicts: Mapping[str, str]
+    mu_paper: float
+    trials: int
     parameters: dict
 
     def columns(self) -> dict[str, Sequence]:
@@ -205,33 +300,51 @@ class TipError:
         return plot_tip_error(self, ax)
 
 
-def tip_error(budget: InsertionBudget | None = None) -> TipError:
+def tip_error(budget: InsertionBudget | None = None, trials: int = 100_000) -> TipError:
     """Sec. 5.2: tip lateral error ``L sin(theta)`` against the orientation error.
 
     With the chamfer allowance ``w + (D - d)/2``, the paper's 6 deg / 4.7 mm point, the entry
-    limit ``theta_m`` and Whitney's wedging tilt, and the worst-case total of each case of the
-    budget.
+    limit ``theta_m`` and Whitney's wedging tilt; and, per case of the budget, the three
+    verdicts: the worst-case and the root-sum-square totals (:meth:`InsertionBudget.totals`)
+    and the Monte Carlo P(success) at the paper's friction (:func:`tactstiff.budget.
+    success_rate`, ``trials`` grasps, seeds :data:`MC_SEEDS`; the inputs are the budget's own
+    touch and hold errors).
 
     Parameters
     ----------
     budget : InsertionBudget, optional
         The budget whose totals are marked (default :func:`insertion_budget`).
+    trials : int
+        Sampled grasps per case.
 
     Returns
     -------
     TipError
     """
     budget = insertion_budget() if budget is None else budget
+    trials = int(v.positive("trials", trials))
     tilt = np.geomspace(0.02, 30.0, 400)
     tip = insertion.tip_lateral_error(tilt, INSERTION.lever_arm)
     allowance = insertion.chamfer_allowance(PEG.chamfer, PEG.diameter, PEG.clearance)
     theta_m = insertion.max_entry_tilt(PEG.diameter, PEG.clearance)
     theta_w = insertion.wedging_tilt(PEG.diameter, PEG.clearance, INSERTION.slot_friction)
+    mu = bud.paper_finger_friction()
+    monte_carlo, verdicts = {}, {}
+    for case in budget.cases:
+        sr = _case_success(case, budget, mu, trials)
+        if sr is not None:
+            monte_carlo[case] = (float(sr.probability), float(sr.low), float(sr.high))
+            verdicts[case] = "inserts" if float(sr.low) >= SUCCESS_LEVEL else "fails"
     parameters = {
         "lever_arm_m": INSERTION.lever_arm,
         "allowance_m": allowance,
         "theta_m_deg": theta_m,
         "wedging_tilt_deg": theta_w,
+        "mu_paper": mu,
+        "trials": trials,
+        "seeds": MC_SEEDS,
+        "success_level": SUCCESS_LEVEL,
+        "monte_carlo": {c: list(p) for c, p in monte_carlo.items()},
         "equation": "Sec. 5.2",
     }
     return TipError(
@@ -246,6 +359,11 @@ def tip_error(budget: InsertionBudget | None = None) -> TipError:
         paper_tilt_deg=PAPER.insertion_tilt_deg,
         paper_tip_error_m=PAPER.insertion_tip_error,
         totals=budget.totals("worst"),
+        totals_rss=budget.totals("rss"),
+        monte_carlo=monte_carlo,
+        verdicts=verdicts,
+        mu_paper=mu,
+        trials=trials,
         parameters=parameters,
     )
 
@@ -258,17 +376,20 @@ SUCCESS_CASES = ("no tactile", *(f"tactile {r:g} Hz" for r in BUDGET_RATES_HZ))
 
 @dataclass(frozen=True)
 class InsertionSuccess:
-    """Sec. 5.2: Monte Carlo probability of a successful insertion, with 95 % Wilson bands.
+    """Sec. 5.2: Monte Carlo outcome of sampled grasps, with 95 % Wilson bands.
 
     Two sweeps: the finger friction ``mu`` at the paper's ``d/r_f``, and ``d/r_f`` at the
     friction that gives the paper's 10 deg bound; three cases each (:data:`SUCCESS_CASES`).
+    A tactile grasp whose tilt lies beyond the array's edge is *not sensed*: the hand has no
+    tilt reading, knows it, and regrasps instead of inserting (:func:`tactstiff.budget.
+    success_rate`); it is its own outcome, neither a success nor a failed insertion.
 
     Attributes
     ----------
     trials : int
         Sampled grasps per point.
     seeds : tuple of int
-        Seed of each case (the same in both sweeps).
+        Seed of each case (the same in both sweeps; the tactile cases share one).
     cases : tuple of str
         Case labels.
     mu : numpy.ndarray
@@ -284,8 +405,18 @@ class InsertionSuccess:
     exact_by_mu, exact_by_d_over_rf : numpy.ndarray
         Closed-form no-tactile success without positioning error along each sweep
         (:func:`tactstiff.budget.no_tactile_success_exact`).
+    not_sensed_exact_by_mu, not_sensed_exact_by_d_over_rf : numpy.ndarray
+        Closed-form fraction of tactile grasps beyond the array's edge
+        (:func:`tactstiff.budget.not_sensed_exact`).
+    half_range_deg : float
+        The array's half-range, deg (:func:`tactstiff.budget.array_half_range_deg`).
+    mu_edge : float
+        Friction whose cone reaches the array's edge at the paper's ``d/r_f``.
+    causes : mapping of str to tactstiff.budget.FailureCauses
+        Each tactile case's failures split by cause at ``mu_paper``
+        (:func:`tactstiff.budget.failure_causes`).
     floor : float
-        Failure probability drawn for zero failures: half a count, ``0.5 / trials``.
+        Probability drawn for zero counts: half a count, ``0.5 / trials``.
     parameters : dict
         The JSON sidecar.
     """
@@ -303,12 +434,27 @@ class InsertionSuccess:
     by_d_over_rf: tuple[bud.SuccessRate, ...]
     exact_by_mu: np.ndarray
     exact_by_d_over_rf: np.ndarray
+    not_sensed_exact_by_mu: np.ndarray
+    not_sensed_exact_by_d_over_rf: np.ndarray
+    half_range_deg: float
+    mu_edge: float
+    causes: Mapping[str, bud.FailureCauses]
     floor: float
     parameters: dict
 
     def columns(self) -> dict[str, Sequence]:
-        """One row per (sweep, case, point): probability and its Wilson band."""
-        columns = {"sweep": [], "x": [], "case": [], "probability": [], "low": [], "high": []}
+        """One row per (sweep, case, point): P(success) with its Wilson band, and the
+        fractions of failed insertions and of grasps not sensed."""
+        columns = {
+            "sweep": [],
+            "x": [],
+            "case": [],
+            "probability": [],
+            "low": [],
+            "high": [],
+            "failed": [],
+            "not_sensed": [],
+        }
         for sweep, x, rates in (
             ("mu", self.mu, self.by_mu),
             ("d_over_rf", self.d_over_rf, self.by_d_over_rf),
@@ -319,6 +465,8 @@ class InsertionSuccess:
                     ("probability", r.probability),
                     ("low", r.low),
                     ("high", r.high),
+                    ("failed", r.failed / r.trials),
+                    ("not_sensed", r.not_sensed / r.trials),
                 ):
                     columns[key] += list(val)
                 columns["sweep"] += [sweep] * x.size
@@ -340,14 +488,18 @@ def peg_ratio() -> float:
 def insertion_success(
     trials: int = 100_000,
     touch: OrientationError | None = None,
-    hold: Mapping[float, float] | None = None,
+    hold: Mapping[float, HoldError] | None = None,
 ) -> InsertionSuccess:
     """Sec. 5.2: Monte Carlo probability of a successful insertion (the analytic chain).
 
     Against the finger friction coefficient at the paper's ``d/r_f`` = 20/15.7, and against
     ``d/r_f`` at the friction that gives the paper's 10 deg bound; without tactile sensing
     (with the closed form) and with it at 25 and 200 Hz (:func:`tactstiff.budget.success_rate`,
-    seed = the case's index).
+    seeds :data:`MC_SEEDS`: the tactile cases share their grasps). The tactile cases' residual
+    tilt is minus the resampled touch error plus the signed hold bias plus normal jitter;
+    grasps beyond the array's edge are counted as not sensed (the hand regrasps), with their
+    closed form. At the paper's friction each tactile case's failures are split by cause
+    (:func:`tactstiff.budget.failure_causes`).
 
     Parameters
     ----------
@@ -356,14 +508,16 @@ def insertion_success(
     touch : tactstiff.tactile.OrientationError, optional
         Measured tilt error from touch, resampled by the tactile cases (default
         :func:`tactstiff.tactile.orientation_error_from_touch`).
-    hold : mapping of float to float, optional
-        Scan rate (25.0, 200.0 Hz) -> hold error (deg); missing rates are simulated with
-        :func:`tactstiff.simulation.tracking_error_deg`.
+    hold : mapping of float to tactstiff.simulation.HoldError, optional
+        Scan rate (25.0, 200.0 Hz) -> hold error; missing rates are simulated with
+        :func:`tactstiff.simulation.hold_error`.
 
     Returns
     -------
     InsertionSuccess
     """
+    from .. import friction
+
     trials = int(v.positive("trials", trials))
     mu = np.linspace(0.01, 2.0, 34)
     ratio = np.geomspace(0.2, 10.0, 30)
@@ -371,10 +525,10 @@ def insertion_success(
     touch_error = bud.touch_tilt_error(measured=touch)
     hold = _hold(hold)
     kinds = [{"tactile": False}] + [
-        {"tactile": True, "scan_rate": r, "touch": touch_error, "tracking_error_deg": hold[r]}
+        {"tactile": True, "scan_rate": r, "touch": touch_error, "hold": hold[r]}
         for r in BUDGET_RATES_HZ
     ]
-    seeds = tuple(range(len(kinds)))
+    seeds = (MC_SEEDS["no tactile"],) + (MC_SEEDS["tactile"],) * len(BUDGET_RATES_HZ)
     sweeps = {}
     for sweep, x in (("mu", mu), ("d_over_rf", ratio)):
         args = {"mu": x} if sweep == "mu" else {"mu": mu_paper, "d_over_rf": x}
@@ -384,12 +538,30 @@ def insertion_success(
                 for k, kw in zip(seeds, kinds, strict=True)
             ),
             bud.no_tactile_success_exact(**args, setup=bud.without_positioning_error()),
+            bud.not_sensed_exact(**args),
         )
+    half = bud.array_half_range_deg()
+    mu_edge = float(
+        friction.friction_for_orientation(half, PEG.handle_width, FINGERTIP.contact_radius)
+    )
+    causes = {
+        f"tactile {r:g} Hz": bud.failure_causes(
+            mu_paper, scan_rate=r, touch=touch_error, hold=hold[r]
+        )
+        for r in BUDGET_RATES_HZ
+    }
     parameters = {
         "trials": trials,
         "seeds": list(seeds),
         "mu_paper": mu_paper,
         "model": "analytic chain, tactstiff.budget.success_rate",
+        "residual": "actual - desired = -touch error + hold bias + normal(0, hold jitter)",
+        "not_sensed": f"|tilt| > {half:.2f} deg (array half-range): no tilt reading, the hand "
+        "regrasps instead of inserting",
+        "mu_edge": mu_edge,
+        "touch": _bound_parameters(touch_error),
+        "hold": _hold_parameters(hold),
+        "causes_at_mu_paper": {case: fc.table() for case, fc in causes.items()},
     }
     return InsertionSuccess(
         trials=trials,
@@ -403,6 +575,11 @@ def insertion_success(
         by_d_over_rf=sweeps["d_over_rf"][0],
         exact_by_mu=sweeps["mu"][1],
         exact_by_d_over_rf=sweeps["d_over_rf"][1],
+        not_sensed_exact_by_mu=sweeps["mu"][2],
+        not_sensed_exact_by_d_over_rf=sweeps["d_over_rf"][2],
+        half_range_deg=half,
+        mu_edge=mu_edge,
+        causes=causes,
         floor=0.5 / trials,
         parameters=parameters,
     )

@@ -1,9 +1,13 @@
-"""Sec. 5.1-5.2 studies: Figures 5 and 6 (grasp-lift-rotate) and stiffness vs tactile rate.
+"""Sec. 5.1 studies: Figures 5 and 6 (grasp-lift-rotate, without and with touch).
 
-* :func:`grasp_no_tactile` (Figure 5) and :func:`grasp_tactile` (Figure 6) take one trial of
-  :func:`tactstiff.simulation.paper_runs` each (pass the same run to both);
-* :func:`stiffness_vs_rate` (Sec. 5.2): the largest stable rotational stiffness against the
-  tactile update rate, simulated and from the one-axis sampled-data model.
+* :func:`grasp_no_tactile` (Figure 5) and :func:`grasp_tactile` (Figure 6) take trials of
+  :func:`tactstiff.simulation.paper_runs` (pass the same run to both): Figure 5 the
+  noise-free no-tactile grasp at two gains, with its kinematic error, the controller's
+  deflection against the closed form and the friction-cone margin; Figure 6 the first of the
+  seeded tactile replicates, with the spread and the end error over all of them.
+
+The stiffness-vs-rate study is :mod:`tactstiff.studies.stability`; the hold error before the
+insertion, :func:`tactstiff.studies.insertion.hold_errors`.
 """
 
 from __future__ import annotations
@@ -25,11 +29,13 @@ if TYPE_CHECKING:
 FIG5_TRIAL = 0
 """Trial of :func:`tactstiff.simulation.paper_runs` drawn in Figure 5 (no tactile sensing)."""
 FIG5_4X_TRIAL = 1
-"""The same grasp with four times the rotational stiffness (Figure 5's dotted line)."""
+"""The same grasp with four times the rotational stiffness (Figure 5's dotted lines)."""
 FIG6_TRIAL = 2
-"""Trial drawn in Figure 6 (tactile sensing, scheme a at 25 Hz)."""
+"""Trial drawn in Figure 6: replicate 0 of tactile scheme (a) at 25 Hz."""
 TABLE_DECIMATION = 5
 """The Figure 5/6 tables keep every 5th servo sample (500 Hz -> 100 Hz)."""
+BUDGET_DECIMATION = 5
+"""Rows of the Figure 5 table the budget's former window statistic read (every 5th sample)."""
 
 
 @dataclass(frozen=True)
@@ -49,12 +55,20 @@ class GraspTrial:
         Mean of the two tip normal forces, N.
     contact_point_m : numpy.ndarray
         ``(T, 2, 2)``: true contact point on each tip (finger, xy), m, hand frame.
+    cone_use : numpy.ndarray
+        ``(T,)``: friction-cone use ``|f_t| / (mu f_n)`` of the more loaded contact (1: it
+        slides; :func:`tactstiff.simulation.friction_margin`).
     events : mapping of str to (float, float)
         The paper's numbered events: label -> (time s, actual orientation deg) of the marker.
     summary : tactstiff.simulation.GraspSummary
         The Sec. 5.1 numbers of the trial (:func:`tactstiff.simulation.summarize`).
+    min_friction_margin : float
+        Smallest friction-cone margin from the end of the lift to the end (> 0: the
+        carried peg's contacts stick throughout the rotation and hold).
+    phase_s : mapping of str to float
+        Times of the phases (grasp, lift start and end, rotation start and end, end), s.
     parameters : dict
-        The simulation model and the batch's trials (the JSON sidecar).
+        The simulation model, the batch's trials and the summary numbers (the JSON sidecar).
     """
 
     decimate: ClassVar[int] = TABLE_DECIMATION
@@ -65,8 +79,11 @@ class GraspTrial:
     actual_deg: np.ndarray
     grasp_force_n: np.ndarray
     contact_point_m: np.ndarray
+    cone_use: np.ndarray
     events: Mapping[str, tuple[float, float]]
     summary: GraspSummary
+    min_friction_margin: float
+    phase_s: Mapping[str, float]
     parameters: dict
 
     def columns(self) -> dict[str, Sequence]:
@@ -79,6 +96,7 @@ class GraspTrial:
             "calculated_deg": self.calculated_deg[sl],
             "actual_deg": self.actual_deg[sl],
             "grasp_force_n": self.grasp_force_n[sl],
+            "cone_use": self.cone_use[sl],
             "contact1_x_mm": pts[:, 0, 0],
             "contact1_y_mm": pts[:, 0, 1],
             "contact2_x_mm": pts[:, 1, 0],
@@ -88,30 +106,98 @@ class GraspTrial:
 
 @dataclass(frozen=True)
 class GraspNoTactile(GraspTrial):
-    """Figure 5: grasp-lift-rotate without tactile sensing (Sec. 5.1).
+    """Figure 5: grasp-lift-rotate without tactile sensing (Sec. 5.1). Noise-free: without
+    touch the controller reads only its joint encoders and force sensors, which carry no
+    modelled noise.
 
     The fields of :class:`GraspTrial` for trial 0 of :func:`tactstiff.simulation.paper_runs`
     (the rolling model started at phi = 0), events (1) finger 1 tips the peg, (2) after
-    lifting actual and calculated differ, (3) the error persists; and the same grasp with
-    four times the rotational stiffness, which leaves the error in place.
+    lifting actual and calculated differ, (3) the error persists to the end; and the same
+    grasp with four times the rotational stiffness, which leaves the error in place.
 
     Attributes
     ----------
     actual_deg_4x_gain : numpy.ndarray
         ``(T,)``: actual orientation with four times the rotational stiffness, deg.
+    calculated_deg_4x_gain : numpy.ndarray
+        ``(T,)``: its calculated orientation, deg.
     k_theta_4x_gain : float
         That stiffness, N m/rad.
+    offset_closed_form_deg, offset_closed_form_deg_4x_gain : numpy.ndarray
+        ``(T,)``: calculated - desired predicted in closed form from the simulated state
+        (:func:`tactstiff.simulation.calculated_offset_deg`: ``E[tau, f_z]`` against the
+        stiffness), NaN until the lift has ended (on the table the table's forces take part).
+    summary_4x_gain : tactstiff.simulation.GraspSummary
+        The Sec. 5.1 numbers of the 4x-gain trial.
+    offset_leading_deg, offset_leading_deg_4x_gain : float
+        The leading term ``2 r_f f_z sin e / k_theta`` after the lift, deg.
+    min_friction_margin_4x_gain : float
+        The 4x-gain trial's smallest margin while carried.
+    lift_friction_margin : float
+        Smallest margin during the lift (0: the contacts slid as the table handed the weight
+        to them).
+    budget_window_max_error_deg : float
+        The largest ``|actual - calculated|`` over the last half of the 100 Hz table (the
+        statistic the insertion budget used to take).
+    final_hold_error_deg : float
+        Mean actual - desired over the final hold (the peg's tilt off the slot axis).
     """
 
     stem: ClassVar[str] = "fig5_grasp_no_tactile"
 
     actual_deg_4x_gain: np.ndarray
+    calculated_deg_4x_gain: np.ndarray
     k_theta_4x_gain: float
+    offset_closed_form_deg: np.ndarray
+    offset_closed_form_deg_4x_gain: np.ndarray
+    summary_4x_gain: GraspSummary
+    offset_leading_deg: float
+    offset_leading_deg_4x_gain: float
+    min_friction_margin_4x_gain: float
+    lift_friction_margin: float
+    budget_window_max_error_deg: float
+    final_hold_error_deg: float
+
+    @property
+    def kinematic_error_deg(self) -> np.ndarray:
+        """``(T,)``: actual - calculated, the error the controller cannot see, deg."""
+        return self.actual_deg - self.calculated_deg
+
+    @property
+    def kinematic_error_deg_4x_gain(self) -> np.ndarray:
+        """``(T,)``: the same at four times the rotational stiffness, deg."""
+        return self.actual_deg_4x_gain - self.calculated_deg_4x_gain
+
+    @property
+    def offset_deg(self) -> np.ndarray:
+        """``(T,)``: calculated - desired (simulated), deg."""
+        return self.calculated_deg - self.desired_deg
+
+    @property
+    def offset_deg_4x_gain(self) -> np.ndarray:
+        """``(T,)``: the same at four times the rotational stiffness, deg."""
+        return self.calculated_deg_4x_gain - self.desired_deg
+
+    @property
+    def offset_ratio(self) -> tuple[float, float]:
+        """Simulated / closed-form calculated offset after the lift, at 1x and 4x gain."""
+        i = int(np.argmin(np.abs(self.time_s - self.phase_s["read_lifted"])))
+        return (
+            float(self.offset_deg[i] / self.offset_closed_form_deg[i]),
+            float(self.offset_deg_4x_gain[i] / self.offset_closed_form_deg_4x_gain[i]),
+        )
 
     def columns(self) -> dict[str, Sequence]:
-        """The 100 Hz table of :class:`GraspTrial` and ``actual_deg_4x_gain``."""
+        """The 100 Hz table of :class:`GraspTrial`, the 4x-gain trial and the closed form."""
         cols = super().columns()
-        cols["actual_deg_4x_gain"] = self.actual_deg_4x_gain[:: self.decimate]
+        sl = slice(None, None, self.decimate)
+        cols["actual_deg_4x_gain"] = self.actual_deg_4x_gain[sl]
+        cols["calculated_deg_4x_gain"] = self.calculated_deg_4x_gain[sl]
+        cols["kinematic_error_deg"] = self.kinematic_error_deg[sl]
+        cols["offset_deg"] = self.offset_deg[sl]
+        cols["offset_closed_form_deg"] = self.offset_closed_form_deg[sl]
+        cols["offset_deg_4x_gain"] = self.offset_deg_4x_gain[sl]
+        cols["offset_closed_form_deg_4x_gain"] = self.offset_closed_form_deg_4x_gain[sl]
         return cols
 
     def plot(self, ax=None) -> Figure:
@@ -123,23 +209,64 @@ class GraspNoTactile(GraspTrial):
 
 @dataclass(frozen=True)
 class GraspTactile(GraspTrial):
-    """Figure 6: the same task with tactile sensing (Sec. 5.1).
+    """Figure 6: the same task with tactile sensing (Sec. 5.1), over seeded replicates.
 
-    The fields of :class:`GraspTrial` for trial 2 of :func:`tactstiff.simulation.paper_runs`:
-    the filtered 25 Hz thresholded centroid (scheme a) gives the controller the contact
-    locations, so it holds the sensed grasp orientation while the grasp force rises and then
-    rolls the peg upright before the rotation. Events: (1,2) the peg is tipped, (3) the tilt
-    is compensated.
+    The fields of :class:`GraspTrial` for replicate 0 of the 25 Hz tactile trials of
+    :func:`tactstiff.simulation.paper_runs`: the filtered 25 Hz thresholded centroid
+    (scheme a) gives the controller the contact locations, so it holds the sensed grasp
+    orientation while the grasp force rises and then rolls the peg upright before the
+    rotation. Events: (1,2) the peg is tipped, (3) the tilt is compensated. Every replicate
+    draws its own sensor noise (:func:`tactstiff.simulation.trial_seed`).
 
     Attributes
     ----------
     k_theta : float
-        Rotational stiffness of the tactile trial, N m/rad.
+        Rotational stiffness of the tactile trials, N m/rad.
+    error_mean_deg, error_low_deg, error_high_deg : numpy.ndarray
+        ``(T,)``: mean, 2.5th and 97.5th percentile of actual - desired over the replicates.
+    seeds : numpy.ndarray
+        ``(R,)``: each replicate's seed.
+    end_error_deg : numpy.ndarray
+        ``(R,)``: each replicate's mean ``|actual - desired|`` over the final hold, deg.
+    end_error_mean_deg : float
+        Their mean, deg.
+    end_error_ci_deg : (float, float)
+        Its 95 % interval (:func:`tactstiff.simulation.mean_ci`).
+    end_bias_deg : numpy.ndarray
+        ``(R,)``: each replicate's signed mean actual - desired over the final hold, deg (the
+        hold error's bias, :func:`tactstiff.simulation.hold_error`).
+    end_bias_mean_deg : float
+        Their mean, deg.
+    end_bias_ci_deg : (float, float)
+        Its 95 % interval.
+    min_friction_margin_all : float
+        Smallest carried-peg friction margin over all replicates.
     """
 
     stem: ClassVar[str] = "fig6_grasp_tactile"
 
     k_theta: float
+    error_mean_deg: np.ndarray
+    error_low_deg: np.ndarray
+    error_high_deg: np.ndarray
+    seeds: np.ndarray
+    end_error_deg: np.ndarray
+    end_error_mean_deg: float
+    end_error_ci_deg: tuple[float, float]
+    end_bias_deg: np.ndarray
+    end_bias_mean_deg: float
+    end_bias_ci_deg: tuple[float, float]
+    min_friction_margin_all: float
+
+    def columns(self) -> dict[str, Sequence]:
+        """The 100 Hz table of :class:`GraspTrial` and the band over the replicates (the
+        per-replicate end errors and seeds are in the JSON sidecar)."""
+        cols = super().columns()
+        sl = slice(None, None, self.decimate)
+        cols["error_mean_deg"] = self.error_mean_deg[sl]
+        cols["error_p2_5_deg"] = self.error_low_deg[sl]
+        cols["error_p97_5_deg"] = self.error_high_deg[sl]
+        return cols
 
     def plot(self, ax=None) -> Figure:
         """Draw Figure 6 (:func:`tactstiff.plots.simulation.plot_grasp_tactile`)."""
@@ -148,40 +275,60 @@ class GraspTactile(GraspTrial):
         return plot_grasp_tactile(self, ax)
 
 
-def _simulation_parameters(run: Run, model: SimulationModel) -> dict:
+def _simulation_parameters(run: Run, model: SimulationModel, trials) -> dict:
     tr = run.trials
+    idx = np.atleast_1d(trials)
     return {
         "model": asdict(model),
-        "sensing": tr.sensing.tolist(),
-        "mu": tr.mu.tolist(),
-        "k_theta": tr.k_theta.tolist(),
-        "tactile_rate": tr.tactile_rate.tolist(),
-        "seed": tr.seed.tolist(),
-        "offset_m": tr.offset.tolist(),
+        "trials": idx.tolist(),
+        "sensing": tr.sensing[idx].tolist(),
+        "mu": tr.mu[idx].tolist(),
+        "k_theta": tr.k_theta[idx].tolist(),
+        "tactile_rate": tr.tactile_rate[idx].tolist(),
+        "noise": tr.noise[idx].tolist(),
+        "seed": tr.seed[idx].tolist(),
+        "offset_m": tr.offset[idx].tolist(),
     }
 
 
-def _events(run: Run, k: int, model: SimulationModel, figure: int) -> dict:
+def _phases(run: Run, k: int, model: SimulationModel) -> dict[str, float]:
+    from ..simulation import phase_times
+    from ..simulation.scenario import READ_BEFORE
+
+    ph = phase_times(float(run.t_grasp_s[k]), model)
+    return {
+        "grasp": ph.grasp,
+        "lift_start": ph.lift_start,
+        "lift_end": ph.lift_end,
+        "rotation_start": ph.rotation_start,
+        "rotation_end": ph.rotation_end,
+        "end": ph.end,
+        "read_settled": ph.lift_start - READ_BEFORE,
+        "read_lifted": ph.rotation_start - READ_BEFORE,
+    }
+
+
+def _events(run: Run, k: int, phase: Mapping[str, float], figure: int) -> dict:
     """Marker positions of the paper's numbered events in trial ``k`` (Figure 5 or 6)."""
-    t0 = run.t_grasp_s[k]
     act = run.actual_deg[:, k]
     first = run.time_s[np.argmax(np.abs(act) > 0.5)]
-    t_lift = t0 + model.settle_time + model.lift_time
-    t_rot = t_lift + model.rotation_pause + model.rotation_time * 0.5
     i = run.at
+    t_tip = first + 0.2
     if figure == 5:
+        t_lift, t_end = phase["lift_end"], phase["end"] - 0.25
         return {
-            "(1)": (first + 0.2, act[i(first + 0.2)]),
+            "(1)": (t_tip, act[i(t_tip)]),
             "(2)": (t_lift, act[i(t_lift)]),
-            "(3)": (t_rot, act[i(t_rot)]),
+            "(3)": (t_end, act[i(t_end)]),
         }
-    t_comp = t0 + model.settle_time + 0.5
-    return {"(1,2)": (first + 0.2, act[i(first + 0.2)]), "(3)": (t_comp, act[i(t_comp)])}
+    t_comp = phase["lift_start"] + 0.5
+    return {"(1,2)": (t_tip, act[i(t_tip)]), "(3)": (t_comp, act[i(t_comp)])}
 
 
-def _trial_fields(run: Run, k: int, model: SimulationModel, figure: int) -> dict:
+def _trial_fields(run: Run, k: int, model: SimulationModel, figure: int, margin) -> dict:
     from .. import simulation
 
+    phase = _phases(run, k, model)
     return dict(
         time_s=run.time_s,
         desired_deg=run.desired_deg[:, k],
@@ -189,14 +336,41 @@ def _trial_fields(run: Run, k: int, model: SimulationModel, figure: int) -> dict
         actual_deg=run.actual_deg[:, k],
         grasp_force_n=run.grasp_force_n[:, k],
         contact_point_m=run.contact_point_m[:, :, :, k],
-        events=_events(run, k, model, figure),
-        summary=simulation.summarize(run, k),
-        parameters=_simulation_parameters(run, model),
+        cone_use=1.0 - margin.margin[:, k],
+        events=_events(run, k, phase, figure),
+        summary=simulation.summarize(run, k, model),
+        min_friction_margin=float(margin.min_margin[k]),
+        phase_s=phase,
     )
+
+
+def _closed_form_offset(run: Run, k: int, model: SimulationModel, lift_end: float) -> np.ndarray:
+    """Calculated - desired from :func:`tactstiff.simulation.calculated_offset_deg` along
+    trial ``k``, NaN before the end of the lift."""
+    from .. import simulation
+
+    carried = run.time_s >= lift_end
+    rel = simulation.relative_tilt_deg(run)[carried, k]
+    act, calc = run.actual_deg[carried, k], run.calculated_deg[carried, k]
+    out = np.full(run.time_s.shape, np.nan)
+    out[carried] = simulation.calculated_offset_deg(
+        act,
+        calc,
+        run.trials.k_theta[k],
+        run.contact_normal_n[carried, :, k].mean(axis=1),
+        tip_line_deg=act - rel,
+        model=model,
+    )
+    return out
 
 
 def grasp_no_tactile(run: Run | None = None) -> GraspNoTactile:
     """Figure 5: peg orientation during grasp-lift-rotate without tactile sensing (Sec. 5.1).
+
+    Besides the paper's traces: the kinematic error actual - calculated (at both gains), the
+    controller's deflection calculated - desired beside its closed form
+    (:func:`tactstiff.simulation.calculated_offset_deg`), and the friction-cone use of the
+    more loaded contact (:func:`tactstiff.simulation.friction_margin`). Noise-free.
 
     Parameters
     ----------
@@ -210,22 +384,79 @@ def grasp_no_tactile(run: Run | None = None) -> GraspNoTactile:
     """
     from .. import simulation
 
+    model = SIMULATION
     run = simulation.paper_runs() if run is None else run
-    return GraspNoTactile(
-        **_trial_fields(run, FIG5_TRIAL, SIMULATION, 5),
-        actual_deg_4x_gain=run.actual_deg[:, FIG5_4X_TRIAL],
-        k_theta_4x_gain=float(run.trials.k_theta[FIG5_4X_TRIAL]),
+    k, k4 = FIG5_TRIAL, FIG5_4X_TRIAL
+    margin = simulation.friction_margin(run, model=model)
+    fields = _trial_fields(run, k, model, 5, margin)
+    phase = fields["phase_s"]
+    s, s4 = fields["summary"], simulation.summarize(run, k4, model)
+    lifted = run.at(phase["read_lifted"])
+
+    def leading(j):
+        return float(
+            simulation.calculated_offset_deg(
+                run.actual_deg[lifted, j],
+                run.calculated_deg[lifted, j],
+                run.trials.k_theta[j],
+                model=model,
+                corrections=False,
+            )
+        )
+
+    err = np.abs(
+        run.actual_deg[::BUDGET_DECIMATION, k] - run.calculated_deg[::BUDGET_DECIMATION, k]
     )
+    hold = simulation.final_hold(run, k, model)
+    result = dict(
+        **fields,
+        actual_deg_4x_gain=run.actual_deg[:, k4],
+        calculated_deg_4x_gain=run.calculated_deg[:, k4],
+        k_theta_4x_gain=float(run.trials.k_theta[k4]),
+        offset_closed_form_deg=_closed_form_offset(run, k, model, phase["lift_end"]),
+        offset_closed_form_deg_4x_gain=_closed_form_offset(run, k4, model, phase["lift_end"]),
+        summary_4x_gain=s4,
+        offset_leading_deg=leading(k),
+        offset_leading_deg_4x_gain=leading(k4),
+        min_friction_margin_4x_gain=float(margin.min_margin[k4]),
+        lift_friction_margin=float(margin.lift_min_margin[k]),
+        budget_window_max_error_deg=float(np.max(err[err.size // 2 :])),
+        final_hold_error_deg=float(np.mean((run.actual_deg - run.desired_deg)[hold, k])),
+    )
+    out = GraspNoTactile(**result, parameters={})
+    params = _simulation_parameters(run, model, [k, k4])
+    ratio, ratio4 = out.offset_ratio
+    params["summary"] = {
+        **{f"{n}": float(x) for n, x in asdict(s).items()},
+        "summary_4x_gain": {n: float(x) for n, x in asdict(s4).items()},
+        "offset_closed_form_deg": float(out.offset_closed_form_deg[lifted]),
+        "offset_closed_form_deg_4x_gain": float(out.offset_closed_form_deg_4x_gain[lifted]),
+        "offset_ratio_sim_to_closed_form": ratio,
+        "offset_ratio_sim_to_closed_form_4x_gain": ratio4,
+        "offset_leading_deg": out.offset_leading_deg,
+        "offset_leading_deg_4x_gain": out.offset_leading_deg_4x_gain,
+        "min_friction_margin": out.min_friction_margin,
+        "min_friction_margin_4x_gain": out.min_friction_margin_4x_gain,
+        "lift_friction_margin": out.lift_friction_margin,
+        "budget_window_max_error_deg": out.budget_window_max_error_deg,
+        "final_hold_error_deg": out.final_hold_error_deg,
+        "noise": "none (no tactile sensing: no modelled sensor noise)",
+    }
+    return GraspNoTactile(**result, parameters=params)
 
 
 def grasp_tactile(run: Run | None = None) -> GraspTactile:
     """Figure 6: grasp-lift-rotate with tactile sensing, scheme (a) at 25 Hz (Sec. 5.1).
 
+    The traces of replicate 0 and, over all :data:`tactstiff.simulation.PAPER_REPLICATES`
+    seeded replicates, the band of actual - desired and each replicate's end error (mean
+    ``|actual - desired|`` over the final hold), with the mean and its 95 % interval.
+
     Parameters
     ----------
     run : tactstiff.simulation.Run, optional
         The batch of :func:`tactstiff.simulation.paper_runs` (computed, cached, when None);
-        trial 2 is used.
+        its 25 Hz tactile replicates are used.
 
     Returns
     -------
@@ -233,179 +464,42 @@ def grasp_tactile(run: Run | None = None) -> GraspTactile:
     """
     from .. import simulation
 
+    model = SIMULATION
     run = simulation.paper_runs() if run is None else run
+    idx = simulation.paper_replicates(simulation.PAPER_RATES_HZ[0])
+    margin = simulation.friction_margin(run, model=model)
+    fields = _trial_fields(run, FIG6_TRIAL, model, 6, margin)
+    err = run.actual_deg[:, idx] - run.desired_deg[:, idx]
+    hold = simulation.final_hold(run, None, model)[:, idx]
+    end = np.array([np.mean(np.abs(err[hold[:, j], j])) for j in range(idx.size)])
+    bias = np.array([np.mean(err[hold[:, j], j]) for j in range(idx.size)])
+    mean, ci = simulation.mean_ci(end)
+    bias_mean, bias_ci = simulation.mean_ci(bias)
+    params = _simulation_parameters(run, model, idx)
+    params["summary"] = {
+        **{n: float(x) for n, x in asdict(fields["summary"]).items()},
+        "end_error_mean_deg": mean,
+        "end_error_ci_deg": list(ci),
+        "end_error_deg": end.tolist(),
+        "end_bias_mean_deg": bias_mean,
+        "end_bias_ci_deg": list(bias_ci),
+        "end_bias_deg": bias.tolist(),
+        "replicates": int(idx.size),
+        "min_friction_margin_all": float(np.nanmin(margin.min_margin[idx])),
+    }
     return GraspTactile(
-        **_trial_fields(run, FIG6_TRIAL, SIMULATION, 6),
+        **fields,
+        parameters=params,
         k_theta=float(run.trials.k_theta[FIG6_TRIAL]),
+        error_mean_deg=np.mean(err, axis=1),
+        error_low_deg=np.percentile(err, 2.5, axis=1),
+        error_high_deg=np.percentile(err, 97.5, axis=1),
+        seeds=run.trials.seed[idx].copy(),
+        end_error_deg=end,
+        end_error_mean_deg=mean,
+        end_error_ci_deg=ci,
+        end_bias_deg=bias,
+        end_bias_mean_deg=bias_mean,
+        end_bias_ci_deg=bias_ci,
+        min_friction_margin_all=float(np.nanmin(margin.min_margin[idx])),
     )
-
-
-# --- stiffness vs tactile update rate (Sec. 5.2) ---
-
-SCHEME_LABELS = {
-    "tactile_filtered": "(a) filtered centroid",
-    "tactile_interpolated": "(b) samples + rolling model",
-    "model": "(c) rolling model only",
-}
-"""Legend label of each sensing scheme of :data:`tactstiff.simulation.SCHEMES`."""
-
-CURVE_RATES_HZ = (10.0, 12.5, 20.0, 25.0, 50.0, 62.5, 100.0, 125.0, 200.0, 250.0)
-"""Tactile rates (Hz) of the one-axis model's curves: divisors of the 500 Hz servo rate."""
-
-STABILITY_CRITERION = (
-    "2 deg step; stable if no divergence, |error| <= 5 deg, "
-    "peak-to-peak error < 0.5 deg over the last 0.4 s of 2.5 s"
-)
-"""The stability test of :func:`tactstiff.simulation.max_stable_stiffness` (sidecar text)."""
-
-
-@dataclass(frozen=True)
-class StiffnessVsRate:
-    """Sec. 5.2: largest stable rotational stiffness vs tactile update rate, per scheme.
-
-    Attributes
-    ----------
-    schemes : tuple of str
-        Sensing schemes, ``S`` of them (:data:`tactstiff.simulation.SCHEMES`).
-    labels : tuple of str
-        Legend label of each scheme (:data:`SCHEME_LABELS`).
-    rates_hz : numpy.ndarray
-        ``(R,)``: simulated tactile rates, Hz.
-    k_max_sim : numpy.ndarray
-        ``(S, R)``: largest stable stiffness from the batched simulation, N m/rad
-        (:func:`tactstiff.simulation.paper_stiffness_limits`).
-    k_unstable_sim : numpy.ndarray
-        ``(S, R)``: the unstable gain above each limit (the bisection's upper end), N m/rad.
-    k_max_sampled_data : numpy.ndarray
-        ``(S, R)``: the one-axis sampled-data model's limit at the same points, N m/rad
-        (:func:`tactstiff.simulation.sampled_data_limit`).
-    curve_rates_hz : numpy.ndarray
-        ``(C,)``: rates of the model curves, Hz (:data:`CURVE_RATES_HZ`).
-    curve_sampled_data : numpy.ndarray
-        ``(C,)``: the sampled-data limit of scheme (a) at ``curve_rates_hz``, N m/rad.
-    damper_bound : numpy.ndarray
-        ``(C,)``: the damper-dominated bound ``(2 b / T) sin(pi / 6)`` (one frame of delay) at
-        ``curve_rates_hz``, N m/rad (:func:`tactstiff.simulation.damper_dominated_bound`).
-    servo_limit : float
-        Limit of schemes (b) and (c) in the one-axis model (the 500 Hz servo loop), N m/rad.
-    inertia_kg_m2, damping_n_m_s : float
-        Effective inertia and damping of the rolling axis
-        (:func:`tactstiff.simulation.stability.axis_parameters`).
-    parameters : dict
-        The JSON sidecar.
-    """
-
-    stem: ClassVar[str] = "sec52_stiffness_vs_rate"
-
-    schemes: tuple[str, ...]
-    labels: tuple[str, ...]
-    rates_hz: np.ndarray
-    k_max_sim: np.ndarray
-    k_unstable_sim: np.ndarray
-    k_max_sampled_data: np.ndarray
-    curve_rates_hz: np.ndarray
-    curve_sampled_data: np.ndarray
-    damper_bound: np.ndarray
-    servo_limit: float
-    inertia_kg_m2: float
-    damping_n_m_s: float
-    parameters: dict
-
-    def columns(self) -> dict[str, Sequence]:
-        """One row per (scheme, simulated rate): the simulated and the model limits."""
-        columns = {
-            "scheme": [],
-            "rate_hz": [],
-            "k_max_sim": [],
-            "k_unstable_sim": [],
-            "k_max_sampled_data": [],
-        }
-        for i, scheme in enumerate(self.schemes):
-            for j, rate in enumerate(self.rates_hz):
-                columns["scheme"].append(scheme)
-                columns["rate_hz"].append(rate)
-                columns["k_max_sim"].append(self.k_max_sim[i, j])
-                columns["k_unstable_sim"].append(self.k_unstable_sim[i, j])
-                columns["k_max_sampled_data"].append(self.k_max_sampled_data[i, j])
-        return columns
-
-    def plot(self, ax=None) -> Figure:
-        """Draw the figure (:func:`tactstiff.plots.simulation.plot_stiffness_vs_rate`)."""
-        from ..plots.simulation import plot_stiffness_vs_rate
-
-        return plot_stiffness_vs_rate(self, ax)
-
-
-def stiffness_vs_rate() -> StiffnessVsRate:
-    """Sec. 5.2: slow tactile updates limit the object stiffness.
-
-    The simulated limits by bisection on the gain
-    (:func:`tactstiff.simulation.paper_stiffness_limits`, cached; about 20 s), the one-axis
-    sampled-data model's characteristic roots at the same points and along
-    :data:`CURVE_RATES_HZ` for scheme (a) (:func:`tactstiff.simulation.sampled_data_limit`),
-    the damper-dominated bound for scheme (a) and the servo-rate limit of schemes (b), (c).
-
-    Returns
-    -------
-    StiffnessVsRate
-    """
-    from ..simulation import stability
-
-    limits = stability.paper_stiffness_limits()
-    curve_rates = np.array(CURVE_RATES_HZ)
-    inertia, damping = stability.axis_parameters()
-    analytic = np.array(
-        [[stability.sampled_data_limit(s, r) for r in limits.rates] for s in limits.schemes]
-    )
-    curve_a = np.array([stability.sampled_data_limit("tactile_filtered", r) for r in curve_rates])
-    return StiffnessVsRate(
-        schemes=tuple(limits.schemes),
-        labels=tuple(SCHEME_LABELS[s] for s in limits.schemes),
-        rates_hz=limits.rates,
-        k_max_sim=limits.k_max,
-        k_unstable_sim=limits.bracket,
-        k_max_sampled_data=analytic,
-        curve_rates_hz=curve_rates,
-        curve_sampled_data=curve_a,
-        damper_bound=stability.damper_dominated_bound(damping, 1 / curve_rates),
-        servo_limit=stability.sampled_data_limit("model", 25.0),
-        inertia_kg_m2=inertia,
-        damping_n_m_s=damping,
-        parameters={
-            "inertia_kg_m2": inertia,
-            "damping_n_m_s": damping,
-            "criterion": STABILITY_CRITERION,
-        },
-    )
-
-
-# --- hold error before the insertion ---
-
-
-def hold_errors(
-    rates: Sequence[float] | None = None, model: SimulationModel = SIMULATION
-) -> dict[float, float]:
-    """Hold error of the tactile controller per scan rate, degrees RMS (Sec. 5.1-5.2).
-
-    :func:`tactstiff.simulation.tracking_error_deg`: the orientation error the filtered
-    centroid (scheme a) leaves while the hand holds the peg upright after the rotation, the
-    error that remains when the peg approaches the slot.
-
-    Parameters
-    ----------
-    rates : sequence of float, optional
-        Tactile update rates, Hz (default the paper's 25 Hz and the improved sensor's 200 Hz).
-    model : SimulationModel
-        The simulated hand and peg.
-
-    Returns
-    -------
-    dict of float to float
-        Rate (Hz) -> hold error (deg).
-    """
-    from ..params import TACTILE_ARRAY
-    from ..simulation import tracking_error_deg
-
-    if rates is None:
-        rates = (TACTILE_ARRAY.scan_rate, TACTILE_ARRAY.improved_scan_rate)
-    return {float(r): tracking_error_deg(float(r), model) for r in rates}

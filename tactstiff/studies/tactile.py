@@ -11,9 +11,9 @@ One function per output, each returning a frozen result (:class:`~.base.Result`)
   (:func:`tactstiff.tactile.analysis.error_vs_position`);
 * :func:`tactile_error_sweeps`: RMS arc error vs threshold, force and noise
   (:func:`tactstiff.tactile.analysis.error_sweeps`);
-* :func:`tactile_schemes`: the scheme comparison table
-  (:func:`tactstiff.tactile.analysis.scheme_comparison`) against the Sec. 5.2 chamfer
-  allowance.
+* :func:`tactile_schemes`: the scheme comparison table (RMS and a stated-percentile bound with
+  its bootstrap interval, :func:`tactstiff.tactile.analysis.touch_error_bound`) against the
+  Sec. 5.2 chamfer allowance.
 """
 
 from __future__ import annotations
@@ -571,18 +571,44 @@ def tactile_error_sweeps(n: int = 3000, seed: int = 0) -> TactileErrorSweeps:
 # --- scheme comparison ------------------------------------------------------------------------
 
 
+SCHEME_COLUMNS = (
+    "scheme",
+    "noise",
+    "rms_arc_mm",
+    "bound_arc_mm",
+    "bound_arc_low_mm",
+    "bound_arc_high_mm",
+    "rms_axial_mm",
+    "bound_axial_mm",
+    "bound_axial_low_mm",
+    "bound_axial_high_mm",
+    "rms_tilt_deg",
+    "bound_tilt_deg",
+    "bound_tilt_low_deg",
+    "bound_tilt_high_deg",
+    "found_fraction",
+)
+"""Columns of the scheme table: RMS and bound (the stated percentile of the error's magnitude,
+:func:`~tactstiff.tactile.analysis.touch_error_bound`, with its 95 % bootstrap interval)."""
+
+
 @dataclass(frozen=True)
 class TactileSchemes:
-    """Sec. 4.2: the schemes compared, RMS and worst arc and tilt error, with and without noise.
+    """Sec. 4.2: the schemes compared, RMS and bound of the arc and tilt error, noise off and on.
+
+    The bound is a stated percentile of ``|error|`` with its 95 % bootstrap interval
+    (:func:`~tactstiff.tactile.analysis.touch_error_bound`, the function the insertion budget
+    uses for the touch error), not the largest of the draws.
 
     Attributes
     ----------
     table : mapping of str to list
-        :func:`~tactstiff.tactile.scheme_comparison`: columns ``scheme, noise, rms_arc_mm,
-        worst_arc_mm, rms_axial_mm, worst_axial_mm, rms_tilt_deg, worst_tilt_deg,
-        found_fraction``, one row per (noise, scheme).
+        Columns :data:`SCHEME_COLUMNS`, one row per (noise, scheme); the RMS columns are those
+        of :func:`~tactstiff.tactile.scheme_comparison`.
     schemes : tuple of str
         Labels of :data:`~tactstiff.tactile.COMPARED`, the order of each noise block.
+    percentile : float
+        The percentile of the bound columns (99.73, the budget's coverage).
     tilt_allowance_deg : float
         Tilt whose tip error uses up the chamfer allowance (Sec. 5.2):
         ``asin((w + (D - d)/2) / L)``.
@@ -606,6 +632,7 @@ class TactileSchemes:
 
     table: Mapping[str, list]
     schemes: tuple[str, ...]
+    percentile: float
     tilt_allowance_deg: float
     tilt_allowance_arc_mm: float
     n: int
@@ -637,15 +664,56 @@ def chamfer_tilt_allowance_deg() -> float:
     return float(insertion.tilt_for_tip_error(allowance, INSERTION.lever_arm))
 
 
-def tactile_schemes(n: int = 4000, seed: int = 0) -> TactileSchemes:
-    """Sec. 4.2: the scheme comparison (:func:`~tactstiff.tactile.scheme_comparison`; contacts
-    over arc +-6 mm, axial +-2 mm; tilt from both fingers over +-10 deg) and the Sec. 5.2
-    chamfer tilt allowance it is judged against.
+def _scheme_table(n: int, seed: int, percentile: float) -> dict[str, list]:
+    """The scheme comparison with bounds: the contacts, noise and grasps of
+    :func:`~tactstiff.tactile.scheme_comparison` (same seeds, so the same RMS columns), each
+    error's per-sample values bounded by :func:`~tactstiff.tactile.analysis.touch_error_bound`
+    (the arc and axial bounds in mm: the bound is a percentile, it keeps the unit)."""
+    gen = sensor.as_generator(seed)
+    arc, axial, force = analysis.random_contacts(n, gen)
+    seeds = [int(s) for s in gen.integers(0, 2**32, size=2)]
+    frames = {
+        False: sensor.render_frame(arc, axial, force, noise=False),
+        True: sensor.render_frame(arc, axial, force, noise=True, rng=seeds[0]),
+    }
+    table: dict[str, list] = {key: [] for key in SCHEME_COLUMNS}
+
+    def record(key: str, errors: np.ndarray, unit: str) -> None:
+        ok = errors[np.isfinite(errors)]
+        bound = analysis.touch_error_bound(ok, percentile=percentile)
+        table[f"rms_{key}_{unit}"].append(float(np.sqrt(np.mean(ok**2))))
+        table[f"bound_{key}_{unit}"].append(bound.value_deg)
+        table[f"bound_{key}_low_{unit}"].append(bound.ci_deg[0])
+        table[f"bound_{key}_high_{unit}"].append(bound.ci_deg[1])
+
+    for noisy in (False, True):
+        for label, scheme, kwargs in analysis.COMPARED:
+            est = localisation.locate(frames[noisy], scheme, **kwargs)
+            tilt = analysis.orientation_error_from_touch(scheme, noisy, n, seeds[1], **kwargs)
+            table["scheme"].append(label)
+            table["noise"].append(noisy)
+            record("arc", est.arc_mm - arc, "mm")
+            record("axial", est.axial_mm - axial, "mm")
+            record("tilt", tilt.errors_deg, "deg")
+            table["found_fraction"].append(float(np.mean(est.found)))
+    return table
+
+
+def tactile_schemes(
+    n: int = 4000, seed: int = 0, percentile: float = analysis.TOUCH_BOUND_PERCENTILE
+) -> TactileSchemes:
+    """Sec. 4.2: the scheme comparison (the contacts, noise and grasps of
+    :func:`~tactstiff.tactile.scheme_comparison`: arc +-6 mm, axial +-2 mm; tilt from both
+    fingers over +-10 deg), each error's RMS and its bound, the ``percentile``-th percentile
+    of ``|error|`` with a 95 % bootstrap interval
+    (:func:`~tactstiff.tactile.analysis.touch_error_bound`; 99.73, the insertion budget's
+    coverage), against the Sec. 5.2 chamfer allowance.
     """
     allow = chamfer_tilt_allowance_deg()
     return TactileSchemes(
-        table=analysis.scheme_comparison(n, seed),
+        table=_scheme_table(n, seed, percentile),
         schemes=tuple(label for label, _, _ in analysis.COMPARED),
+        percentile=float(percentile),
         tilt_allowance_deg=allow,
         tilt_allowance_arc_mm=float(sensor.angle_to_arc_mm(allow)),
         n=n,
@@ -656,6 +724,9 @@ def tactile_schemes(n: int = 4000, seed: int = 0) -> TactileSchemes:
         parameters={
             "n": n,
             "seed": seed,
+            "percentile": float(percentile),
+            "bound": "percentile of |error|, 95 % bootstrap interval "
+            "(tactile.analysis.touch_error_bound, 2000 resamples, seed 0)",
             "arc_half_range_mm": analysis.ARC_HALF_RANGE_MM,
             "axial_half_range_mm": analysis.AXIAL_HALF_RANGE_MM,
             "tilt_half_range_deg": analysis.TILT_HALF_RANGE_DEG,

@@ -4,7 +4,9 @@ Simulated contacts (:func:`random_contacts`) are rendered through the forward mo
 read-out chain (:mod:`tactstiff.tactile.sensor`) and located
 (:mod:`tactstiff.tactile.localisation`): :func:`localisation_errors`,
 :func:`contact_angle_sigma_deg`, :func:`orientation_error_from_touch`,
-:func:`scheme_comparison`; the error of every scheme vs the true position
+:func:`scheme_comparison`; the bound of the touch error, a stated percentile with its bootstrap
+interval (:func:`touch_error_bound`, used by the insertion budget, the scheme table and the
+claims); the error of every scheme vs the true position
 (:func:`error_vs_position`) and vs threshold, force and noise (:func:`error_sweeps`); the
 plain centroid's periodic bias, simulated (:func:`centroid_bias_model`) and in closed form
 (:func:`centroid_bias_closed_form`), and its noise (:func:`centroid_noise_std`).
@@ -14,6 +16,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 from functools import cache
+from math import erf, sqrt
 
 import numpy as np
 import sympy as sp
@@ -221,6 +224,108 @@ def orientation_error_from_touch(
         found_fraction=float(found.mean()),
         errors_deg=err,
     )
+
+
+TOUCH_BOUND_PERCENTILE = 100.0 * erf(3.0 / sqrt(2.0))
+"""Default percentile of :func:`touch_error_bound`, 99.73: the two-sided coverage of 3 standard
+deviations of a normal error, the coverage at which the insertion budget enters every random
+error given as an RMS (``Insertion.coverage`` = 3)."""
+
+
+@dataclass(frozen=True)
+class ErrorBound:
+    """A stated percentile of an error's magnitude with its 95 % bootstrap interval.
+
+    Attributes
+    ----------
+    value_deg : float
+        The ``percentile``-th percentile of ``|error|`` over the finite samples, degrees
+        (:func:`numpy.percentile`, linear interpolation).
+    ci_deg : (float, float)
+        Its 95 % bootstrap percentile interval (low, high), degrees.
+    percentile : float
+        The percentile, in (0, 100].
+    n : int
+        Number of finite samples it was computed from.
+    """
+
+    value_deg: float
+    ci_deg: tuple[float, float]
+    percentile: float
+    n: int
+
+
+def touch_error_bound(
+    errors_deg: ArrayLike | None = None,
+    *,
+    percentile: float = TOUCH_BOUND_PERCENTILE,
+    n_boot: int = 2000,
+    seed: int = 0,
+) -> ErrorBound:
+    """Bound of the tilt error from touch: a stated percentile of ``|error|`` with its interval.
+
+    The error a budget can stand on is a percentile of the measured distribution (Sec. 3.3,
+    4.2: the tilt ``xi`` sensed by both fingers, :func:`orientation_error_from_touch`), not its
+    largest sample: the maximum of ``n`` draws grows with ``n`` and has no interval (the
+    bootstrap cannot bound an extreme). The default percentile, 99.73
+    (:data:`TOUCH_BOUND_PERCENTILE`), is the coverage of ``3 sigma`` of a normal error, the
+    coverage at which the insertion budget (Sec. 5.2) enters every random error it knows only
+    as an RMS (``Insertion.coverage``): the measured touch error then enters the same budget
+    on the same footing, distribution-free. With the 4000 grasps of
+    :func:`orientation_error_from_touch` about 11 lie beyond it, enough for a bootstrap
+    interval of useful width; a 99.9th percentile would rest on 4 samples.
+
+    The interval is the 2.5th to 97.5th percentile of the statistic over ``n_boot`` bootstrap
+    resamples of the errors. The statistic depends only on two order statistics of each
+    resample, so the resamples are drawn as order statistics (Renyi's representation of the
+    largest uniform order statistics, mapped to the ranks of the sorted sample): the same
+    distribution as resampling all ``n`` errors with replacement and taking
+    :func:`numpy.percentile`, at ``O(n_boot (n - rank))`` instead of ``O(n_boot n)``.
+
+    Parameters
+    ----------
+    errors_deg : array_like, optional
+        Signed errors, degrees; NaN (not found) is dropped. Default the errors of
+        :func:`orientation_error_from_touch` (the paper's thresholded centroid with read-out
+        noise, 4000 grasps, seed 0).
+    percentile : float
+        Percentile of ``|error|``, in (0, 100].
+    n_boot : int
+        Number of bootstrap resamples.
+    seed : int
+        Seed of the resampling (:func:`numpy.random.default_rng`).
+
+    Returns
+    -------
+    ErrorBound
+    """
+    if errors_deg is None:
+        errors_deg = orientation_error_from_touch().errors_deg
+    raw = np.asarray(errors_deg, dtype=float).ravel()
+    x = np.sort(np.abs(v.as_real("errors_deg", raw[~np.isnan(raw)])))
+    n = x.size
+    if n < 2:
+        raise ValueError(f"errors_deg must hold at least 2 finite errors (got {n})")
+    pct = float(v.in_closed_interval("percentile", percentile, 0.0, 100.0))
+    if pct == 0.0:
+        raise ValueError("percentile must lie in (0, 100] (got 0)")
+    n_boot = int(v.positive("n_boot", n_boot))
+    value = float(np.percentile(x, pct))
+    # numpy's linear rule: position h = (n - 1) p / 100 between order statistics j and j + 1
+    h = (n - 1) * pct / 100.0
+    j = min(int(np.floor(h)), n - 1)
+    frac = h - j
+    # descending uniform order statistics U_(n) > U_(n-1) > ... (Renyi): column i is the
+    # ascending order statistic n - 1 - i; ranks floor(n U) are iid uniform on 0..n-1
+    m = n - j
+    gen = np.random.default_rng(seed)
+    steps = gen.standard_exponential((n_boot, m)) / (n - np.arange(m))
+    ranks = np.minimum(np.floor(n * np.exp(-np.cumsum(steps, axis=1))), n - 1).astype(np.intp)
+    boot = x[ranks[:, m - 1]]
+    if frac > 0.0 and m >= 2:
+        boot = boot + frac * (x[ranks[:, m - 2]] - boot)
+    low, high = np.percentile(boot, [2.5, 97.5])
+    return ErrorBound(value, (float(low), float(high)), pct, int(n))
 
 
 COMPARED = (
