@@ -52,7 +52,7 @@ def _cmd_figures(args) -> str:
         out = Path(args.out)
         dirs = {"figures_dir": out / "figures", "data_dir": out / "data"}
     try:
-        done = pipeline.run(args.only, progress=not args.quiet, **dirs)
+        done = pipeline.run(args.only, progress=not args.quiet, jobs=args.jobs, **dirs)
     except ValueError as exc:
         raise ValueError(f"--only: {exc}") from None
     where = f" into {args.out}" if args.out is not None else ""
@@ -392,6 +392,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--out",
         metavar="DIR",
         help="write into DIR/figures and DIR/data instead of figures/ and data/",
+    )
+    p.add_argument(
+        "--jobs",
+        type=int,
+        choices=(1, 2),
+        default=2,
+        help="processes: 2 (default) runs Secs 2-4 beside the Sec. 5 simulation",
     )
     p.add_argument("--quiet", action="store_true", help="no progress lines")
     p.set_defaults(func=_cmd_figures)

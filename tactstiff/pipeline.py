@@ -176,27 +176,16 @@ def write_table(result, data_dir: str | os.PathLike = DATA_DIR) -> list[Path]:
     return [csv, md]
 
 
-def run(
-    only: Iterable[str] | None = None,
-    *,
-    figures_dir: str | os.PathLike = FIGURES_DIR,
-    data_dir: str | os.PathLike = DATA_DIR,
-    progress: bool = True,
-    stream=None,
-) -> list[str]:
-    """Compute and write the outputs (all of :data:`OUTPUTS`, or those named in ``only``).
+def _simulated(name: str) -> bool:
+    """Whether an output belongs to Sec. 5 (the simulations and what consumes them)."""
+    return _node(name).section.startswith("Sec. 5")
 
-    Prints one progress line per output with the time it took (to ``stream``, default
-    stderr). Returns the names written, in paper order.
-    """
-    stream = sys.stderr if stream is None else stream
-    wanted = list(OUTPUTS) if only is None else list(dict.fromkeys(only))
-    for name in wanted:
-        if name not in OUTPUTS:
-            raise ValueError(f"unknown output {name!r}; choose from {', '.join(OUTPUTS)}")
-    names = [n for n in OUTPUTS if n in wanted]
+
+def _write(
+    names: list[str], index: dict[str, int], total: int, figures_dir, data_dir, progress, stream
+) -> None:
     cache: dict[str, Any] = {}
-    for i, name in enumerate(names, start=1):
+    for name in names:
         start = time.perf_counter()
         result = compute(name, cache)
         if OUTPUTS[name].files == "table":
@@ -205,7 +194,65 @@ def run(
             write_result(result, figures_dir, data_dir)
         if progress:
             took = time.perf_counter() - start
-            print(f"[{i}/{len(names)}] {name}: {took:.1f} s", file=stream, flush=True)
+            print(f"[{index[name]}/{total}] {name}: {took:.1f} s", file=stream, flush=True)
+
+
+def _write_in_child(names, index, total, figures_dir, data_dir, progress) -> None:
+    _write(names, index, total, figures_dir, data_dir, progress, sys.stderr)
+
+
+def run(
+    only: Iterable[str] | None = None,
+    *,
+    figures_dir: str | os.PathLike = FIGURES_DIR,
+    data_dir: str | os.PathLike = DATA_DIR,
+    progress: bool = True,
+    stream=None,
+    jobs: int = 1,
+) -> list[str]:
+    """Compute and write the outputs (all of :data:`OUTPUTS`, or those named in ``only``).
+
+    Prints one progress line per output with the time it took (to ``stream``, default
+    stderr). With ``jobs=2`` the outputs that do not need the Sec. 5.1 simulation batch
+    (Secs 2-4) are computed and written by a second process (``spawn``) while this one runs
+    the simulation; the files are the same either way. Returns the names written, in paper
+    order.
+    """
+    import multiprocessing
+
+    stream = sys.stderr if stream is None else stream
+    if jobs not in (1, 2):
+        raise ValueError(f"jobs must be 1 or 2 (got {jobs!r})")
+    wanted = list(OUTPUTS) if only is None else list(dict.fromkeys(only))
+    for name in wanted:
+        if name not in OUTPUTS:
+            raise ValueError(f"unknown output {name!r}; choose from {', '.join(OUTPUTS)}")
+    names = [n for n in OUTPUTS if n in wanted]
+    index = {n: i for i, n in enumerate(names, start=1)}
+    side = [n for n in names if not _simulated(n)] if jobs == 2 else []
+    main = [n for n in names if n not in side]
+    child = None
+    if side and main:
+        args = (side, index, len(names), str(figures_dir), str(data_dir), progress)
+        child = multiprocessing.get_context("spawn").Process(target=_write_in_child, args=args)
+        child.start()
+    else:
+        main = names
+    threads = None
+    if child is not None:  # one core each: the compiled kernel's threads would oversubscribe
+        import numba
+
+        threads = numba.get_num_threads()
+        numba.set_num_threads(1)
+    try:
+        _write(main, index, len(names), figures_dir, data_dir, progress, stream)
+    finally:
+        if child is not None:
+            child.join()
+        if threads is not None:
+            numba.set_num_threads(threads)
+    if child is not None and child.exitcode != 0:
+        raise RuntimeError(f"the second pipeline process failed (exit code {child.exitcode})")
     return names
 
 

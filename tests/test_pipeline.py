@@ -112,3 +112,18 @@ def test_readme_markers_are_required(tmp_path):
     text = readme.read_text()
     assert "old" not in text and text.startswith("a\n") and text.endswith("b\n")
     assert "| Sec. | quantity | paper | tactstiff |" in pipeline.readme_table(text)
+
+
+def test_two_processes_write_the_same_files(tmp_path):
+    names = [FIG2, "fig6_grasp_tactile"]  # one beside the simulation, one after it
+    for jobs in (1, 2):
+        out = tmp_path / f"jobs{jobs}"
+        assert (
+            pipeline.run(names, figures_dir=out, data_dir=out, jobs=jobs, progress=False) == names
+        )
+    one, two = sorted((tmp_path / "jobs1").iterdir()), sorted((tmp_path / "jobs2").iterdir())
+    assert [p.name for p in one] == [p.name for p in two] and len(one) == 8
+    for a, b in zip(one, two, strict=True):
+        assert a.read_bytes() == b.read_bytes(), a.name
+    with pytest.raises(ValueError, match="jobs must be 1 or 2"):
+        pipeline.run(names, figures_dir=tmp_path, data_dir=tmp_path, jobs=3)

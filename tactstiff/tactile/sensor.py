@@ -394,7 +394,9 @@ def ideal_frame(
     for s in range(0, arc.size, _CHUNK):
         sl = slice(s, s + _CHUNK)
         across = _arc_profile(arc[sl], b[sl], rows_mm, width, z, pitch)
-        along = _axial_profile(axial[sl], length, cols_mm, width, z, pitch)
+        # the axial profile depends on the axial position only: compute it once per position
+        axial_u, which = np.unique(axial[sl], return_inverse=True)
+        along = _axial_profile(axial_u, length, cols_mm, width, z, pitch)[which]
         np.multiply((force[sl, None] * across)[:, :, None], along[:, None, :], out=out[sl])
     return out[0] if scalar else out
 
