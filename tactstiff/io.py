@@ -7,6 +7,7 @@ file or the new one, never half of one.
 
 from __future__ import annotations
 
+import csv
 import io
 import json
 import os
@@ -69,9 +70,10 @@ def write_csv(
     if len(lengths) > 1:
         raise ValueError(f"columns must have equal length (got {sorted(lengths)})")
     buf = io.StringIO()
-    buf.write(",".join(names) + "\n")
+    writer = csv.writer(buf, lineterminator="\n")  # quotes a field only where it must
+    writer.writerow(names)
     for row in zip(*arrays, strict=True):
-        buf.write(",".join(_format(v) for v in row) + "\n")
+        writer.writerow([_format(v) for v in row])
     path = Path(path)
     atomic_write_text(path, buf.getvalue())
     sidecar = {"columns": names, "parameters": dict(parameters or {})}
@@ -93,11 +95,30 @@ def _json(value):
 
 
 def read_csv(path: str | os.PathLike) -> dict[str, np.ndarray]:
-    """Read a CSV written by :func:`write_csv` back into float columns."""
-    with open(path, encoding="utf-8") as fh:
-        names = fh.readline().strip().split(",")
-    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-    return {n: data[:, i] for i, n in enumerate(names)}
+    """Read a CSV written by :func:`write_csv` back into columns.
+
+    A column whose every cell is a number (empty cells read as NaN) becomes a float array; one
+    of ``true``/``false`` cells a bool array; any other a string array. Raises ``ValueError``
+    naming the file and the line when a row's field count differs from the header's.
+    """
+    with open(path, encoding="utf-8", newline="") as fh:
+        rows = list(csv.reader(fh))
+    if not rows:
+        raise ValueError(f"{path}: empty CSV file (no header)")
+    names, body = rows[0], rows[1:]
+    for line, row in enumerate(body, start=2):
+        if len(row) != len(names):
+            raise ValueError(f"{path}: line {line} has {len(row)} fields, the header {len(names)}")
+    return {name: _column([r[i] for r in body]) for i, name in enumerate(names)}
+
+
+def _column(cells: list[str]) -> np.ndarray:
+    if cells and all(c in ("true", "false") for c in cells):
+        return np.array([c == "true" for c in cells])
+    try:
+        return np.array([float(c) if c != "" else np.nan for c in cells], dtype=float)
+    except ValueError:
+        return np.array(cells, dtype=str)
 
 
 def save_figure(fig, stem: str, figures_dir: str | os.PathLike = FIGURES_DIR) -> list[Path]:

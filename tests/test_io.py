@@ -1,5 +1,6 @@
 """Atomic writes: an interrupted write leaves the previous file intact and no debris."""
 
+import csv
 import json
 import os
 
@@ -39,3 +40,41 @@ def test_interrupted_write_keeps_old_file(tmp_path, monkeypatch):
         io.atomic_write_text(target, "new\n" * 1000)
     assert target.read_text() == "old\n"
     assert [p.name for p in tmp_path.iterdir()] == ["fig.csv"]  # temp file removed
+
+
+def test_text_cells_are_quoted_and_read_back(tmp_path):
+    text = ["plain", "a, b", 'say "hi"', "two\nlines", "ünïcödé, µm", ""]
+    path = io.write_csv(
+        tmp_path / "t.csv",
+        {"label": text, "x": np.arange(6) / 4, "ok": [True, False] * 3},
+    )
+    back = io.read_csv(path)
+    assert back["label"].tolist() == text
+    np.testing.assert_array_equal(back["x"], np.arange(6) / 4)
+    assert back["ok"].tolist() == [True, False] * 3
+    with open(path, encoding="utf-8", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert [r["label"] for r in rows] == text and all(len(r) == 3 for r in rows)
+
+
+def test_plain_numbers_are_not_quoted(tmp_path):
+    path = io.write_csv(tmp_path / "t.csv", {"a": [1.5, 2.0], "b": ["x", "y"]})
+    assert path.read_text(encoding="utf-8") == "a,b\n1.5,x\n2,y\n"
+
+
+def test_a_malformed_file_is_one_clear_error(tmp_path):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("a,b\n1,2\n3,4,5\n", encoding="utf-8")
+    with pytest.raises(ValueError, match="line 3 has 3 fields, the header 2"):
+        io.read_csv(bad)
+
+
+@pytest.mark.parametrize("path", sorted(io.DATA_DIR.glob("*.csv")), ids=lambda p: p.name)
+def test_every_committed_csv_is_well_formed(path):
+    with open(path, encoding="utf-8", newline="") as fh:
+        reader = csv.DictReader(fh)
+        header = reader.fieldnames
+        for row in reader:
+            assert None not in row and len(row) == len(header), row
+    table = io.read_csv(path)
+    assert list(table) == header
