@@ -7,10 +7,67 @@ input prints a single ``error: ...`` line to stderr and exits with status 2.
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 
 UNITS = {"m": 1.0, "cm": 1e-2, "mm": 1e-3, "in": 25.4e-3}
 """Length units accepted by ``--units`` (value: metres per unit)."""
+
+
+def _number(
+    low: float | None,
+    high: float | None,
+    *,
+    open_low: bool = False,
+    open_high: bool = False,
+    unit: str = "",
+):
+    """An argparse type: a finite real number in a range, refused with the range as typed."""
+    lo_b, hi_b = "(" if open_low else "[", ")" if open_high else "]"
+    u = f" {unit}" if unit else ""
+    lo_s = "-inf" if low is None else f"{low:g}"
+    hi_s = "inf" if high is None else f"{high:g}"
+    where = f"must be a finite number in {lo_b}{lo_s}, {hi_s}{hi_b}{u}"
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{where} (got {text!r})") from None
+        bad = not math.isfinite(value)
+        if low is not None:
+            bad |= value <= low if open_low else value < low
+        if high is not None:
+            bad |= value >= high if open_high else value > high
+        if bad:
+            raise argparse.ArgumentTypeError(f"{where} (got {text})")
+        return value
+
+    return parse
+
+
+def _integer(low: int, high: int, what: str = ""):
+    """An argparse type: an integer in ``[low, high]``."""
+    reason = f" ({what})" if what else ""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"must be an integer in [{low}, {high}]{reason} (got {text!r})"
+            ) from None
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(
+                f"must be an integer in [{low}, {high}]{reason} (got {text})"
+            )
+        return value
+
+    return parse
+
+
+_LENGTH = _number(0.0, 1e6, open_low=True, unit="in --units")
+_SEED = _integer(0, 2**63 - 1, "a numpy seed")
 
 
 class UsageError(Exception):
@@ -140,6 +197,8 @@ def _cmd_locate(args) -> str:
     from .tactile import locate, render_frame
 
     frame = render_frame(args.arc, args.axial, args.force, noise=not args.no_noise, rng=args.seed)
+    if args.threshold is not None and args.scheme != "thresholded_centroid":
+        raise UsageError(f"--threshold applies to --scheme thresholded_centroid, not {args.scheme}")
     kwargs = {"threshold": args.threshold} if args.scheme == "thresholded_centroid" else {}
     est = locate(frame, args.scheme, **kwargs)
     if not est.found:
@@ -169,6 +228,12 @@ def _cmd_touch_error(args) -> str:
 def _cmd_simulate(args) -> str:
     from .simulation import make_trials, simulate, summarize
 
+    if args.rate is not None and args.sensing not in (
+        "tactile_filtered",
+        "tactile_interpolated",
+        "model",
+    ):
+        raise UsageError(f"--rate applies to tactile sensing, not --sensing {args.sensing}")
     trials = make_trials(
         args.sensing,
         k_theta=args.gain,
@@ -272,11 +337,15 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     p = sub.add_parser("limit", help="friction-limited object orientation (Sec. 2, eqs 1-2)")
-    p.add_argument("--mu", type=float, required=True, help="friction coefficient (>= 0)")
     p.add_argument(
-        "--width", type=float, required=True, help="object width d between the flat faces"
+        "--mu", type=_number(0.0, 1e3), required=True, help="friction coefficient (>= 0)"
     )
-    p.add_argument("--tip-radius", type=float, required=True, help="fingertip radius r_f")
+    p.add_argument(
+        "--width", type=_LENGTH, required=True, help="object width d between the flat faces"
+    )
+    p.add_argument(
+        "--tip-radius", type=_number(0.0, 1e6), required=True, help="fingertip radius r_f"
+    )
     _add_units(p)
     p.set_defaults(func=_cmd_limit)
 
@@ -284,12 +353,17 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser(
         "stiffness-error", help="stiffness error matrix E for a tilted grasp (Sec. 3.2, eq 11)"
     )
-    p.add_argument("--tilt", type=float, required=True, help="actual object tilt xi, degrees")
-    p.add_argument("--tip-radius", type=float, required=True, help="fingertip radius r_f")
-    p.add_argument("--width", type=float, required=True, help="object width d")
+    p.add_argument(
+        "--tilt",
+        type=_number(-45.0, 45.0, unit="deg"),
+        required=True,
+        help="actual tilt xi, degrees",
+    )
+    p.add_argument("--tip-radius", type=_LENGTH, required=True, help="fingertip radius r_f")
+    p.add_argument("--width", type=_LENGTH, required=True, help="object width d")
     p.add_argument(
         "--assumed-tilt",
-        type=float,
+        type=_number(-45.0, 45.0, unit="deg"),
         default=0.0,
         help="tilt the controller assumes, degrees (default 0: no tactile sensing)",
     )
@@ -305,7 +379,9 @@ def build_parser() -> argparse.ArgumentParser:
         default="parallel",
         help="parallel-linkage finger (Sec. 4.1, default) or serial 2R finger",
     )
-    p.add_argument("--decimals", type=int, default=3, help="decimals printed (default 3)")
+    p.add_argument(
+        "--decimals", type=_integer(0, 12), default=3, help="decimals printed (default 3)"
+    )
     _add_units(p)
     p.set_defaults(func=_cmd_stiffness_error)
 
@@ -315,27 +391,36 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("locate", help="render one tactile frame and locate the contact (Sec. 4.2)")
     p.add_argument(
         "--arc",
-        type=float,
+        type=_number(-50.0, 50.0, unit="mm"),
         required=True,
         help="contact arc on the sensing layer, mm from the array centre",
     )
-    p.add_argument("--axial", type=float, required=True, help="axial contact position, mm")
-    p.add_argument("--force", type=float, required=True, help="normal contact force, N")
+    p.add_argument(
+        "--axial", type=_number(-50.0, 50.0, unit="mm"), required=True, help="axial position, mm"
+    )
+    p.add_argument(
+        "--force", type=_number(0.0, 100.0, unit="N"), required=True, help="normal force, N"
+    )
     p.add_argument("--scheme", choices=SCHEMES, default="thresholded_centroid")
     p.add_argument(
         "--threshold",
-        type=float,
+        type=_number(0.0, 1.0, open_high=True),
         default=None,
         help="thresholded centroid: fraction of the peak (default 0.3)",
     )
-    p.add_argument("--seed", type=int, default=0, help="read-out noise seed (default 0)")
+    p.add_argument("--seed", type=_SEED, default=0, help="read-out noise seed (default 0)")
     p.add_argument("--no-noise", action="store_true", help="ideal frame (no read-out chain)")
     p.set_defaults(func=_cmd_locate)
 
     p = sub.add_parser("touch-error", help="tilt error of orientation from touch (Sec. 3.3)")
     p.add_argument("--scheme", choices=SCHEMES, default="thresholded_centroid")
-    p.add_argument("--n", type=int, default=4000, help="simulated grasps (default 4000)")
-    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument(
+        "--n",
+        type=_integer(1, 10**6, "memory"),
+        default=4000,
+        help="simulated grasps (default 4000)",
+    )
+    p.add_argument("--seed", type=_SEED, default=0, help="random seed (default 0)")
     p.add_argument("--no-noise", action="store_true", help="ideal frames")
     p.set_defaults(func=_cmd_touch_error)
 
@@ -350,10 +435,18 @@ def build_parser() -> argparse.ArgumentParser:
         help="contact sensing scheme (default none: Figure 5)",
     )
     p.add_argument(
-        "--gain", type=float, default=None, help="rotational stiffness, N m/rad (default 0.3)"
+        "--gain",
+        type=_number(0.0, 100.0, open_low=True, unit="N m/rad"),
+        default=None,
+        help="rotational stiffness, N m/rad (default 0.3)",
     )
-    p.add_argument("--rate", type=float, default=None, help="tactile rate, Hz (default 25)")
-    p.add_argument("--seed", type=int, default=0, help="tactile noise seed (default 0)")
+    p.add_argument(
+        "--rate",
+        type=_number(0.0, 500.0, open_low=True, unit="Hz (the servo rate)"),
+        default=None,
+        help="tactile rate, Hz (default 25; tactile sensing only)",
+    )
+    p.add_argument("--seed", type=_SEED, default=0, help="tactile noise seed (default 0)")
     p.add_argument("--no-noise", action="store_true", help="noise-free tactile frames")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_simulate)
@@ -362,22 +455,40 @@ def build_parser() -> argparse.ArgumentParser:
         "stiffness-limit", help="stability limit of the stiffness vs tactile rate (Sec. 5.2)"
     )
     p.add_argument("--scheme", choices=SCHEMES, default="tactile_filtered")
-    p.add_argument("--rate", type=float, default=25.0, help="tactile rate, Hz (default 25)")
+    p.add_argument(
+        "--rate",
+        type=_number(0.0, 500.0, open_low=True, unit="Hz (the servo rate)"),
+        default=25.0,
+        help="tactile rate, Hz (default 25)",
+    )
     p.set_defaults(func=_cmd_stiffness_limit)
 
     # Sec. 5.2 insertion subparsers
     p = sub.add_parser("budget", help="peg-insertion conditions for one tilt (Sec. 5.2)")
-    p.add_argument("--tilt", type=float, required=True, help="orientation error, degrees")
-    p.add_argument("--diameter", type=float, help="peg diameter (default 12.70 mm)")
-    p.add_argument("--clearance", type=float, help="diametral slot clearance (default 0.01 mm)")
-    p.add_argument("--chamfer", type=float, help="chamfer width (default 0.5 mm)")
+    p.add_argument(
+        "--tilt",
+        type=_number(-90.0, 90.0, open_low=True, open_high=True, unit="deg"),
+        required=True,
+        help="orientation error, degrees",
+    )
+    p.add_argument("--diameter", type=_LENGTH, help="peg diameter (default 12.70 mm)")
+    p.add_argument(
+        "--clearance", type=_number(0.0, 1e6), help="diametral slot clearance (default 0.01 mm)"
+    )
+    p.add_argument("--chamfer", type=_number(0.0, 1e6), help="chamfer width (default 0.5 mm)")
     p.add_argument(
         "--lever-arm",
-        type=float,
+        type=_LENGTH,
         help="grasp-to-tip distance (default 44.96 mm = 4.7 mm / sin 6 deg)",
     )
-    p.add_argument("--mu", type=float, help="peg-slot friction for wedging (default 0.2)")
-    p.add_argument("--positioning-error", type=float, help="lateral finger positioning error")
+    p.add_argument(
+        "--mu",
+        type=_number(0.0, 10.0, open_low=True),
+        help="peg-slot friction for wedging (default 0.2)",
+    )
+    p.add_argument(
+        "--positioning-error", type=_number(0.0, 1e6), help="lateral finger positioning error"
+    )
     _add_units(p)
     p.set_defaults(func=_cmd_budget)
 

@@ -54,7 +54,9 @@ def test_module_entry_point_no_traceback():
         check=False,
     )
     assert proc.returncode == 2
-    assert proc.stderr == "error: mu must be >= 0 (got -1)\n"
+    assert proc.stderr == (
+        "error: tactstiff limit: argument --mu: must be a finite number in [0, 1000] (got -1)\n"
+    )
     assert "Traceback" not in proc.stderr
 
 
@@ -63,3 +65,91 @@ def test_help_on_every_command():
         with pytest.raises(SystemExit) as exc:
             main(argv)
         assert exc.value.code == 0
+
+
+@pytest.mark.parametrize(
+    ("argv", "flag"),
+    [
+        (["stiffness-limit", "--rate", "0"], "--rate"),
+        (["stiffness-limit", "--rate", "inf"], "--rate"),
+        (["stiffness-limit", "--rate", "-inf"], "--rate"),
+        (["stiffness-limit", "--rate", "1e308"], "--rate"),
+        (["stiffness-limit", "--rate", "-1"], "--rate"),
+        (["stiffness-limit", "--rate", "1000"], "--rate"),
+        (["stiffness-limit", "--rate", "nan"], "--rate"),
+        (["simulate", "--seed", "9223372036854775808"], "--seed"),
+        (["simulate", "--gain", "1e308"], "--gain"),
+        (["simulate", "--rate", "100"], "--rate"),
+        (["touch-error", "--n", "99999999999999"], "--n"),
+        (["stiffness-error", "--tilt", "5", "--tip-radius", "15", "--width", "1e308"], "--width"),
+        (["stiffness-error", "--tilt", "5", "--tip-radius", "15", "--width", "-1"], "--width"),
+        (
+            [
+                "stiffness-error",
+                "--tilt",
+                "5",
+                "--tip-radius",
+                "15",
+                "--width",
+                "20",
+                "--decimals",
+                "-1",
+            ],
+            "--decimals",
+        ),
+        (
+            [
+                "stiffness-error",
+                "--tilt",
+                "5",
+                "--tip-radius",
+                "15",
+                "--width",
+                "20",
+                "--decimals",
+                "100000",
+            ],
+            "--decimals",
+        ),
+        (["stiffness-error", "--tilt", "89.9", "--tip-radius", "15", "--width", "20"], "--tilt"),
+        (
+            [
+                "stiffness-error",
+                "--tilt",
+                "5",
+                "--tip-radius",
+                "15",
+                "--width",
+                "20",
+                "--assumed-tilt",
+                "99",
+            ],
+            "--assumed-tilt",
+        ),
+        (["budget", "--tilt", "6", "--mu", "1e308"], "--mu"),
+        (["locate", "--arc", "1", "--axial", "0", "--force", "1e30"], "--force"),
+        (["locate", "--arc", "1e308", "--axial", "0", "--force", "2"], "--arc"),
+        (
+            [
+                "locate",
+                "--scheme",
+                "peak",
+                "--threshold",
+                "0.9",
+                "--arc",
+                "1",
+                "--axial",
+                "0",
+                "--force",
+                "2",
+            ],
+            "--threshold",
+        ),
+    ],
+)
+def test_bad_flag_is_one_line_naming_the_flag(argv, flag, capsys):
+    assert main(argv) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    assert captured.err.startswith("error: ") and captured.err.count("\n") == 1
+    assert flag in captured.err

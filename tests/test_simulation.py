@@ -289,4 +289,5 @@ def test_cli_stiffness_limit_and_simulate(capsys):
     out = capsys.readouterr().out
     assert "tilt when the grasp closes" in out and "(paper 14)" in out
     assert main(["simulate", "--gain", "-1"]) == 2
-    assert capsys.readouterr().err == "error: k_theta must be finite and > 0 (N m/rad)\n"
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and "--gain" in err and err.count("\n") == 1

@@ -421,7 +421,8 @@ def test_cli_touch_error_and_bad_input(capsys):
     expected = tactile.orientation_error_from_touch(n=300, rng=1)
     assert f"RMS {expected.rms_deg:.3f} deg" in capsys.readouterr().out
     assert main(["locate", "--arc", "0", "--axial", "0", "--force", "-1"]) == 2
-    assert capsys.readouterr().err.startswith("error: force_n")
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and "--force" in err and err.count("\n") == 1
 
 
 # --- module structure ------------------------------------------------------------------------
