@@ -78,3 +78,27 @@ def test_every_committed_csv_is_well_formed(path):
             assert None not in row and len(row) == len(header), row
     table = io.read_csv(path)
     assert list(table) == header
+
+
+def _dead_pid() -> int:
+    pid = 2**22 - 1
+    while True:
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            return pid
+        except PermissionError:
+            pass
+        pid -= 1
+
+
+def test_stale_temporaries_of_a_killed_run_are_removed(tmp_path):
+    target = tmp_path / "t.csv"
+    stale = tmp_path / f".t.csv.{_dead_pid()}.abc123.tmp"
+    live = tmp_path / f".t.csv.{os.getppid()}.def456.tmp"  # a concurrent run's, still alive
+    stale.write_text("half a file")
+    live.write_text("being written")
+    io.atomic_write_text(target, "a\n1\n")
+    assert target.read_text() == "a\n1\n"
+    assert not stale.exists() and live.exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted([target.name, live.name])
