@@ -759,6 +759,10 @@ def _touch_samples(
     return float(sigma), samples
 
 
+MAX_TRIALS = 10_000_000
+"""Most sampled grasps per point of :func:`success_rate` (a few arrays of this length)."""
+
+
 def success_rate(
     mu: ArrayLike,
     *,
@@ -842,7 +846,7 @@ def success_rate(
     -------
     SuccessRate
     """
-    trials = int(v.positive("trials", trials))
+    trials = v.integer("trials", trials, 1, MAX_TRIALS, why="memory: one array per point")
     r_f = FINGERTIP.contact_radius
     ratio = peg.handle_width / r_f if d_over_rf is None else d_over_rf
     mu, ratio = np.broadcast_arrays(

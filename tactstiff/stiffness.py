@@ -480,6 +480,8 @@ def in_length_unit(E: ArrayLike, metres_per_unit: float) -> np.ndarray:
     """
     u = v.positive("metres_per_unit", metres_per_unit)
     E = np.array(v.as_real("E", E), dtype=float)
+    if E.shape[-2:] != (4, 4):
+        raise ValueError(f"E must have shape (..., 4, 4) (got {E.shape})")
     E[..., 2, :] /= u
     E[..., :, 2] *= u
     return E

@@ -75,3 +75,17 @@ def one_of(name: str, value, allowed) -> str:
     if not isinstance(value, str) or value not in allowed:
         raise ValueError(f"{name} must be one of {', '.join(map(str, allowed))} (got {value!r})")
     return value
+
+
+def integer(name: str, value, low: int, high: int, *, why: str = "") -> int:
+    """Check that ``value`` is an integer (a float only if integral) in ``[low, high]``."""
+    reason = f" ({why})" if why else ""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer, float, np.floating)):
+        raise ValueError(f"{name} must be an integer in [{low}, {high}]{reason} (got {value!r})")
+    if isinstance(value, (float, np.floating)) and not (
+        np.isfinite(value) and float(value).is_integer()
+    ):
+        raise ValueError(f"{name} must be an integer in [{low}, {high}]{reason} (got {value!r})")
+    if not low <= int(value) <= high:
+        raise ValueError(f"{name} must be an integer in [{low}, {high}]{reason} (got {value!r})")
+    return int(value)

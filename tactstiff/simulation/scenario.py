@@ -9,6 +9,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import friction
+from .. import validation as v
 from ..params import HAND, PAPER, SIMULATION, TACTILE_ARRAY, SimulationModel
 from .controller import (
     FINAL_HOLD,
@@ -132,6 +133,11 @@ def make_trials(
     offset = offset_for_initial_tilt(PAPER.initial_tilt_deg, model) if offset is None else offset
     k_theta = model.k_theta if k_theta is None else k_theta
     rate = TACTILE_ARRAY.scan_rate if tactile_rate is None else tactile_rate
+    seed_cells = np.asarray(seed, dtype=object)
+    seed = np.array(
+        [v.integer("seed", x, 0, 2**63 - 1, why="a numpy seed") for x in seed_cells.ravel()],
+        dtype=np.int64,
+    ).reshape(seed_cells.shape)
     arrays = np.broadcast_arrays(
         codes,
         *(np.asarray(a, dtype=float) for a in (mu, offset, k_theta, rate)),
@@ -435,6 +441,10 @@ def contact_points(s: State, m: SimulationModel) -> np.ndarray:
     return np.stack([s.tip[:, 0] - side * gap * c, s.tip[:, 1] - side * gap * sn], axis=1)
 
 
+MAX_DURATION_S = 600.0
+"""Longest simulated time of one call, s (ten minutes: a run of that length takes minutes)."""
+
+
 def simulate(
     trials: Trials,
     *,
@@ -469,10 +479,12 @@ def simulate(
     """
     sub = _substeps(model)
     duration = scenario_duration(model) if duration is None else float(duration)
-    if not duration > 0:
-        raise ValueError(f"duration must be > 0 s (got {duration})")
-    if int(record_every) < 1:
-        raise ValueError("record_every must be >= 1")
+    if not 0 < duration <= MAX_DURATION_S:
+        raise ValueError(
+            f"duration must lie in (0, {MAX_DURATION_S:g}] s (got {duration}): longer runs "
+            "take hours"
+        )
+    record_every = v.integer("record_every", record_every, 1, 10**6)
     n = trials.n
     s = standing_state(trials, model) if state is None else state.copy()
     if s.theta.shape != (n,):
@@ -574,8 +586,10 @@ def squeeze(
         Samples at the 500 Hz servo rate; ``desired_deg`` and ``calculated_deg`` are NaN.
     """
     m = model
-    if not (duration > 0 and rise_time > 0):
-        raise ValueError("duration and rise_time must be > 0 s")
+    if not 0 < duration <= MAX_DURATION_S:
+        raise ValueError(f"duration must lie in (0, {MAX_DURATION_S:g}] s (got {duration})")
+    if not 0 < rise_time <= MAX_DURATION_S:
+        raise ValueError(f"rise_time must lie in (0, {MAX_DURATION_S:g}] s (got {rise_time})")
     force = m.grasp_force if force is None else float(force)
     s = grasped_state(trials, tilt_deg, m, squeeze=0.0)
     height = s.tip[:, 1].copy()
@@ -778,7 +792,8 @@ def summarize(run: Run, trial: int = 0, model: SimulationModel = SIMULATION) -> 
     -------
     GraspSummary
     """
-    t, k = run.time_s, trial
+    t = run.time_s
+    k = v.integer("trial", trial, 0, run.t_grasp_s.size - 1, why="a trial of the run")
     if not np.isfinite(run.t_grasp_s[k]):
         raise ValueError(f"trial {k} never closed its grasp")
     phases = phase_times(run.t_grasp_s[k], model)

@@ -308,10 +308,22 @@ def hertz_half_width_mm(
     return v.scalar_or_array(b / MM)
 
 
+MAX_SCAN_DURATION_S = 3600.0
+"""Longest duration :func:`scan_times` lists frames for, s (an hour of frames: memory)."""
+
+
 def scan_times(duration_s: float, rate_hz: float | None = None) -> np.ndarray:
-    """Frame time stamps ``k / rate`` in [0, duration), s (25 Hz scan, Sec. 4.2 and 5.2)."""
-    rate = TACTILE_ARRAY.scan_rate if rate_hz is None else float(v.positive("rate_hz", rate_hz))
-    duration = float(v.nonnegative("duration_s", duration_s))
+    """Frame time stamps ``k / rate`` in [0, duration), s (25 Hz scan, Sec. 4.2 and 5.2).
+
+    ``duration_s`` in [0, :data:`MAX_SCAN_DURATION_S`]; ``rate_hz`` finite, > 0 and at most
+    the 500 Hz servo rate.
+    """
+    rate = (
+        TACTILE_ARRAY.scan_rate
+        if rate_hz is None
+        else float(v.in_open_interval("rate_hz", rate_hz, 0.0, 500.000001))
+    )
+    duration = float(v.in_closed_interval("duration_s", duration_s, 0.0, MAX_SCAN_DURATION_S))
     return np.arange(int(np.ceil(duration * rate - 1e-9))) / rate
 
 
