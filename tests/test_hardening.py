@@ -30,6 +30,28 @@ from tactstiff import budget, simulation, stiffness, tactile, validation
             ),
             "duration",
         ),
+        (lambda: simulation.offset_for_initial_tilt(90.0), "tilt_deg"),
+        (lambda: simulation.offset_for_initial_tilt(np.nan), "tilt_deg"),
+        (
+            lambda: simulation.squeeze(
+                simulation.make_trials("none"), 95.0, duration=0.1, rise_time=0.01
+            ),
+            "tilt_deg",
+        ),
+        (
+            lambda: simulation.squeeze(
+                simulation.make_trials("none"), np.nan, duration=0.1, rise_time=0.01
+            ),
+            "tilt_deg",
+        ),
+        (
+            lambda: simulation.squeeze(
+                simulation.make_trials("none"), 8.0, duration=0.1, rise_time=0.01, force=-5.0
+            ),
+            "force",
+        ),
+        (lambda: tactile.read_raw(np.full((8, 8), np.nan), tactile.default_sensor(1)), "forces"),
+        (lambda: tactile.correct(np.full((8, 8), np.nan), tactile.default_sensor(1)), "raw"),
     ],
 )
 def test_bad_argument_is_a_value_error_naming_it(call, name):

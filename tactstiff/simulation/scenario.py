@@ -196,7 +196,7 @@ def offset_for_initial_tilt(tilt_deg: ArrayLike, model: SimulationModel = SIMULA
     numpy.ndarray
         Offset towards finger 1, m.
     """
-    t = np.radians(tilt_deg)
+    t = np.radians(v.in_open_interval("tilt_deg", tilt_deg, -45.0, 45.0))
     w, h = model.base_half_width, model.grasp_height
     return w * (1 - np.cos(t)) + np.tan(t) * (h - w * np.sin(t))
 
@@ -590,7 +590,8 @@ def squeeze(
         raise ValueError(f"duration must lie in (0, {MAX_DURATION_S:g}] s (got {duration})")
     if not 0 < rise_time <= MAX_DURATION_S:
         raise ValueError(f"rise_time must lie in (0, {MAX_DURATION_S:g}] s (got {rise_time})")
-    force = m.grasp_force if force is None else float(force)
+    force = m.grasp_force if force is None else float(v.in_closed_interval("force", force, 0, 100))
+    v.in_open_interval("tilt_deg", tilt_deg, -45.0, 45.0)
     s = grasped_state(trials, tilt_deg, m, squeeze=0.0)
     height = s.tip[:, 1].copy()
     sub = _substeps(m)

@@ -465,7 +465,7 @@ def read_raw(
         Add the read-out noise (quantisation and saturation always apply).
     """
     m = sensor.model
-    raw = sensor.offset + sensor.gain * m.counts_per_newton * np.asarray(forces, dtype=float)
+    raw = sensor.offset + sensor.gain * m.counts_per_newton * v.as_real("forces", forces)
     if noise and m.noise_counts > 0:
         raw = raw + m.noise_counts * as_generator(rng).standard_normal(raw.shape)
     return np.clip(np.rint(raw), 0, m.adc_max)
@@ -545,7 +545,7 @@ def default_sensor(
 def correct(raw: ArrayLike, sensor: TactileSensor) -> np.ndarray:
     """Gain and offset correction: element forces, N, from ADC frames (Sec. 4.2)."""
     m = sensor.model
-    return (np.asarray(raw, dtype=float) - sensor.offset_estimate) / (
+    return (v.as_real("raw", raw) - sensor.offset_estimate) / (
         sensor.gain_estimate * m.counts_per_newton
     )
 
