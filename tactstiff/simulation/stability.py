@@ -652,6 +652,13 @@ def _sweep(pairs: list, gains: np.ndarray, model, scan) -> tuple:
     return res, known
 
 
+def _checked_gains(scheme: str, rate: float, gains: ArrayLike) -> np.ndarray:
+    """Check one (scheme, rate) pair of the held-grasp analysis; the gains as a 1-d array."""
+    one_of("scheme", scheme, SCHEMES)
+    _check_rate(rate)
+    return np.atleast_1d(np.asarray(gains, dtype=float))
+
+
 def loop_growth(
     scheme: str,
     rate: float,
@@ -689,9 +696,7 @@ def loop_growth(
     -------
     LoopGrowth
     """
-    one_of("scheme", scheme, SCHEMES)
-    _check_rate(rate)
-    gains = np.atleast_1d(np.asarray(gains, dtype=float))
+    gains = _checked_gains(scheme, rate, gains)
     with _session():
         res, _ = _sweep([(scheme, float(rate))], gains, model, scan)
     cols = np.array([o[:5] for o in res[0]]).T
@@ -955,9 +960,7 @@ def hold_response(
     -------
     HoldResponse
     """
-    one_of("scheme", scheme, SCHEMES)
-    _check_rate(rate)
-    gains = np.atleast_1d(np.asarray(gains, dtype=float))
+    gains = _checked_gains(scheme, rate, gains)
     with _session():
         res, _ = _sweep([(scheme, float(rate))], gains, model, scan)
         s0, c0 = _warm(scheme, rate, model, scan)
