@@ -7,7 +7,7 @@ STAMP  := $(VENV)/.installed
 export MPLBACKEND := Agg
 export PYTHONHASHSEED := 0
 
-.PHONY: figures test lint format readme bench notebooks report mpl-hashes clean venv
+.PHONY: figures test fuzz lint format readme bench notebooks report mpl-hashes clean venv
 MPL_HASHES := $(CURDIR)/tests/mpl_hashes.json
 
 venv: $(STAMP)
@@ -27,6 +27,11 @@ test: $(STAMP)
 	$(PY) -m ruff format --check .
 	$(PY) -m pytest --nbval --nbval-current-env --nbval-sanitize-with tests/nbval.cfg \
 		--mpl --mpl-hash-library=$(MPL_HASHES)
+
+# The property-based fuzz suites with the long random profile (make test runs the short,
+# derandomised one); prints how many generated inputs ran.
+fuzz: $(STAMP)
+	$(PY) -m pytest tests/test_fuzz_*.py -q --hypothesis-profile=fuzz
 
 lint: $(STAMP)
 	$(PY) -m ruff check .

@@ -66,7 +66,8 @@ def _integer(low: int, high: int, what: str = ""):
     return parse
 
 
-_LENGTH = _number(0.0, 1e6, open_low=True, unit="in --units")
+# A length in any of UNITS: 1e-9 of the smallest unit (mm) is the package's 1e-12 m floor.
+_LENGTH = _number(1e-9, 1e6, unit="in --units")
 _SEED = _integer(0, 2**63 - 1, "a numpy seed")
 
 
@@ -159,12 +160,12 @@ def _cmd_stiffness_error(args) -> str:
         convention=args.convention,
     )
     shown = np.round(in_length_unit(E, unit), args.decimals) + 0.0  # + 0.0: no "-0.000"
-    width = args.decimals + 5
+    cells = [[f"{x:.{args.decimals}f}" for x in r] for r in shown]
+    width = max(len(c) for r in cells for c in r) + 2  # columns stay aligned for wide numbers
     names = ["f_x", "f_y", "tau", "f_z"]
     head = " " * 6 + "".join(f"{c:>{width}s}" for c in ["x", "y", "theta", "1"])
     rows = [
-        f"{n:<6s}" + "".join(f"{x:{width}.{args.decimals}f}" for x in r)
-        for n, r in zip(names, shown, strict=True)
+        f"{n:<6s}" + "".join(f"{c:>{width}s}" for c in r) for n, r in zip(names, cells, strict=True)
     ]
     u = args.units
     return "\n".join(
@@ -321,9 +322,14 @@ def _cmd_budget(args) -> str:
             f"(allowance w + (D - d)/2 = {fmt(r.allowance)}, "
             f"margin {r.margin / unit:+.4g} {args.units})",
             f"entry: {verdict(r.enters)}  (theta_m = acos(d/D) = {r.max_entry_tilt_deg:.3f} deg)",
-            f"wedging: {'possible' if r.wedging_possible else 'not possible'}  "
-            f"(two-point contact wedges above {r.wedging_tilt_deg:.3f} deg for "
-            f"mu = {setup.slot_friction:g}; Whitney 1982"
+            f"wedging: {'possible' if r.wedging_possible else 'not possible'}  ("
+            + (
+                f"two-point contact wedges above {r.wedging_tilt_deg:.3f} deg for "
+                f"mu = {setup.slot_friction:g}"
+                if math.isfinite(r.wedging_tilt_deg)
+                else f"mu = {setup.slot_friction:g} <= sin(theta_m): no tilt that fits wedges"
+            )
+            + "; Whitney 1982"
             + (")" if r.enters else "; the peg does not fit at this tilt)"),
         ]
     )
@@ -347,7 +353,15 @@ def build_parser() -> argparse.ArgumentParser:
         "--tip-radius", type=_number(0.0, 1e6), required=True, help="fingertip radius r_f"
     )
     _add_units(p)
-    p.set_defaults(func=_cmd_limit)
+    p.set_defaults(
+        func=_cmd_limit,
+        api_flags={
+            "mu": "--mu",
+            "width": "--width",
+            "tip_radius / width": "--tip-radius / --width",
+            "tip_radius": "--tip-radius",
+        },
+    )
 
     # Sec. 3 subparsers
     p = sub.add_parser(
@@ -383,7 +397,18 @@ def build_parser() -> argparse.ArgumentParser:
         "--decimals", type=_integer(0, 12), default=3, help="decimals printed (default 3)"
     )
     _add_units(p)
-    p.set_defaults(func=_cmd_stiffness_error)
+    p.set_defaults(
+        func=_cmd_stiffness_error,
+        api_flags={
+            "xi_deg": "--tilt",
+            "xi_calc_deg": "--assumed-tilt",
+            "tip_radius": "--tip-radius",
+            "width": "--width",
+            "convention": "--convention",
+            "finger": "--finger",
+            "metres_per_unit": "--units",
+        },
+    )
 
     # Sec. 4.2 subparsers
     from .tactile import SCHEMES
@@ -410,7 +435,18 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--seed", type=_SEED, default=0, help="read-out noise seed (default 0)")
     p.add_argument("--no-noise", action="store_true", help="ideal frame (no read-out chain)")
-    p.set_defaults(func=_cmd_locate)
+    p.set_defaults(
+        func=_cmd_locate,
+        api_flags={
+            "arc_mm": "--arc",
+            "axial_mm": "--axial",
+            "force_n": "--force",
+            "force": "--force",
+            "threshold": "--threshold",
+            "scheme": "--scheme",
+            "rng": "--seed",
+        },
+    )
 
     p = sub.add_parser("touch-error", help="tilt error of orientation from touch (Sec. 3.3)")
     p.add_argument("--scheme", choices=SCHEMES, default="thresholded_centroid")
@@ -422,7 +458,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--seed", type=_SEED, default=0, help="random seed (default 0)")
     p.add_argument("--no-noise", action="store_true", help="ideal frames")
-    p.set_defaults(func=_cmd_touch_error)
+    p.set_defaults(
+        func=_cmd_touch_error, api_flags={"scheme": "--scheme", "n": "--n", "seed": "--seed"}
+    )
 
     # Sec. 5 subparsers
     from .simulation import SCHEMES, SENSING
@@ -449,7 +487,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=_SEED, default=0, help="tactile noise seed (default 0)")
     p.add_argument("--no-noise", action="store_true", help="noise-free tactile frames")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
-    p.set_defaults(func=_cmd_simulate)
+    p.set_defaults(
+        func=_cmd_simulate,
+        api_flags={
+            "sensing": "--sensing",
+            "k_theta": "--gain",
+            "tactile_rate": "--rate",
+            "seed": "--seed",
+        },
+    )
 
     p = sub.add_parser(
         "stiffness-limit", help="stability limit of the stiffness vs tactile rate (Sec. 5.2)"
@@ -461,7 +507,16 @@ def build_parser() -> argparse.ArgumentParser:
         default=25.0,
         help="tactile rate, Hz (default 25)",
     )
-    p.set_defaults(func=_cmd_stiffness_limit)
+    p.set_defaults(
+        func=_cmd_stiffness_limit,
+        api_flags={
+            "rates entry": "--rate",
+            "rates": "--rate",
+            "rate": "--rate",
+            "schemes": "--scheme",
+            "scheme": "--scheme",
+        },
+    )
 
     # Sec. 5.2 insertion subparsers
     p = sub.add_parser("budget", help="peg-insertion conditions for one tilt (Sec. 5.2)")
@@ -490,7 +545,18 @@ def build_parser() -> argparse.ArgumentParser:
         "--positioning-error", type=_number(0.0, 1e6), help="lateral finger positioning error"
     )
     _add_units(p)
-    p.set_defaults(func=_cmd_budget)
+    p.set_defaults(
+        func=_cmd_budget,
+        api_flags={
+            "tilt_deg": "--tilt",
+            "peg_diameter": "--diameter",
+            "slot_clearance": "--clearance",
+            "chamfer": "--chamfer",
+            "lever_arm": "--lever-arm",
+            "mu": "--mu",
+            "positioning_error": "--positioning-error",
+        },
+    )
 
     p = sub.add_parser("figures", help="regenerate every figure and data file (the pipeline)")
     p.add_argument(
@@ -523,14 +589,33 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _as_flags(message: str, api_flags: dict[str, str]) -> str:
+    """Name the flag, not the function argument, at the start of an API error message."""
+    message = " ".join(message.split())
+    for name, flag in api_flags.items():
+        if message.startswith((f"{name} ", f"{name}:", f"{name}[")):
+            return flag + message[len(name) :]
+    return message
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the CLI; return the exit status (0 ok, 2 bad input)."""
     parser = build_parser()
+    args = argparse.Namespace(command="")
     try:
         args = parser.parse_args(argv)
         print(args.func(args))
-    except (UsageError, ValueError) as exc:
+    except BrokenPipeError:  # the reader (e.g. `head`) closed the pipe: not an error
+        import os
+
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
+    except UsageError as exc:
         print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except ValueError as exc:
+        message = _as_flags(str(exc), getattr(args, "api_flags", {}))
+        print(f"error: tactstiff {args.command}: {message}", file=sys.stderr)
         return 2
     return 0
 

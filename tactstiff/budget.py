@@ -84,7 +84,7 @@ def coverage_percentile(coverage: float = INSERTION.coverage) -> float:
     (:func:`touch_tilt_error`), so it stands on the same footing as the random errors known
     only as an RMS, which enter at ``k x RMS``.
     """
-    k = float(v.positive("coverage", coverage))
+    k = float(v.positive("coverage", v.scalar("coverage", coverage)))
     return 100.0 * erf(k / sqrt(2.0))
 
 
@@ -114,6 +114,10 @@ class TouchError:
     bound: ErrorBound | None = None
 
 
+MAX_LOCALISATION_ERROR = 0.01
+"""Largest RMS contact arc error accepted by :func:`touch_tilt_error`, m (the array spans
+16 mm of arc)."""
+
 MEASURED_TOUCH_SOURCE = (
     "measured: tactile.touch_error_bound(tactile.orientation_error_from_touch())"
 )
@@ -139,10 +143,10 @@ def touch_tilt_error(
     Parameters
     ----------
     localisation_error_rms : float, optional
-        A given RMS contact arc error ``sigma_s`` (m): it converts to a contact angle on the
-        array's radius (:func:`tactstiff.tactile.arc_to_angle_deg`), averaged over the two
-        fingers' independent estimates (``/ sqrt(2)``), with the bound ``setup.coverage``
-        times that RMS; the Monte Carlo then draws normal errors.
+        A given RMS contact arc error ``sigma_s``, m, in [0, 0.01]: it converts to a contact
+        angle on the array's radius (:func:`tactstiff.tactile.arc_to_angle_deg`), averaged over
+        the two fingers' independent estimates (``/ sqrt(2)``), with the bound
+        ``setup.coverage`` times that RMS; the Monte Carlo then draws normal errors.
     measured : tactstiff.tactile.OrientationError, optional
         The measured tilt error from touch (:func:`tactstiff.tactile.orientation_error_from_touch`:
         the paper's thresholded centroid, both fingers, noisy frames): its RMS, the
@@ -174,7 +178,8 @@ def touch_tilt_error(
         )
     from .tactile import arc_to_angle_deg
 
-    sigma_s = float(v.nonnegative("localisation_error_rms", localisation_error_rms))
+    sigma_s = v.scalar("localisation_error_rms", localisation_error_rms)
+    v.in_closed_interval("localisation_error_rms", sigma_s, 0.0, MAX_LOCALISATION_ERROR)
     rms = float(arc_to_angle_deg(sigma_s * 1e3) / np.sqrt(2))
     return TouchError(
         rms,
@@ -205,7 +210,7 @@ def hold_tilt_error(scan_rate: float, hold: HoldError | None = None) -> HoldErro
     ValueError
         If ``hold`` was simulated at another rate, or its jitter is negative.
     """
-    rate = float(v.positive("scan_rate", scan_rate))
+    rate = float(v.positive("scan_rate", v.scalar("scan_rate", scan_rate)))
     if hold is None:
         from . import simulation
 
@@ -322,6 +327,8 @@ def friction_limited_tilt(mu: float | None = None, *, peg: Peg = PEG) -> Sourced
     10 deg for the 2 cm handle and 15.7 mm tips (Sec. 5.1), :func:`paper_finger_friction`.
     """
     d, r_f = peg.handle_width, FINGERTIP.contact_radius
+    if mu is not None:
+        mu = float(v.nonnegative("mu", v.scalar("mu", mu)))
     if mu is None:
         mu, src = paper_finger_friction(handle_width=d), "mu for the paper's 10 deg bound"
     else:
@@ -570,7 +577,22 @@ def _total_row(case, mode, fixed, spread, positioning, allowance, peg, setup) ->
 
 def budget_totals(rows: Sequence[Mapping], mode: str = "worst") -> dict[str, Mapping]:
     """The ``total (mode)`` row of each case of an :func:`insertion_budget` table, by case."""
+    v.one_of("mode", mode, ("worst", "rss"))
+    rows = _budget_rows(rows)
     return {r["case"]: r for r in rows if r["contribution"] == f"total ({mode})"}
+
+
+def _budget_rows(rows) -> list[Mapping]:
+    """Check that ``rows`` is a sequence of :func:`insertion_budget` rows."""
+    if isinstance(rows, (str, bytes, Mapping)) or not isinstance(rows, Sequence):
+        raise ValueError(f"rows must be a list of insertion_budget rows (got {v.show(rows)})")
+    for r in rows:
+        if not isinstance(r, Mapping) or not {"case", "contribution"} <= set(r):
+            raise ValueError(
+                "rows must be a list of insertion_budget rows, mappings with 'case' and "
+                f"'contribution' (got {v.show(r)})"
+            )
+    return list(rows)
 
 
 def budget_markdown(rows: Sequence[Mapping]) -> str:
@@ -587,7 +609,7 @@ def budget_markdown(rows: Sequence[Mapping]) -> str:
         "wedging",
     ]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    for r in rows:
+    for r in _budget_rows(rows):
         total = r["contribution"].startswith("total")
 
         def num(x, fmt, bold=total):
@@ -627,8 +649,8 @@ def allowable_localisation_error(
     room = allowance - setup.positioning_error
     if room <= 0:
         return 0.0
-    bias = abs(float(v.as_real("hold_bias_deg", hold_bias_deg)))
-    jitter = float(v.nonnegative("hold_jitter_deg", hold_jitter_deg))
+    bias = abs(v.scalar_in("hold_bias_deg", hold_bias_deg, -90.0, 90.0))
+    jitter = v.scalar_in("hold_jitter_deg", hold_jitter_deg, 0.0, 90.0)
     tilt = np.radians(tilt_for_tip_error(min(room, setup.lever_arm), setup.lever_arm))
     tilt -= np.radians(bias + setup.coverage * jitter)
     return max(0.0, float(tilt / setup.coverage * np.sqrt(2) * FINGERTIP.sensor_radius))
@@ -640,17 +662,23 @@ def allowable_localisation_error(
 def wilson_interval(
     successes: ArrayLike, trials: ArrayLike, confidence: float = 0.95
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Wilson score interval for a binomial proportion; returns ``(low, high)`` arrays."""
+    """Wilson score interval for a binomial proportion; returns ``(low, high)`` arrays.
+
+    ``successes`` in ``[0, trials]``, ``trials`` in ``[1, 1e15]`` (broadcast together),
+    ``confidence`` in (0, 1).
+    """
     k = v.nonnegative("successes", successes)
-    n = v.positive("trials", trials)
+    n = v.in_closed_interval("trials", trials, 1.0, 1e15)
+    k, n = v.broadcast(successes=k, trials=n)
     if np.any(k > n):
         raise ValueError("successes must not exceed trials")
-    conf = float(v.in_open_interval("confidence", confidence, 0.0, 1.0))
+    conf = float(v.in_open_interval("confidence", v.scalar("confidence", confidence), 0.0, 1.0))
     z = ndtri(0.5 + conf / 2)
     p = k / n
     centre = (p + z**2 / (2 * n)) / (1 + z**2 / n)
     half = z / (1 + z**2 / n) * np.sqrt(p * (1 - p) / n + z**2 / (4 * n**2))
-    return centre - half, centre + half
+    # The interval contains p and lies in [0, 1]; the clip removes rounding at k = 0 or n.
+    return np.clip(np.minimum(centre - half, p), 0, 1), np.clip(np.maximum(centre + half, p), 0, 1)
 
 
 @dataclass(frozen=True)
@@ -703,6 +731,19 @@ def array_half_range_deg() -> float:
     return float(arc_to_angle_deg(half_arc_mm, FINGERTIP))
 
 
+MIN_D_OVER_RF = 1 / friction.MAX_RADIUS_RATIO
+"""Smallest object width over tip radius accepted (the flat-jaw limit of Figure 2)."""
+
+
+def _mu_and_ratio(mu: ArrayLike, ratio: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    """Checked, broadcast friction coefficients and ``d / r_f`` ratios (``inf`` allowed)."""
+    mu = v.nonnegative("mu", mu, allow_inf=True)
+    ratio = v.positive("d_over_rf", ratio, allow_inf=True)
+    if (ratio < MIN_D_OVER_RF).any():
+        raise ValueError(f"d_over_rf must be >= {MIN_D_OVER_RF:g} (got {ratio.min():g})")
+    return v.broadcast(mu=mu, d_over_rf=ratio)
+
+
 def not_sensed_exact(mu: ArrayLike, *, d_over_rf: ArrayLike | None = None) -> np.ndarray:
     """Closed-form fraction of grasps whose tilt lies beyond the array's edge.
 
@@ -713,9 +754,7 @@ def not_sensed_exact(mu: ArrayLike, *, d_over_rf: ArrayLike | None = None) -> np
     """
     r_f = FINGERTIP.contact_radius
     ratio = PEG.handle_width / r_f if d_over_rf is None else d_over_rf
-    mu, ratio = np.broadcast_arrays(
-        v.nonnegative("mu", mu), v.positive("d_over_rf", ratio, allow_inf=True)
-    )
+    mu, ratio = _mu_and_ratio(mu, ratio)
     xi_max = np.asarray(friction.limiting_orientation(mu, ratio * r_f, r_f), dtype=float)
     h = array_half_range_deg()
     with np.errstate(divide="ignore"):
@@ -740,8 +779,8 @@ def _hold_terms(
         h = hold_tilt_error(scan_rate, hold)
         hold_bias_deg = h.bias_deg if hold_bias_deg is None else hold_bias_deg
         hold_jitter_deg = h.jitter_deg if hold_jitter_deg is None else hold_jitter_deg
-    bias = float(v.as_real("hold_bias_deg", hold_bias_deg))
-    return bias, float(v.nonnegative("hold_jitter_deg", hold_jitter_deg))
+    bias = v.scalar_in("hold_bias_deg", hold_bias_deg, -90.0, 90.0)
+    return bias, v.scalar_in("hold_jitter_deg", hold_jitter_deg, 0.0, 90.0)
 
 
 def _touch_samples(
@@ -754,7 +793,7 @@ def _touch_samples(
         sigma, samples = measured.rms_deg, measured.samples_deg
     else:
         sigma = touch_error_deg
-    sigma = np.radians(float(v.nonnegative("touch_error_deg", sigma)))
+    sigma = np.radians(v.scalar_in("touch_error_deg", sigma, 0.0, 90.0))
     samples = None if samples is None or samples.size == 0 else np.radians(samples)
     return float(sigma), samples
 
@@ -847,15 +886,16 @@ def success_rate(
     SuccessRate
     """
     trials = v.integer("trials", trials, 1, MAX_TRIALS, why="memory: one array per point")
+    seed = v.integer("seed", seed, 0, 2**63 - 1, why="a numpy seed")
+    v.flag("tactile", tactile)
+    v.flag("require_no_wedging", require_no_wedging)
     r_f = FINGERTIP.contact_radius
     ratio = peg.handle_width / r_f if d_over_rf is None else d_over_rf
-    mu, ratio = np.broadcast_arrays(
-        v.nonnegative("mu", mu), v.positive("d_over_rf", ratio, allow_inf=True)
-    )
+    mu, ratio = _mu_and_ratio(mu, ratio)
     xi_max = np.radians(np.asarray(friction.limiting_orientation(mu, ratio * r_f, r_f)))
     fixed = None
     if initial_tilt_deg is not None:
-        fixed = np.radians(float(v.as_real("initial_tilt_deg", initial_tilt_deg)))
+        fixed = np.radians(v.scalar_in("initial_tilt_deg", initial_tilt_deg, -90.0, 90.0))
     if tactile:
         sigma, samples = _touch_samples(touch, touch_error_deg, setup)
         bias, jitter = (
@@ -910,6 +950,7 @@ def no_tactile_success_exact(
     """
     r_f = FINGERTIP.contact_radius
     ratio = peg.handle_width / r_f if d_over_rf is None else d_over_rf
+    mu, ratio = _mu_and_ratio(mu, ratio)
     xi_max = np.radians(np.asarray(friction.limiting_orientation(mu, np.multiply(ratio, r_f), r_f)))
     allowance = chamfer_allowance(peg.chamfer, peg.diameter, peg.clearance)
     tilt_ok = min(
@@ -1065,9 +1106,9 @@ def failure_causes(
     -------
     FailureCauses
     """
-    mu = paper_finger_friction() if mu is None else float(v.nonnegative("mu", mu))
+    mu = paper_finger_friction() if mu is None else float(v.nonnegative("mu", v.scalar("mu", mu)))
     ratio = PEG.handle_width / FINGERTIP.contact_radius if d_over_rf is None else d_over_rf
-    ratio = float(v.positive("d_over_rf", ratio, allow_inf=True))
+    mu, ratio = (float(x) for x in _mu_and_ratio(mu, v.scalar("d_over_rf", ratio, allow_inf=True)))
     _, samples = _touch_samples(touch, None, setup)
     if samples is None:
         raise ValueError("touch must carry measured samples (a TouchError from a measurement)")
@@ -1104,8 +1145,8 @@ def failure_causes(
         )
 
     probability = shares(f.mean(axis=1))
-    gen = np.random.default_rng(seed)
-    idx = gen.integers(0, samples.size, (int(v.positive("n_boot", n_boot)), samples.size))
+    gen = np.random.default_rng(v.integer("seed", seed, 0, 2**63 - 1, why="a numpy seed"))
+    idx = gen.integers(0, samples.size, (v.integer("n_boot", n_boot, 1, 100_000), samples.size))
     boot = shares(np.stack([row[idx].mean(axis=1) for row in f]))
     ci = np.percentile(boot, [2.5, 97.5], axis=1).T
     total_boot = boot.sum(axis=0)

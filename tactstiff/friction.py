@@ -165,11 +165,22 @@ def _numeric() -> NumericFunctions:
     return NumericFunctions({**limit, **tilt})
 
 
+MAX_RADIUS_RATIO = 1e15
+"""Largest ``r_f / d`` accepted (Figure 2 draws the flat jaw as ``r_f / d = 1e12``)."""
+
+
 def _ratio(width: ArrayLike, tip_radius: ArrayLike) -> np.ndarray:
     """``rho = r_f / d``; the point-contact limits (``r_f = 0`` or ``d = inf``) give 0."""
     d = v.positive("width", width, allow_inf=True)
     r = v.nonnegative("tip_radius", tip_radius)  # finite, so r / inf is exactly 0
-    return r / d
+    d, r = v.broadcast(width=d, tip_radius=r)
+    with np.errstate(over="ignore"):
+        rho = r / d
+    if (rho > MAX_RADIUS_RATIO).any():
+        raise ValueError(
+            f"tip_radius / width must be <= {MAX_RADIUS_RATIO:g} (got {np.max(rho):g})"
+        )
+    return rho
 
 
 def limiting_orientation(
@@ -187,7 +198,8 @@ def limiting_orientation(
     width : float or array_like
         Object width ``d`` between the flat faces, > 0 (``inf`` allowed: point contact).
     tip_radius : float or array_like
-        Fingertip radius ``r_f``, >= 0, same unit as ``width`` (0: point contact).
+        Fingertip radius ``r_f``, >= 0, same unit as ``width`` (0: point contact), with
+        ``r_f / d <= 1e15``.
 
     Returns
     -------
@@ -200,6 +212,7 @@ def limiting_orientation(
     18.43
     """
     mu = v.nonnegative("mu", mu, allow_inf=True)
+    v.broadcast(mu=mu, width=width, tip_radius=tip_radius)
     rho = _ratio(width, tip_radius)
     return v.scalar_or_array(np.degrees(_numeric().xi_max(mu=mu, rho=rho)))
 
@@ -224,6 +237,7 @@ def friction_for_orientation(
         The friction coefficient at which ``xi`` is the limiting orientation.
     """
     xi = np.radians(np.abs(v.in_open_interval("xi_deg", xi_deg, -90.0, 90.0)))
+    v.broadcast(xi_deg=xi, width=width, tip_radius=tip_radius)
     rho = _ratio(width, tip_radius)
     return v.scalar_or_array(np.asarray(_numeric().mu_min(xi=xi, rho=rho), dtype=float))
 
@@ -249,6 +263,7 @@ def grasp_force_angle(
         ``phi`` in degrees.
     """
     xi = np.radians(v.in_open_interval("xi_deg", xi_deg, -90.0, 90.0))
+    v.broadcast(xi_deg=xi, width=width, tip_radius=tip_radius)
     rho = _ratio(width, tip_radius)
     phi = _numeric().phi(xi=xi, rho=rho)
     return v.scalar_or_array(np.degrees(np.asarray(phi, dtype=float)))
@@ -276,6 +291,8 @@ def paper_bound_friction(
     """
     from .params import FINGERTIP, PAPER, PEG
 
-    d = PEG.handle_width if handle_width is None else handle_width
-    r_f = FINGERTIP.contact_radius if tip_radius is None else tip_radius
+    d = PEG.handle_width if handle_width is None else v.scalar("handle_width", handle_width)
+    r_f = FINGERTIP.contact_radius if tip_radius is None else v.scalar("tip_radius", tip_radius)
+    v.positive("handle_width", d)
+    v.nonnegative("tip_radius", r_f)
     return float(friction_for_orientation(PAPER.predicted_max_tilt_deg, d, r_f))

@@ -351,12 +351,17 @@ def as_points(name: str, value: ArrayLike) -> np.ndarray:
     Raises
     ------
     ValueError
-        If ``value`` is not real, is NaN or infinite, or its last axis is not of length 2.
+        If ``value`` is not real, is NaN or infinite, exceeds 1e6 m in magnitude, or its last
+        axis is not of length 2.
     """
-    arr = v.as_real(name, value)
+    arr = v.bounded(name, value, v.MAX_LENGTH, "m")
     if arr.shape[-1:] != (2,):
         raise ValueError(f"{name} must have shape (..., 2): (x, y) in metres (got {arr.shape})")
     return arr
+
+
+MAX_FORCE = 1e9
+"""Largest force or torque component accepted, N or N m (no hand comes near it)."""
 
 
 def _side(side: int) -> int:
@@ -368,11 +373,15 @@ def _side(side: int) -> int:
 def _contact_pair(p1: ArrayLike, p2: ArrayLike, cc: ArrayLike | None):
     p1, p2 = as_points("p1", p1), as_points("p2", p2)
     cc = as_points("cc", (0.0, 0.0) if cc is None else cc)
+    p1, p2, cc = v.broadcast(p1=p1, p2=p2, cc=cc)
     sep = np.hypot(*np.moveaxis(p2 - p1, -1, 0))
     scale = np.maximum(np.maximum(np.abs(p1).max(axis=-1), np.abs(p2).max(axis=-1)), sep)
-    bad = sep <= 1e-12 * np.maximum(scale, 1e-300)
+    bad = sep < np.maximum(1e-12 * scale, v.MIN_LENGTH)
     if np.any(bad):
-        raise ValueError("contacts p1 and p2 coincide: the grasp map is singular")
+        raise ValueError(
+            f"contacts p1 and p2 coincide (closer than {v.MIN_LENGTH:g} m or 1e-12 of their "
+            "distance from the origin): the grasp map is singular"
+        )
     return p1, p2, cc
 
 
@@ -442,7 +451,8 @@ def tip_forces(
     Parameters
     ----------
     f_obj : array_like, shape (..., 4)
-        Commanded object wrench ``[f_x, f_y, tau, f_z]``, N, N, N m, N.
+        Commanded object wrench ``[f_x, f_y, tau, f_z]``, N, N, N m, N; each
+        at most 1e9 in magnitude.
     p1, p2 : array_like, shape (..., 2)
         Contact points, m.
     cc : array_like, shape (..., 2), optional
@@ -453,11 +463,7 @@ def tip_forces(
     numpy.ndarray, shape (..., 4)
         ``[f1x, f1y, f2x, f2y]``, N.
     """
-    f_obj = v.as_real("f_obj", f_obj)
-    if f_obj.shape[-1:] != (4,):
-        raise ValueError(
-            f"f_obj must have shape (..., 4), [f_x, f_y, tau, f_z] (got {f_obj.shape})"
-        )
+    f_obj = v.trailing_shape("f_obj", v.bounded("f_obj", f_obj, MAX_FORCE, "N"), (4,))
     f_x, f_y, tau, f_z = np.moveaxis(f_obj, -1, 0)
     product = _tip_forces_numeric()(f_x=f_x, f_y=f_y, tau=tau, f_z=f_z, **_grasp_args(p1, p2, cc))
     return product[..., 0]
@@ -471,7 +477,8 @@ def object_wrench(
     Parameters
     ----------
     f_tip : array_like, shape (..., 4)
-        Tip forces ``[f1x, f1y, f2x, f2y]``, N.
+        Tip forces ``[f1x, f1y, f2x, f2y]``, N, each at most 1e9 in
+        magnitude.
     p1, p2, cc : array_like, shape (..., 2)
         As in :func:`grasp_map`.
 
@@ -480,8 +487,10 @@ def object_wrench(
     numpy.ndarray, shape (..., 4)
         ``[f_x, f_y, tau, f_z]``, N, N, N m, N.
     """
-    f_tip = v.as_real("f_tip", f_tip)
-    return np.einsum("...ij,...j->...i", grasp_map(p1, p2, cc), f_tip)
+    f_tip = v.trailing_shape("f_tip", v.bounded("f_tip", f_tip, MAX_FORCE, "N"), (4,))
+    W = grasp_map(p1, p2, cc)
+    v.broadcast(f_tip=f_tip[..., None, :], p1=W)
+    return np.einsum("...ij,...j->...i", W, f_tip)
 
 
 class GraspGeometry(NamedTuple):
@@ -504,7 +513,7 @@ def grasp_geometry(xi_deg: ArrayLike, tip_radius: ArrayLike, width: ArrayLike) -
     xi_deg : float or array_like
         Object tilt, degrees, counter-clockwise positive, in (-90, 90).
     tip_radius, width : float or array_like
-        ``r_f >= 0`` and ``d > 0``, m.
+        ``r_f``, 0 or in [1e-12, 1e6], and ``d`` in [1e-12, 1e6], m.
 
     Returns
     -------
@@ -512,8 +521,9 @@ def grasp_geometry(xi_deg: ArrayLike, tip_radius: ArrayLike, width: ArrayLike) -
         Arrays of shape (..., 2).
     """
     xi = np.radians(v.in_open_interval("xi_deg", xi_deg, -90.0, 90.0))
-    r_f = v.nonnegative("tip_radius", tip_radius)
-    d = v.positive("width", width)
+    r_f = v.length("tip_radius", tip_radius, allow_zero=True)
+    d = v.length("width", width)
+    xi, r_f, d = v.broadcast(xi_deg=xi, tip_radius=r_f, width=d)
     numeric = _contacts_numeric()
     pts = numeric.contacts(xi=xi, r_f=r_f, d=d)
     a = np.asarray(numeric.half_span(xi=xi, r_f=r_f, d=d), dtype=float)

@@ -158,8 +158,9 @@ def _numeric() -> NumericFunctions:
 
 
 def _slot(peg_diameter: ArrayLike, slot_clearance: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
-    d = v.positive("peg_diameter", peg_diameter)
-    clearance = v.nonnegative("slot_clearance", slot_clearance)
+    d = v.length("peg_diameter", peg_diameter)
+    clearance = v.length("slot_clearance", slot_clearance, allow_zero=True)
+    d, clearance = v.broadcast(peg_diameter=d, slot_clearance=clearance)
     return d, d + clearance
 
 
@@ -169,9 +170,9 @@ def clearance_ratio(peg_diameter: ArrayLike, slot_clearance: ArrayLike) -> float
     Parameters
     ----------
     peg_diameter : float or array_like
-        Peg diameter ``d``, > 0.
+        Peg diameter ``d``, in [1e-12, 1e6] (any length unit).
     slot_clearance : float or array_like
-        Diametral clearance ``D - d``, >= 0, same unit.
+        Diametral clearance ``D - d``, 0 or in [1e-12, 1e6], same unit.
 
     Returns
     -------
@@ -190,7 +191,8 @@ def tip_lateral_error(tilt_deg: ArrayLike, lever_arm: ArrayLike) -> float | np.n
     tilt_deg : float or array_like
         Orientation error, degrees, in (-90, 90).
     lever_arm : float or array_like
-        Distance from the grasp to the tip, > 0 (any length unit; the result has it).
+        Distance from the grasp to the tip, in [1e-12, 1e6] (any length unit; the result
+        has it).
 
     Returns
     -------
@@ -198,7 +200,9 @@ def tip_lateral_error(tilt_deg: ArrayLike, lever_arm: ArrayLike) -> float | np.n
         Lateral tip error, signed as the tilt, in the unit of ``lever_arm``.
     """
     theta = np.radians(v.in_open_interval("tilt_deg", tilt_deg, -90.0, 90.0))
-    return v.scalar_or_array(v.positive("lever_arm", lever_arm) * np.sin(theta))
+    lever = v.length("lever_arm", lever_arm)
+    theta, lever = v.broadcast(tilt_deg=theta, lever_arm=lever)
+    return v.scalar_or_array(lever * np.sin(theta))
 
 
 def tilt_for_tip_error(tip_error: ArrayLike, lever_arm: ArrayLike) -> float | np.ndarray:
@@ -209,7 +213,7 @@ def tilt_for_tip_error(tip_error: ArrayLike, lever_arm: ArrayLike) -> float | np
     tip_error : float or array_like
         Lateral tip error, in [-L, L].
     lever_arm : float or array_like
-        Distance from the grasp to the tip, > 0, same unit.
+        Distance from the grasp to the tip, in [1e-12, 1e6], same unit.
 
     Returns
     -------
@@ -217,7 +221,8 @@ def tilt_for_tip_error(tip_error: ArrayLike, lever_arm: ArrayLike) -> float | np
         Orientation error, degrees.
     """
     e = v.as_real("tip_error", tip_error)
-    lever = v.positive("lever_arm", lever_arm)
+    lever = v.length("lever_arm", lever_arm)
+    e, lever = v.broadcast(tip_error=e, lever_arm=lever)
     if np.any(np.abs(e) > lever):
         raise ValueError("tip_error must not exceed lever_arm in magnitude")
     return v.scalar_or_array(np.degrees(np.arcsin(e / lever)))
@@ -247,7 +252,13 @@ def lever_arm_from_paper(
         ``L``, in the unit of ``tip_error``.
     """
     theta = np.radians(v.in_open_interval("tilt_deg", tilt_deg, 0.0, 90.0))
-    return v.scalar_or_array(v.positive("tip_error", tip_error) / np.sin(theta))
+    e = v.length("tip_error", tip_error)
+    theta, e = v.broadcast(tilt_deg=theta, tip_error=e)
+    with np.errstate(over="ignore"):
+        lever = e / np.sin(theta)
+    if not np.isfinite(lever).all():
+        raise ValueError("tilt_deg is too small for tip_error: the lever arm overflows")
+    return v.scalar_or_array(lever)
 
 
 def chamfer_allowance(
@@ -271,8 +282,9 @@ def chamfer_allowance(
     float or numpy.ndarray
         The allowance, same unit.
     """
-    w = v.nonnegative("chamfer", chamfer)
+    w = v.length("chamfer", chamfer, allow_zero=True)
     d, big_d = _slot(peg_diameter, slot_clearance)
+    v.broadcast(chamfer=w, peg_diameter=d)
     return v.scalar_or_array(w + (big_d - d) / 2)
 
 
@@ -293,7 +305,9 @@ def crosses_chamfer(
     numpy.bool_ or numpy.ndarray of bool
     """
     e = v.as_real("tip_error", tip_error)
-    return np.abs(e) <= chamfer_allowance(chamfer, peg_diameter, slot_clearance)
+    allowance = chamfer_allowance(chamfer, peg_diameter, slot_clearance)
+    v.broadcast(tip_error=e, chamfer=allowance)
+    return np.abs(e) <= allowance
 
 
 def max_entry_tilt(
@@ -318,7 +332,7 @@ def max_entry_tilt(
         ``theta_m``, degrees.
     """
     c = np.asarray(clearance_ratio(peg_diameter, slot_clearance))
-    theta = np.sqrt(2 * c) if small_angle else _numeric().theta_max(c=c)
+    theta = np.sqrt(2 * c) if v.flag("small_angle", small_angle) else _numeric().theta_max(c=c)
     return v.scalar_or_array(np.degrees(theta))
 
 
@@ -353,9 +367,11 @@ def two_point_contact_depth(
     theta = np.radians(v.in_closed_interval("tilt_deg", tilt_deg, 0.0, 90.0))
     if np.any(theta >= np.pi / 2):
         raise ValueError("tilt_deg must be < 90")
+    small_angle = v.flag("small_angle", small_angle)
     d, big_d = _slot(peg_diameter, slot_clearance)
+    theta, d, big_d = v.broadcast(tilt_deg=theta, peg_diameter=d, slot_clearance=big_d)
     theta_m = np.arccos(d / big_d)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         if small_angle:
             depth = (big_d - d) / theta
         else:
@@ -379,7 +395,7 @@ def wedging_tilt(
     peg_diameter, slot_clearance : float or array_like
         As in :func:`clearance_ratio`.
     mu : float or array_like
-        Peg-slot friction coefficient, > 0.
+        Peg-slot friction coefficient, in (0, 1e6).
     small_angle : bool
         Return ``c / mu``.
 
@@ -389,8 +405,9 @@ def wedging_tilt(
         Wedging tilt, degrees (``inf``: no wedging at any tilt that fits).
     """
     c = np.asarray(clearance_ratio(peg_diameter, slot_clearance))
-    mu = v.positive("mu", mu)
-    if small_angle:
+    mu = v.in_open_interval("mu", mu, 0.0, 1e6)
+    c, mu = v.broadcast(slot_clearance=c, mu=mu)
+    if v.flag("small_angle", small_angle):
         theta = c / mu
     else:
         with np.errstate(invalid="ignore"):
@@ -418,6 +435,7 @@ def wedging_possible(
     tilt = np.abs(v.in_open_interval("tilt_deg", tilt_deg, -90.0, 90.0))
     theta_w = wedging_tilt(peg_diameter, slot_clearance, mu)
     theta_m = max_entry_tilt(peg_diameter, slot_clearance)
+    v.broadcast(tilt_deg=tilt, mu=theta_w)
     return (tilt > theta_w) & (tilt < theta_m)
 
 
@@ -460,8 +478,12 @@ def check_insertion(
     -------
     InsertionCheck
     """
-    tilt = float(v.in_open_interval("tilt_deg", tilt_deg, -90.0, 90.0))
-    pos = float(v.nonnegative("positioning_error", positioning_error))
+    tilt = float(v.in_open_interval("tilt_deg", v.scalar("tilt_deg", tilt_deg), -90.0, 90.0))
+    pos = float(
+        v.length(
+            "positioning_error", v.scalar("positioning_error", positioning_error), allow_zero=True
+        )
+    )
     tip = abs(tip_lateral_error(tilt, setup.lever_arm)) + pos
     allowance = chamfer_allowance(peg.chamfer, peg.diameter, peg.clearance)
     theta_m = max_entry_tilt(peg.diameter, peg.clearance)

@@ -243,20 +243,50 @@ def stiffness_error_from_contacts(
     -------
     numpy.ndarray, shape (..., 4, 4)
     """
-    W = grasp_map(*p_act, cc)
-    GT = grasp_map_transpose(*p_calc, cc)
+    W = _named(grasp_map, "p_act", _pair("p_act", p_act), cc)
+    GT = _named(grasp_map_transpose, "p_calc", _pair("p_calc", p_calc), cc)
+    W, GT = v.broadcast(p_act=W, p_calc=GT)
     if jacobians_act is None and jacobians_calc is None:
         return W @ GT
     if jacobians_act is None or jacobians_calc is None:
         raise ValueError("jacobians_act and jacobians_calc must be given together")
-    T = np.zeros((*np.broadcast_shapes(W.shape[:-2], np.shape(jacobians_act[0])[:-2]), 4, 4))
+    Ja = [
+        v.trailing_shape("jacobians_act", J, (2, 2)) for J in _pair("jacobians_act", jacobians_act)
+    ]
+    Jc = [
+        v.trailing_shape("jacobians_calc", J, (2, 2))
+        for J in _pair("jacobians_calc", jacobians_calc)
+    ]
+    v.broadcast(jacobians_act=Ja[0][..., :1, :1], p_act=W[..., :1, :1])
+    T = np.zeros((*np.broadcast_shapes(W.shape[:-2], Ja[0].shape[:-2]), 4, 4))
     for i in range(2):
-        Ja, Jc = np.asarray(jacobians_act[i], float), np.asarray(jacobians_calc[i], float)
         # J_act^{-T} J_calc^T = solve(J_act^T, J_calc^T)
-        T[..., 2 * i : 2 * i + 2, 2 * i : 2 * i + 2] = np.linalg.solve(
-            np.swapaxes(Ja, -1, -2), np.swapaxes(Jc, -1, -2)
-        )
+        try:
+            T[..., 2 * i : 2 * i + 2, 2 * i : 2 * i + 2] = np.linalg.solve(
+                np.swapaxes(Ja[i], -1, -2), np.swapaxes(Jc[i], -1, -2)
+            )
+        except np.linalg.LinAlgError:
+            raise ValueError(
+                f"jacobians_act[{i}] is singular (the finger is at a singularity)"
+            ) from None
     return W @ T @ GT
+
+
+def _pair(name: str, value) -> tuple:
+    """Check that ``value`` is a pair (finger 1, finger 2)."""
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != 2:
+        raise ValueError(f"{name} must be a pair (finger 1, finger 2) (got {v.show(value)})")
+    return tuple(value)
+
+
+def _named(func, name: str, pair: tuple, cc):
+    """Call ``func(*pair, cc)``; an error names the pair's argument."""
+    try:
+        return func(*pair, cc)
+    except ValueError as exc:
+        if "cc" in str(exc).split()[0]:
+            raise
+        raise ValueError(f"{name}: {exc}") from None
 
 
 def _serial_E(xi, xi_c, r_f, d, cc, linkage: FingerLinkage) -> np.ndarray:
@@ -301,7 +331,8 @@ def stiffness_error(
         clockwise for ``paper``, as the paper; at the default CC the rigid E is the same in
         both).
     tip_radius, width : float or array_like
-        Fingertip radius ``r_f >= 0`` and object width ``d > 0``, m.
+        Fingertip radius ``r_f``, 0 or in [1e-12, 1e6] m, and object width ``d`` in
+        [1e-12, 1e6] m.
     xi_calc_deg : float or array_like
         Tilt the controller assumes, degrees (0: no tactile information, Sec. 3.2).
     finger : {"parallel", "serial"}
@@ -333,9 +364,10 @@ def stiffness_error(
     v.one_of("convention", convention, CONVENTIONS)
     xi = np.radians(v.in_open_interval("xi_deg", xi_deg, -90.0, 90.0))
     xi_c = np.radians(v.in_open_interval("xi_calc_deg", xi_calc_deg, -90.0, 90.0))
-    r_f = v.nonnegative("tip_radius", tip_radius)
-    d = v.positive("width", width)
+    r_f = v.length("tip_radius", tip_radius, allow_zero=True)
+    d = v.length("width", width)
     c = as_points("cc", (0.0, 0.0) if cc is None else cc)
+    v.broadcast(xi_deg=xi, xi_calc_deg=xi_c, tip_radius=r_f, width=d, cc=c[..., 0])
     if convention == "paper":
         if finger != "parallel":
             raise ValueError(
@@ -429,9 +461,9 @@ def coupling_terms(
     E : array_like, shape (..., 4, 4)
         Stiffness error matrix (:func:`stiffness_error`), SI.
     translational_stiffness : float or array_like
-        ``k_t`` for ``x`` and ``y``, N/m.
+        ``k_t`` for ``x`` and ``y``, N/m, at most 1e12 in magnitude.
     rotational_stiffness : float or array_like
-        ``k_theta`` for ``theta``, N m/rad.
+        ``k_theta`` for ``theta``, N m/rad, at most 1e12 in magnitude.
     length_unit : float
         Displacement unit of the ``x``, ``y`` columns, in m (``1e-3``: per mm).
     angle_unit : float
@@ -450,15 +482,23 @@ def coupling_terms(
     >>> round(float(C[2, 0]) * 1e3, 3)  # torque per mm of x, N mm (= k_t E[2, 0])
     1.307
     """
-    E = v.as_real("E", E)
-    if E.shape[-2:] != (4, 4):
-        raise ValueError(f"E must have shape (..., 4, 4) (got {E.shape})")
-    k_t = v.as_real("translational_stiffness", translational_stiffness)
-    k_theta = v.as_real("rotational_stiffness", rotational_stiffness)
-    per_length = k_t * v.positive("length_unit", length_unit)
-    per_angle = k_theta * v.positive("angle_unit", angle_unit)
+    E = v.trailing_shape("E", v.as_real("E", E), (4, 4))
+    k_t = v.bounded("translational_stiffness", translational_stiffness, MAX_STIFFNESS, "N/m")
+    k_theta = v.bounded("rotational_stiffness", rotational_stiffness, MAX_STIFFNESS, "N m/rad")
+    per_length = k_t * v.length("length_unit", length_unit)
+    per_angle = k_theta * v.length("angle_unit", angle_unit)
+    k_t, k_theta = v.broadcast(translational_stiffness=per_length, rotational_stiffness=per_angle)
     scale = np.stack(np.broadcast_arrays(per_length, per_length, per_angle), axis=-1)
-    return (E[..., :, :3] - np.eye(4)[:, :3]) * scale[..., None, :]
+    v.broadcast(E=E[..., 0, :3], translational_stiffness=scale)
+    with np.errstate(over="ignore", invalid="ignore"):
+        terms = (E[..., :, :3] - np.eye(4)[:, :3]) * scale[..., None, :]
+    if not np.isfinite(terms).all():
+        raise ValueError("E times the stiffnesses overflows: E's entries are too large")
+    return terms
+
+
+MAX_STIFFNESS = 1e12
+"""Largest stiffness accepted by :func:`coupling_terms`, N/m or N m/rad."""
 
 
 def in_length_unit(E: ArrayLike, metres_per_unit: float) -> np.ndarray:
@@ -472,16 +512,17 @@ def in_length_unit(E: ArrayLike, metres_per_unit: float) -> np.ndarray:
     E : array_like, shape (..., 4, 4)
         Stiffness error matrix in SI (:func:`stiffness_error`).
     metres_per_unit : float
-        The new length unit in m, > 0.
+        The new length unit in m, in [1e-12, 1e6].
 
     Returns
     -------
     numpy.ndarray, shape (..., 4, 4)
     """
-    u = v.positive("metres_per_unit", metres_per_unit)
-    E = np.array(v.as_real("E", E), dtype=float)
-    if E.shape[-2:] != (4, 4):
-        raise ValueError(f"E must have shape (..., 4, 4) (got {E.shape})")
-    E[..., 2, :] /= u
-    E[..., :, 2] *= u
+    u = v.length("metres_per_unit", v.scalar("metres_per_unit", metres_per_unit))
+    E = np.array(v.trailing_shape("E", v.as_real("E", E), (4, 4)), dtype=float)
+    with np.errstate(over="ignore"):
+        E[..., 2, :] /= u
+        E[..., :, 2] *= u
+    if not np.isfinite(E).all():
+        raise ValueError(f"E is too large to express in a unit of {u:g} m: it overflows")
     return E

@@ -99,3 +99,17 @@ def test_bad_flag_is_one_line_naming_the_flag(command, flag, capsys):
     assert captured.out == ""
     assert captured.err.startswith("error: ") and captured.err.count("\n") == 1
     assert flag in captured.err
+
+
+def test_budget_without_wedging_prints_no_infinity(capsys):
+    assert main(["budget", "--tilt", "2", "--mu", "0.03"]) == 0
+    out = capsys.readouterr().out
+    assert "no tilt that fits wedges" in out and "inf" not in out
+
+
+def test_an_api_error_names_the_flag(capsys):
+    # 1 Hz is inside --rate's range but the stability analysis needs a rate whose period
+    # divides the warm-up: the package's message comes back naming --rate, not `rates`.
+    assert main(["stiffness-limit", "--rate", "1"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: tactstiff stiffness-limit: --rate ") and err.count("\n") == 1

@@ -99,7 +99,8 @@ def test_cli_only_and_out(tmp_path, capsys):
     assert (tmp_path / "data" / f"{FIG2}.csv").exists()
     assert main(["figures", "--only", "nope", "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err
-    assert err.startswith("error: --only: unknown output 'nope'") and err.count("\n") == 1
+    assert err.startswith("error: tactstiff figures: --only: unknown output 'nope'")
+    assert err.count("\n") == 1
 
 
 def test_readme_markers_are_required(tmp_path):

@@ -20,8 +20,8 @@ def E_np(xi, xi_c, r_f, d, cc):
 @pytest.mark.parametrize(
     ("call", "match"),
     [
-        (lambda: stiffness.stiffness_error(5, 0.015, 0.0), "width must be > 0"),
-        (lambda: stiffness.stiffness_error(5, 0.015, -0.02), "width must be > 0"),
+        (lambda: stiffness.stiffness_error(5, 0.015, 0.0), "width must be a length in"),
+        (lambda: stiffness.stiffness_error(5, 0.015, -0.02), "width must be a length in"),
         (lambda: stiffness.stiffness_error(90, 0.015, 0.02), "xi_deg"),
         (lambda: stiffness.stiffness_error(5, -0.015, 0.02), "tip_radius"),
         (lambda: stiffness.stiffness_error(5, 0.015, 0.02, convention="x"), "convention"),

@@ -22,8 +22,9 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import grasp, tactile
+from .. import validation as v
 from ..params import FINGERTIP, HAND, SIMULATION, TACTILE_ARRAY, SimulationModel
-from .physics import State, theta_from_clockwise_deg
+from .physics import POSITION_LIMIT_M, State, check_model, scalar, theta_from_clockwise_deg
 from .sensing import SCAN, SENSING, ScanTiming, Sensing, filter_gain, frame_due, is_tactile
 
 if TYPE_CHECKING:
@@ -46,6 +47,20 @@ __all__ = [
     "sensed_contact_separation",
     "small_displacement_rotation",
 ]
+
+THETA_LIMIT = np.pi / 4
+"""Largest orientation from vertical the controller's public functions accept, rad: the
+(-45, 45) deg tilts of the grasp (beyond, the peg leans on a finger's edge)."""
+
+TIME_LIMIT_S = 1e6
+"""Largest time (either side of the grasp) :func:`desired_trajectory` accepts, s: far beyond
+any run (at most ten minutes), and small enough that the phase arithmetic cannot overflow."""
+
+TIP_SPEED_LIMIT = 1e3
+"""Largest tip speed (or displacement) :func:`rolling_rate` accepts, m/s (m)."""
+
+WIDTH_RANGE_M = (1e-4, 1.0)
+"""Handle widths :func:`rolling_rate` accepts, m: 0.1 mm to 1 m."""
 
 FINAL_HOLD = 0.5
 """Hold after the rotation to the end of the Sec. 5.1 scenario, s (the window over which
@@ -98,10 +113,34 @@ def phase_times(t_grasp: float | np.ndarray = 0.0, m: SimulationModel = SIMULATI
     Parameters
     ----------
     t_grasp : float or array
-        Time of the switch to stiffness control, s.
+        Time of the switch to stiffness control, s: finite and >= 0.
     m : SimulationModel
         Trajectory timing (``settle_time``, ``lift_time``, ``rotation_pause``,
         ``rotation_time``).
+
+    Returns
+    -------
+    Phases
+
+    Raises
+    ------
+    ValueError, TypeError
+        Naming ``t_grasp`` (NaN, infinite or negative) or ``m`` (not a model).
+    """
+    check_model("m", m)
+    return unchecked_phase_times(v.scalar_or_array(v.nonnegative("t_grasp", t_grasp)), m)
+
+
+def unchecked_phase_times(t_grasp: float | np.ndarray, m: SimulationModel) -> Phases:
+    """:func:`phase_times` without the checks: an infinite ``t_grasp`` (a trial of a run
+    whose grasp never closed) gives infinite phases.
+
+    Parameters
+    ----------
+    t_grasp : float or array
+        Time of the switch to stiffness control, s.
+    m : SimulationModel
+        Trajectory timing.
 
     Returns
     -------
@@ -129,19 +168,39 @@ def desired_trajectory(
     Parameters
     ----------
     t_since_grasp : array_like
-        Time since the switch to stiffness control, s.
+        Time since the switch to stiffness control, s, within -+:data:`TIME_LIMIT_S` (before
+        the switch the grasp orientation is held).
     theta_at_grasp : array_like
-        Desired orientation held at the switch, rad, counter-clockwise.
+        Desired orientation held at the switch, rad, counter-clockwise, strictly between
+        -pi/4 and pi/4 (the (-45, 45) deg tilts of the grasp). Broadcast with
+        ``t_since_grasp``.
     m : SimulationModel
         Trajectory parameters.
 
     Returns
     -------
     lift : numpy.ndarray
-        Desired lift of the centre of compliance, m.
+        Desired lift of the centre of compliance, m (shaped as ``t_since_grasp``).
     theta : numpy.ndarray
-        Desired orientation, rad, counter-clockwise.
+        Desired orientation, rad, counter-clockwise (the two arguments broadcast).
+
+    Raises
+    ------
+    ValueError, TypeError
+        Naming the argument: NaN or infinity, an orientation out of range, shapes that do
+        not broadcast (both named), ``m`` not a model.
     """
+    check_model("m", m)
+    t = v.in_closed_interval("t_since_grasp", t_since_grasp, -TIME_LIMIT_S, TIME_LIMIT_S)
+    theta = v.in_open_interval("theta_at_grasp", theta_at_grasp, -THETA_LIMIT, THETA_LIMIT)
+    v.broadcast(t_since_grasp=t, theta_at_grasp=theta)
+    return _desired_trajectory(t, theta, m)
+
+
+def _desired_trajectory(
+    t_since_grasp: ArrayLike, theta_at_grasp: ArrayLike, m: SimulationModel
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`desired_trajectory` without the checks (the controller's servo tick)."""
     t = np.asarray(t_since_grasp, dtype=float)
     lift_phase = (t - m.settle_time) / m.lift_time
     lift = m.lift_height * _smoothstep(lift_phase)
@@ -352,17 +411,48 @@ def rolling_rate(
     Parameters
     ----------
     tip, tip_vel : (finger, xy, N) arrays
-        Tip centres (m) and their velocities (m/s).
+        Tip centres (m, each coordinate within :data:`~.physics.POSITION_LIMIT_M` of the
+        origin) and their velocities (m/s, at most :data:`TIP_SPEED_LIMIT`), of one shape.
     theta : array_like
-        Estimated object orientation, rad, counter-clockwise.
+        Estimated object orientation, rad, counter-clockwise, strictly between -pi/4 and
+        pi/4; a scalar or one per trial.
     width : float
-        Handle width ``d``, m.
+        Handle width ``d``, m, in [:data:`WIDTH_RANGE_M`].
 
     Returns
     -------
     numpy.ndarray
         Shape ``(N,)``.
+
+    Raises
+    ------
+    ValueError
+        Naming the argument: shapes (``tip`` and ``tip_vel``, or ``theta`` and ``tip``,
+        named together), NaN, infinity or a value out of range.
     """
+    tip = v.shaped("tip", tip, (2, 2, None))
+    tip_vel = v.shaped("tip_vel", tip_vel, (2, 2, None))
+    if tip.shape != tip_vel.shape:
+        raise ValueError(
+            f"tip (shape {tip.shape}) and tip_vel (shape {tip_vel.shape}) must have one shape"
+        )
+    v.in_closed_interval("tip", tip, -POSITION_LIMIT_M, POSITION_LIMIT_M)
+    v.in_closed_interval("tip_vel", tip_vel, -TIP_SPEED_LIMIT, TIP_SPEED_LIMIT)
+    theta = v.in_open_interval("theta", theta, -THETA_LIMIT, THETA_LIMIT)
+    n = tip.shape[2]
+    if theta.shape not in ((), (1,), (n,)):
+        raise ValueError(
+            f"theta (shape {theta.shape}) must be a scalar or one value per trial of tip "
+            f"(shape {tip.shape})"
+        )
+    width = float(v.in_closed_interval("width", scalar("width", width), *WIDTH_RANGE_M))
+    return _rolling_rate(tip, tip_vel, np.broadcast_to(theta, (n,)), width)
+
+
+def _rolling_rate(
+    tip: np.ndarray, tip_vel: np.ndarray, theta: ArrayLike, width: float
+) -> np.ndarray:
+    """:func:`rolling_rate` without the checks (the controller's servo tick)."""
     n = np.array([np.cos(theta), np.sin(theta)])
     span = tip[1] - tip[0]
     r12 = span - (np.sum(span * n, axis=0) - width) * n
@@ -621,11 +711,11 @@ def controller_tick(
     tips, tip_vel = s.tip, s.tip_vel  # joint encoders + forward kinematics: exact
     line = tips[1] - tips[0]
     beta = np.arctan2(line[1], line[0])  # tilt of the line between the tip centres
-    roll_rate = rolling_rate(tips, tip_vel, c.theta_est, m.handle_width)
+    roll_rate = _rolling_rate(tips, tip_vel, c.theta_est, m.handle_width)
     # the rolling model advances by the rotation of the tips' displacement over the last servo
     # period (the joint encoders' increments, Sec. 5.2 "rolling kinematics from joint angles")
     d_tip = np.where(c.ticked, tips - c.prev[_P_TIPS].reshape(2, 2, -1), 0.0)
-    c.rolled += rolling_rate(tips, d_tip, c.theta_est, m.handle_width)
+    c.rolled += _rolling_rate(tips, d_tip, c.theta_est, m.handle_width)
 
     _scan_and_deliver(tick, s, normal, c, trials, gens, m)
     held_theta = c.held[_F_THETA]
@@ -684,7 +774,7 @@ def controller_tick(
 
     grasping = c.mode == Mode.GRASP
     since = np.where(grasping, t - c.t_switch, 0.0)
-    lift, theta_des = desired_trajectory(since, c.des[2], m)
+    lift, theta_des = _desired_trajectory(since, c.des[2], m)
     rise = np.clip(since / m.grasp_rise_time, 0.0, 1.0)
     wrench = np.array(
         [

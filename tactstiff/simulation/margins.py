@@ -27,8 +27,16 @@ from numpy.typing import ArrayLike
 from .. import friction, stiffness
 from .. import validation as v
 from ..params import SIMULATION, SimulationModel
-from .controller import phase_times
-from .physics import theta_from_clockwise_deg
+from .controller import unchecked_phase_times
+from .physics import (
+    K_THETA_RANGE,
+    MAX_FORCE_N,
+    MU_MAX,
+    check_model,
+    choice,
+    describe,
+    theta_from_clockwise_deg,
+)
 
 if TYPE_CHECKING:
     from .scenario import Run
@@ -43,6 +51,47 @@ __all__ = [
     "relative_tilt_rate",
     "usable_relative_tilt_deg",
 ]
+
+
+CONE_MU_MIN = 1e-3
+"""Smallest friction coefficient of the closed forms, :func:`cone_utilisation` and the
+tilts it bounds (below it the contact is frictionless and the utilisation unbounded)."""
+
+TILT_LIMIT_DEG = 45.0
+"""Largest orientation from vertical :func:`calculated_offset_deg` accepts, degrees (the
+grasp's geometric range, as :func:`~.scenario.offset_for_initial_tilt`)."""
+
+_RUN_FIELDS = ("time_s", "actual_deg", "tip_m", "contact_normal_n", "contact_tangential_n")
+
+
+def _check_run(run: object) -> None:
+    """Refuse anything but a :class:`~.scenario.Run` (by its traces: this module is below
+    :mod:`.scenario`)."""
+    ok = all(isinstance(getattr(run, f, None), np.ndarray) for f in _RUN_FIELDS)
+    if not ok or not hasattr(run, "trials") or not hasattr(run, "t_grasp_s"):
+        raise TypeError(f"run must be a Run from simulate (got {describe(run)})")
+
+
+def _grasp_force(grasp_force: ArrayLike | None, model: SimulationModel) -> np.ndarray:
+    """The tip normal force of the closed forms, in [contact threshold, :data:`MAX_FORCE_N`]."""
+    force = v.as_real("grasp_force", model.grasp_force if grasp_force is None else grasp_force)
+    low = model.contact_threshold
+    bad = (force < low) | (force > MAX_FORCE_N)
+    if bad.any():
+        raise ValueError(
+            f"grasp_force must lie in [{low:g}, {MAX_FORCE_N:g}] N (got "
+            f"{force[bad].flat[0] if force.ndim else float(force):g}): below the contact "
+            "threshold a tip does not hold the peg"
+        )
+    return force
+
+
+def _cone_mu(mu: ArrayLike | None, model: SimulationModel) -> np.ndarray | float:
+    """The friction of the closed forms, in [:data:`CONE_MU_MIN`, MU_MAX] (default the
+    Figure 2 friction)."""
+    if mu is None:
+        return _paper_mu(model)
+    return v.in_closed_interval("mu", mu, CONE_MU_MIN, MU_MAX)
 
 
 def _paper_mu(model: SimulationModel) -> float:
@@ -105,8 +154,14 @@ def relative_tilt_deg(run: Run) -> np.ndarray:
     Returns
     -------
     numpy.ndarray
-        Shape (T, N).
+        Shape (T, N) (NaN where the run's traces are, after a trial diverged).
+
+    Raises
+    ------
+    TypeError
+        If ``run`` is not a :class:`~.scenario.Run`.
     """
+    _check_run(run)
     line = run.tip_m[:, 1] - run.tip_m[:, 0]
     beta_cw = -np.degrees(np.arctan2(line[:, 1], line[:, 0]))
     return run.actual_deg - beta_cw
@@ -137,8 +192,15 @@ def friction_margin(
     Returns
     -------
     FrictionMargin
+
+    Raises
+    ------
+    ValueError, TypeError
+        Naming ``start`` (not one of the three), ``run`` or ``model`` (wrong type).
     """
-    v.one_of("start", start, ("lift_end", "lift_start", "grasp"))
+    _check_run(run)
+    check_model("model", model)
+    choice("start", start, ("lift_end", "lift_start", "grasp"))
     mu = run.trials.mu[None, None, :]
     normal, tangential = run.contact_normal_n, run.contact_tangential_n
     pressing = normal > model.contact_threshold
@@ -147,7 +209,7 @@ def friction_margin(
         margin = 1.0 - np.nanmax(np.where(np.isnan(u), -np.inf, u), axis=1)
     margin = np.where(np.isfinite(margin), margin, np.nan)
     t = run.time_s[:, None]
-    ph = phase_times(run.t_grasp_s, model)
+    ph = unchecked_phase_times(run.t_grasp_s, model)
     t0 = {"lift_end": ph.lift_end, "lift_start": ph.lift_start, "grasp": ph.grasp}[start]
     window = (t >= np.asarray(t0)[None, :]) & np.isfinite(margin)
     lift = (t >= np.asarray(ph.lift_start)[None, :]) & (t <= np.asarray(ph.lift_end)[None, :])
@@ -215,24 +277,33 @@ def cone_utilisation(
     Parameters
     ----------
     relative_tilt_deg : array_like
-        Peg tilt relative to the tip line, degrees (:func:`relative_tilt_deg`).
+        Peg tilt relative to the tip line, degrees, strictly between -90 and 90
+        (:func:`relative_tilt_deg`).
     grasp_force : array_like, optional
-        Normal force at each tip, N (default ``model.grasp_force``).
+        Normal force at each tip, N, from the model's contact threshold to
+        :data:`~.physics.MAX_FORCE_N` (default ``model.grasp_force``).
     mu : array_like, optional
-        Tip-handle friction (default :func:`~.scenario.default_mu`, the Figure 2 bound).
+        Tip-handle friction in [:data:`CONE_MU_MIN`, :data:`~.physics.MU_MAX`] (default
+        :func:`~.scenario.default_mu`, the Figure 2 bound).
     model : SimulationModel
         Geometry and weight.
 
     Returns
     -------
     numpy.ndarray
+        The three arguments broadcast together.
+
+    Raises
+    ------
+    ValueError, TypeError
+        Naming the argument out of range, or two whose shapes do not broadcast.
     """
-    force = model.grasp_force if grasp_force is None else grasp_force
-    force = v.positive("grasp_force", force)
-    mu = _paper_mu(model) if mu is None else v.positive("mu", mu)
-    need = friction.friction_for_orientation(
-        relative_tilt_deg, model.handle_width, model.tip_radius
-    )
+    check_model("model", model)
+    tilt = v.in_open_interval("relative_tilt_deg", relative_tilt_deg, -90.0, 90.0)
+    force = _grasp_force(grasp_force, model)
+    mu = _cone_mu(mu, model)
+    v.broadcast(relative_tilt_deg=tilt, grasp_force=force, mu=mu)
+    need = friction.friction_for_orientation(tilt, model.handle_width, model.tip_radius)
     return (need + model.peg_mass * model.gravity / (2 * force)) / mu
 
 
@@ -251,9 +322,11 @@ def usable_relative_tilt_deg(
     Parameters
     ----------
     grasp_force : array_like, optional
-        Normal force at each tip, N (default ``model.grasp_force``).
+        Normal force at each tip, N, as in :func:`cone_utilisation` (default
+        ``model.grasp_force``).
     mu : array_like, optional
-        Tip-handle friction (default :func:`~.scenario.default_mu`).
+        Tip-handle friction, as in :func:`cone_utilisation` (default
+        :func:`~.scenario.default_mu`).
     model : SimulationModel
         Geometry and weight.
 
@@ -261,10 +334,16 @@ def usable_relative_tilt_deg(
     -------
     numpy.ndarray
         NaN where the weight alone exceeds the friction (``W / 2F >= mu``).
+
+    Raises
+    ------
+    ValueError, TypeError
+        As :func:`cone_utilisation`.
     """
-    force = model.grasp_force if grasp_force is None else grasp_force
-    force = v.positive("grasp_force", force)
-    mu = _paper_mu(model) if mu is None else v.positive("mu", mu)
+    check_model("model", model)
+    force = _grasp_force(grasp_force, model)
+    mu = _cone_mu(mu, model)
+    v.broadcast(grasp_force=force, mu=mu)
     left = np.asarray(mu - model.peg_mass * model.gravity / (2 * force), dtype=float)
     with np.errstate(invalid="ignore"):
         tilt = friction.limiting_orientation(
@@ -290,6 +369,7 @@ def relative_tilt_rate(model: SimulationModel = SIMULATION) -> float:
     -------
     float
     """
+    check_model("model", model)
     r, d = model.tip_radius, model.handle_width
     return 2 * r / (d + 2 * r)
 
@@ -312,17 +392,30 @@ def max_rotation_amplitude_deg(
     Parameters
     ----------
     relative_tilt_deg : array_like
-        Relative tilt ``xi_0`` before the rotation, degrees.
+        Relative tilt ``xi_0`` before the rotation, degrees, strictly between -90 and 90.
     grasp_force, mu, model
         As in :func:`usable_relative_tilt_deg`.
 
     Returns
     -------
     numpy.ndarray
-        Negative where the carried peg already slides.
+        Negative where the carried peg already slides; NaN where the weight alone exceeds
+        the friction (:func:`usable_relative_tilt_deg`).
+
+    Raises
+    ------
+    ValueError, TypeError
+        As :func:`cone_utilisation`.
     """
+    check_model("model", model)
+    tilt = v.in_open_interval("relative_tilt_deg", relative_tilt_deg, -90.0, 90.0)
+    v.broadcast(
+        relative_tilt_deg=tilt,
+        grasp_force=_grasp_force(grasp_force, model),
+        mu=1.0 if mu is None else _cone_mu(mu, model),
+    )
     usable = usable_relative_tilt_deg(grasp_force, mu=mu, model=model)
-    return (usable - np.abs(np.asarray(relative_tilt_deg, dtype=float))) / relative_tilt_rate(model)
+    return (usable - np.abs(tilt)) / relative_tilt_rate(model)
 
 
 # --- the calculated orientation's offset ----------------------------------------------------
@@ -371,13 +464,16 @@ def calculated_offset_deg(
     Parameters
     ----------
     actual_deg, calculated_deg : array_like
-        Actual and calculated orientation, degrees from vertical, clockwise.
+        Actual and calculated orientation, degrees from vertical, clockwise, strictly
+        between -45 and 45 (:data:`TILT_LIMIT_DEG`).
     k_theta : array_like
-        Commanded rotational stiffness, N m/rad.
+        Commanded rotational stiffness, N m/rad, in :data:`~.physics.K_THETA_RANGE`.
     grasp_force : array_like, optional
-        Normal force at each tip ``f_z``, N (default ``model.grasp_force``).
+        Normal force at each tip ``f_z``, N, in (0, :data:`~.physics.MAX_FORCE_N`] (default
+        ``model.grasp_force``).
     tip_line_deg : array_like
-        Tilt of the line between the tip centres, degrees clockwise (0: level tips).
+        Tilt of the line between the tip centres, degrees clockwise (0: level tips),
+        strictly between -45 and 45.
     model : SimulationModel
         Geometry, cover stiffness and weight.
     corrections : bool
@@ -387,17 +483,34 @@ def calculated_offset_deg(
     -------
     numpy.ndarray
         ``calculated - desired``, degrees clockwise: the calculated orientation sits on the
-        far side of the desired one from the actual.
+        far side of the desired one from the actual. The arguments broadcast together.
+
+    Raises
+    ------
+    ValueError, TypeError
+        Naming the argument out of range, or two whose shapes do not broadcast.
     """
-    a = theta_from_clockwise_deg(actual_deg)
-    c = theta_from_clockwise_deg(calculated_deg)
-    k = v.positive("k_theta", k_theta)
-    f_z = v.positive("grasp_force", model.grasp_force if grasp_force is None else grasp_force)
+    check_model("model", model)
+    if not isinstance(corrections, (bool, np.bool_)):
+        raise TypeError(f"corrections must be True or False (got {describe(corrections)})")
+    lim = TILT_LIMIT_DEG
+    angles = {
+        "actual_deg": v.in_open_interval("actual_deg", actual_deg, -lim, lim),
+        "calculated_deg": v.in_open_interval("calculated_deg", calculated_deg, -lim, lim),
+        "tip_line_deg": v.in_open_interval("tip_line_deg", tip_line_deg, -lim, lim),
+    }
+    k = v.in_closed_interval("k_theta", k_theta, *K_THETA_RANGE)
+    force = model.grasp_force if grasp_force is None else grasp_force
+    f_z = v.positive("grasp_force", force)
+    v.in_closed_interval("grasp_force", f_z, 0.0, MAX_FORCE_N)
+    v.broadcast(**angles, k_theta=k, grasp_force=f_z)
+    a = theta_from_clockwise_deg(angles["actual_deg"])
+    c = theta_from_clockwise_deg(angles["calculated_deg"])
     r, d = model.tip_radius, model.handle_width
     if not corrections:
         # theta_d - theta_c (counter-clockwise) = calculated - desired (clockwise)
         return np.degrees(2 * r * f_z * np.sin(a - c) / k)
-    b = theta_from_clockwise_deg(tip_line_deg)
+    b = theta_from_clockwise_deg(angles["tip_line_deg"])
     a, c, b, f_z, k = np.broadcast_arrays(a, c, b, f_z, k)
     r_act = r - f_z / model.contact_stiffness
 

@@ -30,6 +30,7 @@ import numpy as np
 from numba import njit, prange
 from numpy.typing import ArrayLike
 
+from .. import validation as v
 from ..params import SimulationModel
 
 MODEL_FIELDS = (
@@ -391,7 +392,7 @@ def contact_wrench(s: State, mu: ArrayLike, m: SimulationModel) -> dict[str, np.
     s : State
         Mechanical state (not changed).
     mu : array_like
-        Tip-handle friction coefficient, broadcast to the trials.
+        Tip-handle friction coefficient in [0, :data:`MU_MAX`], a scalar or one per trial.
     m : SimulationModel
         Physical parameters.
 
@@ -401,6 +402,47 @@ def contact_wrench(s: State, mu: ArrayLike, m: SimulationModel) -> dict[str, np.
         ``force_peg`` (2, N) and ``torque_peg`` (N,) about the centre of mass, ``force_tip``
         (finger, xy, N) on the fingers, ``normal`` (2, N) the tip normal forces and ``point``
         (finger, xy, N) the contact points on the faces.
+
+    Raises
+    ------
+    ValueError, TypeError
+        Naming the argument: ``s`` not a finite :class:`State`, ``mu`` out of range or not
+        one per trial, ``m`` not a model.
+    """
+    check_state("s", s)
+    check_model("m", m)
+    n = s.theta.shape[0]
+    mu = _trial_values("mu", v.in_closed_interval("mu", mu, 0.0, MU_MAX), n, "s")
+    return unchecked_contact_wrench(s, mu, m)
+
+
+def _trial_values(name: str, arr: np.ndarray, n: int, trials_name: str) -> np.ndarray:
+    """``arr`` (a scalar or one value per trial) broadcast to the ``n`` trials."""
+    if arr.shape not in ((), (1,), (n,)):
+        raise ValueError(
+            f"{name} (shape {arr.shape}) must be a scalar or one value per trial of "
+            f"{trials_name} ({n})"
+        )
+    return np.broadcast_to(arr, (n,)).copy()
+
+
+def unchecked_contact_wrench(s: State, mu: np.ndarray, m: SimulationModel) -> dict[str, np.ndarray]:
+    """:func:`contact_wrench` without the checks, for the recorder of a run (whose diverged
+    trials may hold non-finite values).
+
+    Parameters
+    ----------
+    s : State
+        Mechanical state (not changed).
+    mu : numpy.ndarray
+        Friction coefficient, broadcast to the trials.
+    m : SimulationModel
+        Physical parameters.
+
+    Returns
+    -------
+    dict of numpy.ndarray
+        As :func:`contact_wrench`.
     """
     n = s.theta.shape[0]
     p = model_vector(m)
@@ -418,3 +460,194 @@ def contact_wrench(s: State, mu: ArrayLike, m: SimulationModel) -> dict[str, np.
         "normal": res[_OUT_NORMAL : _OUT_NORMAL + 2],
         "point": res[_OUT_POINT : _OUT_POINT + 4].reshape(2, 2, n),
     }
+
+
+# --- argument checks shared by the simulation's public functions ----------------------------
+
+MU_MAX = 1e3
+"""Largest tip-handle friction coefficient the simulation accepts (the friction command's
+range; far beyond any real pair of surfaces, and small enough that ``mu`` times a contact
+force cannot overflow)."""
+
+K_THETA_RANGE = (1e-6, 1e3)
+"""Rotational stiffnesses the simulation accepts, N m/rad: from far below the paper's 0.06 to
+far above the servo's stability limit (about 5), so the products with it cannot overflow."""
+
+MAX_FORCE_N = 100.0
+"""Largest squeeze or grasp force of a tip the simulation accepts, N (the hand's grasp force
+is 2)."""
+
+POSITION_LIMIT_M = 1.0
+"""Largest coordinate of a tip centre or contact point the checks accept, m (the hand's
+workspace is a few centimetres; beyond this the geometry's products could overflow)."""
+
+
+def describe(value: object) -> str:
+    """A one-line description of ``value`` for an error message (its repr when short).
+
+    Parameters
+    ----------
+    value : object
+        The offending argument.
+
+    Returns
+    -------
+    str
+    """
+    text = repr(value)
+    if "\n" in text or len(text) > 80:
+        shape = getattr(value, "shape", None)
+        return f"a {type(value).__name__}" + (f" of shape {shape}" if shape is not None else "")
+    return text
+
+
+def check_model(name: str, m: object) -> SimulationModel:
+    """``m`` itself if it is a :class:`~tactstiff.params.SimulationModel`.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the message.
+    m : object
+        The argument.
+
+    Returns
+    -------
+    SimulationModel
+
+    Raises
+    ------
+    TypeError
+        Naming the argument.
+    """
+    return v.instance(name, m, SimulationModel, "")
+
+
+def scalar(name: str, value: object, *, allow_inf: bool = False) -> float:
+    """``value`` as a float, refusing NaN, infinity (unless allowed), arrays and non-numbers.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the message.
+    value : object
+        The argument.
+    allow_inf : bool
+        Whether an infinite value is accepted.
+
+    Returns
+    -------
+    float
+    """
+    if isinstance(value, (str, bytes)):
+        raise ValueError(f"{name} must be a real number (got {describe(value)})")
+    arr = np.asarray(value) if isinstance(value, np.ndarray) else None
+    if arr is not None and arr.ndim:
+        raise ValueError(f"{name} must be a single number (got an array of shape {arr.shape})")
+    if isinstance(value, (list, tuple, dict, set)):
+        raise ValueError(f"{name} must be a single number (got {describe(value)})")
+    return float(v.as_real(name, value, allow_inf=allow_inf))
+
+
+def whole(name: str, value: object, low: int, high: int, *, why: str = "") -> int:
+    """:func:`tactstiff.validation.integer`, with a one-line message for any argument.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name.
+    value : object
+        The argument: an integer, or a float with an integral value.
+    low, high : int
+        Inclusive range.
+    why : str
+        The reason for the range, for the message.
+
+    Returns
+    -------
+    int
+    """
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        reason = f" ({why})" if why else ""
+        raise ValueError(
+            f"{name} must be an integer in [{low}, {high}]{reason} (got {describe(value)})"
+        )
+    return v.integer(name, value, low, high, why=why)
+
+
+def choice(name: str, value: object, allowed: tuple[str, ...]) -> str:
+    """:func:`tactstiff.validation.one_of`, with a one-line message for any argument.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name.
+    value : object
+        The argument.
+    allowed : tuple of str
+        The accepted values.
+
+    Returns
+    -------
+    str
+    """
+    if not isinstance(value, str):
+        raise ValueError(f"{name} must be one of {', '.join(allowed)} (got {describe(value)})")
+    return v.one_of(name, value, allowed)
+
+
+_STATE_SHAPES = {
+    "com": (2,),
+    "vel": (2,),
+    "theta": (),
+    "omega": (),
+    "tip": (2, 2),
+    "tip_vel": (2, 2),
+    "stick_tip": (2,),
+    "stick_table": (2,),
+}
+
+
+def check_state(name: str, s: object) -> State:
+    """``s`` itself if it is a :class:`State` of consistent shapes and finite values.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the message.
+    s : object
+        The argument.
+
+    Returns
+    -------
+    State
+
+    Raises
+    ------
+    TypeError
+        If ``s`` is not a :class:`State`.
+    ValueError
+        If its arrays do not share one trial axis or hold a non-finite value.
+    """
+    if not isinstance(s, State):
+        raise TypeError(f"{name} must be a State (got {describe(s)})")
+    theta = np.asarray(s.theta)
+    if theta.ndim != 1:
+        raise ValueError(f"{name}.theta must be a 1-d array over trials (got shape {theta.shape})")
+    n = theta.shape[0]
+    for field, lead in _STATE_SHAPES.items():
+        arr = np.asarray(getattr(s, field))
+        if arr.shape != (*lead, n) or arr.dtype.kind not in "fi":
+            raise ValueError(
+                f"{name}.{field} must be a numeric array of shape {(*lead, n)} "
+                f"(got shape {arr.shape}, dtype {arr.dtype})"
+            )
+        if not np.isfinite(arr).all():
+            raise ValueError(f"{name}.{field} must be finite")
+    for field in ("com", "tip"):
+        if (np.abs(getattr(s, field)) > POSITION_LIMIT_M).any():
+            raise ValueError(
+                f"{name}.{field} must lie within {POSITION_LIMIT_M:g} m of the origin "
+                "(the hand's workspace)"
+            )
+    return s

@@ -17,15 +17,23 @@ from .controller import (
     Mode,
     approach_half_span,
     controller_tick,
-    phase_times,
+    unchecked_phase_times,
 )
 from .physics import (
+    K_THETA_RANGE,
+    MAX_FORCE_N,
+    MU_MAX,
     State,
     advance_state,
+    check_model,
+    check_state,
     clockwise_deg,
-    contact_wrench,
+    describe,
     model_vector,
+    scalar,
     theta_from_clockwise_deg,
+    unchecked_contact_wrench,
+    whole,
 )
 from .sensing import SENSING, Sensing, is_tactile
 
@@ -74,6 +82,11 @@ class Trials:
         return Trials(*(getattr(self, f)[idx] for f in self.__dataclass_fields__))
 
 
+MAX_TRIALS = 1_000_000
+"""Most trials of one :class:`Trials` (each run records a few hundred bytes per trial and
+servo tick)."""
+
+
 def make_trials(
     sensing: str | int | ArrayLike = "none",
     *,
@@ -87,24 +100,30 @@ def make_trials(
 ) -> Trials:
     """Build :class:`Trials`, broadcasting every argument to one trial axis.
 
+    Every argument is a scalar or a 1-d sequence (one value per trial); the lengths must
+    agree (or be 1), and there are 1 to :data:`MAX_TRIALS` trials.
+
     Parameters
     ----------
     sensing : str, int or array_like of them
-        Names of :data:`SENSING` or :class:`~.sensing.Sensing` members / values.
+        Names of :data:`SENSING` or :class:`~.sensing.Sensing` members / values (integers
+        0..4; a float only if integral).
     mu : array_like, optional
-        Tip-handle friction coefficient (default :func:`default_mu`: the ``mu`` at which
-        Figure 2 bounds the handle's tilt at 10 deg, Sec. 5.1).
+        Tip-handle friction coefficient in [0, :data:`~.physics.MU_MAX`] (default
+        :func:`default_mu`: the ``mu`` at which Figure 2 bounds the handle's tilt at 10 deg,
+        Sec. 5.1).
     offset : array_like, optional
-        Peg base offset, m (default: the offset that tips the peg to the paper's 14 deg,
-        :func:`offset_for_initial_tilt`).
+        Peg base offset, m, smaller in magnitude than the handle width (default: the offset
+        that tips the peg to the paper's 14 deg, :func:`offset_for_initial_tilt`).
     k_theta : array_like, optional
-        Rotational stiffness, N m/rad (default the model's ``k_theta``).
+        Rotational stiffness, N m/rad, in :data:`K_THETA_RANGE` (default the model's
+        ``k_theta``).
     tactile_rate : array_like, optional
-        Tactile scan rate, Hz (default the 25 Hz of Sec. 4.2).
+        Tactile scan rate, Hz, in (0, servo rate] (default the 25 Hz of Sec. 4.2).
     noise : array_like of bool
-        Whether the tactile frames carry sensor noise.
+        Whether the tactile frames carry sensor noise (booleans, or the integers 0 and 1).
     seed : array_like of int
-        Seed of each trial's tactile noise generator.
+        Seed of each trial's tactile noise generator, 0 to 2**63 - 1.
     model : SimulationModel
         Model the defaults and the checks refer to.
 
@@ -115,48 +134,151 @@ def make_trials(
     Raises
     ------
     ValueError
-        Naming the argument that is out of range.
+        Naming the argument that is out of range, not 1-d, or (with the other argument)
+        whose length does not match.
+    TypeError
+        If ``model`` is not a :class:`~tactstiff.params.SimulationModel`.
     """
-    names = np.atleast_1d(np.asarray(sensing, dtype=object))
-    try:
-        codes = np.array(
-            [int(SENSING[s]) if isinstance(s, str) else int(s) for s in names.ravel()],
-            dtype=np.int64,
-        )
-    except KeyError as exc:
-        raise ValueError(
-            f"sensing must be one of {sorted(SENSING)} (got {exc.args[0]!r})"
-        ) from None
-    if not np.isin(codes, [int(scheme) for scheme in Sensing]).all():
-        raise ValueError(f"sensing codes must lie in {min(Sensing):d}..{max(Sensing):d}")
+    check_model("model", model)
+    codes = _sensing_codes(sensing)
     mu = default_mu(model) if mu is None else mu
     offset = offset_for_initial_tilt(PAPER.initial_tilt_deg, model) if offset is None else offset
     k_theta = model.k_theta if k_theta is None else k_theta
     rate = TACTILE_ARRAY.scan_rate if tactile_rate is None else tactile_rate
     seed_cells = np.asarray(seed, dtype=object)
     seed = np.array(
-        [v.integer("seed", x, 0, 2**63 - 1, why="a numpy seed") for x in seed_cells.ravel()],
+        [whole("seed", x, 0, 2**63 - 1, why="a numpy seed") for x in seed_cells.ravel()],
         dtype=np.int64,
     ).reshape(seed_cells.shape)
-    arrays = np.broadcast_arrays(
-        codes,
-        *(np.asarray(a, dtype=float) for a in (mu, offset, k_theta, rate)),
-        np.asarray(noise, dtype=bool),
-        np.asarray(seed, dtype=np.int64),
-    )
+    named = {
+        "sensing": codes,
+        "mu": v.as_real("mu", mu),
+        "offset": v.as_real("offset", offset),
+        "k_theta": v.as_real("k_theta", k_theta),
+        "tactile_rate": v.as_real("tactile_rate", rate),
+        "noise": _flags("noise", noise),
+        "seed": seed,
+    }
+    for name, arr in named.items():
+        if arr.ndim > 1:
+            raise ValueError(f"{name} must be a scalar or a 1-d sequence (got shape {arr.shape})")
+        if arr.size == 0:
+            raise ValueError(f"{name} is empty: give one value for all trials or one per trial")
+        if arr.size > MAX_TRIALS:
+            raise ValueError(
+                f"{name} has {arr.size} values: at most {MAX_TRIALS} trials (memory of a run)"
+            )
+    arrays = v.broadcast(**named)
     codes, mu, offset, k_theta, rate, noise, seed = (np.array(a) for a in arrays)
-    if np.any(~np.isfinite(mu)) or np.any(mu < 0):
-        raise ValueError("mu must be finite and >= 0")
-    if np.any(~np.isfinite(offset)) or np.any(np.abs(offset) >= model.handle_width):
+    if np.any(mu < 0) or np.any(mu > MU_MAX):
+        raise ValueError(
+            f"mu must lie in [0, {MU_MAX:g}] (got {_first(mu, (mu < 0) | (mu > MU_MAX))})"
+        )
+    too_far = np.abs(offset) >= model.handle_width
+    if too_far.any():
         raise ValueError(
             f"offset must be finite and smaller than the handle width "
-            f"{model.handle_width * 1e3:g} mm"
+            f"{model.handle_width * 1e3:g} mm (got {_first(offset, too_far)} m)"
         )
-    if np.any(~np.isfinite(k_theta)) or np.any(k_theta <= 0):
-        raise ValueError("k_theta must be finite and > 0 (N m/rad)")
-    if np.any(~np.isfinite(rate)) or np.any(rate <= 0) or np.any(rate > HAND.servo_rate):
-        raise ValueError(f"tactile_rate must lie in (0, {HAND.servo_rate:g}] Hz (the servo rate)")
+    lo, hi = K_THETA_RANGE
+    if np.any(k_theta < lo) or np.any(k_theta > hi):
+        raise ValueError(
+            f"k_theta must lie in [{lo:g}, {hi:g}] N m/rad "
+            f"(got {_first(k_theta, (k_theta < lo) | (k_theta > hi))})"
+        )
+    if np.any(rate <= 0) or np.any(rate > HAND.servo_rate):
+        raise ValueError(
+            f"tactile_rate must lie in (0, {HAND.servo_rate:g}] Hz (the servo rate) "
+            f"(got {_first(rate, (rate <= 0) | (rate > HAND.servo_rate))})"
+        )
     return Trials(codes, mu, offset, k_theta, rate, noise, seed)
+
+
+def _first(arr: np.ndarray, bad: np.ndarray) -> str:
+    """The first offending value of ``arr``, for a message."""
+    return f"{arr[bad].flat[0]:g}"
+
+
+def _sensing_codes(sensing: object) -> np.ndarray:
+    """The :class:`~.sensing.Sensing` values of :func:`make_trials`' ``sensing``."""
+    try:
+        names = np.atleast_1d(np.asarray(sensing, dtype=object))
+    except ValueError:
+        raise ValueError(
+            f"sensing must be a name, a code or a 1-d sequence of them (got {describe(sensing)})"
+        ) from None
+    if names.ndim > 1:
+        raise ValueError(f"sensing must be a scalar or a 1-d sequence (got shape {names.shape})")
+    values = [int(scheme) for scheme in Sensing]
+    codes = []
+    for s in names:
+        if isinstance(s, str):
+            if s not in SENSING:
+                raise ValueError(f"sensing must be one of {sorted(SENSING)} (got {s!r})")
+            codes.append(int(SENSING[s]))
+            continue
+        code = whole("sensing codes", s, min(values), max(values), why="the Sensing values")
+        if code not in values:
+            raise ValueError(f"sensing codes must be Sensing values {values} (got {code})")
+        codes.append(code)
+    return np.array(codes, dtype=np.int64)
+
+
+def _flags(name: str, value: object) -> np.ndarray:
+    """``value`` as a bool array: booleans, or the integers 0 and 1."""
+    try:
+        arr = np.asarray(value)
+    except ValueError:
+        raise ValueError(f"{name} must be booleans (got {describe(value)})") from None
+    if arr.dtype.kind == "b":
+        return arr
+    if arr.dtype.kind in "iu" and np.isin(arr, (0, 1)).all():
+        return arr.astype(bool)
+    raise ValueError(f"{name} must be booleans (got {describe(value)})")
+
+
+def check_trials(name: str, trials: object) -> Trials:
+    """``trials`` itself if it is a :class:`Trials` (from :func:`make_trials`).
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the message.
+    trials : object
+        The argument.
+
+    Returns
+    -------
+    Trials
+
+    Raises
+    ------
+    TypeError
+        Naming the argument.
+    """
+    return v.instance(name, trials, Trials, "make_trials")
+
+
+def check_run(name: str, run: object) -> Run:
+    """``run`` itself if it is a :class:`Run` (from :func:`simulate` or :func:`squeeze`).
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the message.
+    run : object
+        The argument.
+
+    Returns
+    -------
+    Run
+
+    Raises
+    ------
+    TypeError
+        Naming the argument.
+    """
+    return v.instance(name, run, Run, "simulate")
 
 
 def default_mu(model: SimulationModel = SIMULATION) -> float:
@@ -174,6 +296,7 @@ def default_mu(model: SimulationModel = SIMULATION) -> float:
     -------
     float
     """
+    check_model("model", model)
     return friction.paper_bound_friction(model.handle_width, model.tip_radius)
 
 
@@ -187,7 +310,7 @@ def offset_for_initial_tilt(tilt_deg: ArrayLike, model: SimulationModel = SIMULA
     Parameters
     ----------
     tilt_deg : array_like
-        Tilt when the grasp closes, degrees.
+        Tilt when the grasp closes, degrees, strictly between -45 and 45.
     model : SimulationModel
         Base half-width and grasp height.
 
@@ -196,6 +319,7 @@ def offset_for_initial_tilt(tilt_deg: ArrayLike, model: SimulationModel = SIMULA
     numpy.ndarray
         Offset towards finger 1, m.
     """
+    check_model("model", model)
     t = np.radians(v.in_open_interval("tilt_deg", tilt_deg, -45.0, 45.0))
     w, h = model.base_half_width, model.grasp_height
     return w * (1 - np.cos(t)) + np.tan(t) * (h - w * np.sin(t))
@@ -214,8 +338,9 @@ def scenario_duration(m: SimulationModel = SIMULATION) -> float:
     -------
     float
     """
+    check_model("m", m)
     approach = (m.approach_gap + m.handle_width) / m.approach_speed
-    return phase_times(approach, m).end
+    return unchecked_phase_times(approach, m).end
 
 
 def _level_tips(half_span, height: float, n: int) -> np.ndarray:
@@ -240,6 +365,8 @@ def standing_state(trials: Trials, m: SimulationModel = SIMULATION) -> State:
     -------
     State
     """
+    check_trials("trials", trials)
+    check_model("m", m)
     n = trials.n
     com = np.array(
         [
@@ -265,19 +392,35 @@ def grasped_state(
     trials : Trials
         Sets the number of trials.
     tilt_deg : array_like
-        Peg tilt, degrees from vertical, positive clockwise.
+        Peg tilt, degrees from vertical, positive clockwise, strictly between -45 and 45; a
+        scalar or one per trial.
     m : SimulationModel
         Geometry and contact stiffness.
     squeeze : float, optional
-        Normal force whose indentation of the cover the tips start at, N (default the grasp
-        force).
+        Normal force whose indentation of the cover the tips start at, N, in [0,
+        :data:`MAX_FORCE_N`] (default the grasp force).
 
     Returns
     -------
     State
+
+    Raises
+    ------
+    ValueError, TypeError
+        Naming the argument out of range, or ``tilt_deg`` and ``trials`` when the tilts are
+        not one per trial.
     """
+    check_trials("trials", trials)
+    check_model("m", m)
     n = trials.n
-    theta = theta_from_clockwise_deg(np.broadcast_to(np.asarray(tilt_deg, dtype=float), (n,)))
+    tilt = v.in_open_interval("tilt_deg", tilt_deg, -45.0, 45.0)
+    if tilt.shape not in ((), (1,), (n,)):
+        raise ValueError(
+            f"tilt_deg (shape {tilt.shape}) must be a scalar or one tilt per trial of trials ({n})"
+        )
+    if squeeze is not None:
+        squeeze = float(v.in_closed_interval("squeeze", scalar("squeeze", squeeze), 0, MAX_FORCE_N))
+    theta = theta_from_clockwise_deg(np.broadcast_to(tilt, (n,)))
     indent = (m.grasp_force if squeeze is None else squeeze) / m.contact_stiffness
     half_span = (m.handle_width / 2 + m.tip_radius - indent) / np.cos(theta)
     tip = _level_tips(half_span, m.grasp_height, n)
@@ -368,7 +511,7 @@ class _Recorder:
     ) -> None:
         """Record one servo tick (angles in rad, counter-clockwise)."""
         r = self.rows
-        w = contact_wrench(s, mu, m)
+        w = unchecked_contact_wrench(s, mu, m)
         # friction force on the peg along the face tangent t = (-sin, cos): -(tip force . t)
         c, sn = np.cos(s.theta), np.sin(s.theta)
         tangential = -(-w["force_tip"][:, 0] * sn + w["force_tip"][:, 1] * c)
@@ -433,7 +576,14 @@ def contact_points(s: State, m: SimulationModel) -> np.ndarray:
     -------
     numpy.ndarray
         Shape (finger, xy, N), m.
+
+    Raises
+    ------
+    ValueError, TypeError
+        If ``s`` is not a finite :class:`State` or ``m`` not a model.
     """
+    check_state("s", s)
+    check_model("m", m)
     c, sn = np.cos(s.theta), np.sin(s.theta)
     bx, by = _base_centre(s, m)
     side = np.array([[-1.0], [1.0]])
@@ -443,6 +593,19 @@ def contact_points(s: State, m: SimulationModel) -> np.ndarray:
 
 MAX_DURATION_S = 600.0
 """Longest simulated time of one call, s (ten minutes: a run of that length takes minutes)."""
+
+MIN_DURATION_S = 1 / HAND.servo_rate
+"""Shortest simulated time of one call, s: one servo tick (so a run records a sample)."""
+
+MAX_SAMPLES = 10_000_000
+"""Most recorded samples (servo ticks recorded times trials) of one run: each takes about
+150 bytes of traces, so this bounds a run's memory near 1.5 GB."""
+
+MAX_HOLD_STIFFNESS = 1e5
+"""Stiffest height servo of :func:`squeeze`, N/m."""
+
+MAX_HOLD_DAMPING = 100.0
+"""Most damped height servo of :func:`squeeze`, N s/m."""
 
 
 def simulate(
@@ -461,34 +624,48 @@ def simulate(
     trials : Trials
         From :func:`make_trials`.
     duration : float, optional
-        Simulated time, s (default :func:`scenario_duration`).
+        Simulated time, s, in [:data:`MIN_DURATION_S`, :data:`MAX_DURATION_S`] (default
+        :func:`scenario_duration`).
     model : SimulationModel
         Physical and controller parameters.
     state : State, optional
-        Initial state (default :func:`standing_state`: the peg upright on the table). A state
-        whose tips already press harder than the contact threshold switches to stiffness
-        control at the first tick.
+        Initial state (default :func:`standing_state`: the peg upright on the table), finite,
+        one column per trial. A state whose tips already press harder than the contact
+        threshold switches to stiffness control at the first tick.
     record_every : int
-        Record every k-th servo tick (1: 500 Hz).
+        Record every k-th servo tick (1: 500 Hz), 1 to 10**6; the recorded samples times
+        the trials must not exceed :data:`MAX_SAMPLES`.
     progress : bool
         Show a progress bar (tqdm, stderr).
 
     Returns
     -------
     Run
+        A trial whose motion diverged has NaN traces from :attr:`Run.diverged_s` on.
+
+    Raises
+    ------
+    ValueError, TypeError
+        Naming the argument out of range (or ``state`` and ``trials`` whose trials differ).
     """
+    check_trials("trials", trials)
+    check_model("model", model)
     sub = _substeps(model)
-    duration = scenario_duration(model) if duration is None else float(duration)
-    if not 0 < duration <= MAX_DURATION_S:
-        raise ValueError(
-            f"duration must lie in (0, {MAX_DURATION_S:g}] s (got {duration}): longer runs "
-            "take hours"
-        )
-    record_every = v.integer("record_every", record_every, 1, 10**6)
+    duration = scenario_duration(model) if duration is None else _duration("duration", duration)
+    record_every = whole("record_every", record_every, 1, 10**6)
     n = trials.n
+    ticks = round(duration * HAND.servo_rate)
+    samples = -(-ticks // record_every) * n
+    if samples > MAX_SAMPLES:
+        raise ValueError(
+            f"duration, record_every and trials would record {samples} samples, more than "
+            f"{MAX_SAMPLES} (memory): shorten the run, record less often or split the trials"
+        )
+    if state is not None:
+        check_state("state", state)
+        if state.theta.shape != (n,):
+            raise ValueError(f"state has {state.theta.shape[0]} trials, trials has {n}")
     s = standing_state(trials, model) if state is None else state.copy()
-    if s.theta.shape != (n,):
-        raise ValueError(f"state has {s.theta.shape[0]} trials, trials has {n}")
     ctl = ControllerState.start(n, model.tactile_latency_frames)
     # one generator per noisy tactile trial, so a trial's noise does not depend on the batch
     noisy = trials.noise & is_tactile(trials.sensing)
@@ -500,7 +677,6 @@ def simulate(
     mu = np.ascontiguousarray(trials.mu, dtype=float)
     normal = np.zeros((2, n))
     advance_state(s, 0, ctl.command, mu, p, normal)
-    ticks = round(duration * HAND.servo_rate)
     start = s.copy()
     diverged = np.full(n, np.inf)
     rec = _Recorder()
@@ -517,6 +693,17 @@ def simulate(
     return rec.run(ctl.t_switch.copy(), trials, diverged)
 
 
+def _duration(name: str, value: object) -> float:
+    """A simulated time in [:data:`MIN_DURATION_S`, :data:`MAX_DURATION_S`], s."""
+    t = scalar(name, value)
+    if not MIN_DURATION_S <= t <= MAX_DURATION_S:
+        raise ValueError(
+            f"{name} must lie in [{MIN_DURATION_S:g}, {MAX_DURATION_S:g}] s (got {t:g}): at "
+            "least one servo tick, and longer runs take hours"
+        )
+    return t
+
+
 def _substeps(m: SimulationModel) -> int:
     """Integration steps per servo tick; ``m.dt`` must divide the servo period."""
     sub = round(1 / (m.dt * HAND.servo_rate))
@@ -531,18 +718,31 @@ def _substeps(m: SimulationModel) -> int:
 def _freeze_diverged(s: State, start: State, normal, ctl, diverged, t) -> None:
     """Stop trials whose motion blew up (non-finite, spinning or flung away): restore their
     starting state, zero their command and note the time, so the rest of the batch runs on."""
+    bad = _restore_diverged(s, start, normal, diverged, t)
+    if bad is not None:
+        ctl.mode[bad] = Mode.STOPPED
+
+
+def _restore_diverged(
+    s: State, start: State, normal, diverged, t, *, velocities: bool = False
+) -> np.ndarray | None:
+    """Put the trials whose motion blew up back to ``start`` and note the time; the mask of
+    them, or None. With ``velocities`` a non-finite velocity counts too (the squeeze's
+    servo reads the tip velocities)."""
     ok = np.isfinite(s.theta) & np.isfinite(s.tip).all(axis=(0, 1)) & np.isfinite(s.com).all(0)
+    if velocities:
+        ok &= np.isfinite(s.vel).all(0) & np.isfinite(s.tip_vel).all(axis=(0, 1))
     with np.errstate(invalid="ignore"):
         ok &= (np.abs(s.theta) < 1.5) & (np.abs(s.omega) < 1e3)
         ok &= (np.abs(s.tip - start.tip) < 0.5).all(axis=(0, 1))
     bad = ~ok
     if not bad.any():
-        return
+        return None
     for f in s.__dataclass_fields__:
         getattr(s, f)[..., bad] = getattr(start, f)[..., bad]
     normal[:, bad] = 0.0
-    ctl.mode[bad] = Mode.STOPPED
     diverged[bad & ~np.isfinite(diverged)] = t
+    return bad
 
 
 def squeeze(
@@ -568,29 +768,60 @@ def squeeze(
     trials : Trials
         Friction coefficients (the sensing scheme is not used).
     tilt_deg : array_like
-        Initial tilt, degrees from vertical, positive clockwise.
+        Initial tilt, degrees from vertical, positive clockwise, strictly between -45 and
+        45; a scalar or one per trial.
     duration : float
-        Simulated time, s.
+        Simulated time, s, in [:data:`MIN_DURATION_S`, :data:`MAX_DURATION_S`].
     rise_time : float
-        Time for the squeeze force to rise to ``force``, s.
+        Time for the squeeze force to rise to ``force``, s, in (0, :data:`MAX_DURATION_S`].
     force : float, optional
-        Final squeeze force of each tip, N (default ``model.grasp_force``).
+        Final squeeze force of each tip, N, in [0, :data:`MAX_FORCE_N`] (default
+        ``model.grasp_force``).
     model : SimulationModel
         Physical parameters.
     hold_stiffness, hold_damping : float
-        Servo holding each tip's height, N/m and N s/m.
+        Servo holding each tip's height, N/m in (0, :data:`MAX_HOLD_STIFFNESS`] and N s/m in
+        [0, :data:`MAX_HOLD_DAMPING`] (stiffer or more damped, the servo updated every
+        integration step goes unstable).
 
     Returns
     -------
     Run
-        Samples at the 500 Hz servo rate; ``desired_deg`` and ``calculated_deg`` are NaN.
+        Samples at the 500 Hz servo rate; ``desired_deg`` and ``calculated_deg`` are NaN
+        (there is no controller). A trial whose motion left the valid range (the peg
+        squirted out of the grasp, spun or was flung away: a hard squeeze far outside the
+        friction cone) has NaN traces from :attr:`Run.diverged_s` on, as in :func:`simulate`.
+
+    Raises
+    ------
+    ValueError, TypeError
+        Naming the argument out of range (or ``tilt_deg`` and ``trials`` when the tilts are
+        not one per trial).
     """
-    m = model
-    if not 0 < duration <= MAX_DURATION_S:
-        raise ValueError(f"duration must lie in (0, {MAX_DURATION_S:g}] s (got {duration})")
+    m = check_model("model", model)
+    check_trials("trials", trials)
+    duration = _duration("duration", duration)
+    rise_time = scalar("rise_time", rise_time)
     if not 0 < rise_time <= MAX_DURATION_S:
-        raise ValueError(f"rise_time must lie in (0, {MAX_DURATION_S:g}] s (got {rise_time})")
-    force = m.grasp_force if force is None else float(v.in_closed_interval("force", force, 0, 100))
+        raise ValueError(f"rise_time must lie in (0, {MAX_DURATION_S:g}] s (got {rise_time:g})")
+    if force is None:
+        force = m.grasp_force
+    else:
+        force = float(v.in_closed_interval("force", scalar("force", force), 0, MAX_FORCE_N))
+    hold_stiffness = scalar("hold_stiffness", hold_stiffness)
+    if not 0 < hold_stiffness <= MAX_HOLD_STIFFNESS:
+        raise ValueError(
+            f"hold_stiffness must lie in (0, {MAX_HOLD_STIFFNESS:g}] N/m (got {hold_stiffness:g})"
+        )
+    hold_damping = float(
+        v.in_closed_interval(
+            "hold_damping", scalar("hold_damping", hold_damping), 0, MAX_HOLD_DAMPING
+        )
+    )
+    if trials.n * round(duration * HAND.servo_rate) > MAX_SAMPLES:
+        raise ValueError(
+            f"duration and trials would record more than {MAX_SAMPLES} samples (memory)"
+        )
     v.in_open_interval("tilt_deg", tilt_deg, -45.0, 45.0)
     s = grasped_state(trials, tilt_deg, m, squeeze=0.0)
     height = s.tip[:, 1].copy()
@@ -601,6 +832,8 @@ def squeeze(
     command = np.zeros_like(s.tip)
     rec = _Recorder()
     nan = np.full(trials.n, np.nan)
+    start = s.copy()
+    diverged = np.full(trials.n, np.inf)
     for k in range(round(duration / m.dt)):
         t = k * m.dt
         push = force * min(t / rise_time, 1.0)
@@ -610,7 +843,8 @@ def squeeze(
         if k % sub == 0:
             rec.add(t, s, mu, nan, nan, np.zeros(trials.n), m)
         advance_state(s, 1, command, mu, p, normal)
-    return rec.run(np.zeros(trials.n), trials)
+        _restore_diverged(s, start, normal, diverged, t + m.dt, velocities=True)
+    return rec.run(np.zeros(trials.n), trials, diverged)
 
 
 def _progress(total: int, enabled: bool, desc: str):
@@ -638,13 +872,15 @@ def trial_seed(scheme: str | int, rate_hz: float, gain_index: int, replicate: in
     ----------
     scheme : str or int
         Sensing scheme, a name of :data:`~.sensing.SENSING` or a
-        :class:`~.sensing.Sensing` value.
+        :class:`~.sensing.Sensing` value (an integer 0..4).
     rate_hz : float
-        Tactile update rate, Hz (its identity is the rate rounded to 1 mHz).
+        Tactile update rate, Hz, in (0, servo rate] (its identity is the rate rounded to
+        1 mHz).
     gain_index : int
-        Index of the trial's gain in its study's list of gains (0 for a single gain).
+        Index of the trial's gain in its study's list of gains (0 for a single gain), 0 to
+        2**63 - 1.
     replicate : int
-        Replicate number, from 0.
+        Replicate number, from 0 (to 2**63 - 1).
 
     Returns
     -------
@@ -656,17 +892,20 @@ def trial_seed(scheme: str | int, rate_hz: float, gain_index: int, replicate: in
     ValueError
         Naming the argument that is out of range.
     """
-    try:
-        code = int(SENSING[scheme]) if isinstance(scheme, str) else int(Sensing(int(scheme)))
-    except (KeyError, ValueError):
-        raise ValueError(f"scheme must be one of {sorted(SENSING)} (got {scheme!r})") from None
-    rate = float(rate_hz)
-    if not (np.isfinite(rate) and rate > 0):
-        raise ValueError(f"rate_hz must be finite and > 0 (got {rate_hz!r})")
-    parts = {"gain_index": gain_index, "replicate": replicate}
-    for name, value in parts.items():
-        if int(value) != value or value < 0:
-            raise ValueError(f"{name} must be an integer >= 0 (got {value!r})")
+    if isinstance(scheme, str):
+        if scheme not in SENSING:
+            raise ValueError(f"scheme must be one of {sorted(SENSING)} (got {scheme!r})")
+        code = int(SENSING[scheme])
+    else:
+        values = [int(s) for s in Sensing]
+        code = whole("scheme", scheme, min(values), max(values), why="a Sensing value")
+    rate = scalar("rate_hz", rate_hz)
+    if not 0 < rate <= HAND.servo_rate:
+        raise ValueError(
+            f"rate_hz must lie in (0, {HAND.servo_rate:g}] Hz (the servo rate) (got {rate:g})"
+        )
+    gain_index = whole("gain_index", gain_index, 0, 2**63 - 1)
+    replicate = whole("replicate", replicate, 0, 2**63 - 1)
     entropy = [code, round(rate * 1000), int(gain_index), int(replicate)]
     state = np.random.SeedSequence(entropy).generate_state(1, dtype=np.uint64)[0]
     return int(state >> np.uint64(1))
@@ -678,26 +917,62 @@ def mean_ci(values: ArrayLike, level: float = 0.95) -> tuple[float, tuple[float,
     Parameters
     ----------
     values : array_like
-        Independent per-trial numbers (NaN are dropped).
+        Independent per-trial numbers (NaN and infinite values are dropped), each at most
+        :data:`MEAN_CI_LIMIT` in magnitude; at most :data:`MAX_TRIALS` of them.
     level : float
-        Confidence level (0.95: the 95 % interval).
+        Confidence level, strictly between 0 and 1 (0.95: the 95 % interval).
 
     Returns
     -------
     mean : float
+        NaN for no finite value.
     interval : (float, float)
-        ``mean -+ t_{(1+level)/2, n-1} s / sqrt(n)``; NaN for fewer than two values.
+        ``mean -+ t_{(1+level)/2, n-1} s / sqrt(n)``; NaN for fewer than two finite values.
+
+    Raises
+    ------
+    ValueError
+        Naming ``values`` (not numbers, or too large) or ``level`` (out of (0, 1), or so
+        close to 1 that the t quantile is infinite).
     """
     from scipy.special import stdtrit
 
-    x = np.asarray(values, dtype=float).ravel()
+    x = _reals("values", values).ravel()
+    if x.size > MAX_TRIALS:
+        raise ValueError(f"values has {x.size} entries, more than {MAX_TRIALS}")
+    level = scalar("level", level)
+    if not 0 < level < 1:
+        raise ValueError(f"level must lie strictly between 0 and 1 (got {level:g})")
     x = x[np.isfinite(x)]
+    if (np.abs(x) > MEAN_CI_LIMIT).any():
+        raise ValueError(f"values must lie within -+{MEAN_CI_LIMIT:g} (the sums would overflow)")
     if x.size < 2:
         m = float(x.mean()) if x.size else float("nan")
         return m, (float("nan"), float("nan"))
+    q = stdtrit(x.size - 1, 0.5 + level / 2)
+    if not np.isfinite(q):
+        raise ValueError(f"level {level!r} is too close to 1: its t quantile is infinite")
     m = float(x.mean())
-    half = float(stdtrit(x.size - 1, 0.5 + level / 2) * x.std(ddof=1) / np.sqrt(x.size))
+    half = float(q * x.std(ddof=1) / np.sqrt(x.size))
     return m, (m - half, m + half)
+
+
+MEAN_CI_LIMIT = 1e150
+"""Largest magnitude of a value :func:`mean_ci` accepts (per-trial numbers are degrees or
+forces; beyond this the sums of squares could overflow)."""
+
+
+def _reals(name: str, values: object) -> np.ndarray:
+    """``values`` as a float array, NaN and infinity kept; anything else named."""
+    try:
+        arr = np.asarray(values)
+        if arr.dtype.kind in "biuf":
+            return arr.astype(float)
+        if arr.dtype.kind == "O":
+            return arr.astype(float)
+    except (TypeError, ValueError):
+        pass
+    raise ValueError(f"{name} must be real numbers (got {describe(values)})")
 
 
 # --- the paper's experiment (Figs 5 and 6) ----------------------------------------------------
@@ -761,7 +1036,7 @@ def final_hold(
     run : Run
         A simulated batch.
     trial : int, optional
-        One trial (default every trial).
+        One trial, an index into the run (default every trial).
     model : SimulationModel
         The timing the run used.
 
@@ -769,9 +1044,19 @@ def final_hold(
     -------
     numpy.ndarray of bool
         ``(T,)`` for one trial, ``(T, N)`` for all: the last
-        :data:`~.controller.FINAL_HOLD` seconds before each trial's scenario ends.
+        :data:`~.controller.FINAL_HOLD` seconds before each trial's scenario ends (none for
+        a trial whose grasp never closed).
+
+    Raises
+    ------
+    ValueError, TypeError
+        Naming ``trial`` (not an index of the run), ``run`` or ``model`` (wrong type).
     """
-    end = np.asarray(phase_times(run.t_grasp_s, model).end)
+    check_run("run", run)
+    check_model("model", model)
+    if trial is not None:
+        trial = whole("trial", trial, 0, run.t_grasp_s.size - 1, why="a trial of the run")
+    end = np.asarray(unchecked_phase_times(run.t_grasp_s, model).end)
     t = run.time_s[:, None]
     hold = (t >= end[None, :] - FINAL_HOLD - 1e-9) & (t <= end[None, :] + 1e-9)
     return hold if trial is None else hold[:, trial]
@@ -793,11 +1078,13 @@ def summarize(run: Run, trial: int = 0, model: SimulationModel = SIMULATION) -> 
     -------
     GraspSummary
     """
+    check_run("run", run)
+    check_model("model", model)
     t = run.time_s
-    k = v.integer("trial", trial, 0, run.t_grasp_s.size - 1, why="a trial of the run")
+    k = whole("trial", trial, 0, run.t_grasp_s.size - 1, why="a trial of the run")
     if not np.isfinite(run.t_grasp_s[k]):
         raise ValueError(f"trial {k} never closed its grasp")
-    phases = phase_times(run.t_grasp_s[k], model)
+    phases = unchecked_phase_times(run.t_grasp_s[k], model)
     rot = (t >= phases.rotation_start) & (t <= phases.rotation_end)
     hold = final_hold(run, k, model)
     if not hold.any():
@@ -848,7 +1135,7 @@ def paper_replicates(rate_hz: float = TACTILE_ARRAY.scan_rate) -> np.ndarray:
         :data:`PAPER_REPLICATES` indices, replicate 0 first.
     """
     rates = [float(r) for r in PAPER_RATES_HZ]
-    if float(rate_hz) not in rates:
+    if scalar("rate_hz", rate_hz) not in rates:
         raise ValueError(f"rate_hz must be one of {rates} Hz (got {rate_hz!r})")
     start = 2 + rates.index(float(rate_hz)) * PAPER_REPLICATES
     return np.arange(start, start + PAPER_REPLICATES)
@@ -885,7 +1172,7 @@ def paper_runs(model: SimulationModel = SIMULATION) -> Run:
     -------
     Run
     """
-    return _paper_runs(model)
+    return _paper_runs(check_model("model", model))
 
 
 @cache
@@ -995,22 +1282,33 @@ def hold_error(
     Parameters
     ----------
     scan_rate : float
-        Tactile scan rate, Hz.
+        Tactile scan rate, Hz, in (0, servo rate].
     replicates : int
-        Number of seeded replicates (>= 2).
+        Number of seeded replicates, 2 to :data:`MAX_REPLICATES`.
     model : SimulationModel
         Physical and controller parameters.
 
     Returns
     -------
     HoldError
+
+    Raises
+    ------
+    ValueError, TypeError
+        Naming the argument out of range (or ``model`` not a model).
     """
-    if int(replicates) != replicates or replicates < 2:
-        raise ValueError(f"replicates must be an integer >= 2 (got {replicates!r})")
-    rate = float(scan_rate)
-    if not (np.isfinite(rate) and 0 < rate <= HAND.servo_rate):
-        raise ValueError(f"scan_rate must lie in (0, {HAND.servo_rate:g}] Hz (got {scan_rate!r})")
-    return _hold_error(rate, int(replicates), model)
+    check_model("model", model)
+    replicates = whole(
+        "replicates", replicates, 2, MAX_REPLICATES, why="each one a full run of the scenario"
+    )
+    rate = scalar("scan_rate", scan_rate)
+    if not 0 < rate <= HAND.servo_rate:
+        raise ValueError(f"scan_rate must lie in (0, {HAND.servo_rate:g}] Hz (got {rate:g})")
+    return _hold_error(rate, replicates, model)
+
+
+MAX_REPLICATES = 1024
+"""Most replicates of :func:`hold_error` (each is a full run of the Sec. 5.1 scenario)."""
 
 
 @cache
@@ -1088,7 +1386,7 @@ def tracking_error_deg(
     Parameters
     ----------
     scan_rate : float
-        Tactile scan rate, Hz.
+        Tactile scan rate, Hz, in (0, servo rate].
     model : SimulationModel
         Physical and controller parameters.
 
@@ -1096,8 +1394,13 @@ def tracking_error_deg(
     -------
     float
         Degrees.
+
+    Raises
+    ------
+    ValueError, TypeError
+        As :func:`hold_error`.
     """
-    h = hold_error(float(scan_rate), model=model)
+    h = hold_error(scan_rate, model=model)
     return float(np.sqrt(np.mean(h.per_trial_bias_deg**2 + h.per_trial_jitter_deg**2)))
 
 
@@ -1141,11 +1444,22 @@ def _squeezed_tilt(model: SimulationModel) -> float:
     trials = make_trials("none", noise=False, model=model)
     approach = (model.approach_gap + model.handle_width) / model.approach_speed
     run = simulate(trials, duration=approach + model.settle_time, model=model)
-    t = phase_times(run.t_grasp_s[0], model).lift_start - READ_BEFORE
+    t = unchecked_phase_times(run.t_grasp_s[0], model).lift_start - READ_BEFORE
     return float(run.actual_deg[run.at(t), 0])
 
 
-@cache
+RISE_TIME_RANGE_S = (1e-4, 10.0)
+"""Grasp-force rise times :func:`squeeze_sensitivity` accepts, s: from a step (a twentieth
+of a servo tick) to ten times the settle before the lift."""
+
+K_XY_RANGE = (1.0, 1e4)
+"""Cartesian stiffnesses :func:`squeeze_sensitivity` accepts, N/m (the 500 Hz servo holding
+the 50 g fingers goes unstable above about 5e4)."""
+
+MAX_SENSITIVITY_VALUES = 64
+"""Most values of each parameter of :func:`squeeze_sensitivity` (one run each)."""
+
+
 def squeeze_sensitivity(
     rise_times_s: tuple[float, ...] = RISE_TIMES_S,
     k_xy: tuple[float, ...] = K_XY_N_PER_M,
@@ -1162,21 +1476,46 @@ def squeeze_sensitivity(
 
     Parameters
     ----------
-    rise_times_s : tuple of float
-        Rise times, s.
-    k_xy : tuple of float
-        Cartesian stiffnesses, N/m.
+    rise_times_s : sequence of float
+        Rise times, s, in :data:`RISE_TIME_RANGE_S`; 1 to :data:`MAX_SENSITIVITY_VALUES`.
+    k_xy : sequence of float
+        Cartesian stiffnesses, N/m, in :data:`K_XY_RANGE`; 1 to
+        :data:`MAX_SENSITIVITY_VALUES`.
     model : SimulationModel
         The model varied.
 
     Returns
     -------
     SqueezeSensitivity
+
+    Raises
+    ------
+    ValueError, TypeError
+        Naming the argument that is empty, too long, out of range or not a model.
     """
+    check_model("model", model)
+    rise = _values("rise_times_s", rise_times_s, RISE_TIME_RANGE_S)
+    kxy = _values("k_xy", k_xy, K_XY_RANGE)
+    return _squeeze_sensitivity(rise, kxy, model)
+
+
+def _values(name: str, values: object, bounds: tuple[float, float]) -> tuple[float, ...]:
+    """A 1-d sequence of 1 to :data:`MAX_SENSITIVITY_VALUES` numbers in ``bounds``."""
+    arr = np.atleast_1d(v.in_closed_interval(name, values, *bounds))
+    if arr.ndim != 1 or not 1 <= arr.size <= MAX_SENSITIVITY_VALUES:
+        raise ValueError(
+            f"{name} must be 1 to {MAX_SENSITIVITY_VALUES} numbers (got shape {arr.shape})"
+        )
+    return tuple(float(x) for x in arr)
+
+
+@cache
+def _squeeze_sensitivity(
+    rise_times_s: tuple[float, ...], k_xy: tuple[float, ...], model: SimulationModel
+) -> SqueezeSensitivity:
+    """:func:`squeeze_sensitivity`, cached on its normalised arguments."""
     rise = np.array([float(r) for r in rise_times_s])
     kxy = np.array([float(k) for k in k_xy])
-    if np.any(~(rise > 0)) or np.any(~(kxy > 0)):
-        raise ValueError("rise_times_s and k_xy must be > 0")
     return SqueezeSensitivity(
         rise_time_s=rise,
         tilt_vs_rise_deg=np.array(

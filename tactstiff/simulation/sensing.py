@@ -70,14 +70,56 @@ def is_tactile(sensing: ArrayLike) -> np.ndarray:
     Parameters
     ----------
     sensing : array_like of int
-        Scheme values of :class:`Sensing`, one per trial.
+        Scheme values of :class:`Sensing` (integers 0..4; a float only if integral), one per
+        trial.
 
     Returns
     -------
     numpy.ndarray of bool
         Same shape as ``sensing``.
+
+    Raises
+    ------
+    ValueError
+        Naming ``sensing`` if it holds anything but :class:`Sensing` values.
     """
-    return np.isin(sensing, [int(scheme) for scheme in TACTILE_SCHEMES])
+    return np.isin(scheme_codes("sensing", sensing), [int(scheme) for scheme in TACTILE_SCHEMES])
+
+
+def scheme_codes(name: str, codes: ArrayLike) -> np.ndarray:
+    """``codes`` as an int64 array of :class:`Sensing` values, or a ValueError naming ``name``.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the message.
+    codes : array_like
+        Integers (or integral floats) among the :class:`Sensing` values.
+
+    Returns
+    -------
+    numpy.ndarray of int64
+        Same shape as ``codes``.
+    """
+    values = [int(scheme) for scheme in Sensing]
+    want = f"{name} must hold Sensing values, integers in {min(values)}..{max(values)}"
+    arr = np.asarray(codes) if isinstance(codes, np.ndarray) else None
+    if arr is None:
+        try:
+            arr = np.asarray(codes)
+        except ValueError:  # ragged
+            raise ValueError(f"{want} (got a ragged sequence)") from None
+    if arr.dtype.kind in "iu":
+        ok = np.isin(arr, values)
+    elif arr.dtype.kind == "f" or (arr.dtype.kind == "O" and arr.size == 0):
+        with np.errstate(invalid="ignore"):
+            ok = np.isin(arr, values)  # NaN, infinity and fractions are no value
+    else:
+        raise ValueError(f"{want} (got dtype {arr.dtype})")
+    if not ok.all():
+        bad = arr.reshape(-1)[~ok.reshape(-1)][0].item()
+        raise ValueError(f"{want} (got {bad!r})")
+    return arr.astype(np.int64)
 
 
 @dataclass(frozen=True)

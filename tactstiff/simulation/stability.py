@@ -39,9 +39,20 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ..params import HAND, SIMULATION, TACTILE_ARRAY, SimulationModel
-from ..validation import one_of
+from ..validation import as_real, broadcast, in_closed_interval, one_of, positive
 from .controller import FRAME_FIELDS, ControllerState, controller_tick
-from .physics import State, advance_state, clockwise_deg, model_vector
+from .physics import (
+    K_THETA_RANGE,
+    State,
+    advance_state,
+    check_model,
+    choice,
+    clockwise_deg,
+    describe,
+    model_vector,
+    scalar,
+    whole,
+)
 from .scenario import Run, Trials, grasped_state, make_trials, simulate, trial_seed
 from .sensing import (
     SCAN,
@@ -703,12 +714,19 @@ def loop_growth(
     return LoopGrowth(scheme, float(rate), gains, *cols)
 
 
-def _check_rate(rate: float) -> None:
-    ticks = _period_ticks(float(rate))
+def _check_rate(rate: float, name: str = "rate") -> None:
+    r = scalar(name, rate)
+    if not 0 < r <= SERVO:
+        raise ValueError(f"{name} must lie in (0, {SERVO:g}] Hz (the servo rate) (got {r:g})")
+    where = "" if name == "rate" else f" (in {name})"
+    if not round(r * 1000):
+        raise ValueError(f"rate {r:g} Hz{where} is below 1 mHz, the schedules' resolution")
+    ticks = _period_ticks(r)
     if WARMUP_TICKS % ticks:
         raise ValueError(
-            f"rate {rate:g} Hz repeats with the {SERVO:g} Hz servo every {ticks} ticks, which "
-            f"does not divide the {WARMUP_TICKS}-tick warm-up; use e.g. 25, 50, 100, 200 Hz"
+            f"rate {r:g} Hz{where} repeats with the {SERVO:g} Hz servo every {ticks} ticks, "
+            f"which does not divide the {WARMUP_TICKS}-tick warm-up; use e.g. 25, 50, 100, "
+            "200 Hz"
         )
 
 
@@ -728,9 +746,12 @@ class StiffnessLimits:
         Lower end of each bracket: the largest gain found stable, every grid gain below it
         stable too.
     k_unstable : (S, R) array
-        Upper end: the smallest gain found unstable (``k_unstable / k_max <= 1.05``).
+        Upper end: the smallest gain found unstable (``k_unstable / k_max <= 1.05``); inf
+        where every gain searched was stable (then ``radius_high`` and ``frequency_hz`` are
+        NaN).
     radius_low, radius_high : (S, R) arrays
-        Spectral radius per frame at the two ends (< 1 and >= 1).
+        Spectral radius per frame at the two ends (< 1 and >= 1; NaN at an end where no
+        equilibrium was found, far beyond the limit).
     frequency_hz : (S, R) array
         Frequency of the mode that goes unstable, at ``k_unstable``, Hz.
     restabilises : (S, R) bool array
@@ -738,7 +759,9 @@ class StiffnessLimits:
     grid : (G,) array
         The initial geometric grid of gains, N m/rad.
     grid_radius : (S, R, G) array
-        Radius per frame on that grid.
+        Radius per frame on that grid; NaN at a gain so far beyond the limit that the
+        equilibrium's Newton iteration left the region where the period map is smooth (no
+        equilibrium: unstable).
     """
 
     schemes: tuple
@@ -780,15 +803,18 @@ def max_stable_stiffness(
     Parameters
     ----------
     schemes : tuple of str
-        Scheme names.
+        Scheme names (:data:`SCHEMES`; one name alone is one scheme).
     rates : array_like
-        Tactile rates, Hz.
+        Tactile rates, Hz, each in (0, servo rate] with a period of the tactile and servo
+        schedules that divides :data:`WARMUP_TICKS` (e.g. 25, 50, 100, 200 Hz). At most
+        :data:`MAX_PAIRS` (scheme, rate) pairs.
     k_range : (float, float)
-        Gains searched, N m/rad; the lowest must be stable.
+        Gains searched ``(low, high)``, N m/rad, ``low < high`` inside
+        :data:`GAIN_LIMITS`; the lowest must be stable.
     grid : int
-        Gains of the initial grid.
+        Gains of the initial grid, 2 to :data:`MAX_GRID`.
     ratio : float
-        Largest bracket ratio ``k_unstable / k_max``.
+        Largest bracket ratio ``k_unstable / k_max``, in :data:`RATIO_RANGE`.
     model : SimulationModel
         The model before :func:`hold_model`.
     scan : ScanTiming
@@ -797,15 +823,72 @@ def max_stable_stiffness(
     Returns
     -------
     StiffnessLimits
+
+    Raises
+    ------
+    ValueError, TypeError
+        Naming the argument out of range, or ``k_range`` if its lowest gain is unstable.
     """
-    schemes = tuple(one_of("scheme", s, SCHEMES) for s in schemes)
-    rates = np.atleast_1d(np.asarray(rates, dtype=float))
-    for r in rates:
-        _check_rate(r)
+    schemes = _scheme_names("schemes", schemes)
+    rates = _study_rates("rates", rates)
+    if len(schemes) * rates.size > MAX_PAIRS:
+        raise ValueError(
+            f"schemes and rates make {len(schemes) * rates.size} pairs, more than {MAX_PAIRS}"
+        )
+    lo, hi = _gain_bracket("k_range", k_range, GAIN_LIMITS)
+    grid = whole("grid", grid, 2, MAX_GRID, why="each gain a batch of the full model")
+    ratio = scalar("ratio", ratio)
+    if not RATIO_RANGE[0] <= ratio <= RATIO_RANGE[1]:
+        raise ValueError(
+            f"ratio must lie in [{RATIO_RANGE[0]:g}, {RATIO_RANGE[1]:g}] (got {ratio:g}): "
+            "the bracket is refined to it"
+        )
+    check_model("model", model)
+    if not isinstance(scan, ScanTiming):
+        raise TypeError(f"scan must be a ScanTiming (got {describe(scan)})")
     pairs = [(s, float(r)) for s in schemes for r in rates]
-    gains = np.geomspace(k_range[0], k_range[1], grid)
+    gains = np.geomspace(lo, hi, grid)
     with _session():
         return _bracket(schemes, rates, pairs, gains, ratio, model, scan)
+
+
+GAIN_LIMITS = (1e-3, 100.0)
+"""Gains :func:`max_stable_stiffness` may search, N m/rad (the limits found are 0.3-6)."""
+
+MAX_GRID = 64
+"""Most gains of :func:`max_stable_stiffness`'s initial grid."""
+
+MAX_PAIRS = 64
+"""Most (scheme, rate) pairs of one :func:`max_stable_stiffness` call."""
+
+RATIO_RANGE = (1.001, 100.0)
+"""Bracket ratios :func:`max_stable_stiffness` refines to (finer than 0.1 % is below the
+resolution of the equilibrium's Newton iteration)."""
+
+
+def _scheme_names(name: str, schemes: object) -> tuple[str, ...]:
+    """A non-empty tuple of :data:`SCHEMES` names (one name alone is one scheme)."""
+    if isinstance(schemes, str):
+        schemes = (schemes,)
+    if not isinstance(schemes, (tuple, list, np.ndarray)) or np.ndim(schemes) != 1:
+        raise ValueError(
+            f"{name} must be a sequence of names of {', '.join(SCHEMES)} (got {describe(schemes)})"
+        )
+    if len(schemes) == 0:
+        raise ValueError(f"{name} must name at least one scheme")
+    return tuple(choice(name, str(s) if isinstance(s, np.str_) else s, SCHEMES) for s in schemes)
+
+
+def _study_rates(name: str, rates: object) -> np.ndarray:
+    """A non-empty 1-d float array of rates each accepted by :func:`_check_rate`."""
+    arr = np.atleast_1d(as_real(name, rates))
+    if arr.ndim != 1 or arr.size == 0:
+        raise ValueError(
+            f"{name} must be one rate or a 1-d sequence of them (got shape {arr.shape})"
+        )
+    for r in arr:
+        _check_rate(r, name)
+    return arr
 
 
 def _bracket(schemes, rates, pairs, gains, ratio, model, scan) -> StiffnessLimits:
@@ -816,7 +899,9 @@ def _bracket(schemes, rates, pairs, gains, ratio, model, scan) -> StiffnessLimit
     freq = np.array([[o[2] for o in row] for row in res])
     unstable = ~(radius < 1.0)  # unstable, or no equilibrium found
     if unstable[:, 0].any():
-        raise ValueError(f"the lowest gain {gains[0]:g} N m/rad is not stable for every pair")
+        raise ValueError(
+            f"k_range: the lowest gain {gains[0]:g} N m/rad is not stable for every pair"
+        )
     n = len(pairs)
     first = np.where(unstable.any(axis=1), np.argmax(unstable, axis=1), grid)
     last = np.minimum(first, grid - 1)
@@ -878,7 +963,6 @@ STABILITY_CRITERION = (
 """The stability criterion of :func:`max_stable_stiffness` (sidecar text)."""
 
 
-@cache
 def paper_stiffness_limits(model: SimulationModel = SIMULATION) -> StiffnessLimits:
     """:func:`max_stable_stiffness` for the paper's three schemes at :data:`RATES_HZ`
     (Sec. 5.2; cached; about 3 s).
@@ -891,7 +975,18 @@ def paper_stiffness_limits(model: SimulationModel = SIMULATION) -> StiffnessLimi
     Returns
     -------
     StiffnessLimits
+
+    Raises
+    ------
+    TypeError
+        If ``model`` is not a :class:`~tactstiff.params.SimulationModel`.
     """
+    return _paper_stiffness_limits(check_model("model", model))
+
+
+@cache
+def _paper_stiffness_limits(model: SimulationModel) -> StiffnessLimits:
+    """:func:`paper_stiffness_limits`, cached on the model."""
     return max_stable_stiffness(model=model)
 
 
@@ -1377,6 +1472,18 @@ def _hyperperiod_ticks(rate: float, servo_rate: float) -> int:
     return s // gcd(r, s)
 
 
+MAX_HYPERPERIOD_TICKS = 2000
+"""Longest hyperperiod of the tactile and servo schedules :func:`spectral_radius` builds, servo
+ticks (4 s)."""
+
+MAX_LATENCY_FRAMES = 16
+"""Most frames of tactile latency :func:`spectral_radius` accepts (one state per frame)."""
+
+_RESCALE = 1e100
+"""Entry of the monodromy product above which :func:`spectral_radius` rescales it (only far
+beyond the stability limit; the radius then carries the scale)."""
+
+
 def spectral_radius(
     k_theta: float,
     scheme: str,
@@ -1401,41 +1508,89 @@ def spectral_radius(
     Parameters
     ----------
     k_theta : float
-        Rotational stiffness, N m/rad.
+        Rotational stiffness, N m/rad, in :data:`~.physics.K_THETA_RANGE`.
     scheme : str
         A name of :data:`~.sensing.SENSING`; every scheme but (a) feeds ``theta`` back.
     rate : float
-        Tactile scan rate, Hz (its hyperperiod with the servo must be at most 2000 ticks).
+        Tactile scan rate, Hz, in (0, servo rate]; its hyperperiod with the servo (the rate
+        taken to 1 mHz) must be at most :data:`MAX_HYPERPERIOD_TICKS` ticks.
     model : SimulationModel
         Axis parameters (:func:`axis_parameters`) and tactile latency.
     latency_frames : int, optional
-        Frame periods from the frame's start to its delivery (default
-        ``model.tactile_latency_frames``).
+        Frame periods from the frame's start to its delivery, 0 to
+        :data:`MAX_LATENCY_FRAMES` (default ``model.tactile_latency_frames``).
     scan : ScanTiming
         When the frame samples the axis (default :data:`~.sensing.SNAPSHOT`: at its start).
 
     Returns
     -------
     float
+
+    Raises
+    ------
+    ValueError, TypeError
+        Naming the argument out of range; or ``k_theta`` when the gain is so far beyond the
+        stability limit that the growth over the hyperperiod exceeds the float range.
     """
-    filtered = SENSING[one_of("scheme", scheme, SENSING)] is Sensing.TACTILE_FILTERED
-    inertia, damping = axis_parameters(model)
-    n = model.tactile_latency_frames if latency_frames is None else int(latency_frames)
+    k, scheme, rate, n = _axis_arguments(k_theta, scheme, rate, model, latency_frames, scan)
+    radius = _radius(k, scheme, rate, model, n, scan)
+    if not np.isfinite(radius):
+        raise ValueError(
+            f"k_theta = {k:g} N m/rad at rate {rate:g} Hz is so far beyond the stability "
+            "limit that the loop's growth over the hyperperiod exceeds the float range"
+        )
+    return radius
+
+
+def _axis_arguments(k_theta, scheme, rate, model, latency_frames, scan) -> tuple:
+    """The checked arguments of :func:`spectral_radius`: gain, scheme, rate, latency."""
+    scheme = choice("scheme", scheme, tuple(SENSING))
+    check_model("model", model)
+    if not isinstance(scan, ScanTiming):
+        raise TypeError(f"scan must be a ScanTiming (got {describe(scan)})")
+    k = float(in_closed_interval("k_theta", scalar("k_theta", k_theta), *K_THETA_RANGE))
+    rate = _axis_rate("rate", rate)
+    if latency_frames is None:
+        n = model.tactile_latency_frames
+    else:
+        n = whole("latency_frames", latency_frames, 0, MAX_LATENCY_FRAMES)
     if n < 1 and scan.scan_fraction > 0:
-        raise ValueError("a spread scan needs at least one frame of latency")
+        raise ValueError("latency_frames: a spread scan needs at least one frame of latency")
+    return k, scheme, rate, n
+
+
+def _axis_rate(name: str, rate: object) -> float:
+    """A tactile rate in (0, servo] whose hyperperiod with the servo is short enough."""
+    r = scalar(name, rate)
+    if not 0 < r <= HAND.servo_rate:
+        raise ValueError(
+            f"{name} must lie in (0, {HAND.servo_rate:g}] Hz (the servo rate) (got {r:g})"
+        )
+    ticks = _hyperperiod_ticks(r, HAND.servo_rate) if round(r * 1000) else None
+    if ticks is None or ticks > MAX_HYPERPERIOD_TICKS:
+        period = "no" if ticks is None else f"a hyperperiod of {ticks} servo ticks,"
+        raise ValueError(
+            f"{name} {r:g} Hz has {period} hyperperiod with the {HAND.servo_rate:g} Hz servo "
+            f"(at most {MAX_HYPERPERIOD_TICKS} ticks); use a rate like 25, 100, 200 or 250 Hz"
+        )
+    return r
+
+
+def _radius(
+    k_theta: float, scheme: str, rate: float, model: SimulationModel, n: int, scan: ScanTiming
+) -> float:
+    """:func:`spectral_radius` of checked arguments; infinite when it exceeds the float range."""
+    filtered = SENSING[scheme] is Sensing.TACTILE_FILTERED
+    inertia, damping = axis_parameters(model)
     T = 1 / HAND.servo_rate
     alpha = filter_gain(HAND.servo_rate)
     TH, OM, F, H, PR, PIPE = 0, 1, 2, 3, 4, 5  # ..., theta at the last tick, oldest sample
     size = PIPE + n
     ticks = _hyperperiod_ticks(rate, HAND.servo_rate)
-    if ticks > 2000:
-        raise ValueError(
-            f"rate {rate:g} Hz has a hyperperiod of {ticks} servo ticks with the "
-            f"{HAND.servo_rate:g} Hz servo; use a rate like 25, 100, 200 or 250 Hz"
-        )
     ref = scan.reference_offset(TACTILE_ARRAY.rows)
     eye = np.eye(size)
     M = np.eye(size)
+    log_scale = 0.0  # M is the product over the ticks divided by exp(log_scale)
     for j in range(ticks):
         A = np.eye(size)
         if frame_due(j, rate, HAND.servo_rate) and n:
@@ -1464,7 +1619,15 @@ def spectral_radius(
         P[TH] += T * eye[OM] + T**2 / (2 * inertia) * tau
         P[OM] += T / inertia * tau
         M = P @ A @ M
-    return float(np.max(np.abs(np.linalg.eigvals(M))))
+        peak = float(np.max(np.abs(M)))
+        if peak > _RESCALE:
+            M /= peak
+            log_scale += np.log(peak)
+    radius = float(np.max(np.abs(np.linalg.eigvals(M))))
+    if log_scale == 0.0 or radius == 0.0:
+        return radius
+    log_radius = np.log(radius) + log_scale
+    return float(np.exp(log_radius)) if log_radius < np.log(np.finfo(float).max) else np.inf
 
 
 def sampled_data_limit(
@@ -1485,30 +1648,57 @@ def sampled_data_limit(
     scheme : str
         A name of :data:`~.sensing.SENSING`.
     rate : float
-        Tactile scan rate, Hz.
+        Tactile scan rate, Hz, as in :func:`spectral_radius`.
     model : SimulationModel
         Axis parameters and tactile latency.
     k_range : (float, float)
-        Search bracket, N m/rad.
+        Search bracket ``(low, high)``, N m/rad, ``low < high`` inside
+        :data:`~.physics.K_THETA_RANGE`; ``low`` must be stable.
     scan : ScanTiming
         When the frame samples the axis (:func:`spectral_radius`).
 
     Returns
     -------
     float
-        N m/rad.
+        N m/rad (``high`` if the whole bracket is stable).
+
+    Raises
+    ------
+    ValueError, TypeError
+        Naming the argument out of range, a reversed or degenerate ``k_range``, or a
+        ``k_range`` whose lower end is already unstable.
     """
-    lo, hi = k_range
+    lo, hi = _gain_bracket("k_range", k_range)
+    _, scheme, rate, n = _axis_arguments(lo, scheme, rate, model, None, scan)
 
     def stable(k: float) -> bool:
-        return spectral_radius(k, scheme, rate, model=model, scan=scan) < 1
+        return _radius(k, scheme, rate, model, n, scan) < 1
 
     if stable(hi):
         return float(hi)
+    if not stable(lo):
+        raise ValueError(
+            f"k_range starts at {lo:g} N m/rad, already unstable for {scheme} at {rate:g} Hz: "
+            "lower its first entry"
+        )
     while hi / lo > 1 + 1e-6:
         mid = np.sqrt(lo * hi)
         lo, hi = (mid, hi) if stable(mid) else (lo, mid)
     return float(lo)
+
+
+def _gain_bracket(name: str, k_range: object, bounds=K_THETA_RANGE) -> tuple[float, float]:
+    """``(low, high)`` gains, N m/rad, ``bounds[0] <= low < high <= bounds[1]``."""
+    want = f"{name} must be (low, high) with {bounds[0]:g} <= low < high <= {bounds[1]:g} N m/rad"
+    if isinstance(k_range, (str, bytes, dict, set)):
+        raise ValueError(f"{want} (got {describe(k_range)})")
+    arr = as_real(name, k_range)
+    if arr.shape != (2,):
+        raise ValueError(f"{want} (got shape {arr.shape})")
+    lo, hi = float(arr[0]), float(arr[1])
+    if not bounds[0] <= lo < hi <= bounds[1]:
+        raise ValueError(f"{want} (got ({lo:g}, {hi:g}))")
+    return lo, hi
 
 
 def damper_dominated_bound(
@@ -1522,16 +1712,43 @@ def damper_dominated_bound(
     Parameters
     ----------
     damping : array_like
-        Damping ``b``, N m s/rad.
+        Damping ``b``, N m s/rad, in (0, :data:`MAX_DAMPING`].
     frame_period : array_like
-        Frame period ``T``, s.
+        Frame period ``T``, s: finite and at least one servo period (a tactile rate up to
+        the servo rate).
     delay_frames : array_like
-        Frames of delay ``n``.
+        Frames of delay ``n``, integers 0 to :data:`MAX_DELAY_FRAMES`.
 
     Returns
     -------
     numpy.ndarray
-        N m/rad.
+        N m/rad; the three arguments broadcast together.
+
+    Raises
+    ------
+    ValueError
+        Naming the argument out of range, or two whose shapes do not broadcast.
     """
-    n = np.asarray(delay_frames, dtype=float)
-    return 2 * np.asarray(damping) / np.asarray(frame_period) * np.sin(np.pi / (2 * (2 * n + 1)))
+    b = positive("damping", damping)
+    if (b > MAX_DAMPING).any():
+        raise ValueError(f"damping must lie in (0, {MAX_DAMPING:g}] N m s/rad")
+    period = as_real("frame_period", frame_period)
+    short = period < 1 / HAND.servo_rate
+    if short.any():
+        got = period[short].flat[0] if period.ndim else float(period)
+        raise ValueError(
+            f"frame_period must be at least one servo period, {1 / HAND.servo_rate:g} s "
+            f"(got {got:g})"
+        )
+    n = in_closed_interval("delay_frames", delay_frames, 0, MAX_DELAY_FRAMES)
+    if (n != np.round(n)).any():
+        raise ValueError("delay_frames must be whole frames (integers)")
+    broadcast(damping=b, frame_period=period, delay_frames=n)
+    return 2 * b / period * np.sin(np.pi / (2 * (2 * n + 1)))
+
+
+MAX_DAMPING = 1e6
+"""Largest damping :func:`damper_dominated_bound` accepts, N m s/rad (the axis has 0.005)."""
+
+MAX_DELAY_FRAMES = 1000
+"""Most frames of delay :func:`damper_dominated_bound` accepts."""

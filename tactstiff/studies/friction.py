@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, ClassVar
 import numpy as np
 
 from .. import friction
+from .. import validation as v
 from ..params import PAPER
 
 if TYPE_CHECKING:
@@ -81,16 +82,20 @@ def orientation_uncertainty(
     Parameters
     ----------
     mu_max : float
-        Upper end of the friction-coefficient axis (201 points from 0).
+        Upper end of the friction-coefficient axis (201 points from 0), in [0.01, 100].
     ratios : sequence of float
         Object-width to fingertip-radius ratios ``d / r_f``; ``inf`` is the point-contact
-        limit ``atan(mu)``, ``0`` the flat parallel-jaw limit (zero).
+        limit ``atan(mu)``, ``0`` the flat parallel-jaw limit (zero); the others in
+        [1e-12, 1e6].
 
     Returns
     -------
     OrientationUncertainty
     """
-    ratios = tuple(ratios)
+    mu_max = float(v.in_closed_interval("mu_max", v.scalar("mu_max", mu_max), 0.01, 100.0))
+    ratios = v.real_sequence("ratios", ratios, 0.0, 1e6, allow_inf=True)
+    if any(0 < r < FLAT_JAW_RATIO for r in ratios):
+        raise ValueError(f"ratios entries must be 0, inf or in [{FLAT_JAW_RATIO:g}, 1e6]")
     mu = np.linspace(0.0, mu_max, 201)
     curves = []
     for ratio in ratios:

@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, ClassVar
 import numpy as np
 
 from .. import stiffness
+from .. import validation as v
 from ..params import FINGER_LINKAGE, STIFFNESS_EXAMPLE, FingerLinkage
 
 if TYPE_CHECKING:
@@ -85,19 +86,29 @@ class StiffnessErrorEntries:
         return plot_stiffness_error_entries(self, ax)
 
 
+def _tilt_max(tilt_max_deg: float) -> float:
+    """The upper end of a tilt axis, degrees, in (0, 45]."""
+    tilt = v.scalar("tilt_max_deg", tilt_max_deg)
+    if not 0 < tilt <= 45:
+        raise ValueError(f"tilt_max_deg must lie in (0, 45] deg (got {tilt:g})")
+    return tilt
+
+
 def stiffness_error_entries(tilt_max_deg: float = 20.0) -> StiffnessErrorEntries:
     """Sec. 3.2: entries of E vs actual tilt, paper geometry, both conventions (eq 11).
 
     Parameters
     ----------
     tilt_max_deg : float
-        Largest actual tilt (201 points from 0); the controller assumes 0 (no tactile sensing).
+        Largest actual tilt, in (0, 45] deg (201 points from 0); the controller assumes 0 (no
+        tactile sensing).
 
     Returns
     -------
     StiffnessErrorEntries
     """
     ex = STIFFNESS_EXAMPLE
+    tilt_max_deg = _tilt_max(tilt_max_deg)
     xi = np.linspace(0.0, tilt_max_deg, 201)
     E = {
         c: stiffness.stiffness_error(xi, ex.tip_radius, ex.width, convention=c)
@@ -211,22 +222,27 @@ def stiffness_coupling(
     Parameters
     ----------
     ratios : sequence of float
-        ``d / r_f``.
+        ``d / r_f``, each in [0.01, 100].
     width : float
-        Object width ``d``, m.
+        Object width ``d``, m, in [1e-12, 1e6].
     tilt_max_deg : float
-        Largest actual tilt (161 points from 0; the controller assumes 0).
+        Largest actual tilt, in (0, 45] deg (161 points from 0; the controller assumes 0).
     translational_stiffness, rotational_stiffness : float
-        ``k_t`` in N/m and ``k_theta`` in N m/rad.
+        ``k_t`` in N/m and ``k_theta`` in N m/rad, each in [0, 1e12].
 
     Returns
     -------
     StiffnessCoupling
     """
-    ratios = tuple(ratios)
+    ratios = v.real_sequence("ratios", ratios, 0.01, 100.0)
+    width = float(v.length("width", v.scalar("width", width)))
+    if width / max(ratios) < v.MIN_LENGTH or width / min(ratios) > v.MAX_LENGTH:
+        raise ValueError("ratios and width give a tip radius width / ratio outside [1e-12, 1e6] m")
+    tilt_max_deg = _tilt_max(tilt_max_deg)
+    kt = v.scalar_in("translational_stiffness", translational_stiffness, 0, stiffness.MAX_STIFFNESS)
+    kr = v.scalar_in("rotational_stiffness", rotational_stiffness, 0, stiffness.MAX_STIFFNESS)
     conventions = stiffness.CONVENTIONS
     xi = np.linspace(0.0, tilt_max_deg, 161)
-    kt, kr = translational_stiffness, rotational_stiffness
     shape = (len(ratios), len(conventions), xi.size)
     terms = {k: np.empty(shape) for k in ("tau_x", "fz_y", "tau_theta", "fz_theta")}
     for a, ratio in enumerate(ratios):
@@ -328,13 +344,14 @@ def serial_finger_coupling(tilt_max_deg: float = 20.0) -> SerialFingerCoupling:
     Parameters
     ----------
     tilt_max_deg : float
-        Largest actual tilt (161 points from 0; the controller assumes 0).
+        Largest actual tilt, in (0, 45] deg (161 points from 0; the controller assumes 0).
 
     Returns
     -------
     SerialFingerCoupling
     """
     ex, link = STIFFNESS_EXAMPLE, FINGER_LINKAGE
+    tilt_max_deg = _tilt_max(tilt_max_deg)
     xi = np.linspace(0.0, tilt_max_deg, 161)
     E = stiffness.stiffness_error(xi, ex.tip_radius, ex.width, finger="serial", linkage=link)
     Ep = stiffness.stiffness_error(xi, ex.tip_radius, ex.width, finger="parallel", linkage=link)

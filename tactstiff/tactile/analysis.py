@@ -27,17 +27,30 @@ from ..codegen import NumericFunction, lambdify_one
 from ..params import FINGERTIP, MM, TACTILE_ARRAY, TACTILE_MODEL, Fingertip, TactileArray
 from ..params import TactileModel as _Model
 from .localisation import (
+    SCHEMES,
     ContactEstimate,
     check_frame,
     locate,
     locate_centroid,
 )
 from .sensor import (
+    MAX_ARRAY_SIDE,
+    MAX_FORCE_N,
+    MAX_POSITION_MM,
     RNG,
     TactileSensor,
     angle_to_arc_mm,
     arc_to_angle_deg,
     as_generator,
+    check_array,
+    check_contacts,
+    check_fingertip,
+    check_force,
+    check_frame_count,
+    check_instance,
+    check_model,
+    check_position,
+    check_scalar,
     default_sensor,
     derivation,
     element_centres_mm,
@@ -54,6 +67,50 @@ AXIAL_HALF_RANGE_MM = 2.0
 TILT_HALF_RANGE_DEG = 10.0
 """Default tilt half-range of :func:`orientation_error_from_touch`, degrees (the Sec. 5.1
 friction bound)."""
+
+MAX_CONTACTS = 10**6
+"""Most simulated contacts (or grasps) per call: 10^6 frames of the 8 x 8 array are 512 MB."""
+
+MAX_SEED = 2**63 - 4
+"""Largest ``seed`` accepted (a 64-bit seed; :func:`error_sweeps` also seeds ``seed + 3``)."""
+
+MIN_BIAS_FORCE_N = 1e-12
+"""Smallest force of :func:`centroid_bias_model`, N (a smaller one underflows the frame)."""
+
+MAX_BOOT_DRAWS = 5 * 10**7
+"""Most exponential draws of :func:`touch_error_bound`'s bootstrap (400 MB: memory)."""
+
+
+def _count(name: str, value: object, high: int = MAX_CONTACTS) -> int:
+    return v.integer(name, value, 1, high, why="memory")
+
+
+def _seed(name: str, value: object) -> int:
+    return v.integer(name, value, 0, MAX_SEED, why="a 64-bit seed")
+
+
+def _half_range(name: str, value: object) -> float:
+    check_scalar(name, value)
+    # + 0.0: a half-range of -0.0 is 0 (Generator.uniform refuses the range [0, -0])
+    return float(v.in_closed_interval(name, value, 0.0, MAX_POSITION_MM)) + 0.0
+
+
+def _optional_force(name: str, value: object, default: float) -> float:
+    if value is None:
+        return default
+    check_scalar(name, value)
+    return float(check_force(name, value))
+
+
+def _nan_rms(x: np.ndarray) -> float:
+    """``sqrt(nanmean(x^2))``; NaN (and no warning) when every entry is NaN."""
+    return np.sqrt(np.nanmean(x**2)) if (~np.isnan(x)).any() else np.nan
+
+
+def _nan_worst(x: np.ndarray) -> float:
+    """``nanmax(|x|)``; NaN (and no warning) when every entry is NaN."""
+    return np.nanmax(np.abs(x)) if (~np.isnan(x)).any() else np.nan
+
 
 # --- error analysis -------------------------------------------------------------------------
 
@@ -79,13 +136,26 @@ def random_contacts(
 
     The default ranges keep the contact at least a pitch inside the array (rows span +-8 mm;
     the 10 mm strip's ends stay 1 mm inside the +-8 mm columns); the edge effects beyond are
-    shown separately (notebook 03). Returns ``(arc_mm, axial_mm, force_n)``.
+    shown separately (notebook 03). Returns ``(arc_mm, axial_mm, force_n)``, each ``(n,)``.
+
+    Parameters
+    ----------
+    n : int
+        Number of contacts, 1 to :data:`MAX_CONTACTS` (memory).
+    rng : numpy.random.Generator, int or None
+        Source of the positions (an int seed >= 0).
+    arc_half_range_mm, axial_half_range_mm : float
+        Half-ranges, mm, in [0, 1000].
+    force_n : float, optional
+        The force of every contact, N, in [0, 1e6] (default ``TACTILE_MODEL.nominal_force``).
     """
     gen = as_generator(rng)
-    n = int(v.positive("n", n))
-    force = TACTILE_MODEL.nominal_force if force_n is None else force_n
-    arc = gen.uniform(-arc_half_range_mm, arc_half_range_mm, n)
-    axial = gen.uniform(-axial_half_range_mm, axial_half_range_mm, n)
+    n = _count("n", n)
+    arc_half = _half_range("arc_half_range_mm", arc_half_range_mm)
+    axial_half = _half_range("axial_half_range_mm", axial_half_range_mm)
+    force = _optional_force("force_n", force_n, TACTILE_MODEL.nominal_force)
+    arc = gen.uniform(-arc_half, arc_half, n)
+    axial = gen.uniform(-axial_half, axial_half, n)
     return arc, axial, np.full(n, force)
 
 
@@ -101,18 +171,34 @@ def localisation_errors(
     model: _Model = TACTILE_MODEL,
     **locate_kwargs,
 ) -> LocalisationErrors:
-    """Render frames of the given contacts, locate them, return estimate minus truth, mm."""
-    arc, axial, _ = np.broadcast_arrays(
-        *(np.asarray(a, dtype=float) for a in (arc_mm, axial_mm, force_n))
-    )
+    """Render frames of the given contacts, locate them, return estimate minus truth, mm.
+
+    Parameters
+    ----------
+    arc_mm, axial_mm, force_n : float or array_like
+        The contacts, as in :func:`~tactstiff.tactile.sensor.render_frame` (positions within
+        +-1000 mm, forces in [0, 1e6] N, broadcast together; at most :data:`MAX_CONTACTS`).
+    scheme : str
+        One of :data:`~tactstiff.tactile.localisation.SCHEMES`.
+    noise, rng, sensor, model
+        As in :func:`~tactstiff.tactile.sensor.render_frame`.
+
+    Returns
+    -------
+    LocalisationErrors
+        Arrays of shape ``(N,)`` (the broadcast contacts, raveled); NaN where not found.
+    """
+    v.one_of("scheme", scheme, SCHEMES)
+    arc, axial, _, _ = check_contacts(arc_mm, axial_mm, force_n, TACTILE_ARRAY)
     frames = render_frame(
         arc_mm, axial_mm, force_n, noise=noise, rng=rng, sensor=sensor, model=model
     )
     est = locate(frames, scheme, model=model, **locate_kwargs)
-    return LocalisationErrors(est.arc_mm - arc.ravel(), est.axial_mm - axial.ravel(), est.found)
+    return LocalisationErrors(
+        est.arc_mm - arc, est.axial_mm - axial, np.atleast_1d(np.asarray(est.found))
+    )
 
 
-@cache
 def contact_angle_sigma_deg(n: int = 4000, seed: int = 0) -> float:
     """RMS contact-angle error of the paper's thresholded centroid with read-out noise, deg.
 
@@ -126,19 +212,28 @@ def contact_angle_sigma_deg(n: int = 4000, seed: int = 0) -> float:
     Parameters
     ----------
     n : int
-        Number of simulated contacts.
+        Number of simulated contacts, 1 to :data:`MAX_CONTACTS`.
     seed : int
-        Seed of the contacts; the read-out noise uses ``seed + 1``.
+        Seed of the contacts, 0 to :data:`MAX_SEED`; the read-out noise uses ``seed + 1``.
 
     Returns
     -------
     float
         RMS error of the sensed contact angle, degrees.
     """
+    return _contact_angle_sigma_deg(_count("n", n), _seed("seed", seed))
+
+
+@cache
+def _contact_angle_sigma_deg(n: int, seed: int) -> float:
     err = localisation_errors(
         *random_contacts(n, rng=seed), scheme="thresholded_centroid", noise=True, rng=seed + 1
     )
-    return float(arc_to_angle_deg(np.sqrt(np.nanmean(err.arc_mm**2))))
+    return float(arc_to_angle_deg(_nan_rms(err.arc_mm)))
+
+
+contact_angle_sigma_deg.cache_info = _contact_angle_sigma_deg.cache_info  # type: ignore[attr-defined]
+contact_angle_sigma_deg.cache_clear = _contact_angle_sigma_deg.cache_clear  # type: ignore[attr-defined]
 
 
 @dataclass(frozen=True)
@@ -188,16 +283,31 @@ def orientation_error_from_touch(
     noise : bool
         Full read-out chain (True) or ideal frames.
     n : int
-        Number of simulated grasps.
+        Number of simulated grasps, 1 to :data:`MAX_CONTACTS`.
     rng : numpy.random.Generator or int
         Source of the grasps and the noise (default seed 0: reproducible numbers).
+    tilt_half_range_deg : float
+        Tilt half-range, degrees, in (0, 30).
+    axial_half_range_mm : float
+        Axial half-range, mm, in [0, 1000].
     force_n : float, optional
-        Normal force at each tip, N (default ``model.nominal_force``).
+        Normal force at each tip, N, in [0, 1e6] (default ``model.nominal_force``).
+
+    Returns
+    -------
+    OrientationError
+        ``errors_deg`` of shape ``(n,)``; the summary statistics are NaN when no grasp is
+        found (a force too small to detect).
     """
+    v.one_of("scheme", scheme, SCHEMES)
+    noise = v.flag("noise", noise)
+    check_model(model)
     gen = as_generator(rng)
-    n = int(v.positive("n", n))
+    n = _count("n", n)
+    check_scalar("tilt_half_range_deg", tilt_half_range_deg)
     half = float(v.in_open_interval("tilt_half_range_deg", tilt_half_range_deg, 0.0, 30.0))
-    force = model.nominal_force if force_n is None else float(v.nonnegative("force_n", force_n))
+    axial_half_range_mm = _half_range("axial_half_range_mm", axial_half_range_mm)
+    force = _optional_force("force_n", force_n, model.nominal_force)
     xi = gen.uniform(-half, half, n)
     axial = gen.uniform(-axial_half_range_mm, axial_half_range_mm, n)
     arc = angle_to_arc_mm(xi)
@@ -285,31 +395,39 @@ def touch_error_bound(
     Parameters
     ----------
     errors_deg : array_like, optional
-        Signed errors, degrees; NaN (not found) is dropped. Default the errors of
-        :func:`orientation_error_from_touch` (the paper's thresholded centroid with read-out
-        noise, 4000 grasps, seed 0).
+        Signed errors, degrees, NaN (not found, dropped) or finite; at least 2 finite. Default
+        the errors of :func:`orientation_error_from_touch` (the paper's thresholded centroid
+        with read-out noise, 4000 grasps, seed 0).
     percentile : float
         Percentile of ``|error|``, in (0, 100].
     n_boot : int
-        Number of bootstrap resamples.
+        Number of bootstrap resamples, >= 1; ``n_boot`` times the resampled tail (the errors
+        at and above the percentile) at most :data:`MAX_BOOT_DRAWS` (memory).
     seed : int
-        Seed of the resampling (:func:`numpy.random.default_rng`).
+        Seed of the resampling (:func:`numpy.random.default_rng`), 0 to :data:`MAX_SEED`.
 
     Returns
     -------
     ErrorBound
     """
+    check_scalar("percentile", percentile)
+    pct = float(v.in_closed_interval("percentile", percentile, 0.0, 100.0))
+    if pct == 0.0:
+        raise ValueError("percentile must lie in (0, 100] (got 0)")
+    n_boot = _count("n_boot", n_boot, MAX_BOOT_DRAWS)
+    seed = _seed("seed", seed)
     if errors_deg is None:
         errors_deg = orientation_error_from_touch().errors_deg
-    raw = np.asarray(errors_deg, dtype=float).ravel()
+    try:
+        raw = np.asarray(errors_deg, dtype=float).ravel()
+    except (TypeError, ValueError):
+        raise ValueError(
+            f"errors_deg must be an array of real numbers (got {v.show(errors_deg)})"
+        ) from None
     x = np.sort(np.abs(v.as_real("errors_deg", raw[~np.isnan(raw)])))
     n = x.size
     if n < 2:
         raise ValueError(f"errors_deg must hold at least 2 finite errors (got {n})")
-    pct = float(v.in_closed_interval("percentile", percentile, 0.0, 100.0))
-    if pct == 0.0:
-        raise ValueError("percentile must lie in (0, 100] (got 0)")
-    n_boot = int(v.positive("n_boot", n_boot))
     value = float(np.percentile(x, pct))
     # numpy's linear rule: position h = (n - 1) p / 100 between order statistics j and j + 1
     h = (n - 1) * pct / 100.0
@@ -318,6 +436,11 @@ def touch_error_bound(
     # descending uniform order statistics U_(n) > U_(n-1) > ... (Renyi): column i is the
     # ascending order statistic n - 1 - i; ranks floor(n U) are iid uniform on 0..n-1
     m = n - j
+    if n_boot * m > MAX_BOOT_DRAWS:
+        raise ValueError(
+            f"n_boot times the resampled tail must be at most {MAX_BOOT_DRAWS:g} (memory; got "
+            f"{n_boot} x {m} at percentile {pct:g} of {n} errors)"
+        )
     gen = np.random.default_rng(seed)
     steps = gen.standard_exponential((n_boot, m)) / (n - np.arange(m))
     ranks = np.minimum(np.floor(n * np.exp(-np.cumsum(steps, axis=1))), n - 1).astype(np.intp)
@@ -347,12 +470,23 @@ def scheme_comparison(
     :data:`COMPARED`); the tilt columns come from :func:`orientation_error_from_touch` with
     the same ``n`` and one seed for every scheme.
 
+    Parameters
+    ----------
+    n : int
+        Number of contacts (and of grasps), 1 to :data:`MAX_CONTACTS`.
+    rng : numpy.random.Generator, int or None
+        Source of the contacts and the noise seeds (an int seed >= 0).
+    force_n : float, optional
+        Contact force, N, in [0, 1e6] (default ``model.nominal_force``).
+
     Returns
     -------
     dict of lists
         Columns ``scheme, noise, rms_arc_mm, worst_arc_mm, rms_axial_mm, worst_axial_mm,
-        rms_tilt_deg, worst_tilt_deg, found_fraction``, one row per (scheme, noise).
+        rms_tilt_deg, worst_tilt_deg, found_fraction``, one row per (scheme, noise)
+        (``2 * len(COMPARED)`` rows); the error columns are NaN where nothing was found.
     """
+    check_model(model)
     gen = as_generator(rng)
     arc, axial, force = random_contacts(n, gen, force_n=force_n)
     seeds = [int(s) for s in gen.integers(0, 2**32, size=2)]
@@ -384,10 +518,10 @@ def scheme_comparison(
             for key, value in (
                 ("scheme", label),
                 ("noise", noisy),
-                ("rms_arc_mm", np.sqrt(np.nanmean(ea**2))),
-                ("worst_arc_mm", np.nanmax(np.abs(ea))),
-                ("rms_axial_mm", np.sqrt(np.nanmean(ex**2))),
-                ("worst_axial_mm", np.nanmax(np.abs(ex))),
+                ("rms_arc_mm", _nan_rms(ea)),
+                ("worst_arc_mm", _nan_worst(ea)),
+                ("rms_axial_mm", _nan_rms(ex)),
+                ("worst_axial_mm", _nan_worst(ex)),
                 ("rms_tilt_deg", tilt.rms_deg),
                 ("worst_tilt_deg", tilt.worst_deg),
                 ("found_fraction", float(np.mean(est.found))),
@@ -400,8 +534,8 @@ def scheme_comparison(
 
 
 def _rms_arc(est: ContactEstimate, arc_mm: np.ndarray) -> float:
-    """RMS arc error of an estimate over the found contacts, mm."""
-    return float(np.sqrt(np.nanmean((est.arc_mm - arc_mm) ** 2)))
+    """RMS arc error of an estimate over the found contacts, mm (NaN if none is found)."""
+    return float(_nan_rms(est.arc_mm - arc_mm))
 
 
 @dataclass(frozen=True)
@@ -459,28 +593,39 @@ def error_vs_position(
     Parameters
     ----------
     n_noisy : int
-        Noisy frames per position.
+        Noisy frames per position, >= 1; ``n_noisy`` times the number of positions at most
+        :data:`MAX_CONTACTS` (memory).
     rng : numpy.random.Generator, int or None
         Source of the read-out noise (default seed 0).
-    position_mm : array_like, optional
-        True positions, mm (default 145 points over +-9 mm: past the +-8 mm array).
+    position_mm : float or array_like, optional
+        True positions, mm, a scalar or 1-d, within +-1000 mm (default 145 points over +-9 mm:
+        past the +-8 mm array).
     fixed_mm : float
-        The other coordinate, mm.
+        The other coordinate, mm, within +-1000 mm.
     force_n : float, optional
-        Contact force, N (default ``model.nominal_force``).
+        Contact force, N, in [0, 1e6] (default ``model.nominal_force``).
 
     Returns
     -------
     PositionErrors
+        Errors of shape ``(2, len(COMPARED), P)``; NaN where not found (the noisy RMS: where no
+        frame at that position is found).
     """
+    check_model(model)
     gen = as_generator(rng)
-    n_noisy = int(v.positive("n_noisy", n_noisy))
-    force = model.nominal_force if force_n is None else float(v.nonnegative("force_n", force_n))
-    pos = (
-        np.linspace(-9.0, 9.0, 145)
-        if position_mm is None
-        else v.as_real("position_mm", position_mm)
-    )
+    n_noisy = _count("n_noisy", n_noisy)
+    force = _optional_force("force_n", force_n, model.nominal_force)
+    check_scalar("fixed_mm", fixed_mm)
+    check_position("fixed_mm", fixed_mm)
+    if position_mm is None:
+        pos = np.linspace(-9.0, 9.0, 145)
+    else:
+        pos = np.atleast_1d(check_position("position_mm", position_mm))
+        if pos.ndim != 1 or pos.size == 0:
+            raise ValueError(
+                f"position_mm must be a number or a non-empty 1-d array (got shape {pos.shape})"
+            )
+    check_frame_count("position_mm and n_noisy", pos.size * n_noisy, TACTILE_ARRAY)
     sweeps = ("arc", "axial")
     shape = (len(sweeps), len(COMPARED), pos.size)
     noiseless, noisy_rms = np.empty(shape), np.empty(shape)
@@ -494,7 +639,7 @@ def error_vs_position(
             e0 = getattr(locate(ideal, scheme, model=model, **kw), f"{sweep}_mm") - pos
             en = getattr(locate(noisy, scheme, model=model, **kw), f"{sweep}_mm") - rep
             noiseless[i, j] = e0
-            noisy_rms[i, j] = np.sqrt(np.nanmean(en.reshape(pos.size, n_noisy) ** 2, axis=1))
+            noisy_rms[i, j] = _nan_rms_rows(en.reshape(pos.size, n_noisy))
     return PositionErrors(
         position_mm=pos,
         sweeps=sweeps,
@@ -505,6 +650,16 @@ def error_vs_position(
         force_n=force,
         n_noisy=n_noisy,
     )
+
+
+def _nan_rms_rows(x: np.ndarray) -> np.ndarray:
+    """``sqrt(nanmean(x^2, axis=1))``; NaN (and no warning) for a row of NaN only."""
+    out = np.full(x.shape[0], np.nan)
+    some = (~np.isnan(x)).any(axis=1)
+    if some.all():
+        return np.sqrt(np.nanmean(x**2, axis=1))
+    out[some] = np.sqrt(np.nanmean(x[some] ** 2, axis=1))
+    return out
 
 
 @dataclass(frozen=True)
@@ -566,14 +721,18 @@ def error_sweeps(n: int = 3000, seed: int = 0, *, model: _Model = TACTILE_MODEL)
     Parameters
     ----------
     n : int
-        Number of contacts.
+        Number of contacts, 1 to :data:`MAX_CONTACTS` // 22 (memory: the 22 noisy stacks of
+        ``n`` frames are held at once).
     seed : int
-        Seed of the contacts; the noise seeds follow from it.
+        Seed of the contacts, 0 to :data:`MAX_SEED`; the noise seeds follow from it.
 
     Returns
     -------
     ErrorSweeps
     """
+    check_model(model)
+    n = _count("n", n, MAX_CONTACTS // 22)
+    seed = _seed("seed", seed)
     arc, axial, _ = random_contacts(n, seed)
 
     def rms(frames: np.ndarray, scheme: str, **kwargs) -> float:
@@ -658,14 +817,20 @@ def centroid_bias_closed_form(
     Parameters
     ----------
     offset_mm : float or array_like
-        Contact offset from an element centre, mm.
+        Contact offset from an element centre, mm, within +-1000 mm (the result has its
+        shape).
     force_n : float
-        Contact force, sets the Hertz half-width (0: line load).
+        Contact force, N, in [0, 1e6]; sets the Hertz half-width (0: line load).
     point_sampling : bool
         Elements read the stress at their centre (True) or integrate it over
         ``model.element_width`` (False, the model of :func:`render_frame`).
     """
-    s0 = v.as_real("offset_mm", offset_mm)
+    s0 = check_position("offset_mm", offset_mm)
+    check_scalar("force_n", force_n)
+    point_sampling = v.flag("point_sampling", point_sampling)
+    check_model(model)
+    check_array(array)
+    check_fingertip(fingertip)
     b = float(hertz_half_width_mm(force_n, model, fingertip))
     w = 0.0 if point_sampling else model.element_width / MM
     func = _bias_numeric(w > 0, b > 0)
@@ -693,22 +858,33 @@ def centroid_bias_model(
     Parameters
     ----------
     offset_mm : float or array_like
-        Contact offset from the centre element's centre, mm.
+        Contact offset from the centre element's centre, mm, within +-1000 mm (the result has
+        its shape).
     force_n : float
-        Contact force, N (a tiny force approximates a line load).
+        Contact force, N, in [:data:`MIN_BIAS_FORCE_N`, 1e6] (a tiny force approximates a
+        line load; zero reads nothing).
     point_sampling : bool
         Elements read the stress at their centre (``element_width`` 0) or integrate it over
         ``model.element_width`` (False).
     rows : int
-        Number of rows of the long array.
+        Number of rows of the long array, 1 to
+        :data:`~tactstiff.tactile.sensor.MAX_ARRAY_SIDE`.
     """
-    wide = replace(array, rows=int(v.positive("rows", rows)))
+    check_scalar("force_n", force_n)
+    v.in_closed_interval("force_n", force_n, MIN_BIAS_FORCE_N, MAX_FORCE_N)
+    point_sampling = v.flag("point_sampling", point_sampling)
+    check_model(model)
+    check_array(array)
+    wide = replace(array, rows=v.integer("rows", rows, 1, MAX_ARRAY_SIDE, why="memory"))
+    check_array(wide)
     line = replace(model, detection_force=0.0)
     if point_sampling:
         line = replace(line, element_width=0.0)
-    x0 = v.as_real("offset_mm", offset_mm)
+    x0 = check_position("offset_mm", offset_mm)
+    check_frame_count("offset_mm", x0.size, wide)
     frames = render_frame(x0, 0.0, force_n, noise=False, model=line, array=wide)
-    return v.scalar_or_array(locate_centroid(frames, model=line, array=wide).arc_mm - x0)
+    arc = locate_centroid(frames, model=line, array=wide).arc_mm
+    return v.scalar_or_array(arc - x0 if x0.ndim == 0 else (arc - x0.ravel()).reshape(x0.shape))
 
 
 def centroid_noise_std(
@@ -723,9 +899,10 @@ def centroid_noise_std(
     Parameters
     ----------
     frame : array_like
-        Mean (noise-free) calibrated frame, ``(rows, cols)``.
+        Mean (noise-free) calibrated frame, ``(rows, cols)``, elements within +-1e6 N, total
+        above the sensor model's ``detection_force`` (a contact).
     sensor : TactileSensor, optional
-        Default :func:`default_sensor` (finger 1).
+        Default :func:`default_sensor` (finger 1); its frame shape must be ``array``'s.
 
     Returns
     -------
@@ -735,11 +912,24 @@ def centroid_noise_std(
     f = check_frame(frame, array)
     if f.ndim != 2:
         raise ValueError(f"frame must be one ({array.rows}, {array.cols}) frame (got {f.shape})")
-    sensor = default_sensor(1, TACTILE_MODEL, array) if sensor is None else sensor
+    if sensor is None:
+        sensor = default_sensor(1, TACTILE_MODEL, array)
+    else:
+        check_instance("sensor", sensor, TactileSensor)
+        if sensor.gain_estimate.shape != f.shape:
+            raise ValueError(
+                f"sensor (frame shape {sensor.gain_estimate.shape}) does not match frame "
+                f"(shape {f.shape})"
+            )
     m = sensor.model
     sigma2 = (m.noise_counts**2 + 1 / 12) / (sensor.gain_estimate * m.counts_per_newton) ** 2
     rows_mm, cols_mm = element_centres_mm(array)
     total = f.sum()
+    if not total > m.detection_force:
+        raise ValueError(
+            f"frame must hold a contact: its total force must exceed the detection force "
+            f"{m.detection_force:g} N (got {total:g})"
+        )
     arc = (f.sum(axis=1) @ rows_mm) / total
     axial = (f.sum(axis=0) @ cols_mm) / total
     var_arc = np.sum(sigma2 * (rows_mm[:, None] - arc) ** 2) / total**2

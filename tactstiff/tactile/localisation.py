@@ -2,7 +2,8 @@
 
 Localisation (:func:`locate_centroid`, :func:`locate_thresholded_centroid` (the paper's),
 :func:`locate_peak`, :func:`locate_fit`) returns a :class:`ContactEstimate`; orientation from
-touch (Sec. 3.3) is :func:`orientation_from_touch`. All are vectorised over a leading frame axis.
+touch (Sec. 3.3) is :func:`orientation_from_touch`. All are vectorised over a leading frame axis;
+an empty stack ``(0, rows, cols)`` gives an empty estimate (arrays of length 0).
 """
 
 from __future__ import annotations
@@ -15,7 +16,15 @@ from numpy.typing import ArrayLike
 from .. import validation as v
 from ..params import FINGERTIP, MM, TACTILE_ARRAY, TACTILE_MODEL, Fingertip, TactileArray
 from ..params import TactileModel as _Model
-from .sensor import angle_deg_of_arc, element_centres_mm
+from .sensor import (
+    MAX_FORCE_N,
+    MAX_POSITION_MM,
+    angle_deg_of_arc,
+    check_array,
+    check_fingertip,
+    check_model,
+    element_centres_mm,
+)
 
 SCHEMES = ("centroid", "thresholded_centroid", "peak", "fit")
 """Names of the localisation schemes, as accepted by :func:`locate`."""
@@ -37,7 +46,9 @@ class ContactEstimate:
     force_n : float or numpy.ndarray
         Total force seen by the array (sum of the frame), N.
     found : bool or numpy.ndarray
-        False where no element exceeds ``model.detection_force``.
+        False where no element exceeds ``model.detection_force`` (and where the weights'
+        total is not positive or the estimate runs off beyond
+        :data:`~tactstiff.tactile.sensor.MAX_POSITION_MM`).
     """
 
     arc_mm: float | np.ndarray
@@ -48,17 +59,29 @@ class ContactEstimate:
 
 
 def check_frame(frame: ArrayLike, array: TactileArray) -> np.ndarray:
-    """``frame`` as floats of shape ``(rows, cols)`` or ``(N, rows, cols)``, else ValueError."""
+    """``frame`` as floats of shape ``(rows, cols)`` or ``(N, rows, cols)``, else ValueError.
+
+    Every element finite with ``|f|`` <= :data:`~tactstiff.tactile.sensor.MAX_FORCE_N` N (so
+    the frame's sums and moments stay finite); ``N`` may be 0.
+    """
+    check_array(array)
     arr = v.as_real("frame", frame)
     shape = (array.rows, array.cols)
     if arr.ndim not in (2, 3) or arr.shape[-2:] != shape:
         raise ValueError(
             f"frame must have shape {shape} or (N, {shape[0]}, {shape[1]}) (got {arr.shape})"
         )
+    if arr.size and (arr.max() > MAX_FORCE_N or arr.min() < -MAX_FORCE_N):
+        worst = arr.max() if arr.max() > MAX_FORCE_N else arr.min()
+        raise ValueError(
+            f"frame must hold element forces within +-{MAX_FORCE_N:g} N (got {worst:g})"
+        )
     return arr
 
 
 def _estimate(arc, axial, frames, found, scalar, fingertip) -> ContactEstimate:
+    # a plain centroid of a frame whose total nearly cancels can run off: not a location
+    found = found & (np.abs(arc) <= MAX_POSITION_MM) & (np.abs(axial) <= MAX_POSITION_MM)
     arc = np.where(found, arc, np.nan)
     axial = np.where(found, axial, np.nan)
     angle = angle_deg_of_arc(arc, fingertip)  # arc_to_angle_deg, NaN where not found
@@ -80,13 +103,16 @@ def _weighted_centroid(weights, array):
         ],
         axis=1,
     )
-    moments = weights.reshape(weights.shape[0], -1) @ basis  # one BLAS call: (N, 3)
+    # one BLAS call: (N, 3); the explicit size keeps an empty stack (0, rows, cols) valid
+    moments = weights.reshape(weights.shape[0], array.rows * array.cols) @ basis
     total = moments[:, 2]
-    with np.errstate(invalid="ignore", divide="ignore"):
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         return moments[:, 0] / total, moments[:, 1] / total, total
 
 
-def _prepare(frame, array, model):
+def _prepare(frame, array, model, fingertip):
+    check_model(model)
+    check_fingertip(fingertip)
     arr = check_frame(frame, array)
     frames = arr[None] if arr.ndim == 2 else arr
     peak = frames.max(axis=(-1, -2))
@@ -105,9 +131,17 @@ def locate_centroid(
     Parameters
     ----------
     frame : array_like
-        Calibrated frame(s), N per element, shape ``(rows, cols)`` or ``(N, rows, cols)``.
+        Calibrated frame(s), N per element (finite, ``|f|`` <= 1e6 N), shape
+        ``(rows, cols)`` or ``(N, rows, cols)`` (``N`` >= 0).
+
+    Returns
+    -------
+    ContactEstimate
+        Floats for one frame, arrays of length ``N`` for a stack; not found where the peak
+        is at most ``model.detection_force``, the total is not positive, or the estimate lies
+        beyond :data:`~tactstiff.tactile.sensor.MAX_POSITION_MM` (a near-cancelling total).
     """
-    frames, _, scalar, found = _prepare(frame, array, model)
+    frames, _, scalar, found = _prepare(frame, array, model, fingertip)
     arc, axial, total = _weighted_centroid(frames, array)
     return _estimate(arc, axial, frames, found & (total > 0), scalar, fingertip)
 
@@ -132,16 +166,26 @@ def locate_thresholded_centroid(
     Parameters
     ----------
     frame : array_like
-        Calibrated frame(s), shape ``(rows, cols)`` or ``(N, rows, cols)``.
+        Calibrated frame(s), N per element (finite, ``|f|`` <= 1e6 N), shape
+        ``(rows, cols)`` or ``(N, rows, cols)`` (``N`` >= 0).
     threshold : float, optional
         Fraction of the frame's peak element in [0, 1] (``< 1`` with ``subtract``); default
         ``model.threshold``.
+    subtract : bool
+        Weight by ``f_i - threshold * max(f)`` (True) or by ``f_i`` (False).
+
+    Returns
+    -------
+    ContactEstimate
+        As :func:`locate_centroid`.
     """
+    check_model(model)
+    subtract = v.flag("subtract", subtract)
     thr = model.threshold if threshold is None else threshold
     thr = float(v.in_closed_interval("threshold", thr, 0.0, 1.0))
     if subtract and thr >= 1.0:
         raise ValueError(f"threshold must be < 1 with subtract=True (got {thr:g})")
-    frames, peak, scalar, found = _prepare(frame, array, model)
+    frames, peak, scalar, found = _prepare(frame, array, model, fingertip)
     level = (thr * peak)[:, None, None]
     if subtract:
         weights = np.maximum(frames - level, 0.0)
@@ -158,10 +202,13 @@ def locate_peak(
     array: TactileArray = TACTILE_ARRAY,
     fingertip: Fingertip = FINGERTIP,
 ) -> ContactEstimate:
-    """Centre of the largest element (resolution one pitch)."""
-    frames, _, scalar, found = _prepare(frame, array, model)
+    """Centre of the largest element (resolution one pitch).
+
+    ``frame`` as in :func:`locate_centroid`; returns a :class:`ContactEstimate`.
+    """
+    frames, _, scalar, found = _prepare(frame, array, model, fingertip)
     rows_mm, cols_mm = element_centres_mm(array)
-    idx = frames.reshape(frames.shape[0], -1).argmax(axis=1)
+    idx = frames.reshape(frames.shape[0], array.rows * array.cols).argmax(axis=1)
     r, c = np.divmod(idx, array.cols)
     return _estimate(rows_mm[r], cols_mm[c], frames, found, scalar, fingertip)
 
@@ -176,7 +223,7 @@ def _parabolic_peak(profile, centres_mm, pitch_mm):
     fp = profile[rows, np.minimum(i + 1, n - 1)]
     curv = fm - 2 * f0 + fp
     interior = (i > 0) & (i < n - 1) & (curv < 0)
-    with np.errstate(invalid="ignore", divide="ignore"):
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         delta = np.where(interior, 0.5 * (fm - fp) / curv, 0.0)
     return centres_mm[i] + np.clip(delta, -0.5, 0.5) * pitch_mm
 
@@ -192,9 +239,10 @@ def locate_fit(
 
     The arc comes from the row sums, the axial position from the column sums: a parabola
     through the peak and its neighbours, vertex clipped to +-half a pitch; a peak on the
-    border element is reported at that element's centre.
+    border element is reported at that element's centre. ``frame`` as in
+    :func:`locate_centroid`; returns a :class:`ContactEstimate`.
     """
-    frames, _, scalar, found = _prepare(frame, array, model)
+    frames, _, scalar, found = _prepare(frame, array, model, fingertip)
     rows_mm, cols_mm = element_centres_mm(array)
     pitch = array.pitch / MM
     arc = _parabolic_peak(frames.sum(axis=-1), rows_mm, pitch)
@@ -211,7 +259,11 @@ _LOCATORS = {
 
 
 def locate(frame: ArrayLike, scheme: str = "thresholded_centroid", **kwargs) -> ContactEstimate:
-    """Dispatch to ``locate_<scheme>`` (one of :data:`SCHEMES`); ``kwargs`` pass through."""
+    """Dispatch to ``locate_<scheme>`` (one of :data:`SCHEMES`); ``kwargs`` pass through.
+
+    ``frame`` as in :func:`locate_centroid`: ``(rows, cols)`` or ``(N, rows, cols)``, finite,
+    ``|f|`` <= 1e6 N per element; an empty stack (``N`` = 0) gives an empty estimate.
+    """
     return _LOCATORS[v.one_of("scheme", scheme, SCHEMES)](frame, **kwargs)
 
 
@@ -255,10 +307,12 @@ def orientation_from_touch(
     Parameters
     ----------
     angle_1_deg, angle_2_deg : float or array_like
-        Sensed contact angles on finger 1 and finger 2, degrees in [-90, 90].
+        Sensed contact angles on finger 1 and finger 2, degrees in [-90, 90]; broadcast
+        together (and with ``angle_sigma_deg``).
     angle_sigma_deg : float, array_like or (float, float), optional
-        Standard uncertainty of each sensed angle, degrees (a pair: per finger). The estimate's
-        ``sigma_deg`` comes only from this argument: not given (None), it is NaN (unknown).
+        Standard uncertainty of each sensed angle, degrees in [0, 180] (a pair: per finger).
+        The estimate's ``sigma_deg`` comes only from this argument: not given (None), it is
+        NaN (unknown).
         For the model's value pass
         :func:`tactstiff.tactile.analysis.contact_angle_sigma_deg` (the RMS angle error of the
         paper's thresholded centroid with read-out noise, a Monte Carlo over random contacts).
@@ -266,17 +320,32 @@ def orientation_from_touch(
     Returns
     -------
     OrientationEstimate
+        Floats for scalar input, else arrays of the broadcast shape.
     """
     a1 = v.in_closed_interval("angle_1_deg", angle_1_deg, -90.0, 90.0)
     a2 = v.in_closed_interval("angle_2_deg", angle_2_deg, -90.0, 90.0)
     if angle_sigma_deg is None:
         s1 = s2 = np.nan
+        named = {}
     elif isinstance(angle_sigma_deg, tuple):
-        s1, s2 = (v.nonnegative("angle_sigma_deg", s) for s in angle_sigma_deg)
+        if len(angle_sigma_deg) != 2:
+            raise ValueError(
+                f"angle_sigma_deg must be one value or a pair (finger 1, finger 2) "
+                f"(got a tuple of {len(angle_sigma_deg)})"
+            )
+        s1, s2 = (_angle_sigma(s) for s in angle_sigma_deg)
+        named = {"angle_sigma_deg[0]": s1, "angle_sigma_deg[1]": s2}
     else:
-        s1 = s2 = v.nonnegative("angle_sigma_deg", angle_sigma_deg)
+        s1 = s2 = _angle_sigma(angle_sigma_deg)
+        named = {"angle_sigma_deg": s1}
+    shape = v.broadcast(angle_1_deg=a1, angle_2_deg=a2, **named)[0].shape
+    a1, a2 = np.broadcast_to(a1, shape), np.broadcast_to(a2, shape)
     xi = (a1 + a2) / 2
     sigma = np.sqrt(s1**2 + s2**2) / 2 * np.ones_like(xi)
     return OrientationEstimate(
         v.scalar_or_array(xi), v.scalar_or_array(sigma), v.scalar_or_array(a1 - a2)
     )
+
+
+def _angle_sigma(value: ArrayLike) -> np.ndarray:
+    return v.in_closed_interval("angle_sigma_deg", value, 0.0, 180.0)

@@ -28,6 +28,13 @@ Read-out (Sec. 4.2, "gain and offset correction is applied"): per-element gain a
 spread, additive read-out noise, ADC quantisation (and saturation), then the correction from a
 two-load calibration (:func:`two_load_calibration`). Every random draw takes an ``rng``
 argument (``numpy.random.Generator`` or seed); there is no global random state.
+
+Argument checks (shared by :mod:`.localisation` and :mod:`.analysis`): every entry point refuses
+bad input with one ``ValueError`` naming the argument and its range (through
+:mod:`tactstiff.validation`): positions within +-:data:`MAX_POSITION_MM`, forces in
+[0, :data:`MAX_FORCE_N`], ``rng`` a Generator, an int seed >= 0 or None, flags True or False,
+stacks of frames at most :data:`MAX_FRAME_ELEMENTS` elements (memory); a ``model``, ``array``,
+``fingertip`` or ``sensor`` of the wrong class is a ``TypeError``.
 """
 
 from __future__ import annotations
@@ -54,6 +61,102 @@ of a 40-node rule at 2 N, 1.3e-6 at 5 N)."""
 
 _CHUNK = 8192
 """Frames rendered per block (bounds the temporary arrays to a few MB)."""
+
+MAX_POSITION_MM = 1000.0
+"""Largest ``|arc|`` or ``|axial|`` contact position accepted, mm: a metre, far past any array
+(such a contact reads nothing); it keeps the kernel's squares and the angles finite."""
+
+MAX_FORCE_N = 1.0e6
+"""Largest contact force, and largest element force in a frame, accepted, N: far above any grasp
+(the 8-bit ADC saturates near 1 N per element); it keeps every frame sum finite."""
+
+MAX_FRAME_ELEMENTS = 64 * 10**6
+"""Most elements a stack of frames may hold (10^6 frames of the 8 x 8 array, 512 MB: memory)."""
+
+MAX_ARRAY_SIDE = 10_000
+"""Most rows or columns of a :class:`~tactstiff.params.TactileArray` accepted (memory)."""
+
+MAX_COUNTS = 2.0**32
+"""Largest ADC reading :func:`two_load_calibration` accepts, counts (a 32-bit converter)."""
+
+MIN_CALIBRATION_STEP_N = 1e-6
+"""Smallest ``force_high - force_low`` of :func:`two_load_calibration`, N (keeps the
+sensitivity finite)."""
+
+
+# --- argument checks ------------------------------------------------------------------------
+
+
+def check_instance(name: str, value: object, cls: type) -> None:
+    """TypeError naming ``name`` unless ``value`` is a ``cls``."""
+    v.instance(name, value, cls)
+
+
+def check_scalar(name: str, value: object) -> None:
+    """ValueError naming ``name`` unless ``value`` is a single number (not an array)."""
+    if np.ndim(value) != 0:
+        raise ValueError(f"{name} must be a single number (got shape {np.shape(value)})")
+
+
+def check_rng(rng: object) -> None:
+    """ValueError unless ``rng`` is a numpy Generator, an int seed >= 0 or None."""
+    if rng is None or isinstance(rng, np.random.Generator):
+        return
+    if isinstance(rng, (int, np.integer)) and not isinstance(rng, (bool, np.bool_)) and rng >= 0:
+        return
+    raise ValueError(f"rng must be a numpy Generator, an int seed >= 0 or None (got {v.show(rng)})")
+
+
+def check_array(array: object) -> TactileArray:
+    """``array`` if it is a :class:`~tactstiff.params.TactileArray` of a sane size and pitch."""
+    if array is TACTILE_ARRAY:
+        return array
+    check_instance("array", array, TactileArray)
+    why = "memory"
+    v.integer("array.rows", array.rows, 1, MAX_ARRAY_SIDE, why=why)
+    v.integer("array.cols", array.cols, 1, MAX_ARRAY_SIDE, why=why)
+    if array.rows * array.cols > MAX_FRAME_ELEMENTS:
+        raise ValueError(
+            f"array must have at most {MAX_FRAME_ELEMENTS:g} elements (memory; got "
+            f"{array.rows} x {array.cols})"
+        )
+    v.in_open_interval("array.pitch", array.pitch, 0.0, 1.0)
+    return array
+
+
+def check_fingertip(fingertip: object) -> Fingertip:
+    """``fingertip`` if it is a :class:`~tactstiff.params.Fingertip` with positive dimensions."""
+    if fingertip is FINGERTIP:
+        return fingertip
+    check_instance("fingertip", fingertip, Fingertip)
+    for field in ("core_diameter", "sensor_thickness", "cover_thickness"):
+        v.in_open_interval(f"fingertip.{field}", getattr(fingertip, field), 0.0, 1.0)
+    return fingertip
+
+
+def check_model(model: object) -> _Model:
+    """``model`` if it is a :class:`~tactstiff.params.TactileModel`."""
+    check_instance("model", model, _Model)
+    return model
+
+
+def check_position(name: str, value: ArrayLike) -> np.ndarray:
+    """A contact position, mm, as floats in [-:data:`MAX_POSITION_MM`, :data:`MAX_POSITION_MM`]."""
+    return v.in_closed_interval(name, value, -MAX_POSITION_MM, MAX_POSITION_MM)
+
+
+def check_force(name: str, value: ArrayLike) -> np.ndarray:
+    """A contact force, N, as floats in [0, :data:`MAX_FORCE_N`]."""
+    return v.in_closed_interval(name, value, 0.0, MAX_FORCE_N)
+
+
+def check_frame_count(names: str, n: int, array: TactileArray) -> None:
+    """ValueError naming ``names`` if ``n`` frames of ``array`` exceed the memory bound."""
+    if n * array.rows * array.cols > MAX_FRAME_ELEMENTS:
+        raise ValueError(
+            f"{names} must give at most {MAX_FRAME_ELEMENTS // (array.rows * array.cols)} "
+            f"frames of {array.rows} x {array.cols} elements (memory; got {n})"
+        )
 
 
 # --- derivation -----------------------------------------------------------------------------
@@ -254,7 +357,12 @@ def _kernel_cdf(x: ArrayLike, z: float) -> np.ndarray:
 
 
 def element_centres_mm(array: TactileArray = TACTILE_ARRAY) -> tuple[np.ndarray, np.ndarray]:
-    """Arc (rows) and axial (columns) element-centre positions, mm from the array centre."""
+    """Arc (rows) and axial (columns) element-centre positions, mm from the array centre.
+
+    ``array`` a :class:`~tactstiff.params.TactileArray` of 1 to :data:`MAX_ARRAY_SIDE` rows
+    and columns; returns arrays of shape ``(rows,)`` and ``(cols,)``.
+    """
+    check_array(array)
     pitch = array.pitch / MM
     return (
         (np.arange(array.rows) - (array.rows - 1) / 2) * pitch,
@@ -274,35 +382,45 @@ def arc_to_angle_deg(arc_mm: ArrayLike, fingertip: Fingertip = FINGERTIP) -> flo
     """Contact angle on the tip, degrees, from the arc on the sensing layer (radius 13.3 mm).
 
     ``alpha = arc / R_s`` (Sec. 4.2): the contact and its image on the sensing layer lie on one
-    radius of the tip.
+    radius of the tip. ``arc_mm`` finite, ``|arc_mm|`` <= :data:`MAX_POSITION_MM` (1000 mm);
+    ``fingertip`` a :class:`~tactstiff.params.Fingertip` with positive dimensions.
     """
-    return v.scalar_or_array(angle_deg_of_arc(v.as_real("arc_mm", arc_mm), fingertip))
+    arc = check_position("arc_mm", arc_mm)
+    return v.scalar_or_array(angle_deg_of_arc(arc, check_fingertip(fingertip)))
 
 
 def angle_to_arc_mm(angle_deg: ArrayLike, fingertip: Fingertip = FINGERTIP) -> float | np.ndarray:
     """Arc on the sensing layer, mm from the array centre, of a contact at ``angle_deg``.
 
     ``arc = R_s alpha`` (Sec. 4.2), the inverse of :func:`arc_to_angle_deg`; ``angle_deg`` in
-    [-90, 90].
+    [-90, 90] (the semi-cylindrical tip).
     """
     a = v.in_closed_interval("angle_deg", angle_deg, -90.0, 90.0)
-    return v.scalar_or_array(np.radians(a) * fingertip.sensor_radius / MM)
+    return v.scalar_or_array(np.radians(a) * check_fingertip(fingertip).sensor_radius / MM)
 
 
-def arc_mm_of_angle_rad(angle_rad: np.ndarray, fingertip: Fingertip = FINGERTIP) -> np.ndarray:
-    """Arc on the sensing layer, mm, of a contact at ``angle_rad`` (radians), unchecked.
+def arc_mm_of_angle_rad(
+    angle_rad: ArrayLike, fingertip: Fingertip = FINGERTIP
+) -> float | np.ndarray:
+    """Arc on the sensing layer, mm, of a contact at ``angle_rad`` (radians).
 
-    ``arc = R_s alpha`` (Sec. 4.2) for the controller's internal angles (radians, no range
-    check); :func:`angle_to_arc_mm` is the checked version in degrees.
+    ``arc = R_s alpha`` (Sec. 4.2) for the controller's internal angles: ``angle_rad`` in
+    [-pi/2, pi/2] (the semi-cylindrical tip); :func:`angle_to_arc_mm` takes degrees.
     """
-    return angle_rad * fingertip.sensor_radius * 1e3  # m -> mm
+    a = v.in_closed_interval("angle_rad", angle_rad, -np.pi / 2, np.pi / 2)
+    return v.scalar_or_array(a * check_fingertip(fingertip).sensor_radius * 1e3)  # m -> mm
 
 
 def hertz_half_width_mm(
     force_n: ArrayLike, model: _Model = TACTILE_MODEL, fingertip: Fingertip = FINGERTIP
 ) -> float | np.ndarray:
-    """Hertz line-contact half-width ``b = sqrt(4 F' R / (pi E*))``, mm (``R`` = 15.7 mm)."""
-    force = v.nonnegative("force_n", force_n)
+    """Hertz line-contact half-width ``b = sqrt(4 F' R / (pi E*))``, mm (``R`` = 15.7 mm).
+
+    ``force_n`` in [0, :data:`MAX_FORCE_N`] N (a float or an array; the result has its shape).
+    """
+    force = check_force("force_n", force_n)
+    check_model(model)
+    check_fingertip(fingertip)
     fp = force / model.contact_length
     b = np.sqrt(4 * fp * fingertip.contact_radius / (np.pi * model.contact_modulus))
     return v.scalar_or_array(b / MM)
@@ -316,8 +434,11 @@ def scan_times(duration_s: float, rate_hz: float | None = None) -> np.ndarray:
     """Frame time stamps ``k / rate`` in [0, duration), s (25 Hz scan, Sec. 4.2 and 5.2).
 
     ``duration_s`` in [0, :data:`MAX_SCAN_DURATION_S`]; ``rate_hz`` finite, > 0 and at most
-    the 500 Hz servo rate.
+    the 500 Hz servo rate (single numbers).
     """
+    check_scalar("duration_s", duration_s)
+    if rate_hz is not None:
+        check_scalar("rate_hz", rate_hz)
     rate = (
         TACTILE_ARRAY.scan_rate
         if rate_hz is None
@@ -328,6 +449,20 @@ def scan_times(duration_s: float, rate_hz: float | None = None) -> np.ndarray:
 
 
 # --- forward model --------------------------------------------------------------------------
+
+
+def check_contacts(
+    arc_mm: ArrayLike, axial_mm: ArrayLike, force_n: ArrayLike, array: TactileArray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
+    """The checked contacts of :func:`ideal_frame`, broadcast and raveled, and whether scalar."""
+    arc = check_position("arc_mm", arc_mm)
+    axial = check_position("axial_mm", axial_mm)
+    force = check_force("force_n", force_n)
+    check_array(array)
+    scalar = arc.ndim == axial.ndim == force.ndim == 0
+    arc, axial, force = v.broadcast(arc_mm=arc, axial_mm=axial, force_n=force)
+    check_frame_count("arc_mm, axial_mm and force_n", arc.size, array)
+    return arc.ravel(), axial.ravel(), force.ravel(), scalar
 
 
 @cache
@@ -384,20 +519,21 @@ def ideal_frame(
     ----------
     arc_mm, axial_mm : float or array_like
         Contact position on the sensing layer, mm from the array centre (arc around the
-        circumference, axial along the cylinder); broadcast together with ``force_n``.
+        circumference, axial along the cylinder), finite, ``|.|`` <= :data:`MAX_POSITION_MM`
+        (1000 mm; far off the array a contact reads nothing); broadcast together with
+        ``force_n``.
     force_n : float or array_like
-        Normal contact force, N, >= 0.
+        Normal contact force, N, in [0, :data:`MAX_FORCE_N`].
 
     Returns
     -------
     numpy.ndarray
-        ``(rows, cols)`` for scalar input, else ``(N, rows, cols)`` (inputs raveled).
+        ``(rows, cols)`` for scalar input, else ``(N, rows, cols)`` (inputs raveled; an empty
+        input gives ``(0, rows, cols)``). At most :data:`MAX_FRAME_ELEMENTS` elements (memory).
     """
-    arc = v.as_real("arc_mm", arc_mm)
-    axial = v.as_real("axial_mm", axial_mm)
-    force = v.nonnegative("force_n", force_n)
-    scalar = arc.ndim == axial.ndim == force.ndim == 0
-    arc, axial, force = (x.ravel() for x in np.broadcast_arrays(arc, axial, force))
+    arc, axial, force, scalar = check_contacts(arc_mm, axial_mm, force_n, array)
+    check_model(model)
+    check_fingertip(fingertip)
     b = np.asarray(hertz_half_width_mm(force, model, fingertip), dtype=float).ravel()
     rows_mm, cols_mm = element_centres_mm(array)
     pitch, width = array.pitch / MM, model.element_width / MM
@@ -417,12 +553,11 @@ def ideal_frame(
 
 
 def as_generator(rng: RNG) -> np.random.Generator:
-    """A numpy Generator from a Generator, an int seed or None (fresh entropy)."""
+    """A numpy Generator from a Generator, an int seed >= 0 or None (fresh entropy)."""
+    check_rng(rng)
     if isinstance(rng, np.random.Generator):
         return rng
-    if rng is None or isinstance(rng, (int, np.integer)):
-        return np.random.default_rng(rng)
-    raise ValueError(f"rng must be a numpy Generator, an int seed or None (got {rng!r})")
+    return np.random.default_rng(rng)
 
 
 @dataclass(frozen=True, eq=False)
@@ -456,18 +591,29 @@ def read_raw(
     Parameters
     ----------
     forces : array_like
-        Element forces, N, shape ``(..., rows, cols)``.
+        Element forces, N, finite, shape ``(..., rows, cols)`` of the sensor. Any finite force
+        reads: beyond the ADC's range it saturates (0 or ``adc_max``).
     sensor : TactileSensor
         The array read.
     rng : numpy.random.Generator, int or None
-        Source of the read-out noise (None: a fresh unseeded generator).
+        Source of the read-out noise (an int seed >= 0; None: a fresh unseeded generator).
     noise : bool
         Add the read-out noise (quantisation and saturation always apply).
+
+    Returns
+    -------
+    numpy.ndarray
+        ADC counts in ``[0, adc_max]``, the shape of ``forces``.
     """
+    check_instance("sensor", sensor, TactileSensor)
+    f = v.trailing_shape("forces", v.as_real("forces", forces), sensor.gain.shape)
+    noise = v.flag("noise", noise)
+    check_rng(rng)
     m = sensor.model
-    raw = sensor.offset + sensor.gain * m.counts_per_newton * v.as_real("forces", forces)
-    if noise and m.noise_counts > 0:
-        raw = raw + m.noise_counts * as_generator(rng).standard_normal(raw.shape)
+    with np.errstate(over="ignore"):  # a huge force saturates the ADC (clipped below)
+        raw = sensor.offset + sensor.gain * m.counts_per_newton * f
+        if noise and m.noise_counts > 0:
+            raw = raw + m.noise_counts * as_generator(rng).standard_normal(raw.shape)
     return np.clip(np.rint(raw), 0, m.adc_max)
 
 
@@ -482,25 +628,48 @@ def two_load_calibration(
     Parameters
     ----------
     raw_low, raw_high : array_like
-        ADC frames at each load, shape ``(rows, cols)`` or ``(M, rows, cols)`` (averaged).
+        ADC frames at each load, counts in [0, :data:`MAX_COUNTS`], shape ``(rows, cols)`` or
+        ``(M, rows, cols)`` with ``M >= 1`` (averaged); the same frame shape for both.
     force_low, force_high : float
-        The known per-element forces, N, ``force_high > force_low``.
+        The known per-element forces, N, in [0, :data:`MAX_FORCE_N`], ``force_high`` above
+        ``force_low`` by at least :data:`MIN_CALIBRATION_STEP_N`.
 
     Returns
     -------
     sensitivity, offset : numpy.ndarray
-        Counts per N of each element (``S g``) and its offset, counts.
+        Counts per N of each element (``S g``) and its offset, counts, ``(rows, cols)``.
     """
-    lo = float(v.nonnegative("force_low", force_low))
-    hi = float(v.as_real("force_high", force_high))
-    if hi <= lo:
-        raise ValueError(f"force_high must be > force_low (got {hi:g} <= {lo:g})")
-    r_lo = np.asarray(raw_low, dtype=float)
-    r_hi = np.asarray(raw_high, dtype=float)
+    check_scalar("force_low", force_low)
+    check_scalar("force_high", force_high)
+    lo = float(check_force("force_low", force_low))
+    hi = float(check_force("force_high", force_high))
+    if not hi - lo >= MIN_CALIBRATION_STEP_N:
+        raise ValueError(
+            f"force_high must exceed force_low by at least {MIN_CALIBRATION_STEP_N:g} N "
+            f"(got {hi:g} and {lo:g})"
+        )
+    r_lo = _calibration_frames("raw_low", raw_low)
+    r_hi = _calibration_frames("raw_high", raw_high)
+    if r_lo.shape[-2:] != r_hi.shape[-2:]:
+        raise ValueError(
+            f"raw_low (frame shape {r_lo.shape[-2:]}) and raw_high (frame shape "
+            f"{r_hi.shape[-2:]}) must have the same frame shape"
+        )
     r_lo = r_lo.mean(axis=0) if r_lo.ndim == 3 else r_lo
     r_hi = r_hi.mean(axis=0) if r_hi.ndim == 3 else r_hi
     sens = (r_hi - r_lo) / (hi - lo)
     return sens, r_lo - sens * lo
+
+
+def _calibration_frames(name: str, raw: ArrayLike) -> np.ndarray:
+    """ADC frames ``(rows, cols)`` or ``(M >= 1, rows, cols)`` in [0, MAX_COUNTS] counts."""
+    arr = v.in_closed_interval(name, raw, 0.0, MAX_COUNTS)
+    if arr.ndim not in (2, 3) or 0 in arr.shape:
+        raise ValueError(
+            f"{name} must have shape (rows, cols) or (M, rows, cols) with M, rows, cols >= 1 "
+            f"(got shape {arr.shape})"
+        )
+    return arr
 
 
 def make_sensor(
@@ -515,8 +684,21 @@ def make_sensor(
     Parameters
     ----------
     rng : numpy.random.Generator, int or None
-        Source of the pattern and the calibration noise.
+        Source of the pattern and the calibration noise (an int seed >= 0).
+    model : TactileModel
+        Read-out parameters.
+    array : TactileArray
+        The array's size (its ``calibration_frames`` frames must fit
+        :data:`MAX_FRAME_ELEMENTS`).
+
+    Returns
+    -------
+    TactileSensor
+        Gains, offsets and their estimates of shape ``(rows, cols)``.
     """
+    check_model(model)
+    check_array(array)
+    check_frame_count("model.calibration_frames", model.calibration_frames, array)
     gen = as_generator(rng)
     shape = (array.rows, array.cols)
     gain = np.exp(model.gain_spread * gen.standard_normal(shape))
@@ -532,22 +714,36 @@ def make_sensor(
     return TactileSensor(gain, offset, est, off, model)
 
 
-@cache
 def default_sensor(
     finger: int = 1, model: _Model = TACTILE_MODEL, array: TactileArray = TACTILE_ARRAY
 ) -> TactileSensor:
-    """The reproducible sensor of finger 1 or 2 (seed ``model.sensor_seed + finger - 1``)."""
-    if finger not in (1, 2):
-        raise ValueError(f"finger must be 1 or 2 (got {finger!r})")
+    """The reproducible sensor of finger 1 or 2 (seed ``model.sensor_seed + finger - 1``).
+
+    ``finger`` the integer 1 or 2. Cached per ``(finger, model, array)``: the same object on
+    every call.
+    """
+    finger = v.integer("finger", finger, 1, 2, why="the hand's two fingers")
+    check_model(model)
+    check_array(array)
+    return _default_sensor(finger, model, array)
+
+
+@cache
+def _default_sensor(finger: int, model: _Model, array: TactileArray) -> TactileSensor:
     return make_sensor(model.sensor_seed + finger - 1, model=model, array=array)
 
 
 def correct(raw: ArrayLike, sensor: TactileSensor) -> np.ndarray:
-    """Gain and offset correction: element forces, N, from ADC frames (Sec. 4.2)."""
+    """Gain and offset correction: element forces, N, from ADC frames (Sec. 4.2).
+
+    ``raw`` ADC counts in ``[0, adc_max]`` of the sensor's model, shape ``(..., rows, cols)``
+    of the sensor; returns element forces, N, of the same shape.
+    """
+    check_instance("sensor", sensor, TactileSensor)
     m = sensor.model
-    return (v.as_real("raw", raw) - sensor.offset_estimate) / (
-        sensor.gain_estimate * m.counts_per_newton
-    )
+    counts = v.in_closed_interval("raw", raw, 0.0, float(m.adc_max))
+    counts = v.trailing_shape("raw", counts, sensor.gain_estimate.shape)
+    return (counts - sensor.offset_estimate) / (sensor.gain_estimate * m.counts_per_newton)
 
 
 def render_frame(
@@ -568,22 +764,34 @@ def render_frame(
     ----------
     arc_mm, axial_mm : float or array_like
         Contact position, mm from the array centre, arc measured on the sensing layer
-        (contact angle ``arc / 13.3 mm``); broadcast with ``force_n``.
+        (contact angle ``arc / 13.3 mm``), ``|.|`` <= :data:`MAX_POSITION_MM`; broadcast with
+        ``force_n``.
     force_n : float or array_like
-        Normal contact force, N, >= 0.
+        Normal contact force, N, in [0, :data:`MAX_FORCE_N`].
     noise : bool
         True: the full read-out chain (gain/offset spread, read-out noise, ADC, two-load
         correction). False: the ideal element forces (:func:`ideal_frame`).
     rng : numpy.random.Generator, int or None
-        Read-out noise source (None: fresh unseeded generator).
+        Read-out noise source (an int seed >= 0; None: fresh unseeded generator).
     sensor : TactileSensor, optional
-        The array (default: :func:`default_sensor` of finger 1 for ``model``).
+        The array (default: :func:`default_sensor` of finger 1 for ``model``); its frame shape
+        must be ``array``'s.
 
     Returns
     -------
     numpy.ndarray
         ``(rows, cols)`` for scalar input, ``(N, rows, cols)`` for arrays of contacts.
     """
+    noise = v.flag("noise", noise)
+    check_rng(rng)
+    check_array(array)
+    if sensor is not None:
+        check_instance("sensor", sensor, TactileSensor)
+        if sensor.gain.shape != (array.rows, array.cols):
+            raise ValueError(
+                f"sensor (frame shape {sensor.gain.shape}) does not match array "
+                f"({array.rows} x {array.cols})"
+            )
     frame = ideal_frame(arc_mm, axial_mm, force_n, model=model, array=array, fingertip=fingertip)
     if not noise:
         return frame
