@@ -243,11 +243,21 @@ def _cmd_simulate(args) -> str:
         noise=not args.no_noise,
     )
     run = simulate(trials, progress=not args.quiet)
+    head = (
+        f"grasp-lift-rotate (Sec. 5.1), sensing {args.sensing}, rotational stiffness "
+        f"{trials.k_theta[0]:g} N m/rad, tactile {trials.tactile_rate[0]:g} Hz:"
+    )
+    diverged = float(run.diverged_s[0])
+    if math.isfinite(diverged):
+        return (
+            f"{head}\n  the grasp went unstable at t = {diverged:.2f} s and the run was stopped: "
+            f"{trials.k_theta[0]:g} N m/rad is above the stable stiffness at this tactile rate "
+            f"(see `tactstiff stiffness-limit --rate {trials.tactile_rate[0]:g}`; Sec. 5.2)"
+        )
     r = summarize(run, 0)
     return "\n".join(
         [
-            f"grasp-lift-rotate (Sec. 5.1), sensing {args.sensing}, rotational stiffness "
-            f"{trials.k_theta[0]:g} N m/rad, tactile {trials.tactile_rate[0]:g} Hz:",
+            head,
             f"  tilt when the grasp closes   {r.initial_tilt_deg:6.2f} deg   (paper 14)",
             f"  after the squeeze            {r.settled_tilt_deg:6.2f} deg   (paper about 6.5)",
             f"  after the lift               {r.lifted_tilt_deg:6.2f} deg",
@@ -402,6 +412,7 @@ def build_parser() -> argparse.ArgumentParser:
         api_flags={
             "xi_deg": "--tilt",
             "xi_calc_deg": "--assumed-tilt",
+            "tip_radius and width": "--tip-radius and --width",
             "tip_radius": "--tip-radius",
             "width": "--width",
             "convention": "--convention",

@@ -299,7 +299,14 @@ def _serial_E(xi, xi_c, r_f, d, cc, linkage: FingerLinkage) -> np.ndarray:
         (1, act.p1, act.c1, calc.p1, calc.c1),
         (2, act.p2, act.c2, calc.p2, calc.c2),
     ):
-        q = finger_inverse_kinematics(c_a, "serial", side=side, linkage=linkage)
+        try:
+            q = finger_inverse_kinematics(c_a, "serial", side=side, linkage=linkage)
+        except ValueError:
+            raise ValueError(
+                f"tip_radius and width put fingertip {side}'s centre out of the serial finger's "
+                f"reach (links {linkage.proximal_length * 1e3:g} mm and "
+                f"{linkage.distal_length * 1e3:g} mm; the paper's object is 20 mm wide)"
+            ) from None
         Ja.append(
             finger_jacobian(q, "serial", side=side, contact_offset=p_a - c_a, linkage=linkage)
         )
@@ -485,9 +492,15 @@ def coupling_terms(
     E = v.trailing_shape("E", v.as_real("E", E), (4, 4))
     k_t = v.bounded("translational_stiffness", translational_stiffness, MAX_STIFFNESS, "N/m")
     k_theta = v.bounded("rotational_stiffness", rotational_stiffness, MAX_STIFFNESS, "N m/rad")
-    per_length = k_t * v.length("length_unit", length_unit)
-    per_angle = k_theta * v.length("angle_unit", angle_unit)
-    k_t, k_theta = v.broadcast(translational_stiffness=per_length, rotational_stiffness=per_angle)
+    l_unit = v.length("length_unit", length_unit)
+    a_unit = v.length("angle_unit", angle_unit)
+    v.broadcast(
+        translational_stiffness=k_t,
+        rotational_stiffness=k_theta,
+        length_unit=l_unit,
+        angle_unit=a_unit,
+    )
+    per_length, per_angle = k_t * l_unit, k_theta * a_unit
     scale = np.stack(np.broadcast_arrays(per_length, per_length, per_angle), axis=-1)
     v.broadcast(E=E[..., 0, :3], translational_stiffness=scale)
     with np.errstate(over="ignore", invalid="ignore"):

@@ -94,7 +94,7 @@ def real_sequence(
     return tuple(float(x) for x in arr)
 
 
-def instance(name: str, value, cls: type, made_by: str = ""):
+def instance(name: str, value, cls: type, made_by: str = "") -> object:
     """Return ``value`` if it is a ``cls``, else a ``TypeError`` naming the argument."""
     if not isinstance(value, cls):
         source = f" from {made_by}" if made_by else ""

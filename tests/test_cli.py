@@ -113,3 +113,17 @@ def test_an_api_error_names_the_flag(capsys):
     assert main(["stiffness-limit", "--rate", "1"]) == 2
     err = capsys.readouterr().err
     assert err.startswith("error: tactstiff stiffness-limit: --rate ") and err.count("\n") == 1
+
+
+def test_an_unstable_simulation_says_so_instead_of_printing_nan(capsys):
+    argv = "simulate --quiet --sensing tactile_filtered --gain 1 --rate 2.5 --no-noise"
+    assert main(argv.split()) == 0
+    out = capsys.readouterr().out
+    assert "the grasp went unstable at t = " in out and "nan" not in out
+
+
+def test_serial_finger_out_of_reach_names_the_flags(capsys):
+    argv = "stiffness-error --tilt 0 --tip-radius 1 --width 1 --finger serial --units m"
+    assert main(argv.split()) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: tactstiff stiffness-error: --tip-radius and --width put")
