@@ -51,8 +51,10 @@ bench: $(STAMP)
 notebooks: $(STAMP)
 	$(PY) -m jupyter nbconvert --to notebook --execute --inplace notebooks/*.ipynb
 
+# The HTML report of every chapter; with CONFIG=FILE the chapters run for that hand
+# (papermill parameters) into report/<config name>/.
 report: figures
-	$(PY) -m tactstiff.report
+	$(PY) -m tactstiff.report $(if $(CONFIG),--config $(CONFIG))
 
 # After an intended figure change: rewrite the pytest-mpl hashes, then commit them.
 mpl-hashes: $(STAMP)

@@ -103,22 +103,40 @@ def _cmd_limit(args) -> str:
 def _cmd_figures(args) -> str:
     from pathlib import Path
 
-    from . import pipeline
+    from . import config, pipeline
 
     dirs = {}
     if args.out is not None:
         out = Path(args.out)
         dirs = {"figures_dir": out / "figures", "data_dir": out / "data"}
+    elif not config.active().is_paper:
+        raise UsageError(
+            f"--config {args.config} needs --out DIR: figures/ and data/ hold the paper's set"
+        )
     try:
         done = pipeline.run(args.only, progress=not args.quiet, jobs=args.jobs, **dirs)
     except ValueError as exc:
         raise ValueError(f"--only: {exc}") from None
     where = f" into {args.out}" if args.out is not None else ""
     message = f"wrote {len(done)} outputs{where}: {', '.join(done)}"
-    if args.out is None and args.only is None:
+    if args.only is None and args.out is None:
         pipeline.write_readme_table()
         message += "; README claims table refreshed"
+    elif args.only is None:
+        table = pipeline.write_claims_table(Path(args.out) / "claims.md")
+        message += f"; claims for this configuration in {table}"
     return message
+
+
+def _cmd_config(args) -> str:
+    from . import config
+
+    path = config.write(args.write, config.active())
+    name = config.active().name
+    return (
+        f"wrote the {name} configuration into {path}; edit it, then run "
+        f"`python -m tactstiff figures --config {path} --out DIR`"
+    )
 
 
 def _cmd_readme(args) -> str:
@@ -197,6 +215,35 @@ def _in_mm(E) -> str:
 def _cmd_locate(args) -> str:
     from .tactile import locate, render_frame
 
+    single = ("--arc", "--axial", "--force")
+    values = (args.arc, args.axial, args.force)
+    given = [f for f, x in zip(single, values, strict=True) if x is not None]
+    recording = [
+        f
+        for f, x in (
+            ("--timestamps", args.timestamps),
+            ("--calibration", args.calibration),
+            ("--out", args.out),
+        )
+        if x is not None
+    ]
+    if args.write_example is not None:
+        if given or recording or args.frames is not None:
+            raise UsageError("--write-example takes no other input flags")
+        from .recordings import write_example
+
+        return (
+            f"wrote an example recording into {write_example(args.write_example, seed=args.seed)}"
+        )
+    if args.frames is not None:
+        if given:
+            raise UsageError(f"{given[0]} describes one rendered frame; not with --frames")
+        return _locate_recording(args)
+    if recording:
+        raise UsageError(f"{recording[0]} applies to --frames FILE")
+    if len(given) < 3:
+        missing = ", ".join(f for f in single if f not in given)
+        raise UsageError(f"the following arguments are required: {missing} (or --frames FILE)")
     frame = render_frame(args.arc, args.axial, args.force, noise=not args.no_noise, rng=args.seed)
     if args.threshold is not None and args.scheme != "thresholded_centroid":
         raise UsageError(f"--threshold applies to --scheme thresholded_centroid, not {args.scheme}")
@@ -210,6 +257,23 @@ def _cmd_locate(args) -> str:
         f"(error arc {est.arc_mm - args.arc:+.3f} mm, axial {est.axial_mm - args.axial:+.3f} mm;"
         f" {'noiseless' if args.no_noise else f'noise seed {args.seed}'}; Sec. 4.2)"
     )
+
+
+def _locate_recording(args) -> str:
+    from .recordings import locate_file
+
+    if args.threshold is not None and args.scheme != "thresholded_centroid":
+        raise UsageError(f"--threshold applies to --scheme thresholded_centroid, not {args.scheme}")
+    est = locate_file(
+        args.frames,
+        args.out,
+        scheme=args.scheme,
+        threshold=args.threshold,
+        timestamps_path=args.timestamps,
+        calibration_path=args.calibration,
+    )
+    where = f"\nwrote the estimates into {args.out}" if args.out is not None else ""
+    return est.summary() + where
 
 
 def _cmd_touch_error(args) -> str:
@@ -424,18 +488,35 @@ def build_parser() -> argparse.ArgumentParser:
     # Sec. 4.2 subparsers
     from .tactile import SCHEMES
 
-    p = sub.add_parser("locate", help="render one tactile frame and locate the contact (Sec. 4.2)")
+    p = sub.add_parser(
+        "locate",
+        help="locate the contact: one rendered frame (Sec. 4.2), or a recording (--frames)",
+    )
     p.add_argument(
         "--arc",
         type=_number(-50.0, 50.0, unit="mm"),
-        required=True,
         help="contact arc on the sensing layer, mm from the array centre",
     )
+    p.add_argument("--axial", type=_number(-50.0, 50.0, unit="mm"), help="axial position, mm")
+    p.add_argument("--force", type=_number(0.0, 100.0, unit="N"), help="normal force, N")
     p.add_argument(
-        "--axial", type=_number(-50.0, 50.0, unit="mm"), required=True, help="axial position, mm"
+        "--frames",
+        metavar="FILE",
+        help="a recording: .npy of shape (N, rows, cols) or a CSV (time_s, e_<row>_<col> ...)",
+    )
+    p.add_argument("--timestamps", metavar="FILE", help="with --frames: times, s (.npy or CSV)")
+    p.add_argument(
+        "--calibration",
+        metavar="FILE",
+        help="with --frames: raw ADC counts, with this two-load calibration (.npz)",
     )
     p.add_argument(
-        "--force", type=_number(0.0, 100.0, unit="N"), required=True, help="normal force, N"
+        "--out", metavar="FILE", help="with --frames: write the estimates CSV (and .json)"
+    )
+    p.add_argument(
+        "--write-example",
+        metavar="FILE",
+        help="write an example recording from the package's sensor model (.npy or .csv)",
     )
     p.add_argument("--scheme", choices=SCHEMES, default="thresholded_centroid")
     p.add_argument(
@@ -597,6 +678,17 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("readme", help="regenerate the README's claims table from the registry")
     p.set_defaults(func=_cmd_readme)
+
+    p = sub.add_parser("config", help="write the paper's configuration (a TOML file to edit)")
+    p.add_argument("--write", metavar="FILE", required=True, help="the file to write")
+    p.set_defaults(func=_cmd_config)
+
+    for command in sub.choices.values():
+        command.add_argument(
+            "--config",
+            metavar="FILE",
+            help="a hand/object/sensor/task configuration (TOML; default the paper's)",
+        )
     return parser
 
 
@@ -609,8 +701,32 @@ def _as_flags(message: str, api_flags: dict[str, str]) -> str:
     return message
 
 
+def _config_argument(argv: list[str]) -> str | None:
+    """The value of ``--config`` in ``argv`` (before parsing: it must act before imports)."""
+    for i, arg in enumerate(argv):
+        if arg == "--config" and i + 1 < len(argv):
+            return argv[i + 1]
+        if arg.startswith("--config="):
+            return arg.split("=", 1)[1]
+    return None
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the CLI; return the exit status (0 ok, 2 bad input)."""
+    argv = sys.argv[1:] if argv is None else list(argv)
+    path = _config_argument(argv)
+    if path is not None:
+        from . import config
+
+        try:
+            cfg = config.load(path)
+            if not config.same(cfg, config.active()) and config.modules_bound():
+                # this process has bound the paper's parameters: answer from a fresh one
+                return int(config.run_configured(cfg, "tactstiff.__main__", "main", (argv,)))
+            config.use(cfg)
+        except ValueError as exc:
+            print(f"error: tactstiff: --config: {' '.join(str(exc).split())}", file=sys.stderr)
+            return 2
     parser = build_parser()
     args = argparse.Namespace(command="")
     try:

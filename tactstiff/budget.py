@@ -330,7 +330,12 @@ def friction_limited_tilt(mu: float | None = None, *, peg: Peg = PEG) -> Sourced
     if mu is not None:
         mu = float(v.nonnegative("mu", v.scalar("mu", mu)))
     if mu is None:
-        mu, src = paper_finger_friction(handle_width=d), "mu for the paper's 10 deg bound"
+        from . import params
+
+        if params.CONTACT.friction is None:
+            mu, src = paper_finger_friction(handle_width=d), "mu for the paper's 10 deg bound"
+        else:
+            mu, src = friction.configured_friction(), "the configured fingertip friction"
     else:
         src = "given mu"
     tilt = friction.limiting_orientation(mu, d, r_f)
@@ -1106,7 +1111,11 @@ def failure_causes(
     -------
     FailureCauses
     """
-    mu = paper_finger_friction() if mu is None else float(v.nonnegative("mu", v.scalar("mu", mu)))
+    mu = (
+        friction.configured_friction()
+        if mu is None
+        else float(v.nonnegative("mu", v.scalar("mu", mu)))
+    )
     ratio = PEG.handle_width / FINGERTIP.contact_radius if d_over_rf is None else d_over_rf
     mu, ratio = (float(x) for x in _mu_and_ratio(mu, v.scalar("d_over_rf", ratio, allow_inf=True)))
     _, samples = _touch_samples(touch, None, setup)

@@ -264,6 +264,22 @@ def _typical() -> Value:
     return Value(xi, f"{xi:.2f} deg")
 
 
+def _hand_tilt() -> Value:
+    import math
+
+    from . import params
+    from .studies.friction import orientation_uncertainty
+
+    r = orientation_uncertainty()
+    d, r_f = params.PEG.handle_width, params.FINGERTIP.contact_radius
+    closed = math.degrees(math.atan(r.hand_mu * d / (d + 2 * r_f)))
+    return Value(
+        abs(r.hand_deg - closed),
+        f"marker {r.hand_deg:.4f} deg for mu = {r.hand_mu:.3f}, d = {d * 1e3:g} mm, "
+        f"r_f = {r_f * 1e3:g} mm; atan(mu d / (d + 2 r_f)) = {closed:.4f} deg",
+    )
+
+
 def _mu_for_bound() -> Value:
     from . import friction
     from .params import FINGERTIP, PEG
@@ -639,6 +655,15 @@ CLAIMS: tuple[Claim, ...] = (
         between(15.0, 20.0, "deg"),
         _typical,
         "`atan(mu d / (d + 2 r_f))`",
+    ),
+    Claim(
+        "sec2-hand-tilt",
+        "2, 5.1",
+        "Figure 2's marker: the configured hand's limiting tilt",
+        "10 deg for the 20 mm handle and 15.7 mm tips",
+        below(1e-9, "deg", "|marker − atan(mu d / (d + 2 r_f))|"),
+        _hand_tilt,
+        "`studies.friction.orientation_uncertainty().hand_deg`",
     ),
     Claim(
         "sec5.1-friction-for-bound",

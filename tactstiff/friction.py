@@ -296,3 +296,19 @@ def paper_bound_friction(
     v.positive("handle_width", d)
     v.nonnegative("tip_radius", r_f)
     return float(friction_for_orientation(PAPER.predicted_max_tilt_deg, d, r_f))
+
+
+def configured_friction() -> float:
+    """The fingertip-object friction of the configured hand (:data:`tactstiff.params.CONTACT`).
+
+    The paper's configuration leaves it unset: then :func:`paper_bound_friction`, the value at
+    which eqs 1-2 give Figure 2's 10 deg bound (Sec. 5.1, *assumed*).
+
+    Returns
+    -------
+    float
+    """
+    from . import params
+
+    mu = params.CONTACT.friction
+    return paper_bound_friction() if mu is None else float(mu)

@@ -92,12 +92,16 @@ class Hand:
         Roughly circular workspace in the vertical plane, m (10 cm).
     servo_rate : float
         Hand controller servo rate, Hz (500 Hz, Sec. 5.2).
+    finger_type : str
+        Finger kinematics of the Sec. 3 analysis: ``"parallel"`` (parallel-link, the tip keeps
+        its orientation, Sec. 4.1) or ``"serial"`` (a 2R finger whose tip rotates).
     """
 
     fingers: int = 2
     dof_per_finger: int = 2
     workspace_diameter: float = 0.10
     servo_rate: float = 500.0
+    finger_type: str = "parallel"
 
 
 @dataclass(frozen=True)
@@ -525,6 +529,22 @@ class Insertion:
     coverage: float = 3.0
 
 
+@dataclass(frozen=True)
+class Contact:
+    """The fingertip-object contact (Sec. 2, 5.1).
+
+    Attributes
+    ----------
+    friction : float or None
+        Coulomb friction between the fingertip covers and the object. The paper does not
+        state it; ``None`` (*assumed*) is the value at which eqs 1-2 give Figure 2's
+        "maximum orientation angle error of 10 degrees" for the 20 mm handle and 15.7 mm tips,
+        0.453 (Sec. 5.1; :func:`tactstiff.friction.paper_bound_friction`).
+    """
+
+    friction: float | None = None
+
+
 FINGERTIP = Fingertip()
 TACTILE_ARRAY = TactileArray()
 HAND = Hand()
@@ -539,3 +559,56 @@ TACTILE_MODEL = TactileModel()
 SIMULATION = SimulationModel()
 # Sec. 5.2 insertion instances
 INSERTION = Insertion()
+# The fingertip-object contact
+CONTACT = Contact()
+
+_CONFIGURABLE = (
+    "FINGERTIP",
+    "TACTILE_ARRAY",
+    "HAND",
+    "PEG",
+    "FINGER_LINKAGE",
+    "TACTILE_MODEL",
+    "SIMULATION",
+    "INSERTION",
+    "CONTACT",
+)
+_PAPER_FINGERTIP, _PAPER_TACTILE_ARRAY, _PAPER_HAND, _PAPER_PEG = (
+    FINGERTIP,
+    TACTILE_ARRAY,
+    HAND,
+    PEG,
+)
+_PAPER_FINGER_LINKAGE, _PAPER_TACTILE_MODEL = FINGER_LINKAGE, TACTILE_MODEL
+_PAPER_SIMULATION, _PAPER_INSERTION, _PAPER_CONTACT = SIMULATION, INSERTION, CONTACT
+
+
+def configure(targets: dict[str, dict[str, float | int | str]]) -> None:
+    """Rebind the parameter objects to another hand: ``{constant: {field: value}}``, SI.
+
+    Called by :func:`tactstiff.config.use` before the other modules import (and bind) the
+    parameters; the ``_PAPER_*`` objects keep the paper's values. ``FINGERTIP``'s
+    ``contact_radius`` is set through the core diameter (array and cover kept).
+    """
+    from dataclasses import replace
+
+    g = globals()
+    for name in _CONFIGURABLE:
+        fields = dict(targets.get(name, {}))
+        base = g["_PAPER_" + name]
+        if name == "FINGERTIP":
+            tip = fields.pop("contact_radius", None)
+            obj = replace(base, **fields)
+            if tip is not None:
+                obj = replace(
+                    obj, core_diameter=2 * (tip - obj.sensor_thickness - obj.cover_thickness)
+                )
+            elif "cover_thickness" in fields:  # keep the paper's tip radius
+                obj = replace(
+                    obj,
+                    core_diameter=2
+                    * (base.contact_radius - obj.sensor_thickness - obj.cover_thickness),
+                )
+        else:
+            obj = replace(base, **fields)
+        g[name] = obj

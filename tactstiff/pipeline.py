@@ -162,16 +162,27 @@ def write_result(
         plt.close(fig)
     paths.append(
         write_csv(
-            Path(data_dir) / f"{result.stem}.csv", result.columns(), parameters=result.parameters
+            Path(data_dir) / f"{result.stem}.csv", result.columns(), parameters=_sidecar(result)
         )
     )
     return paths
 
 
+def _sidecar(result) -> dict:
+    """The result's parameters, and the configuration when it is not the paper's."""
+    from . import config
+
+    cfg = config.active()
+    if cfg.is_paper:
+        return result.parameters
+    values = {s: dict(k) for s, k in cfg.values.items()}
+    return {**result.parameters, "config": {"name": cfg.name, "values": values}}
+
+
 def write_table(result, data_dir: str | os.PathLike = DATA_DIR) -> list[Path]:
     """Write a table result as ``<stem>.csv|json`` and its Markdown ``<stem>.md``."""
     data_dir = Path(data_dir)
-    csv = write_csv(data_dir / f"{result.stem}.csv", result.columns(), parameters=result.parameters)
+    csv = write_csv(data_dir / f"{result.stem}.csv", result.columns(), parameters=_sidecar(result))
     md = atomic_write_text(data_dir / f"{result.stem}.md", result.markdown())
     return [csv, md]
 
@@ -201,6 +212,10 @@ def _write_in_child(names, index, total, figures_dir, data_dir, progress) -> Non
     _write(names, index, total, figures_dir, data_dir, progress, sys.stderr)
 
 
+def _run_in_child(only, figures_dir, data_dir, progress, jobs) -> list[str]:
+    return run(only, figures_dir=figures_dir, data_dir=data_dir, progress=progress, jobs=jobs)
+
+
 def run(
     only: Iterable[str] | None = None,
     *,
@@ -209,6 +224,7 @@ def run(
     progress: bool = True,
     stream=None,
     jobs: int = 1,
+    config=None,
 ) -> list[str]:
     """Compute and write the outputs (all of :data:`OUTPUTS`, or those named in ``only``).
 
@@ -217,12 +233,23 @@ def run(
     (Secs 2-4) are computed and written by a second process (``spawn``) while this one runs
     the simulation; the files are the same either way. Returns the names written, in paper
     order.
+
+    ``config`` (a :class:`tactstiff.config.Config` or a TOML path) computes the outputs for
+    that hand: in this process if it is the active configuration, else in a fresh process
+    configured with it (this process's parameters are not changed). Its sidecars record it.
     """
     import multiprocessing
+
+    from . import config as configuration
 
     stream = sys.stderr if stream is None else stream
     if jobs not in (1, 2):
         raise ValueError(f"jobs must be 1 or 2 (got {jobs!r})")
+    if config is not None:
+        cfg = config if isinstance(config, configuration.Config) else configuration.load(config)
+        if not configuration.same(cfg, configuration.active()):
+            args = (only, str(figures_dir), str(data_dir), progress, jobs)
+            return configuration.run_configured(cfg, "tactstiff.pipeline", "_run_in_child", args)
     wanted = list(OUTPUTS) if only is None else list(dict.fromkeys(only))
     for name in wanted:
         if name not in OUTPUTS:
@@ -234,7 +261,10 @@ def run(
     child = None
     if side and main:
         args = (side, index, len(names), str(figures_dir), str(data_dir), progress)
-        child = multiprocessing.get_context("spawn").Process(target=_write_in_child, args=args)
+        target = ("tactstiff.pipeline", "_write_in_child", args)
+        child = multiprocessing.get_context("spawn").Process(
+            target=configuration.call_configured, args=(configuration.active(), *target)
+        )
         child.start()
     else:
         main = names
@@ -266,6 +296,15 @@ def readme_table(text: str) -> str:
     if start < 0 or end < start:
         raise ValueError("README.md has no claims-table markers")
     return text[start + len(README_START) : end].strip("\n") + "\n"
+
+
+def write_claims_table(path: str | os.PathLike, evaluations=None) -> Path:
+    """Write the claims table (:func:`tactstiff.claims.markdown`) for this process's
+    configuration into ``path``, atomically."""
+    from . import claims, config
+
+    head = f"# Claims for the {config.active().name} configuration\n\n"
+    return atomic_write_text(path, head + claims.markdown(evaluations))
 
 
 def write_readme_table(readme: str | os.PathLike | None = None, evaluations=None) -> Path:

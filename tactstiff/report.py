@@ -100,15 +100,35 @@ def local_mathjax(out_dir: Path) -> str:
 
 
 def build_chapter(
-    path: Path, out_dir: Path, *, execute: bool = True, mathjax_url: str | None = None
+    path: Path,
+    out_dir: Path,
+    *,
+    execute: bool = True,
+    mathjax_url: str | None = None,
+    config: str | None = None,
 ) -> tuple[str, str]:
-    """Execute one notebook (in memory) and export it as HTML; return (file name, title)."""
+    """Execute one notebook (in memory) and export it as HTML; return (file name, title).
+
+    With ``config`` (a TOML path) the chapter runs through papermill with that value for its
+    ``parameters`` cell (``config = None``), so it computes for that hand.
+    """
     import nbformat
     from nbconvert import HTMLExporter
     from nbconvert.preprocessors import ExecutePreprocessor
 
     nb = nbformat.read(path, as_version=4)
-    if execute:
+    if execute and config is not None:
+        import papermill
+
+        nb = papermill.execute_notebook(
+            str(path),
+            None,
+            parameters={"config": str(Path(config).resolve())},
+            cwd=str(path.parent),
+            progress_bar=False,
+            kernel_name="python3",
+        )
+    elif execute:
         ExecutePreprocessor(timeout=900, kernel_name="python3").preprocess(
             nb, {"metadata": {"path": str(path.parent)}}
         )
@@ -164,10 +184,22 @@ def build_index(chapters, out_dir: Path, figures_dir=FIGURES_DIR, data_dir=DATA_
 
 
 def build_report(
-    out_dir=REPORT_DIR, notebooks_dir=NOTEBOOKS_DIR, *, execute: bool = True, progress: bool = True
+    out_dir=REPORT_DIR,
+    notebooks_dir=NOTEBOOKS_DIR,
+    *,
+    execute: bool = True,
+    progress: bool = True,
+    config: str | None = None,
 ) -> Path:
-    """Execute and export every notebook, then write the index; return its path."""
+    """Execute and export every notebook, then write the index; return its path.
+
+    With ``config`` the chapters run for that configuration into ``out_dir/<config name>/``.
+    """
     out_dir = Path(out_dir)
+    if config is not None:
+        from . import config as configuration
+
+        out_dir = out_dir / configuration.load(config).name
     out_dir.mkdir(parents=True, exist_ok=True)
     os.environ.setdefault("MPLBACKEND", "Agg")
     paths = sorted(Path(notebooks_dir).glob("*.ipynb"))
@@ -176,7 +208,9 @@ def build_report(
     for i, path in enumerate(paths, start=1):
         if progress:
             print(f"[{i}/{len(paths)}] {path.name} ...", flush=True)
-        chapters.append(build_chapter(path, out_dir, execute=execute, mathjax_url=mathjax))
+        chapters.append(
+            build_chapter(path, out_dir, execute=execute, mathjax_url=mathjax, config=config)
+        )
     return build_index(chapters, out_dir)
 
 
@@ -184,8 +218,13 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m tactstiff.report", description=__doc__)
     parser.add_argument("--out", default=str(REPORT_DIR), help="output folder (default report/)")
     parser.add_argument("--no-execute", action="store_true", help="export stored outputs only")
+    parser.add_argument("--config", help="execute the chapters for this configuration (TOML)")
     args = parser.parse_args(argv)
-    index = build_report(args.out, execute=not args.no_execute)
+    try:
+        index = build_report(args.out, execute=not args.no_execute, config=args.config)
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
     print(f"wrote {index}")
     return 0
 

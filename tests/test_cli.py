@@ -127,3 +127,39 @@ def test_serial_finger_out_of_reach_names_the_flags(capsys):
     assert main(argv.split()) == 2
     err = capsys.readouterr().err
     assert err.startswith("error: tactstiff stiffness-error: --tip-radius and --width put")
+
+
+def test_locate_frames_reproduces_the_api_estimates(tmp_path, capsys):
+    import numpy as np
+
+    from tactstiff import io, recordings
+
+    rec, out = tmp_path / "rec.npy", tmp_path / "est.csv"
+    assert main(["locate", "--write-example", str(rec)]) == 0
+    assert main(["locate", "--frames", str(rec), "--out", str(out)]) == 0
+    assert "contact found in 50 of 50 frames" in capsys.readouterr().out
+    api = recordings.locate_recording(recordings.read_frames(rec))
+    got = io.read_csv(out)
+    for name in ("arc_mm", "axial_mm", "angle_deg", "force_n"):
+        # the CSV keeps 10 significant digits (io.write_csv)
+        np.testing.assert_allclose(got[name], getattr(api, name), rtol=5e-10, atol=0)
+    assert np.array_equal(got["found"], api.found)
+
+
+@pytest.mark.parametrize("damage", ["truncate", "nan"])
+def test_locate_frames_on_a_bad_file_is_one_line(tmp_path, capsys, damage):
+    import numpy as np
+
+    rec = tmp_path / "rec.npy"
+    assert main(["locate", "--write-example", str(rec)]) == 0
+    if damage == "truncate":
+        rec.write_bytes(rec.read_bytes()[:300])
+    else:
+        frames = np.load(rec)
+        frames[3, 2, 2] = np.nan
+        np.save(rec, frames)
+    capsys.readouterr()
+    assert main(["locate", "--frames", str(rec), "--out", str(tmp_path / "est.csv")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and err.count("\n") == 1 and "rec.npy" in err
+    assert not (tmp_path / "est.csv").exists()

@@ -83,8 +83,10 @@ def test_plot_returns_figure_with_title_and_labels(fig2):
         assert "Figure 2" in ax.get_title()
         assert ax.get_xlabel() and "deg" in ax.get_ylabel()
         texts = [t.get_text() for t in ax.get_legend().texts]
-        assert len(texts) == len(fig2.ratios) + 2  # the curves, the paper band, the marker
+        # the curves, the paper band, the typical marker and the configured hand's marker
+        assert len(texts) == len(fig2.ratios) + 3
         assert any(f"{fig2.typical_deg:.1f}°" in t for t in texts)
+        assert any("this hand" in t and f"{fig2.hand_deg:.1f}°" in t for t in texts)
         assert any("15–20°" in t for t in texts)
     finally:
         plt.close(fig)

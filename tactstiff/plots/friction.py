@@ -15,7 +15,9 @@ if TYPE_CHECKING:
     from ..studies.friction import OrientationUncertainty
 
 
-def plot_orientation_uncertainty(result: OrientationUncertainty, ax: Axes | None = None) -> Figure:
+def plot_orientation_uncertainty(
+    result: OrientationUncertainty, ax: Axes | None = None, *, close: bool = False
+) -> Figure:
     """Figure 2: limiting object orientation vs friction coefficient, per d/r_f (eqs 1-2).
 
     Parameters
@@ -24,6 +26,8 @@ def plot_orientation_uncertainty(result: OrientationUncertainty, ax: Axes | None
         From :func:`tactstiff.studies.friction.orientation_uncertainty`.
     ax : matplotlib.axes.Axes, optional
         Draw into this Axes; default a new 8.6 x 4.4 in figure.
+    close : bool
+        Detach the figure from pyplot before returning it (``plt.close``), as the explorers do.
 
     Returns
     -------
@@ -66,10 +70,26 @@ def plot_orientation_uncertainty(result: OrientationUncertainty, ax: Axes | None
             ms=5,
             label=f"$r_f = d$, $\\mu = 1$: {r.typical_deg:.1f}°",
         )
+        if np.isfinite(r.hand_deg):
+            ax.plot(
+                r.hand_mu,
+                r.hand_deg,
+                "*",
+                color="C1",
+                ms=11,
+                mec="k",
+                mew=0.6,
+                label=(
+                    f"this hand: $\\mu$ = {r.hand_mu:.3g}, $d/r_f$ = {r.hand_d_over_rf:.3g}: "
+                    f"{r.hand_deg:.1f}°"
+                ),
+            )
         ax.set_xlim(0, r.mu_max)
         ax.set_ylim(0, None)
         ax.set_xlabel(r"friction coefficient $\mu$")
         ax.set_ylabel(r"limiting object orientation $\xi_{max}$ (deg)")
         ax.set_title("Figure 2: orientation uncertainty from friction")
         ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0)
+    if close:
+        plt.close(fig)
     return fig

@@ -35,11 +35,14 @@ def _axes_array(ax, shape: tuple[int, ...]) -> np.ndarray:
 
 
 def plot_stiffness_error_entries(
-    result: StiffnessErrorEntries, ax: Axes | np.ndarray | None = None
+    result: StiffnessErrorEntries, ax: Axes | np.ndarray | None = None, *, close: bool = False
 ) -> Figure:
     """Sec. 3.2: entries of E vs actual tilt, both conventions, with the printed matrix (eq 11).
 
-    Three panels: dimensionless entries, torque per force (mm), force per torque (1/m).
+    Three panels: dimensionless entries, torque per force (mm), force per torque (1/m). The
+    printed matrix (assumed tilt 0) is marked when the result's controller assumes 0; a
+    result with a marker tilt (:attr:`~tactstiff.studies.stiffness.StiffnessErrorEntries.
+    marker_tilt_deg`) gets a vertical line there and its E entries as dots.
 
     Parameters
     ----------
@@ -47,6 +50,9 @@ def plot_stiffness_error_entries(
         From :func:`tactstiff.studies.stiffness.stiffness_error_entries`.
     ax : sequence of 3 matplotlib.axes.Axes, optional
         Draw into these Axes; default a new 12.5 x 4.2 in figure with three panels.
+    close : bool
+        Detach the figure from pyplot before returning it (``plt.close``): it is not shown
+        again by the inline backend; ``IPython.display.display(fig)`` still draws it.
 
     Returns
     -------
@@ -58,6 +64,12 @@ def plot_stiffness_error_entries(
         ("torque per force", [(2, 0), (2, 1), (2, 3)], 1e3, "E entry (mm)", 10.0),
         ("force per torque", [(3, 2)], 1.0, "E entry (1/m)", 100.0),
     ]  # (title, entries, SI -> shown, label, printed cm -> shown)
+    assumed = r.assumed_tilt_deg
+    xlabel = (
+        _TILT_LABEL
+        if assumed == 0
+        else rf"actual tilt $\xi$ (deg), controller assumes {assumed:g}°"
+    )
     with style():
         if ax is None:
             fig, axes = plt.subplots(1, 3, figsize=(12.5, 4.2), layout="constrained")
@@ -80,25 +92,47 @@ def plot_stiffness_error_entries(
                     ls="--",
                     label=f"{_entry(i, j)} paper convention",
                 )
-                a.plot(
-                    r.printed_tilt_deg,
-                    r.printed_E[i, j] * pscale,
-                    "x",
-                    color="k",
-                    ms=7,
-                    mew=1.5,
-                    label="printed in Sec. 3.2" if k == 0 else None,
-                )
+                if assumed == 0:
+                    a.plot(
+                        r.printed_tilt_deg,
+                        r.printed_E[i, j] * pscale,
+                        "x",
+                        color="k",
+                        ms=7,
+                        mew=1.5,
+                        label="printed in Sec. 3.2" if k == 0 else None,
+                    )
+                if r.marker_tilt_deg is not None:
+                    for E, fill in ((r.marker_E_rigid, color), (r.marker_E_paper, "w")):
+                        a.plot(
+                            r.marker_tilt_deg,
+                            E[i, j] * scale,
+                            "o",
+                            color=color,
+                            mfc=fill,
+                            ms=6,
+                            zorder=4,
+                        )
+            if r.marker_tilt_deg is not None:
+                a.axvline(r.marker_tilt_deg, color="0.4", lw=1, ls=":")
             a.set_title(title)
-            a.set_xlabel(_TILT_LABEL)
+            a.set_xlabel(xlabel)
             a.set_ylabel(ylabel)
             a.set_xlim(0, r.tilt_max_deg)
             a.legend(loc="best")
-        fig.suptitle(
+        title = (
             "Sec. 3.2: stiffness error matrix E vs object tilt "
             f"($r_f$ = {r.tip_radius * 100:g} cm, $d$ = {r.width * 100:g} cm, CC midway; "
             "rows $f_x$, $f_y$ are identity)"
         )
+        if r.marker_tilt_deg is not None:
+            title += (
+                f"\ndotted: actual tilt $\\xi$ = {r.marker_tilt_deg:g}°, controller assumes "
+                f"{assumed:g}° (dots: E there, filled rigid, open paper convention)"
+            )
+        fig.suptitle(title)
+    if close:
+        plt.close(fig)
     return fig
 
 

@@ -199,7 +199,9 @@ def plot_tactile_geometry(result: TactileGeometry, ax: AxesArg = None) -> Figure
     return fig
 
 
-def plot_tactile_frames(result: TactileFrames, ax: AxesArg = None) -> Figure:
+def plot_tactile_frames(
+    result: TactileFrames, ax: AxesArg = None, *, close: bool = False
+) -> Figure:
     """Sec. 4.2: one contact seen as taxels: ideal element forces, raw ADC counts, corrected.
 
     The raw frame shows the per-element gain and offset spread; the corrected frame (the
@@ -211,8 +213,19 @@ def plot_tactile_frames(result: TactileFrames, ax: AxesArg = None) -> Figure:
     result : tactstiff.studies.tactile.TactileFrames
     ax : three Axes, optional
         Ideal, raw and corrected panels; default a new figure.
+    close : bool
+        Detach the figure from pyplot before returning it (``plt.close``): it is not shown
+        again by the inline backend; ``IPython.display.display(fig)`` still draws it.
     """
-    extent = (-8, 8, -8, 8)
+    rows, cols = np.asarray(result.row_arc_mm), np.asarray(result.col_axial_mm)
+    pitch_r = float(rows[1] - rows[0]) if rows.size > 1 else 2.0
+    pitch_c = float(cols[1] - cols[0]) if cols.size > 1 else 2.0
+    extent = (
+        float(cols[0] - pitch_c / 2),
+        float(cols[-1] + pitch_c / 2),
+        float(rows[0] - pitch_r / 2),
+        float(rows[-1] + pitch_r / 2),
+    )
     panels = [
         ("ideal element force (N)", result.ideal_n),
         ("raw ADC reading (counts)", result.raw_counts),
@@ -229,8 +242,8 @@ def plot_tactile_frames(result: TactileFrames, ax: AxesArg = None) -> Figure:
                 frame, origin="lower", extent=extent, cmap="magma", interpolation="nearest"
             )
             fig.colorbar(im, ax=ax, shrink=0.82)
-            ax.set_xticks(np.arange(-8, 9, 2))
-            ax.set_yticks(np.arange(-8, 9, 2))
+            ax.set_xticks(np.arange(extent[0], extent[1] + pitch_c / 2, pitch_c))
+            ax.set_yticks(np.arange(extent[2], extent[3] + pitch_r / 2, pitch_r))
             ax.grid(False)
             ax.set_title(title)
             ax.set_xlabel("axial (mm)")
@@ -256,6 +269,8 @@ def plot_tactile_frames(result: TactileFrames, ax: AxesArg = None) -> Figure:
             f"{result.arc_mm:g} mm, axial {result.axial_mm:g} mm "
             f"(noise seed {result.seed})"
         )
+    if close:
+        plt.close(fig)
     return fig
 
 
@@ -336,11 +351,12 @@ def plot_tactile_error_position(result: TactileErrorPosition, ax: AxesArg = None
                 )
                 axes[1, col].plot(pos, result.noisy_rms_mm[col, j], color=color, ls=ls, **faint)
             half = result.table_half_range_mm[sweep]
+            edge = result.array_half_extent_mm[col]
             for ax in axes[:, col]:
-                ax.axvspan(-8, 8, color="0.93", zorder=0)
+                ax.axvspan(-edge, edge, color="0.93", zorder=0)
                 ax.axvline(-half, color="0.6", lw=0.8, ls=":")
                 ax.axvline(half, color="0.6", lw=0.8, ls=":")
-            axes[1, col].set_xlabel(f"true {sweep} position (mm); shaded: the array (±8 mm)")
+            axes[1, col].set_xlabel(f"true {sweep} position (mm); shaded: the array (±{edge:g} mm)")
             axes[0, col].set_title(
                 f"{sweep} sweep"
                 + (" (10 mm line contact along the axis)" if sweep == "axial" else "")

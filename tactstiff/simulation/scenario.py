@@ -282,10 +282,11 @@ def check_run(name: str, run: object) -> Run:
 
 
 def default_mu(model: SimulationModel = SIMULATION) -> float:
-    """Friction coefficient at which Figure 2 bounds the handle's tilt at 10 deg (Sec. 5.1).
+    """The fingertip-handle friction coefficient of the simulation (Sec. 5.1).
 
-    The paper states the 10 deg prediction but not ``mu``; inverting eqs 1-2 for the 20 mm
-    handle and 15.7 mm tips gives 0.453.
+    The configured hand's (``[contact] friction_coefficient``, :data:`tactstiff.params.CONTACT`)
+    if set; else the paper's, which states the 10 deg prediction of Figure 2 but not ``mu``:
+    inverting eqs 1-2 for the model's handle and tips (20 mm, 15.7 mm) gives 0.453.
 
     Parameters
     ----------
@@ -296,7 +297,11 @@ def default_mu(model: SimulationModel = SIMULATION) -> float:
     -------
     float
     """
+    from .. import params
+
     check_model("model", model)
+    if params.CONTACT.friction is not None:
+        return float(params.CONTACT.friction)
     return friction.paper_bound_friction(model.handle_width, model.tip_radius)
 
 

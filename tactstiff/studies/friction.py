@@ -44,6 +44,10 @@ class OrientationUncertainty:
         The range the paper states for that hand, ``(low, high)`` degrees (15-20 deg).
     mu_max : float
         Upper end of the friction-coefficient axis.
+    hand_mu, hand_d_over_rf, hand_deg : float
+        The configured hand's marker: its fingertip friction, ``d / r_f`` and ``xi_max``
+        (degrees); for the paper's, the 10 deg Figure 2 predicts for the 20 mm handle and
+        15.7 mm tips (Sec. 5.1).
     parameters : dict
         The inputs, as written to the JSON sidecar.
     """
@@ -57,6 +61,9 @@ class OrientationUncertainty:
     paper_band_deg: tuple[float, float]
     mu_max: float
     parameters: dict
+    hand_mu: float = float("nan")
+    hand_d_over_rf: float = float("nan")
+    hand_deg: float = float("nan")
 
     def columns(self) -> dict[str, Sequence]:
         """CSV table: one row per (ratio, mu), ratio-major."""
@@ -67,15 +74,20 @@ class OrientationUncertainty:
             "limiting_orientation_deg": self.limiting_orientation_deg.ravel(),
         }
 
-    def plot(self, ax=None) -> Figure:
+    def plot(self, ax=None, *, close: bool = False) -> Figure:
         """Draw Figure 2 (:func:`tactstiff.plots.friction.plot_orientation_uncertainty`)."""
         from ..plots.friction import plot_orientation_uncertainty
 
-        return plot_orientation_uncertainty(self, ax)
+        return plot_orientation_uncertainty(self, ax, close=close)
 
 
 def orientation_uncertainty(
-    mu_max: float = 2.0, ratios: Sequence[float] = FIG2_RATIOS
+    mu_max: float = 2.0,
+    ratios: Sequence[float] = FIG2_RATIOS,
+    *,
+    hand_mu: float | None = None,
+    hand_width: float | None = None,
+    hand_tip_radius: float | None = None,
 ) -> OrientationUncertainty:
     """Figure 2: limiting object orientation vs friction coefficient, per d/r_f (eqs 1-2).
 
@@ -87,6 +99,10 @@ def orientation_uncertainty(
         Object-width to fingertip-radius ratios ``d / r_f``; ``inf`` is the point-contact
         limit ``atan(mu)``, ``0`` the flat parallel-jaw limit (zero); the others in
         [1e-12, 1e6].
+    hand_mu, hand_width, hand_tip_radius : float, optional
+        The marked hand: fingertip friction, object width ``d`` and tip radius ``r_f`` (m);
+        default the configured hand (:func:`tactstiff.friction.configured_friction`,
+        ``PEG.handle_width``, ``FINGERTIP.contact_radius``).
 
     Returns
     -------
@@ -104,6 +120,15 @@ def orientation_uncertainty(
         curves.append(friction.limiting_orientation(mu, width, 1.0))
     lo, hi = PAPER.typical_band_deg
     typical = friction.limiting_orientation(PAPER.typical_mu, 1.0, 1.0)
+    from .. import params
+
+    h_mu = friction.configured_friction() if hand_mu is None else hand_mu
+    h_mu = float(v.in_closed_interval("hand_mu", v.scalar("hand_mu", h_mu), 0.0, 100.0))
+    h_d = params.PEG.handle_width if hand_width is None else hand_width
+    h_d = float(v.length("hand_width", v.scalar("hand_width", h_d)))
+    h_r = params.FINGERTIP.contact_radius if hand_tip_radius is None else hand_tip_radius
+    h_r = float(v.length("hand_tip_radius", v.scalar("hand_tip_radius", h_r), allow_zero=True))
+    hand = float(friction.limiting_orientation(h_mu, h_d, h_r))
     parameters = {"mu_max": mu_max, "ratios": [str(r) for r in ratios], "equation": "eqs 1-2"}
     return OrientationUncertainty(
         mu=mu,
@@ -114,4 +139,7 @@ def orientation_uncertainty(
         paper_band_deg=(lo, hi),
         mu_max=mu_max,
         parameters=parameters,
+        hand_mu=h_mu,
+        hand_d_over_rf=h_d / h_r if h_r > 0 else float("inf"),
+        hand_deg=hand,
     )

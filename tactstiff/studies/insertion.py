@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, ClassVar
 import numpy as np
 
 from .. import budget as bud
-from .. import insertion
+from .. import friction, insertion
 from .. import validation as v
 from ..params import FINGERTIP, INSERTION, PAPER, PEG, TACTILE_ARRAY
 from .simulation import GraspNoTactile
@@ -328,7 +328,7 @@ def tip_error(budget: InsertionBudget | None = None, trials: int = 100_000) -> T
     allowance = insertion.chamfer_allowance(PEG.chamfer, PEG.diameter, PEG.clearance)
     theta_m = insertion.max_entry_tilt(PEG.diameter, PEG.clearance)
     theta_w = insertion.wedging_tilt(PEG.diameter, PEG.clearance, INSERTION.slot_friction)
-    mu = bud.paper_finger_friction()
+    mu = friction.configured_friction()
     monte_carlo, verdicts = {}, {}
     for case in budget.cases:
         sr = _case_success(case, budget, mu, trials)
@@ -521,7 +521,7 @@ def insertion_success(
     trials = int(v.positive("trials", trials))
     mu = np.linspace(0.01, 2.0, 34)
     ratio = np.geomspace(0.2, 10.0, 30)
-    mu_paper = bud.paper_finger_friction()
+    mu_paper = friction.configured_friction()
     touch_error = bud.touch_tilt_error(measured=touch)
     hold = _hold(hold)
     kinds = [{"tactile": False}] + [

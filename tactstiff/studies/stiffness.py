@@ -48,6 +48,12 @@ class StiffnessErrorEntries:
         Largest tilt.
     parameters : dict
         The inputs, as written to the JSON sidecar.
+    assumed_tilt_deg : float
+        Tilt the controller assumes, degrees (0: no tactile sensing, the paper's case).
+    marker_tilt_deg : float or None
+        One actual tilt to mark on the figure (None: no marker), degrees.
+    marker_E_rigid, marker_E_paper : numpy.ndarray, shape (4, 4), or None
+        E at ``marker_tilt_deg`` in each convention, SI (None without a marker).
     """
 
     stem: ClassVar[str] = "sec3_stiffness_error_entries"
@@ -60,6 +66,10 @@ class StiffnessErrorEntries:
     width: float
     tilt_max_deg: float
     parameters: dict
+    assumed_tilt_deg: float = 0.0
+    marker_tilt_deg: float | None = None
+    marker_E_rigid: np.ndarray | None = None
+    marker_E_paper: np.ndarray | None = None
 
     def error_matrix(self, convention: str) -> np.ndarray:
         """E of one convention (``"rigid"`` or ``"paper"``), shape (n, 4, 4)."""
@@ -79,11 +89,12 @@ class StiffnessErrorEntries:
                 )
         return cols
 
-    def plot(self, ax=None) -> Figure:
-        """Draw (:func:`tactstiff.plots.stiffness.plot_stiffness_error_entries`)."""
+    def plot(self, ax=None, *, close: bool = False) -> Figure:
+        """Draw (:func:`tactstiff.plots.stiffness.plot_stiffness_error_entries`); ``close``
+        detaches the figure from pyplot (an explorer's panel shows it itself)."""
         from ..plots.stiffness import plot_stiffness_error_entries
 
-        return plot_stiffness_error_entries(self, ax)
+        return plot_stiffness_error_entries(self, ax, close=close)
 
 
 def _tilt_max(tilt_max_deg: float) -> float:
@@ -94,14 +105,24 @@ def _tilt_max(tilt_max_deg: float) -> float:
     return tilt
 
 
-def stiffness_error_entries(tilt_max_deg: float = 20.0) -> StiffnessErrorEntries:
+def stiffness_error_entries(
+    tilt_max_deg: float = 20.0,
+    *,
+    assumed_tilt_deg: float = 0.0,
+    marker_tilt_deg: float | None = None,
+) -> StiffnessErrorEntries:
     """Sec. 3.2: entries of E vs actual tilt, paper geometry, both conventions (eq 11).
 
     Parameters
     ----------
     tilt_max_deg : float
-        Largest actual tilt, in (0, 45] deg (201 points from 0); the controller assumes 0 (no
-        tactile sensing).
+        Largest actual tilt, in (0, 45] deg (201 points from 0).
+    assumed_tilt_deg : float
+        Tilt the controller assumes, in (-90, 90) deg (``xi_calc`` of eqs 8-11; default 0: no
+        tactile sensing, the paper's example). E is the identity where the actual tilt equals it.
+    marker_tilt_deg : float, optional
+        One actual tilt, in (-90, 90) deg, whose E (both conventions) the result carries and the
+        figure marks (the explorer's slider, :func:`tactstiff.explore.stiffness_error`).
 
     Returns
     -------
@@ -109,11 +130,19 @@ def stiffness_error_entries(tilt_max_deg: float = 20.0) -> StiffnessErrorEntries
     """
     ex = STIFFNESS_EXAMPLE
     tilt_max_deg = _tilt_max(tilt_max_deg)
+    assumed = float(
+        v.in_open_interval(
+            "assumed_tilt_deg", v.scalar("assumed_tilt_deg", assumed_tilt_deg), -90.0, 90.0
+        )
+    )
     xi = np.linspace(0.0, tilt_max_deg, 201)
-    E = {
-        c: stiffness.stiffness_error(xi, ex.tip_radius, ex.width, convention=c)
-        for c in stiffness.CONVENTIONS
-    }
+
+    def error(tilt, convention):
+        return stiffness.stiffness_error(
+            tilt, ex.tip_radius, ex.width, xi_calc_deg=assumed, convention=convention
+        )
+
+    E = {c: error(xi, c) for c in stiffness.CONVENTIONS}
     parameters = {
         "tip_radius_m": ex.tip_radius,
         "width_m": ex.width,
@@ -121,6 +150,21 @@ def stiffness_error_entries(tilt_max_deg: float = 20.0) -> StiffnessErrorEntries
         "finger": "parallel",
         "units": "SI (m, 1/m)",
     }
+    marker: dict = {}
+    if assumed != 0:
+        parameters["assumed_tilt_deg"] = assumed
+    if marker_tilt_deg is not None:
+        tilt = float(
+            v.in_open_interval(
+                "marker_tilt_deg", v.scalar("marker_tilt_deg", marker_tilt_deg), -90.0, 90.0
+            )
+        )
+        parameters["marker_tilt_deg"] = tilt
+        marker = {
+            "marker_tilt_deg": tilt,
+            "marker_E_rigid": error(tilt, "rigid"),
+            "marker_E_paper": error(tilt, "paper"),
+        }
     return StiffnessErrorEntries(
         tilt_deg=xi,
         E_rigid=E["rigid"],
@@ -131,6 +175,8 @@ def stiffness_error_entries(tilt_max_deg: float = 20.0) -> StiffnessErrorEntries
         width=ex.width,
         tilt_max_deg=tilt_max_deg,
         parameters=parameters,
+        assumed_tilt_deg=assumed,
+        **marker,
     )
 
 

@@ -211,11 +211,12 @@ class TactileFrames:
             "corrected_n": self.corrected_n,
         }
 
-    def plot(self, ax=None) -> Figure:
-        """Draw it (:func:`tactstiff.plots.tactile.plot_tactile_frames`)."""
+    def plot(self, ax=None, *, close: bool = False) -> Figure:
+        """Draw it (:func:`tactstiff.plots.tactile.plot_tactile_frames`); ``close`` detaches
+        the figure from pyplot (an explorer's panel shows it itself)."""
         from ..plots.tactile import plot_tactile_frames
 
-        return plot_tactile_frames(self, ax)
+        return plot_tactile_frames(self, ax, close=close)
 
 
 def tactile_frames(
@@ -415,6 +416,7 @@ class TactileErrorPosition:
     force_n: float
     n_noisy: int
     parameters: dict
+    array_half_extent_mm: tuple[float, float] = (8.0, 8.0)
 
     def columns(self) -> dict[str, Sequence]:
         """One row per (sweep, scheme, position): noiseless error and noisy RMS, mm."""
@@ -460,6 +462,10 @@ def tactile_error_position(n_noisy: int = 300, seed: int = 0) -> TactileErrorPos
         force_n=errors.force_n,
         n_noisy=errors.n_noisy,
         parameters={"force_n": errors.force_n, "n_noisy": n_noisy, "seed": seed},
+        array_half_extent_mm=(
+            TACTILE_ARRAY.rows * TACTILE_ARRAY.pitch / MM / 2,
+            TACTILE_ARRAY.cols * TACTILE_ARRAY.pitch / MM / 2,
+        ),
     )
 
 

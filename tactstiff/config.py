@@ -1,0 +1,679 @@
+"""A hand, object, sensor and task configuration: the paper's analysis for another gripper.
+
+A configuration is a TOML file (read with the standard library's :mod:`tomllib`) with the
+sections ``[hand]``, ``[object]``, ``[sensor]``, ``[task]`` and ``[contact]``. Every key carries
+its unit in its name (``tip_radius_mm``, ``scan_rate_hz``); a missing key takes the paper's
+value, and an unknown key, a wrong type or an out-of-range value is refused with one line
+naming the file, the key and the allowed range. ``python -m tactstiff config --write FILE``
+writes the paper's configuration with a comment on every key (unit, section, *assumed*).
+
+The parameters are process-wide: :mod:`tactstiff.params` holds one set, and every module binds
+them when it is imported. :func:`use` therefore configures the process *before* the other
+tactstiff modules are imported (the CLI's ``--config``, the chapters' papermill parameter);
+:func:`tactstiff.pipeline.run` with a configuration that is not the active one runs in a
+fresh process, so the paper's values of a running session are never changed under it.
+
+A key equal to the paper's value (as written by :func:`write`) leaves the paper's parameter
+object untouched, so the paper's configuration reproduces the committed figures and data
+byte for byte.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import tomllib
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+
+KEY_DIGITS = 12
+"""Significant digits of a written value (and of the comparison with the paper's)."""
+
+
+@dataclass(frozen=True)
+class Key:
+    """One configuration key: its paper value, unit, range and the parameters it sets.
+
+    ``targets`` are ``(constant, field, metres_per_unit)`` of :mod:`tactstiff.params`
+    (``metres_per_unit`` 1e-3 for a ``_mm`` key, 1 otherwise); ``paper`` reads the paper's
+    value, in the key's unit, from the paper's parameter objects.
+    """
+
+    section: str
+    name: str
+    kind: type
+    low: float | None
+    high: float | None
+    unit: str
+    doc: str
+    paper: Callable[[], object]
+    targets: tuple[tuple[str, str, float], ...]
+    choices: tuple[str, ...] = ()
+    open_low: bool = False
+
+    def range_text(self) -> str:
+        if self.choices:
+            return "one of " + ", ".join(repr(c) for c in self.choices)
+        kind = "an integer" if self.kind is int else "a number"
+        lo = "(" if self.open_low else "["
+        unit = f" {self.unit}" if self.unit and self.unit != "1" else ""
+        return f"{kind} in {lo}{self.low:g}, {self.high:g}]{unit}"
+
+
+def _p(const: str, attr: str, scale: float = 1.0):
+    def paper():
+        from . import params
+
+        value = getattr(getattr(params, "_PAPER_" + const), attr)
+        return _display(value / scale) if isinstance(value, float) else value
+
+    return paper
+
+
+def _display(x: float) -> float:
+    return float(f"{x:.{KEY_DIGITS}g}")
+
+
+MM = 1e-3
+
+KEYS: tuple[Key, ...] = (
+    # [hand]
+    Key(
+        "hand",
+        "tip_radius_mm",
+        float,
+        3.0,
+        200.0,
+        "mm",
+        "fingertip contact radius r_f (core + array + cover); Sec. 4.2",
+        _p("FINGERTIP", "contact_radius", MM),
+        (("FINGERTIP", "contact_radius", MM), ("SIMULATION", "tip_radius", MM)),
+    ),
+    Key(
+        "hand",
+        "finger_type",
+        str,
+        None,
+        None,
+        "",
+        "finger kinematics of the Sec. 3 analysis: parallel-link (tip keeps its orientation) "
+        "or serial 2R; Sec. 3.2, 4.1",
+        _p("HAND", "finger_type"),
+        (("HAND", "finger_type", 1.0),),
+        choices=("parallel", "serial"),
+    ),
+    Key(
+        "hand",
+        "proximal_link_mm",
+        float,
+        10.0,
+        500.0,
+        "mm",
+        "proximal link length; assumed (the paper gives the 10 cm workspace, Sec. 4.1)",
+        _p("FINGER_LINKAGE", "proximal_length", MM),
+        (("FINGER_LINKAGE", "proximal_length", MM),),
+    ),
+    Key(
+        "hand",
+        "distal_link_mm",
+        float,
+        10.0,
+        500.0,
+        "mm",
+        "distal link length; assumed (as the proximal link)",
+        _p("FINGER_LINKAGE", "distal_length", MM),
+        (("FINGER_LINKAGE", "distal_length", MM),),
+    ),
+    Key(
+        "hand",
+        "servo_rate_hz",
+        float,
+        100.0,
+        2000.0,
+        "Hz",
+        "hand controller servo rate; Sec. 5.2",
+        _p("HAND", "servo_rate"),
+        (("HAND", "servo_rate", 1.0),),
+    ),
+    Key(
+        "hand",
+        "stiffness_xy_n_per_m",
+        float,
+        1.0,
+        1e5,
+        "N/m",
+        "Cartesian stiffness of each tip in x and y; assumed (the paper does not print it)",
+        _p("SIMULATION", "k_xy"),
+        (("SIMULATION", "k_xy", 1.0),),
+    ),
+    Key(
+        "hand",
+        "stiffness_theta_nm_per_rad",
+        float,
+        1e-3,
+        100.0,
+        "N m/rad",
+        "commanded rotational stiffness of the object without touch; assumed (Sec. 5.1)",
+        _p("SIMULATION", "k_theta"),
+        (("SIMULATION", "k_theta", 1.0),),
+    ),
+    Key(
+        "hand",
+        "grasp_force_n",
+        float,
+        0.3,
+        50.0,
+        "N",
+        "internal grasp force; assumed (the tactile array's nominal 2 N, Sec. 4.2)",
+        _p("SIMULATION", "grasp_force"),
+        (("SIMULATION", "grasp_force", 1.0),),
+    ),
+    Key(
+        "hand",
+        "grasp_rise_time_s",
+        float,
+        1e-3,
+        2.0,
+        "s",
+        "rise time of the grasp force ramp; assumed (its sensitivity is shown in chapter 04)",
+        _p("SIMULATION", "grasp_rise_time"),
+        (("SIMULATION", "grasp_rise_time", 1.0),),
+    ),
+    # [object]
+    Key(
+        "object",
+        "width_mm",
+        float,
+        1.0,
+        200.0,
+        "mm",
+        "width d of the flat parallel-sided handle the fingers hold; Sec. 4.1",
+        _p("PEG", "handle_width", MM),
+        (("PEG", "handle_width", MM), ("SIMULATION", "handle_width", MM)),
+    ),
+    Key(
+        "object",
+        "mass_kg",
+        float,
+        1e-3,
+        10.0,
+        "kg",
+        "object mass; assumed (steel pin and aluminium handle, tipping force below 0.2 N)",
+        _p("SIMULATION", "peg_mass"),
+        (("SIMULATION", "peg_mass", 1.0),),
+    ),
+    Key(
+        "object",
+        "grasp_height_mm",
+        float,
+        5.0,
+        500.0,
+        "mm",
+        "height of the grasp above the table; assumed (the 45 mm lever of Sec. 5.2)",
+        _p("SIMULATION", "grasp_height", MM),
+        (("SIMULATION", "grasp_height", MM),),
+    ),
+    Key(
+        "object",
+        "base_width_mm",
+        float,
+        1.0,
+        200.0,
+        "mm",
+        "width of the base the object stands on; the 12.70 mm pin, Sec. 4.1",
+        lambda: _display(2 * _p("SIMULATION", "base_half_width", MM)()),
+        (("SIMULATION", "base_half_width", MM / 2),),
+    ),
+    # [sensor]
+    Key(
+        "sensor",
+        "rows",
+        int,
+        2,
+        64,
+        "",
+        "array elements around the circumference; Sec. 4.2",
+        _p("TACTILE_ARRAY", "rows"),
+        (("TACTILE_ARRAY", "rows", 1.0),),
+    ),
+    Key(
+        "sensor",
+        "cols",
+        int,
+        2,
+        64,
+        "",
+        "array elements along the cylinder axis; Sec. 4.2",
+        _p("TACTILE_ARRAY", "cols"),
+        (("TACTILE_ARRAY", "cols", 1.0),),
+    ),
+    Key(
+        "sensor",
+        "pitch_mm",
+        float,
+        0.2,
+        10.0,
+        "mm",
+        "element spacing; Sec. 4.2",
+        _p("TACTILE_ARRAY", "pitch", MM),
+        (("TACTILE_ARRAY", "pitch", MM), ("TACTILE_MODEL", "element_width", MM)),
+    ),
+    Key(
+        "sensor",
+        "cover_thickness_mm",
+        float,
+        0.1,
+        20.0,
+        "mm",
+        "silicone cover over the array; Sec. 4.2 (the core shrinks to keep tip_radius_mm)",
+        _p("FINGERTIP", "cover_thickness", MM),
+        (("FINGERTIP", "cover_thickness", MM),),
+    ),
+    Key(
+        "sensor",
+        "scan_rate_hz",
+        float,
+        1.0,
+        500.0,
+        "Hz",
+        "whole-array update rate; Sec. 4.2, 5.2",
+        _p("TACTILE_ARRAY", "scan_rate"),
+        (("TACTILE_ARRAY", "scan_rate", 1.0),),
+    ),
+    Key(
+        "sensor",
+        "improved_scan_rate_hz",
+        float,
+        1.0,
+        500.0,
+        "Hz",
+        "the rate of the improved sensor system; Sec. 5.2",
+        _p("TACTILE_ARRAY", "improved_scan_rate"),
+        (("TACTILE_ARRAY", "improved_scan_rate", 1.0),),
+    ),
+    Key(
+        "sensor",
+        "noise_counts",
+        float,
+        0.0,
+        50.0,
+        "ADC counts",
+        "RMS read-out noise; assumed (1 count of the 8-bit converter)",
+        _p("TACTILE_MODEL", "noise_counts"),
+        (("TACTILE_MODEL", "noise_counts", 1.0),),
+    ),
+    Key(
+        "sensor",
+        "threshold",
+        float,
+        0.0,
+        0.95,
+        "of the peak",
+        "thresholded-centroid threshold; assumed (chosen in chapter 03)",
+        _p("TACTILE_MODEL", "threshold"),
+        (("TACTILE_MODEL", "threshold", 1.0),),
+    ),
+    # [task]
+    Key(
+        "task",
+        "peg_diameter_mm",
+        float,
+        1.0,
+        100.0,
+        "mm",
+        "peg diameter; Sec. 4.1",
+        _p("PEG", "diameter", MM),
+        (("PEG", "diameter", MM),),
+    ),
+    Key(
+        "task",
+        "clearance_mm",
+        float,
+        0.0,
+        5.0,
+        "mm",
+        "diametral slot clearance; Sec. 4.1 (less than 0.01 mm)",
+        _p("PEG", "clearance", MM),
+        (("PEG", "clearance", MM),),
+    ),
+    Key(
+        "task",
+        "chamfer_mm",
+        float,
+        0.0,
+        20.0,
+        "mm",
+        "chamfer width; Sec. 5.2",
+        _p("PEG", "chamfer", MM),
+        (("PEG", "chamfer", MM),),
+    ),
+    Key(
+        "task",
+        "lever_arm_mm",
+        float,
+        1.0,
+        1000.0,
+        "mm",
+        "grasp-to-peg-tip distance; inferred from 6 deg -> 4.7 mm, Sec. 5.2",
+        _p("INSERTION", "lever_arm", MM),
+        (("INSERTION", "lever_arm", MM),),
+    ),
+    Key(
+        "task",
+        "positioning_error_mm",
+        float,
+        0.0,
+        10.0,
+        "mm",
+        "bound on the tips' lateral position error; assumed (direct drive, Sec. 4.1)",
+        _p("INSERTION", "positioning_error", MM),
+        (("INSERTION", "positioning_error", MM),),
+    ),
+    Key(
+        "task",
+        "slot_friction",
+        float,
+        0.01,
+        2.0,
+        "",
+        "peg-slot friction of the wedging check; assumed (oiled steel)",
+        _p("INSERTION", "slot_friction"),
+        (("INSERTION", "slot_friction", 1.0),),
+    ),
+    # [contact]
+    Key(
+        "contact",
+        "friction_coefficient",
+        float,
+        0.0,
+        5.0,
+        "",
+        "fingertip-object friction mu; assumed: the value at which eqs 1-2 give Figure 2's "
+        "10 deg bound for the handle and tips (Sec. 5.1)",
+        lambda: _display(_paper_friction()),
+        (("CONTACT", "friction", 1.0),),
+        open_low=True,
+    ),
+)
+"""Every configuration key, in the order :func:`write` writes them."""
+
+SECTIONS = ("hand", "object", "sensor", "task", "contact")
+
+
+def _paper_friction() -> float:
+    """``mu`` at which eqs 1-2 give the paper's 10 deg for its handle and tips (the closed
+    form of :func:`tactstiff.friction.paper_bound_friction`, without importing the models)."""
+    from . import params
+
+    d, r_f = params._PAPER_PEG.handle_width, params._PAPER_FINGERTIP.contact_radius
+    return (1 + 2 * r_f / d) * math.tan(math.radians(params.PAPER.predicted_max_tilt_deg))
+
+
+@dataclass(frozen=True)
+class Config:
+    """A validated configuration.
+
+    Attributes
+    ----------
+    values : dict
+        ``{section: {key: value}}`` of every key, in the keys' units (the paper's where the file
+        is silent).
+    overrides : dict
+        The keys whose value differs from the paper's: ``{section: {key: value}}``.
+    source : str
+        The file it was read from (``"paper"`` for :func:`paper`).
+    """
+
+    values: Mapping[str, Mapping[str, object]]
+    overrides: Mapping[str, Mapping[str, object]]
+    source: str
+
+    @property
+    def is_paper(self) -> bool:
+        """True when every key has the paper's value."""
+        return not any(self.overrides.values())
+
+    @property
+    def name(self) -> str:
+        """A short name: the file's stem, or ``paper``."""
+        return "paper" if self.source == "paper" else Path(self.source).stem
+
+    def value(self, section: str, key: str) -> object:
+        return self.values[section][key]
+
+
+def _keys_of(section: str) -> list[Key]:
+    return [k for k in KEYS if k.section == section]
+
+
+def _check(key: Key, value, where: str) -> object:
+    """The value of ``key`` from a file, checked; ``where`` names the file."""
+    label = f"{where}: [{key.section}] {key.name}"
+    if key.choices:
+        if not isinstance(value, str) or value not in key.choices:
+            raise ValueError(f"{label} must be {key.range_text()} (got {value!r})")
+        return value
+    if key.kind is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ValueError(f"{label} must be {key.range_text()} (got {value!r})")
+    elif isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ValueError(f"{label} must be {key.range_text()} (got {value!r})")
+    x = float(value)
+    bad = not math.isfinite(x) or x > key.high or (x <= key.low if key.open_low else x < key.low)
+    if bad:
+        raise ValueError(f"{label} must be {key.range_text()} (got {value!r})")
+    return int(value) if key.kind is int else x
+
+
+def from_mapping(data: Mapping, source: str = "<mapping>") -> Config:
+    """Validate a parsed configuration (``{section: {key: value}}``)."""
+    where = source
+    unknown = [s for s in data if s not in SECTIONS]
+    if unknown:
+        raise ValueError(
+            f"{where}: unknown section [{unknown[0]}]; the sections are "
+            + ", ".join(f"[{s}]" for s in SECTIONS)
+        )
+    values: dict[str, dict[str, object]] = {}
+    overrides: dict[str, dict[str, object]] = {}
+    for section in SECTIONS:
+        given = data.get(section, {})
+        if not isinstance(given, Mapping):
+            raise ValueError(f"{where}: [{section}] must be a table of keys (got {given!r})")
+        keys = {k.name: k for k in _keys_of(section)}
+        for name in given:
+            if name not in keys:
+                raise ValueError(
+                    f"{where}: unknown key [{section}] {name}; the keys of [{section}] are "
+                    + ", ".join(keys)
+                )
+        values[section], overrides[section] = {}, {}
+        for name, key in keys.items():
+            paper = key.paper()
+            value = _check(key, given[name], where) if name in given else paper
+            values[section][name] = value
+            same = value == paper or (isinstance(value, float) and _display(value) == paper)
+            if not same:
+                overrides[section][name] = value
+    _check_consistent(values, where)
+    return Config(values, overrides, source)
+
+
+def _check_consistent(values: Mapping[str, Mapping[str, object]], where: str) -> None:
+    """Relations between keys: the tip must hold the array and its cover."""
+    from . import params
+
+    tip = values["hand"]["tip_radius_mm"]
+    layers = values["sensor"]["cover_thickness_mm"] + params._PAPER_FINGERTIP.sensor_thickness / MM
+    if tip <= layers + 1.0:
+        raise ValueError(
+            f"{where}: [hand] tip_radius_mm must exceed the cover and array thickness plus a "
+            f"1 mm core radius ({layers + 1.0:g} mm; got {tip:g})"
+        )
+
+
+def load(path: str | Path) -> Config:
+    """Read and validate a configuration file; one ``ValueError`` line on any problem."""
+    path = Path(path)
+    try:
+        text = path.read_bytes()
+    except OSError as exc:
+        raise ValueError(f"{path}: cannot read the configuration ({exc.strerror})") from None
+    try:
+        data = tomllib.loads(text.decode("utf-8"))
+    except UnicodeDecodeError:
+        raise ValueError(f"{path}: not UTF-8 text") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ValueError(f"{path}: not valid TOML: {exc}") from None
+    return from_mapping(data, str(path))
+
+
+def paper() -> Config:
+    """The paper's configuration (every key at the paper's value)."""
+    return from_mapping({}, "paper")
+
+
+def _toml_value(value) -> str:
+    if isinstance(value, str):
+        return f'"{value}"'
+    if isinstance(value, int):
+        return str(value)
+    text = f"{value:.{KEY_DIGITS}g}"
+    return text if any(c in text for c in ".en") else text + ".0"
+
+
+def toml_text(config: Config | None = None) -> str:
+    """The configuration as TOML, a comment on every key (unit, section, *assumed*)."""
+    config = paper() if config is None else config
+    lines = [
+        "# tactstiff configuration: a hand, object, sensor and task for the analysis of",
+        "# Son, Monteverde & Howe (1996). Keys carry their unit in the name; a missing key takes",
+        "# the paper's value. Regenerate everything for it with",
+        "#   python -m tactstiff figures --config THIS_FILE --out DIR",
+    ]
+    for section in SECTIONS:
+        lines += ["", f"[{section}]"]
+        for key in _keys_of(section):
+            value = _toml_value(config.values[section][key.name])
+            lines += [*_wrap(f"{key.doc}; {key.range_text()}"), f"{key.name} = {value}"]
+    return "\n".join(lines) + "\n"
+
+
+def _wrap(text: str, width: int = 94) -> list[str]:
+    import textwrap
+
+    return ["# " + line for line in textwrap.wrap(text, width)]
+
+
+def write(path: str | Path, config: Config | None = None) -> Path:
+    """Write a configuration file (default the paper's), atomically."""
+    from .io import atomic_write_text
+
+    return atomic_write_text(path, toml_text(config))
+
+
+ACTIVE: Config | None = None
+"""The configuration this process's parameters hold (None: the paper's, unconfigured)."""
+
+_BOUND_FREE = {"tactstiff", "tactstiff.config", "tactstiff.params", "tactstiff.validation"}
+
+
+def modules_bound() -> list[str]:
+    """Imported tactstiff modules that may have bound the parameters already."""
+    return sorted(
+        m
+        for m in sys.modules
+        if m.startswith("tactstiff.") and m not in _BOUND_FREE and m != "tactstiff.__main__"
+    )
+
+
+def active() -> Config:
+    """The configuration in force in this process."""
+    return paper() if ACTIVE is None else ACTIVE
+
+
+def same(a: Config, b: Config) -> bool:
+    """True when two configurations set the same parameters."""
+    return dict(a.overrides) == dict(b.overrides)
+
+
+def use(config: str | Path | Config | None) -> Config:
+    """Configure this process's parameters; call it before the other tactstiff imports.
+
+    ``None`` keeps the paper's. Using the configuration already in force is a no-op; using
+    another once modules have bound the parameters raises ``ValueError`` (start a new process,
+    or call :func:`tactstiff.pipeline.run` with ``config=``, which does).
+    """
+    global ACTIVE
+    if config is None:
+        return active()
+    cfg = config if isinstance(config, Config) else load(config)
+    if same(cfg, active()):
+        ACTIVE = cfg
+        return cfg
+    bound = modules_bound()
+    if bound:
+        raise ValueError(
+            f"{cfg.source}: the parameters are already bound by {bound[0]} (imported before "
+            "tactstiff.config.use); use it first, or run pipeline.run(config=...) / a new process"
+        )
+    from . import params
+
+    params.configure(_targets(cfg))
+    ACTIVE = cfg
+    return cfg
+
+
+def _targets(cfg: Config) -> dict[str, dict[str, float | int | str]]:
+    """``{constant: {field: value in SI}}`` of the configuration's overrides."""
+    out: dict[str, dict[str, float | int | str]] = {}
+    for section, keys in cfg.overrides.items():
+        for name, value in keys.items():
+            key = next(k for k in KEYS if k.section == section and k.name == name)
+            for const, attr, scale in key.targets:
+                si = value * scale if isinstance(value, float) else value
+                out.setdefault(const, {})[attr] = si
+    return out
+
+
+def call_configured(cfg: Config, module: str, function: str, args: tuple) -> object:
+    """In a fresh (spawned) process: :func:`use` ``cfg``, then ``module.function(*args)``.
+
+    The spawned process imports only this module before the call, so the configuration is
+    in force before any other tactstiff module binds the parameters.
+    """
+    import importlib
+
+    use(cfg)
+    return getattr(importlib.import_module(module), function)(*args)
+
+
+def _call_and_send(cfg: Config, module: str, function: str, args: tuple, conn) -> None:
+    try:
+        conn.send(("ok", call_configured(cfg, module, function, args)))
+    except ValueError as exc:
+        conn.send(("ValueError", str(exc)))
+    finally:
+        conn.close()
+
+
+def run_configured(cfg: Config, module: str, function: str, args: tuple) -> object:
+    """``module.function(*args)`` in a fresh process configured with ``cfg``; its result."""
+    import multiprocessing
+
+    ctx = multiprocessing.get_context("spawn")
+    receive, send = ctx.Pipe(duplex=False)
+    child = ctx.Process(target=_call_and_send, args=(cfg, module, function, args, send))
+    child.start()
+    send.close()
+    try:
+        status, value = receive.recv()
+    except EOFError:
+        status, value = "failed", None
+    child.join()
+    if status == "ValueError":
+        raise ValueError(value)
+    if status != "ok" or child.exitcode != 0:
+        raise RuntimeError(f"the configured process failed (exit code {child.exitcode})")
+    return value

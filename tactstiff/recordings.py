@@ -1,0 +1,1096 @@
+"""Recorded tactile frames: read a recording, localise each frame, write the estimates (Sec. 4.2).
+
+The package's localisation schemes (:func:`tactstiff.tactile.locate`) applied to frames from a
+file rather than from the forward model, so a recording of a real 8 x 8 array
+(:data:`tactstiff.params.TACTILE_ARRAY`, 2 mm pitch, scanned at 25 Hz) can be run through the
+paper's thresholded centroid.
+
+Frame files (:func:`read_frames`)
+---------------------------------
+Rows of the array run around the fingertip's circumference (arc), columns along its axis, as
+everywhere in :mod:`tactstiff.tactile`; a frame is ``(rows, cols)`` = ``(8, 8)``.
+
+``.npy``
+    A numpy array of float or integer dtype, shape ``(N, rows, cols)`` (``N >= 1`` frames) or
+    ``(rows, cols)`` (one frame). Object, complex, string, bool, structured and datetime
+    dtypes are refused; the file must hold exactly the bytes its header promises.
+``.csv``
+    UTF-8 text (a byte-order mark is allowed), one frame a row, a header row naming the
+    columns: optionally ``time_s`` first (the frame's time, s), then ``e_<row>_<col>`` for
+    every element in row-major order::
+
+        time_s,e_0_0,e_0_1,...,e_0_7,e_1_0,...,e_7_7
+        0,0.0012,0.0031,...
+        0.04,...
+
+    The array's rows and columns are read from the header (the largest ``<row>`` and
+    ``<col>`` plus one), and must be the sensor's. Spaces around header names and cells are
+    ignored, and so are empty lines (as :class:`csv.DictReader` does); every other row must
+    have one number (Python ``float`` syntax) per header field.
+
+Values are element forces, N, or raw ADC counts with a calibration (below). Every value must
+be finite. A ``time_s`` column, or a separate timestamps file (``read_frames(path,
+timestamps=PATH)``: a ``.npy`` array of shape ``(N,)`` or a one-column CSV with the header
+``time_s``), must be finite and strictly increasing, one time per frame; without either, frame
+``k`` is taken at ``k / 25 Hz`` (the paper's scan rate, ``TACTILE_ARRAY.scan_rate``). A frames
+file with its own ``time_s`` column and a separate timestamps file is refused (ambiguous).
+
+Calibration files (:func:`read_calibration`, :func:`write_calibration`)
+-----------------------------------------------------------------------
+A ``.npz`` (numpy zip archive) holding the arrays ``sensitivity`` (counts per N, every element
+finite and > 0) and ``offset`` (counts, finite), each of shape ``(rows, cols)``: what
+:func:`tactstiff.tactile.two_load_calibration` returns (Sec. 4.2: "gain and offset correction
+is applied"). Other arrays in the archive are ignored. With a calibration, a frame of counts
+``c`` becomes element forces ``(c - offset) / sensitivity``, N; without one, the frames are
+taken as element forces, N, already (raw counts without a calibration are not detected).
+
+Estimates (:func:`write_estimates`)
+-----------------------------------
+A CSV written by :func:`tactstiff.io.write_csv` (10 significant digits; ``nan`` where no
+contact was found; ``found`` is ``true``/``false``) with the columns :data:`ESTIMATE_COLUMNS`
+``time_s, arc_mm, axial_mm, angle_deg, force_n, found``, and its JSON sidecar
+``<name>.json`` holding :attr:`RecordingEstimates.parameters` (scheme, threshold, source and
+calibration files, time source, frame count).
+
+Errors: a bad file gives one ``ValueError`` whose one-line message starts with the file's
+name (and, for a CSV, the line and field), and nothing is returned or written; a bad argument
+gives a ``ValueError`` (or ``TypeError`` for the wrong kind of object) naming the argument.
+"""
+
+from __future__ import annotations
+
+import array
+import csv
+import math
+import os
+import re
+import zipfile
+from dataclasses import dataclass
+from io import BytesIO
+from pathlib import Path
+from typing import IO, Any
+
+import numpy as np
+from numpy.lib import format as npy_format
+from numpy.typing import ArrayLike
+
+from . import io
+from . import validation as v
+from .params import TACTILE_ARRAY, TACTILE_MODEL
+from .tactile import SCHEMES, default_sensor, ideal_frame, locate, read_raw, render_frame
+from .tactile.sensor import MAX_COUNTS, MAX_FORCE_N, MAX_FRAME_ELEMENTS
+
+PathLike = str | os.PathLike
+"""What every path argument accepts."""
+
+SHAPE = (TACTILE_ARRAY.rows, TACTILE_ARRAY.cols)
+"""Frame shape of the sensor's array, ``(rows, cols)`` = (8, 8) (Sec. 4.2)."""
+
+MAX_FRAMES = MAX_FRAME_ELEMENTS // (SHAPE[0] * SHAPE[1])
+"""Most frames a recording may hold (10^6 frames of 8 x 8, 512 MB as floats: memory; 11 h at
+25 Hz)."""
+
+MAX_EXAMPLE_FRAMES = 100_000
+"""Most frames :func:`write_example` renders (an example, not a data set: run time)."""
+
+FRAME_SUFFIXES = (".npy", ".csv")
+"""File types :func:`read_frames` and :func:`write_example` accept."""
+
+ESTIMATE_COLUMNS = ("time_s", "arc_mm", "axial_mm", "angle_deg", "force_n", "found")
+"""Columns of the estimates CSV, in order (s, mm, mm, degrees, N, bool)."""
+
+EXAMPLE_ARC_MM = (-4.0, 4.0)
+"""First and last arc of the example's rolling contact, mm on the sensing layer."""
+
+EXAMPLE_AXIAL_MM = -1.0
+"""Axial position of the example's contact, mm from the array centre."""
+
+EXAMPLE_FORCE_N = TACTILE_MODEL.nominal_force
+"""Normal force of the example's contact, N (the model's nominal 2 N grasp force)."""
+
+_ELEMENT = re.compile(r"e_([0-9]+)_([0-9]+)")
+_NPY_VERSIONS = {
+    (1, 0): npy_format.read_array_header_1_0,
+    (2, 0): npy_format.read_array_header_2_0,
+}
+_ZIP_TIME = (1980, 1, 1, 0, 0, 0)  # fixed member time stamps: byte-identical archives
+
+
+# --- containers -----------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False)
+class Recording:
+    """A recording of tactile frames (Sec. 4.2), as read by :func:`read_frames`.
+
+    Attributes
+    ----------
+    frames : numpy.ndarray
+        ``(N, rows, cols)`` floats, ``N >= 1``, read-only: element forces, N, or raw ADC counts
+        (to be converted with a calibration by :func:`locate_recording`).
+    time_s : numpy.ndarray or None
+        ``(N,)`` frame times, s, finite and strictly increasing (read-only), or None if the
+        file gives none.
+    source : pathlib.Path or None
+        The frames file (None for a recording built in memory).
+    timestamps_source : pathlib.Path or None
+        The separate timestamps file, if the times came from one.
+    """
+
+    frames: np.ndarray
+    time_s: np.ndarray | None = None
+    source: Path | None = None
+    timestamps_source: Path | None = None
+
+    def __post_init__(self) -> None:
+        frames = _check_frames(v.as_real("frames", self.frames).copy(), "frames: ")
+        frames.flags.writeable = False
+        object.__setattr__(self, "frames", frames)
+        if self.time_s is not None:
+            times = v.as_real("time_s", self.time_s).copy()
+            if times.ndim != 1:
+                raise ValueError(f"time_s must have shape (N,) (got shape {times.shape})")
+            _check_times(times, len(frames), "time_s: ", _where(None), "frames")
+            times.flags.writeable = False
+            object.__setattr__(self, "time_s", times)
+        for name in ("source", "timestamps_source"):
+            value = getattr(self, name)
+            if value is not None:
+                object.__setattr__(self, name, Path(_path_arg(name, value)))
+
+    @property
+    def n_frames(self) -> int:
+        """Number of frames ``N``."""
+        return int(self.frames.shape[0])
+
+
+@dataclass(frozen=True, eq=False)
+class Calibration:
+    """Per-element gain and offset of the array (Sec. 4.2), as read by :func:`read_calibration`.
+
+    Attributes
+    ----------
+    sensitivity : numpy.ndarray
+        Counts per N of each element, ``(rows, cols)``, finite and > 0 (read-only).
+    offset : numpy.ndarray
+        Unloaded reading of each element, counts, ``(rows, cols)``, finite (read-only).
+    source : pathlib.Path or None
+        The calibration file (None for one built in memory).
+    """
+
+    sensitivity: np.ndarray
+    offset: np.ndarray
+    source: Path | None = None
+
+    def __post_init__(self) -> None:
+        sens, off = _check_calibration(
+            v.as_real("sensitivity", self.sensitivity), v.as_real("offset", self.offset), ""
+        )
+        for name, arr in (("sensitivity", sens), ("offset", off)):
+            arr = arr.copy()
+            arr.flags.writeable = False
+            object.__setattr__(self, name, arr)
+        if self.source is not None:
+            object.__setattr__(self, "source", Path(_path_arg("source", self.source)))
+
+    def forces(self, counts: ArrayLike) -> np.ndarray:
+        """Element forces, N, of frames of ADC counts: ``(counts - offset) / sensitivity``.
+
+        ``counts`` of shape ``(..., rows, cols)``; no range check (see
+        :func:`locate_recording`).
+        """
+        counts = v.trailing_shape("counts", v.as_real("counts", counts), SHAPE)
+        with np.errstate(over="ignore", invalid="ignore"):
+            return (counts - self.offset) / self.sensitivity
+
+
+@dataclass(frozen=True, eq=False)
+class RecordingEstimates:
+    """Contact estimates of every frame of a recording (Sec. 4.2), from :func:`locate_recording`.
+
+    Attributes
+    ----------
+    time_s : numpy.ndarray
+        ``(N,)`` frame times, s: the recording's, else ``k / 25 Hz`` (see
+        ``parameters["time_source"]``).
+    arc_mm, axial_mm : numpy.ndarray
+        ``(N,)`` estimated contact position on the sensing layer, mm from the array centre
+        (arc around the circumference, axial along the cylinder; NaN where not found).
+    angle_deg : numpy.ndarray
+        ``(N,)`` contact angle on the tip, ``arc / R_s``, degrees (NaN where not found).
+    force_n : numpy.ndarray
+        ``(N,)`` total force seen by the array (the frame's sum), N.
+    found : numpy.ndarray
+        ``(N,)`` bool: a contact was detected (see :class:`tactstiff.tactile.ContactEstimate`).
+    scheme : str
+        The localisation scheme (one of :data:`tactstiff.tactile.SCHEMES`).
+    parameters : dict
+        ``scheme``, ``threshold`` (the fraction of the peak used; None for the other schemes),
+        ``source`` (frames file or None), ``calibration`` (file, ``"in memory"`` or None),
+        ``timestamps`` (file or None), ``time_source`` (in words), ``n_frames``,
+        ``paper_section``; the JSON sidecar of :func:`write_estimates`.
+    """
+
+    time_s: np.ndarray
+    arc_mm: np.ndarray
+    axial_mm: np.ndarray
+    angle_deg: np.ndarray
+    force_n: np.ndarray
+    found: np.ndarray
+    scheme: str
+    parameters: dict[str, Any]
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """The estimates CSV's columns :data:`ESTIMATE_COLUMNS`, name -> ``(N,)`` array."""
+        return {name: getattr(self, name) for name in ESTIMATE_COLUMNS}
+
+    def summary(self) -> str:
+        """A few lines: frames, found fraction, position and angle mean and range, force."""
+        n = len(self.found)
+        found = self.found
+        k = int(found.sum())
+        span = float(self.time_s[-1] - self.time_s[0]) if n else 0.0
+        thr = self.parameters.get("threshold")
+        scheme = self.scheme + (f" (threshold {thr:g} of the peak)" if thr is not None else "")
+        cal = self.parameters.get("calibration")
+        lines = [
+            f"{self.parameters.get('source') or 'recording'}: {n} frames over {span:.3f} s "
+            f"(time: {self.parameters.get('time_source')})",
+            f"scheme {scheme}; "
+            + (f"calibration {cal}" if cal else "no calibration (frames read as forces, N)"),
+            f"contact found in {k} of {n} frames ({100.0 * k / n if n else 0.0:.1f} %)",
+        ]
+        if k:
+            for label, values, unit in (
+                ("arc", self.arc_mm, "mm"),
+                ("axial", self.axial_mm, "mm"),
+                ("angle", self.angle_deg, "deg"),
+            ):
+                x = values[found]
+                lines.append(
+                    f"{label:<6}mean {x.mean():+.3f} {unit}, range [{x.min():+.3f}, "
+                    f"{x.max():+.3f}] {unit} (found frames)"
+                )
+        else:
+            lines.append("no contact found: no position statistics")
+        f = self.force_n if n else np.zeros(1)
+        lines.append(
+            f"{'force':<6}mean {f.mean():.3f} N, range [{f.min():.3f}, {f.max():.3f}] N "
+            "(all frames; Sec. 4.2)"
+        )
+        return "\n".join(lines)
+
+
+# --- reading --------------------------------------------------------------------------------
+
+
+def read_frames(path: PathLike, timestamps: PathLike | None = None) -> Recording:
+    """Read a recording of tactile frames from a ``.npy`` or ``.csv`` file (Sec. 4.2).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The frames file; its format is in the module docstring. Frames must be
+        ``(rows, cols)`` = (8, 8) of :data:`tactstiff.params.TACTILE_ARRAY`, finite, at least
+        one and at most :data:`MAX_FRAMES`.
+    timestamps : str or os.PathLike, optional
+        A separate timestamps file: ``.npy`` of shape ``(N,)`` or a one-column CSV
+        ``time_s``; finite, strictly increasing, s, one per frame. Refused if the frames CSV
+        has its own ``time_s`` column.
+
+    Returns
+    -------
+    Recording
+        The frames as floats (counts or N, as written) and their times, s (or None).
+
+    Raises
+    ------
+    ValueError
+        One line naming the file (and the CSV line and field): missing or unreadable file,
+        wrong suffix, dtype, ndim or shape, a frame shape other than the sensor's, NaN or
+        infinity, no frames, a truncated file or row, a non-numeric cell, timestamps not
+        strictly increasing or of the wrong length.
+    """
+    path = Path(_path_arg("path", path))
+    tpath = None if timestamps is None else Path(_path_arg("timestamps", timestamps))
+    label = _label(path)
+    suffix = _suffix(path, FRAME_SUFFIXES, label)
+    if tpath is not None:
+        _suffix(tpath, (".npy", ".csv"), _label(tpath))
+    if suffix == ".npy":
+        frames, times = _read_frames_npy(path, label), None
+    else:
+        frames, times = _read_frames_csv(path, label)
+    if tpath is not None:
+        if times is not None:
+            raise ValueError(
+                f"{_label(tpath)}: the frames file {label} has its own time_s column; give "
+                "the times once"
+            )
+        times = _read_timestamps(tpath, len(frames), label)
+    return Recording(frames, times, path, tpath)
+
+
+def read_calibration(path: PathLike) -> Calibration:
+    """Read a per-element gain and offset calibration from a ``.npz`` file (Sec. 4.2).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        A numpy ``.npz`` archive with the arrays ``sensitivity`` (counts per N, > 0) and
+        ``offset`` (counts), each ``(rows, cols)`` of the sensor's array, float or integer,
+        finite (what :func:`tactstiff.tactile.two_load_calibration` returns; other arrays
+        are ignored).
+
+    Returns
+    -------
+    Calibration
+
+    Raises
+    ------
+    ValueError
+        One line naming the file: missing, not a ``.npz``, not a zip archive, an array
+        missing, truncated, of the wrong dtype or shape, not finite, a sensitivity <= 0.
+    """
+    path = Path(_path_arg("path", path))
+    label = _label(path)
+    _suffix(path, (".npz",), label)
+    _check_readable(path, label)
+    arrays = {}
+    try:
+        with zipfile.ZipFile(path) as archive:
+            members = set(archive.namelist())
+            for name in ("sensitivity", "offset"):
+                if f"{name}.npy" not in members:
+                    have = ", ".join(sorted(m.removesuffix(".npy") for m in members)) or "none"
+                    raise ValueError(f"{label}: no array {name!r} (arrays: {have})")
+                with archive.open(f"{name}.npy") as fh:
+                    shape, dtype, fortran = _npy_header(fh, f"{label}: array {name!r}")
+                    if shape != SHAPE:
+                        raise ValueError(
+                            f"{label}: array {name!r} has shape {shape}, the sensor's array is "
+                            f"{SHAPE} (params.TACTILE_ARRAY)"
+                        )
+                    arrays[name] = _npy_data(fh, f"{label}: array {name!r}", shape, dtype, fortran)
+    except ValueError:
+        raise
+    except (OSError, zipfile.BadZipFile, zipfile.LargeZipFile, EOFError, RuntimeError) as exc:
+        raise ValueError(f"{label}: not a readable .npz archive ({_one_line(exc)})") from None
+    sens, off = _check_calibration(arrays["sensitivity"], arrays["offset"], f"{label}: ")
+    return Calibration(sens, off, path)
+
+
+# --- writing --------------------------------------------------------------------------------
+
+
+def write_calibration(path: PathLike, sensitivity: ArrayLike, offset: ArrayLike) -> Path:
+    """Write a calibration ``.npz`` (``sensitivity``, counts per N; ``offset``, counts).
+
+    Written atomically (:func:`tactstiff.io.atomic_write_bytes`) from an in-memory archive
+    with fixed member time stamps, so the same arrays give byte-identical files; it reads back
+    with :func:`read_calibration` and ``numpy.load``.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Destination, ending in ``.npz``.
+    sensitivity, offset : array_like
+        ``(rows, cols)`` of the sensor's array, finite; ``sensitivity`` > 0 (as returned by
+        :func:`tactstiff.tactile.two_load_calibration`).
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
+    path = Path(_path_arg("path", path))
+    _suffix(path, (".npz",), "path " + _label(path))
+    sens, off = _check_calibration(
+        v.as_real("sensitivity", sensitivity), v.as_real("offset", offset), ""
+    )
+    return io.atomic_write_bytes(path, _npz_bytes({"sensitivity": sens, "offset": off}))
+
+
+def write_estimates(path: PathLike, estimates: RecordingEstimates) -> Path:
+    """Write the estimates as CSV (:data:`ESTIMATE_COLUMNS`) and its JSON sidecar.
+
+    Through :func:`tactstiff.io.write_csv`: atomic, 10 significant digits, ``nan`` where no
+    contact was found, ``found`` as ``true``/``false``; the sidecar ``<name>.json`` records
+    ``estimates.parameters``.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Destination, ending in ``.csv``.
+    estimates : RecordingEstimates
+
+    Returns
+    -------
+    pathlib.Path
+        The CSV written.
+    """
+    path = Path(_path_arg("path", path))
+    v.instance("estimates", estimates, RecordingEstimates, "locate_recording")
+    _suffix(path, (".csv",), "path " + _label(path))
+    return io.write_csv(path, estimates.columns(), parameters=estimates.parameters)
+
+
+def example_contacts(n_frames: int = 50) -> dict[str, np.ndarray]:
+    """The known contact trajectory of :func:`write_example`: a contact rolling across the array.
+
+    Arc from -4 to +4 mm (evenly, on the sensing layer), axial -1 mm, 2 N, one frame per
+    25 Hz scan (Sec. 4.2).
+
+    Parameters
+    ----------
+    n_frames : int
+        Frames, 1 to :data:`MAX_EXAMPLE_FRAMES`.
+
+    Returns
+    -------
+    dict
+        ``time_s`` (s), ``arc_mm``, ``axial_mm`` (mm), ``force_n`` (N), each ``(n_frames,)``.
+    """
+    n = v.integer("n_frames", n_frames, 1, MAX_EXAMPLE_FRAMES, why="an example: run time")
+    return {
+        "time_s": np.arange(n) / TACTILE_ARRAY.scan_rate,
+        "arc_mm": np.linspace(*EXAMPLE_ARC_MM, n),
+        "axial_mm": np.full(n, EXAMPLE_AXIAL_MM),
+        "force_n": np.full(n, EXAMPLE_FORCE_N),
+    }
+
+
+def example_calibration_path(path: PathLike) -> Path:
+    """Where :func:`write_example` with ``raw=True`` puts the calibration, beside ``path``.
+
+    ``<stem>.calibration.npz``: ``rec.npy`` -> ``rec.calibration.npz``.
+    """
+    path = Path(_path_arg("path", path))
+    return path.with_name(f"{path.stem}.calibration.npz")
+
+
+def write_example(path: PathLike, *, n_frames: int = 50, seed: int = 0, raw: bool = False) -> Path:
+    """Write an example recording made by the package's own sensor model (Sec. 4.2).
+
+    The contact of :func:`example_contacts` (arc -4 to +4 mm, axial -1 mm, 2 N, 25 Hz) is
+    rendered through the full read-out chain of the default sensor of finger 1 (gain and
+    offset spread, read-out noise drawn from ``seed``, 8-bit ADC): with ``raw=False`` the
+    calibrated element forces, N (:func:`tactstiff.tactile.render_frame` with
+    ``rng=seed``); with ``raw=True`` the ADC counts (:func:`tactstiff.tactile.read_raw`,
+    stored as integers) and, beside them at :func:`example_calibration_path`, the sensor's
+    calibration: its own two-load calibration (:func:`tactstiff.tactile.two_load_calibration`
+    as the sensor stores it, ``sensitivity = gain_estimate * counts_per_newton``, ``offset =
+    offset_estimate``), so ``(counts - offset) / sensitivity`` reproduces the ``raw=False``
+    frames of the same seed. The same arguments give byte-identical files.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Destination: ``.npy`` (``(N, rows, cols)``) or ``.csv`` (with ``time_s``; written by
+        :func:`tactstiff.io.write_csv`, 10 significant digits, with a JSON sidecar
+        ``<name>.json`` recording the trajectory and seed).
+    n_frames : int
+        Frames, 1 to :data:`MAX_EXAMPLE_FRAMES`.
+    seed : int
+        Read-out noise seed, >= 0.
+    raw : bool
+        Write ADC counts and the calibration file instead of element forces.
+
+    Returns
+    -------
+    pathlib.Path
+        The frames file (with ``raw=True`` the calibration is at
+        ``example_calibration_path(path)``).
+    """
+    path = Path(_path_arg("path", path))
+    suffix = _suffix(path, FRAME_SUFFIXES, "path " + _label(path))
+    contacts = example_contacts(n_frames)
+    seed = v.integer("seed", seed, 0, 2**63 - 1, why="a noise seed")
+    raw = v.flag("raw", raw)
+    arc, axial, force = contacts["arc_mm"], contacts["axial_mm"], contacts["force_n"]
+    if raw:
+        sensor = default_sensor(1)
+        frames = read_raw(ideal_frame(arc, axial, force), sensor, rng=seed).astype(np.int64)
+        sensitivity = sensor.gain_estimate * sensor.model.counts_per_newton
+        write_calibration(example_calibration_path(path), sensitivity, sensor.offset_estimate)
+    else:
+        frames = render_frame(arc, axial, force, rng=seed)
+    if suffix == ".npy":
+        return io.atomic_write_bytes(path, _npy_bytes(frames))
+    columns = {"time_s": contacts["time_s"]}
+    for r in range(SHAPE[0]):
+        for c in range(SHAPE[1]):
+            columns[f"e_{r}_{c}"] = frames[:, r, c]
+    parameters = {
+        "what": "example tactile recording (tactstiff.recordings.write_example, Sec. 4.2)",
+        "units": "ADC counts" if raw else "element forces, N",
+        "calibration": example_calibration_path(path).name if raw else None,
+        "n_frames": len(frames),
+        "seed": seed,
+        "raw": raw,
+        "arc_mm": list(EXAMPLE_ARC_MM),
+        "axial_mm": EXAMPLE_AXIAL_MM,
+        "force_n": EXAMPLE_FORCE_N,
+        "scan_rate_hz": TACTILE_ARRAY.scan_rate,
+        "sensor": "default_sensor(1)",
+    }
+    return io.write_csv(path, columns, parameters=parameters)
+
+
+# --- localisation ---------------------------------------------------------------------------
+
+
+def locate_recording(
+    recording: Recording,
+    *,
+    scheme: str = "thresholded_centroid",
+    threshold: float | None = None,
+    calibration: Calibration | tuple[ArrayLike, ArrayLike] | None = None,
+) -> RecordingEstimates:
+    """Localise the contact in every frame of a recording (Sec. 4.2).
+
+    Each frame goes through :func:`tactstiff.tactile.locate` on its own, so a frame's estimate
+    is exactly that of ``locate(frame)`` and does not depend on the other frames of the file
+    (a stacked call's matrix product can differ in the last bit with the stack's length);
+    about 50 us per frame.
+
+    Parameters
+    ----------
+    recording : Recording
+        From :func:`read_frames` (or built in memory).
+    scheme : str
+        One of :data:`tactstiff.tactile.SCHEMES` (default the paper's thresholded centroid).
+    threshold : float, optional
+        Thresholded centroid only: fraction of the frame's peak in [0, 1) (default
+        ``TACTILE_MODEL.threshold`` = 0.3); refused with any other scheme.
+    calibration : Calibration or (sensitivity, offset), optional
+        Convert the frames from ADC counts to element forces, ``(counts - offset) /
+        sensitivity``, N (a :func:`read_calibration` result, or the pair that
+        :func:`tactstiff.tactile.two_load_calibration` returns). Without one, the frames are
+        element forces, N.
+
+    Returns
+    -------
+    RecordingEstimates
+        Times are the recording's, else ``k / TACTILE_ARRAY.scan_rate`` (25 Hz), as
+        ``parameters["time_source"]`` says.
+
+    Raises
+    ------
+    ValueError
+        A bad scheme or threshold (named), or element forces (after calibration) not finite or
+        beyond +-1e6 N (naming the recording's file).
+    """
+    v.instance("recording", recording, Recording, "read_frames")
+    kwargs = _scheme_kwargs(scheme, threshold)
+    cal = _as_calibration(calibration)
+    forces = _element_forces(recording, cal)
+    n = recording.n_frames
+    arc, axial, angle, force = (np.empty(n) for _ in range(4))
+    found = np.empty(n, dtype=bool)
+    for k in range(n):
+        est = locate(forces[k], scheme, **kwargs)
+        arc[k], axial[k], angle[k] = est.arc_mm, est.axial_mm, est.angle_deg
+        force[k], found[k] = est.force_n, est.found
+    if recording.time_s is not None:
+        times = recording.time_s.copy()
+        if recording.timestamps_source is not None:
+            time_source = f"timestamps file {recording.timestamps_source}"
+        else:
+            time_source = "the recording's time_s column"
+    else:
+        times = np.arange(n) / TACTILE_ARRAY.scan_rate
+        time_source = (
+            f"frame index / {TACTILE_ARRAY.scan_rate:g} Hz scan rate, params.TACTILE_ARRAY "
+            "(Sec. 4.2)"
+        )
+    for a in (times, arc, axial, angle, force, found):
+        a.flags.writeable = False
+    thr = kwargs.get("threshold")
+    parameters = {
+        "scheme": scheme,
+        "threshold": None if thr is None else float(thr),
+        "source": None if recording.source is None else str(recording.source),
+        "calibration": None if cal is None else str(cal.source or "in memory"),
+        "timestamps": (
+            None if recording.timestamps_source is None else str(recording.timestamps_source)
+        ),
+        "time_source": time_source,
+        "n_frames": n,
+        "paper_section": "4.2",
+    }
+    return RecordingEstimates(times, arc, axial, angle, force, found, scheme, parameters)
+
+
+def locate_file(
+    frames_path: PathLike,
+    out_path: PathLike | None = None,
+    *,
+    scheme: str = "thresholded_centroid",
+    threshold: float | None = None,
+    timestamps_path: PathLike | None = None,
+    calibration_path: PathLike | None = None,
+) -> RecordingEstimates:
+    """Read a recording, localise every frame, write the estimates CSV if asked (Sec. 4.2).
+
+    :func:`read_frames`, :func:`read_calibration`, :func:`locate_recording`, then
+    :func:`write_estimates`; every check runs before anything is written, so a failure leaves
+    no output file.
+
+    Parameters
+    ----------
+    frames_path : str or os.PathLike
+        The frames file (``.npy`` or ``.csv``).
+    out_path : str or os.PathLike, optional
+        The estimates CSV (``.csv``; its sidecar ``<name>.json`` beside it); must not be one
+        of the input files.
+    scheme, threshold
+        As :func:`locate_recording`.
+    timestamps_path : str or os.PathLike, optional
+        A separate timestamps file (see :func:`read_frames`).
+    calibration_path : str or os.PathLike, optional
+        A calibration ``.npz`` (see :func:`read_calibration`): the frames are ADC counts.
+
+    Returns
+    -------
+    RecordingEstimates
+    """
+    frames_path = Path(_path_arg("frames_path", frames_path))
+    inputs = [frames_path]
+    for name, p in (("timestamps_path", timestamps_path), ("calibration_path", calibration_path)):
+        if p is not None:
+            inputs.append(Path(_path_arg(name, p)))
+    out = None
+    if out_path is not None:
+        out = Path(_path_arg("out_path", out_path))
+        _suffix(out, (".csv",), "out_path " + _label(out))
+        for target in (out, out.with_suffix(".json")):
+            for p in inputs:
+                if _same_file(target, p):
+                    raise ValueError(
+                        f"out_path {_label(out)} would overwrite the input file {_label(p)}"
+                    )
+    _scheme_kwargs(scheme, threshold)
+    recording = read_frames(frames_path, timestamps=timestamps_path)
+    calibration = None if calibration_path is None else read_calibration(calibration_path)
+    estimates = locate_recording(
+        recording, scheme=scheme, threshold=threshold, calibration=calibration
+    )
+    if out is not None:
+        write_estimates(out, estimates)
+    return estimates
+
+
+# --- helpers --------------------------------------------------------------------------------
+
+
+def _path_arg(name: str, value: object) -> str | os.PathLike:
+    if not isinstance(value, (str, os.PathLike)):
+        raise TypeError(f"{name} must be a path (str or os.PathLike) (got {v.show(value)})")
+    return value
+
+
+def _label(path: Path) -> str:
+    """The file's name for a one-line message (repr if it holds control characters)."""
+    text = str(path)
+    return text if text.isprintable() else repr(text)
+
+
+def _one_line(exc: BaseException) -> str:
+    text = " ".join(str(exc).split()) or type(exc).__name__
+    return text if len(text) <= 200 else text[:197] + "..."
+
+
+def _suffix(path: Path, allowed: tuple[str, ...], label: str) -> str:
+    suffix = path.suffix.lower()
+    if suffix not in allowed:
+        raise ValueError(
+            f"{label}: unsupported file type {path.suffix or '(none)'!r} (expected "
+            f"{' or '.join(allowed)})"
+        )
+    return suffix
+
+
+def _check_readable(path: Path, label: str) -> None:
+    if not path.exists():
+        raise ValueError(f"{label}: no such file")
+    if not path.is_file():
+        raise ValueError(f"{label}: not a regular file")
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    try:
+        if a.exists() and b.exists():
+            return os.path.samefile(a, b)
+    except OSError:
+        pass
+    return a.resolve() == b.resolve()
+
+
+def _scheme_kwargs(scheme: object, threshold: object) -> dict[str, Any]:
+    """``locate``'s keyword arguments for ``scheme``; ``threshold`` refused unless thresholded."""
+    v.one_of("scheme", scheme, SCHEMES)
+    if scheme != "thresholded_centroid":
+        if threshold is not None:
+            raise ValueError(
+                f"threshold applies only to scheme 'thresholded_centroid' (got scheme "
+                f"{scheme!r} with threshold {v.show(threshold)})"
+            )
+        return {}
+    if threshold is None:
+        return {"threshold": TACTILE_MODEL.threshold}
+    thr = v.scalar_in("threshold", threshold, 0.0, 1.0)
+    if thr >= 1.0:
+        raise ValueError(f"threshold must be < 1 (got {thr:g})")
+    return {"threshold": thr}
+
+
+def _as_calibration(calibration: object) -> Calibration | None:
+    if calibration is None or isinstance(calibration, Calibration):
+        return calibration
+    if isinstance(calibration, tuple) and len(calibration) == 2:
+        return Calibration(*calibration)
+    raise TypeError(
+        "calibration must be a Calibration from read_calibration or a (sensitivity, offset) "
+        f"pair (got {v.show(calibration)})"
+    )
+
+
+def _element_forces(recording: Recording, cal: Calibration | None) -> np.ndarray:
+    """The recording's element forces, N: converted with ``cal``, checked finite and in range."""
+    who = _label(recording.source) if recording.source is not None else "recording"
+    if cal is None:
+        forces, what = recording.frames, "reads"
+        hint = " (raw ADC counts need a calibration)"
+    else:
+        forces, what = cal.forces(recording.frames), "reads, after calibration,"
+        hint = f" (is the calibration{'' if cal.source is None else ' ' + _label(cal.source)} "
+        hint += "this array's?)"
+    bad = ~(np.abs(forces) <= MAX_FORCE_N)
+    if bad.any():
+        k, r, c = (int(i) for i in np.argwhere(bad)[0])
+        raise ValueError(
+            f"{who}: frame {k}, element ({r}, {c}) {what} {forces[k, r, c]:g} N, beyond "
+            f"+-{MAX_FORCE_N:g} N{hint}"
+        )
+    return forces
+
+
+def _check_frames(arr: np.ndarray, prefix: str) -> np.ndarray:
+    """``arr`` as ``(N, rows, cols)`` of the sensor, 1 <= N <= MAX_FRAMES, every value finite."""
+    if arr.ndim not in (2, 3):
+        raise ValueError(
+            f"{prefix}frames must have shape (N, {SHAPE[0]}, {SHAPE[1]}) or {SHAPE} (got "
+            f"{arr.ndim}-d shape {arr.shape})"
+        )
+    _check_frame_shape(arr.shape, prefix)
+    frames = arr[None] if arr.ndim == 2 else arr
+    bad = ~np.isfinite(frames)
+    if bad.any():
+        k, r, c = (int(i) for i in np.argwhere(bad)[0])
+        raise ValueError(f"{prefix}frame {k}, element ({r}, {c}) is {frames[k, r, c]} (not finite)")
+    return frames
+
+
+def _check_frame_shape(shape: tuple[int, ...], prefix: str) -> None:
+    """Shape checks that need no data: sensor frame shape, at least one frame, memory."""
+    if tuple(shape[-2:]) != SHAPE:
+        raise ValueError(
+            f"{prefix}frames are {shape[-2]} x {shape[-1]} elements (shape {tuple(shape)}), the "
+            f"sensor's array is {SHAPE[0]} x {SHAPE[1]} (params.TACTILE_ARRAY)"
+        )
+    n = 1 if len(shape) == 2 else shape[0]
+    if n == 0:
+        raise ValueError(f"{prefix}no frames (shape {tuple(shape)})")
+    if n > MAX_FRAMES:
+        raise ValueError(f"{prefix}{n} frames, more than {MAX_FRAMES} (memory)")
+
+
+def _check_times(times: np.ndarray, n: int, prefix: str, where: Any, frames_name: str) -> None:
+    """Finite, strictly increasing, one per frame; ``where(k)`` names entry ``k``."""
+    bad = ~np.isfinite(times)
+    if bad.any():
+        k = int(np.argmax(bad))
+        raise ValueError(f"{prefix}{where(k)}: time {times[k]} is not finite")
+    if len(times) != n:
+        raise ValueError(f"{prefix}{len(times)} timestamps for {n} frames of {frames_name}")
+    steps = np.diff(times)
+    if (steps <= 0).any():
+        k = int(np.argmax(steps <= 0)) + 1
+        raise ValueError(
+            f"{prefix}{where(k)}: times must increase strictly ({times[k]:g} s after "
+            f"{times[k - 1]:g} s)"
+        )
+
+
+def _check_calibration(
+    sens: np.ndarray, off: np.ndarray, prefix: str
+) -> tuple[np.ndarray, np.ndarray]:
+    for name, arr in (("sensitivity", sens), ("offset", off)):
+        if arr.shape != SHAPE:
+            raise ValueError(
+                f"{prefix}{name} must have the sensor's shape {SHAPE} (params.TACTILE_ARRAY; got "
+                f"shape {arr.shape})"
+            )
+        bad = ~np.isfinite(arr)
+        if bad.any():
+            r, c = (int(i) for i in np.argwhere(bad)[0])
+            raise ValueError(f"{prefix}{name} element ({r}, {c}) is {arr[r, c]} (not finite)")
+    bad = ~(sens > 0)
+    if bad.any():
+        r, c = (int(i) for i in np.argwhere(bad)[0])
+        raise ValueError(
+            f"{prefix}sensitivity must be > 0 counts per N (element ({r}, {c}) is {sens[r, c]:g})"
+        )
+    bad = np.abs(off) > MAX_COUNTS
+    if bad.any():
+        r, c = (int(i) for i in np.argwhere(bad)[0])
+        raise ValueError(
+            f"{prefix}offset must lie within +-{MAX_COUNTS:g} counts (element ({r}, {c}) is "
+            f"{off[r, c]:g})"
+        )
+    return sens.astype(float), off.astype(float)
+
+
+def _open_text(path: Path, label: str) -> IO[str]:
+    _check_readable(path, label)
+    try:
+        return open(path, encoding="utf-8-sig", newline="")  # the caller closes it
+    except OSError as exc:
+        raise ValueError(f"{label}: cannot read ({exc.strerror or _one_line(exc)})") from None
+
+
+def _open_binary(path: Path, label: str) -> IO[bytes]:
+    _check_readable(path, label)
+    try:
+        return open(path, "rb")  # the caller closes it
+    except OSError as exc:
+        raise ValueError(f"{label}: cannot read ({exc.strerror or _one_line(exc)})") from None
+
+
+# .npy -----------------------------------------------------------------------------------------
+
+
+def _npy_header(fh: IO[bytes], label: str) -> tuple[tuple[int, ...], np.dtype, bool]:
+    """Shape, dtype and Fortran order from a ``.npy`` header; refuse non-real dtypes."""
+    try:
+        version = npy_format.read_magic(fh)
+        reader = _NPY_VERSIONS.get(version)
+        if reader is None:
+            raise ValueError(f"unsupported .npy format version {version[0]}.{version[1]}")
+        shape, fortran, dtype = reader(fh)
+    except Exception as exc:  # numpy's header parser: any failure is a bad file
+        raise ValueError(f"{label}: not a readable .npy file ({_one_line(exc)})") from None
+    if dtype.kind not in "fiu" or dtype.fields is not None or dtype.subdtype is not None:
+        raise ValueError(f"{label}: dtype {dtype} is not a real number type (float or integer)")
+    return tuple(int(s) for s in shape), dtype, bool(fortran)
+
+
+def _npy_data(
+    fh: IO[bytes], label: str, shape: tuple[int, ...], dtype: np.dtype, fortran: bool
+) -> np.ndarray:
+    """The array data after the header: exactly ``prod(shape) * itemsize`` bytes, as floats."""
+    count = math.prod(shape)
+    nbytes = count * dtype.itemsize
+    data = fh.read(nbytes)
+    if len(data) < nbytes:
+        raise ValueError(
+            f"{label}: truncated: shape {shape} needs {nbytes} bytes of data, the file holds "
+            f"{len(data)}"
+        )
+    if fh.read(1):
+        raise ValueError(f"{label}: extra bytes after the {nbytes} bytes of shape {shape}")
+    arr = np.frombuffer(data, dtype=dtype, count=count).reshape(
+        shape, order="F" if fortran else "C"
+    )
+    with np.errstate(over="ignore"):  # a float128 beyond float64's range becomes inf: refused
+        return arr.astype(float)
+
+
+def _read_frames_npy(path: Path, label: str) -> np.ndarray:
+    with _open_binary(path, label) as fh:
+        shape, dtype, fortran = _npy_header(fh, label)
+        if len(shape) not in (2, 3):
+            raise ValueError(
+                f"{label}: frames must have shape (N, {SHAPE[0]}, {SHAPE[1]}) or {SHAPE} (got "
+                f"{len(shape)}-d shape {shape})"
+            )
+        _check_frame_shape(shape, f"{label}: ")
+        try:
+            arr = _npy_data(fh, label, shape, dtype, fortran)
+        except OSError as exc:
+            raise ValueError(f"{label}: cannot read ({_one_line(exc)})") from None
+    return _check_frames(arr, f"{label}: ")
+
+
+def _npy_bytes(arr: np.ndarray) -> bytes:
+    buf = BytesIO()
+    npy_format.write_array(buf, np.ascontiguousarray(arr), version=(1, 0), allow_pickle=False)
+    return buf.getvalue()
+
+
+def _npz_bytes(arrays: dict[str, np.ndarray]) -> bytes:
+    """A ``.npz`` archive (stored members ``<name>.npy``) with fixed time stamps."""
+    buf = BytesIO()
+    with zipfile.ZipFile(buf, mode="w", compression=zipfile.ZIP_STORED) as archive:
+        for name, arr in arrays.items():
+            info = zipfile.ZipInfo(f"{name}.npy", date_time=_ZIP_TIME)
+            info.external_attr = 0o644 << 16
+            archive.writestr(info, _npy_bytes(arr))
+    return buf.getvalue()
+
+
+# CSV ------------------------------------------------------------------------------------------
+
+
+def _csv_rows(path: Path, label: str):
+    """Yield ``(line, fields)`` of the non-empty rows; csv and decoding errors are named."""
+    with _open_text(path, label) as fh:
+        reader = csv.reader(fh)
+        try:
+            for row in reader:
+                if row:
+                    yield reader.line_num, [cell.strip() for cell in row]
+        except csv.Error as exc:
+            raise ValueError(
+                f"{label}: line {reader.line_num + 1}: malformed CSV ({_one_line(exc)})"
+            ) from None
+        except UnicodeDecodeError as exc:
+            byte = exc.object[exc.start : exc.start + 1]
+            raise ValueError(f"{label}: not UTF-8 text (undecodable byte {byte!r})") from None
+        except OSError as exc:
+            raise ValueError(f"{label}: cannot read ({_one_line(exc)})") from None
+
+
+def _frame_header(names: list[str], label: str) -> bool:
+    """Check the frames header; return whether it starts with ``time_s``."""
+    has_time = bool(names) and names[0] == "time_s"
+    elements = names[1:] if has_time else names
+    index = []
+    for i, name in enumerate(elements, start=2 if has_time else 1):
+        m = _ELEMENT.fullmatch(name)
+        if m is None:
+            where = "must be the first column" if name == "time_s" else "is not e_<row>_<col>"
+            raise ValueError(
+                f"{label}: line 1, field {i}: {v.show(name)} {where} (header: optional time_s, "
+                "then e_<row>_<col> for every element in row-major order)"
+            )
+        index.append((int(m[1]), int(m[2])))
+    if not index:
+        raise ValueError(f"{label}: line 1: no element columns e_<row>_<col> in the header")
+    rows = max(r for r, _ in index) + 1
+    cols = max(c for _, c in index) + 1
+    if (rows, cols) != SHAPE:
+        raise ValueError(
+            f"{label}: line 1: the header names {rows} x {cols} elements, the sensor's array "
+            f"is {SHAPE[0]} x {SHAPE[1]} (params.TACTILE_ARRAY)"
+        )
+    expected = [f"e_{r}_{c}" for r in range(rows) for c in range(cols)]
+    for i, want in enumerate(expected):
+        got = elements[i] if i < len(elements) else None
+        if got != want:
+            field = i + 1 + has_time
+            found = "missing" if got is None else f"got {v.show(got)}"
+            raise ValueError(
+                f"{label}: line 1, field {field}: expected {want!r}, {found} (every element in "
+                "row-major order e_0_0, e_0_1, ...)"
+            )
+    if len(elements) > len(expected):
+        field = len(expected) + 1 + has_time
+        raise ValueError(f"{label}: line 1, field {field}: extra column {v.show(elements[-1])}")
+    return has_time
+
+
+def _parse_row(line: int, row: list[str], names: list[str], label: str) -> list[float]:
+    if len(row) != len(names):
+        raise ValueError(
+            f"{label}: line {line} has {len(row)} fields, the header {len(names)} "
+            f"({'missing' if len(row) < len(names) else 'extra'} fields: truncated or "
+            "malformed row)"
+        )
+    try:
+        return [float(cell) for cell in row]
+    except ValueError:
+        for name, cell in zip(names, row, strict=True):
+            try:
+                float(cell)
+            except ValueError:
+                raise ValueError(
+                    f"{label}: line {line}, field {name}: not a number ({v.show(cell)})"
+                ) from None
+        raise
+
+
+def _read_csv_table(path: Path, label: str, header_check: Any) -> tuple:
+    """Rows of numbers as a ``(rows, fields)`` array, the header and each row's line number."""
+    rows = _csv_rows(path, label)
+    try:
+        first = next(rows, None)
+        if first is None:
+            raise ValueError(f"{label}: empty file (no header)")
+        _, names = first
+        extra = header_check(names)
+        values = array.array("d")
+        lines = []
+        for line, row in rows:
+            if len(lines) >= MAX_FRAMES:
+                raise ValueError(f"{label}: more than {MAX_FRAMES} rows (memory)")
+            values.extend(_parse_row(line, row, names, label))
+            lines.append(line)
+    finally:
+        rows.close()  # closes the file now, also on an error
+    table = np.frombuffer(values, dtype=float).reshape(len(lines), len(names))
+    bad = ~np.isfinite(table)
+    if bad.any():
+        i, j = (int(k) for k in np.argwhere(bad)[0])
+        raise ValueError(f"{label}: line {lines[i]}, field {names[j]}: {table[i, j]} is not finite")
+    return table, names, lines, extra
+
+
+def _read_frames_csv(path: Path, label: str) -> tuple[np.ndarray, np.ndarray | None]:
+    table, _, lines, has_time = _read_csv_table(
+        path, label, lambda names: _frame_header(names, label)
+    )
+    if not len(lines):
+        raise ValueError(f"{label}: no frames (a header and no rows)")
+    frames = table[:, int(has_time) :].reshape(len(lines), *SHAPE)
+    times = None
+    if has_time:
+        times = table[:, 0].copy()
+        _check_times(times, len(lines), f"{label}: ", _where(lines), label)
+    return frames, times
+
+
+def _where(lines: list[int] | None) -> Any:
+    """Names entry ``k`` of a time column: its CSV line (``lines``) or its index (None)."""
+    if lines is None:
+        return lambda k: f"entry {k}"
+    return lambda k: f"line {lines[k]}, field time_s"
+
+
+def _timestamps_header(names: list[str], label: str) -> None:
+    if names != ["time_s"]:
+        raise ValueError(
+            f"{label}: line 1: a timestamps CSV has the one column 'time_s' (got header "
+            f"{v.show(','.join(names))})"
+        )
+
+
+def _read_timestamps(path: Path, n: int, frames_label: str) -> np.ndarray:
+    label = _label(path)
+    if path.suffix.lower() == ".npy":
+        with _open_binary(path, label) as fh:
+            shape, dtype, fortran = _npy_header(fh, label)
+            if len(shape) != 1:
+                raise ValueError(f"{label}: timestamps must have shape (N,) (got shape {shape})")
+            if shape[0] > MAX_FRAMES:
+                raise ValueError(f"{label}: {shape[0]} timestamps, more than {MAX_FRAMES} (memory)")
+            times = _npy_data(fh, label, shape, dtype, fortran)
+        lines = None
+    else:
+        table, _, lines, _ = _read_csv_table(
+            path, label, lambda names: _timestamps_header(names, label)
+        )
+        times = table[:, 0].copy()
+    _check_times(times, n, f"{label}: ", _where(lines), frames_label)
+    return times

@@ -1,0 +1,122 @@
+"""The hand configuration: the paper's file, refusals, and another hand end to end."""
+
+import filecmp
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from tactstiff import config, params
+from tactstiff.__main__ import main
+from tactstiff.io import ROOT
+
+HAND_EDITS = {"tip_radius_mm": "10.0", "width_mm": "30.0", "friction_coefficient": "0.8"}
+
+
+def _written(tmp_path, edits=None, name="hand.toml") -> Path:
+    path = tmp_path / name
+    assert main(["config", "--write", str(path)]) == 0
+    if edits:
+        lines = []
+        for line in path.read_text().splitlines():
+            key = line.split(" = ")[0]
+            lines.append(f"{key} = {edits[key]}" if key in edits else line)
+        path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def test_the_written_paper_configuration_is_the_paper(tmp_path, capsys):
+    cfg = config.load(_written(tmp_path, name="paper.toml"))
+    assert cfg.is_paper and cfg.values == config.paper().values
+    assert math.isclose(cfg.value("contact", "friction_coefficient"), 0.4531603404, rel_tol=1e-9)
+    text = (tmp_path / "paper.toml").read_text()
+    assert "assumed" in text and "Sec. 4.2" in text and "[contact]" in text
+
+
+def test_the_paper_configuration_leaves_every_parameter_object_untouched():
+    # so `figures --config paper.toml` runs exactly the code and numbers of `make figures`
+    config.use(config.paper())
+    for name in params._CONFIGURABLE:
+        assert getattr(params, name) is getattr(params, "_PAPER_" + name)
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("[hand]\ntip_radus_mm = 10\n", r"unknown key \[hand\] tip_radus_mm; the keys of"),
+        ("[hand]\ntip_radius_mm = -1\n", r"\[hand\] tip_radius_mm must be a number in \[3, 200\]"),
+        ('[object]\nwidth_mm = "wide"\n', r"\[object\] width_mm must be a number in"),
+        ("[sensor]\nrows = 8.5\n", r"\[sensor\] rows must be an integer in \[2, 64\]"),
+        ("[gripper]\nx = 1\n", r"unknown section \[gripper\]"),
+        ("[hand\n", r"not valid TOML"),
+        ("[hand]\ntip_radius_mm = 3.5\n", r"must exceed the cover and array thickness"),
+    ],
+)
+def test_a_bad_configuration_is_one_line_naming_the_key(tmp_path, capsys, text, message):
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    argv = ["limit", "--mu", "1", "--width", "20", "--tip-radius", "20", "--config", str(path)]
+    assert main(argv) == 2
+    captured = capsys.readouterr()
+    assert captured.out == "" and captured.err.count("\n") == 1
+    assert captured.err.startswith(f"error: tactstiff: --config: {path}: ")
+    assert __import__("re").search(message, captured.err)
+
+
+def test_another_hand_moves_the_figure_2_marker_to_its_closed_form(tmp_path):
+    cfg = config.load(_written(tmp_path, HAND_EDITS))
+    assert set(cfg.overrides["hand"]) == {"tip_radius_mm"}
+    result = config.run_configured(cfg, "tactstiff.studies.friction", "orientation_uncertainty", ())
+    mu, d, r_f = 0.8, 30.0, 10.0
+    assert result.hand_deg == pytest.approx(
+        math.degrees(math.atan(mu * d / (d + 2 * r_f))), abs=1e-9
+    )
+    assert (result.hand_mu, result.hand_d_over_rf) == pytest.approx((0.8, 3.0))
+
+
+def test_figures_for_another_hand_go_to_out_and_record_it(tmp_path):
+    path = _written(tmp_path, HAND_EDITS)
+    out = tmp_path / "out"
+    before = _tracked_outputs_status()
+    argv = ["figures", "--config", str(path), "--out", str(out), "--only"]
+    assert main([*argv, "fig2_orientation_uncertainty", "--quiet"]) == 0
+    sidecar = json.loads((out / "data" / "fig2_orientation_uncertainty.json").read_text())
+    values = sidecar["parameters"]["config"]["values"] if "parameters" in sidecar else None
+    values = values or sidecar["config"]["values"]
+    assert (
+        values["hand"]["tip_radius_mm"] == 10.0 and values["contact"]["friction_coefficient"] == 0.8
+    )
+    assert _tracked_outputs_status() == before  # figures/ and data/ untouched
+
+
+def test_figures_for_another_hand_without_out_is_refused(tmp_path, capfd):
+    path = _written(tmp_path, HAND_EDITS)
+    assert main(["figures", "--config", str(path), "--only", "fig2_orientation_uncertainty"]) == 2
+    assert "needs --out DIR" in capfd.readouterr().err  # printed by the configured process
+
+
+def test_the_paper_configuration_reproduces_committed_files(tmp_path):
+    path = _written(tmp_path, name="paper.toml")
+    stems = ["fig2_orientation_uncertainty", "sec3_stiffness_error_entries", "sec42_tactile_frames"]
+    out = tmp_path / "out"
+    argv = ["figures", "--config", str(path), "--out", str(out), "--quiet", "--only", *stems]
+    assert main(argv) == 0
+    for stem in stems:
+        for sub, suffixes in (("figures", (".png", ".svg")), ("data", (".csv", ".json"))):
+            for suffix in suffixes:
+                name = f"{stem}{suffix}"
+                assert filecmp.cmp(out / sub / name, ROOT / sub / name, shallow=False), name
+
+
+def _tracked_outputs_status() -> str:
+    proc = subprocess.run(
+        ["git", "status", "--porcelain", "--", "figures", "data"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    return proc.stdout if proc.returncode == 0 else sys.platform
