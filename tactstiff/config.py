@@ -35,8 +35,8 @@ KEY_DIGITS = 12
 class Key:
     """One configuration key: its paper value, unit, range and the parameters it sets.
 
-    ``targets`` are ``(constant, field, metres_per_unit)`` of :mod:`tactstiff.params`
-    (``metres_per_unit`` 1e-3 for a ``_mm`` key, 1 otherwise); ``paper`` reads the paper's
+    ``targets`` are ``(constant, field, si_per_unit)`` of :mod:`tactstiff.params`
+    (``si_per_unit`` 1e-3 for a ``_mm`` or ``_ms`` key, 1 otherwise); ``paper`` reads the paper's
     value, in the key's unit, from the paper's parameter objects.
     """
 
@@ -76,6 +76,7 @@ def _display(x: float) -> float:
 
 
 MM = 1e-3
+MS = 1e-3
 
 KEYS: tuple[Key, ...] = (
     # [hand]
@@ -291,6 +292,29 @@ KEYS: tuple[Key, ...] = (
         "the rate of the improved sensor system; Sec. 5.2",
         _p("TACTILE_ARRAY", "improved_scan_rate"),
         (("TACTILE_ARRAY", "improved_scan_rate", 1.0),),
+    ),
+    Key(
+        "sensor",
+        "processing_time_ms",
+        float,
+        0.0,
+        100.0,
+        "ms",
+        "per-frame time outside the element scan of the paper's electronics; assumed (the "
+        "paper gives only the rates; tactile.readout calibrates the element time on it)",
+        _p("TACTILE_ARRAY", "processing_time", MS),
+        (("TACTILE_ARRAY", "processing_time", MS),),
+    ),
+    Key(
+        "sensor",
+        "improved_processing_time_ms",
+        float,
+        0.0,
+        100.0,
+        "ms",
+        "the same for the improved electronics (200 Hz); assumed",
+        _p("TACTILE_ARRAY", "improved_processing_time", MS),
+        (("TACTILE_ARRAY", "improved_processing_time", MS),),
     ),
     Key(
         "sensor",

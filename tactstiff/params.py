@@ -68,6 +68,12 @@ class TactileArray:
         Rate an improved sensor system "should attain", Hz (200 Hz, Sec. 5.2).
     centroid_filter_cutoff : float
         Cut-off of the one-pole low-pass filter on the centroid signal, Hz (100 Hz, Sec. 5.2).
+    processing_time, improved_processing_time : float
+        Per-frame time outside the element scan (host transfer, localisation), s, of the
+        paper's and the improved electronics. *Assumed* 2 ms and 1 ms: the paper gives only the
+        rates. With them the scan-time model of :mod:`tactstiff.tactile.readout`,
+        ``1 / rate = n_elements t_element + t_processing``, is calibrated so this array gives
+        ``scan_rate`` and ``improved_scan_rate``.
     """
 
     rows: int = 8
@@ -76,6 +82,8 @@ class TactileArray:
     scan_rate: float = 25.0
     improved_scan_rate: float = 200.0
     centroid_filter_cutoff: float = 100.0
+    processing_time: float = 2.0e-3
+    improved_processing_time: float = 1.0e-3
 
 
 @dataclass(frozen=True)
