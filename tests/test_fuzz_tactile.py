@@ -21,7 +21,7 @@ from hypothesis.extra import numpy as hnp
 
 from tactstiff import tactile
 from tactstiff.params import FINGERTIP, MM, TACTILE_ARRAY, TACTILE_MODEL, Fingertip, TactileArray
-from tactstiff.tactile import analysis
+from tactstiff.tactile import analysis, readout
 
 ROWS, COLS = TACTILE_ARRAY.rows, TACTILE_ARRAY.cols
 HALF_ARRAY_MM = ROWS * TACTILE_ARRAY.pitch / 2e-3  # 8 mm: the array's edge
@@ -260,6 +260,22 @@ def check_bound(r, kw):
 
 
 SPECS = [
+    Spec(
+        readout.update_rate,
+        {
+            "rows": st.integers(1, 64),
+            "cols": st.integers(1, 64),
+            "electronics": st.sampled_from(["paper", "improved"]),
+            "readout": st.sampled_from(list(readout.READOUTS)),
+        },
+        check=lambda r, kw: 0 < r < 1e4,
+    ),
+    Spec(readout.calibrated, {"name": st.sampled_from(["paper", "improved"])}),
+    Spec(
+        readout.servo_rate_of,
+        {"rate_hz": reals(0.1, 5000.0), "servo_rate_hz": st.sampled_from([250.0, 500.0, 1000.0])},
+        check=lambda r, kw: 0 < r <= min(kw["rate_hz"] * (1 + 1e-12), kw["servo_rate_hz"]),
+    ),
     Spec(
         tactile.angle_to_arc_mm,
         {"angle_deg": arrays_of(reals(-90.0, 90.0)), "fingertip": FINGERTIPS},

@@ -37,7 +37,7 @@ def test_the_controller_sees_whole_servo_periods():
     [
         (lambda: readout.update_rate(0, 8), "rows"),
         (lambda: readout.update_rate(8, 2.5), "cols"),
-        (lambda: readout.update_rate(8, 8, "fast"), "name"),
+        (lambda: readout.update_rate(8, 8, "fast"), "electronics"),
         (lambda: readout.update_rate(8, 8, readout="diagonal"), "readout"),
         (lambda: readout.servo_rate_of(float("nan")), "rate_hz"),
         (lambda: readout.servo_rate_of(25.0, -1.0), "servo_rate_hz"),

@@ -107,7 +107,9 @@ def update_rate(
     r = v.integer("rows", rows, 1, 1024)
     c = v.integer("cols", cols, 1, 1024)
     v.one_of("readout", readout, READOUTS)
-    e = calibrated(electronics) if isinstance(electronics, str) else electronics
+    if isinstance(electronics, str):
+        electronics = calibrated(v.one_of("electronics", electronics, ("paper", "improved")))
+    e = electronics
     v.instance("electronics", e, Electronics)
     n_read = r * c if readout == "serial" else r
     return 1.0 / (n_read * e.element_time + e.processing_time)
