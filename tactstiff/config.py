@@ -600,16 +600,23 @@ def write(path: str | Path, config: Config | None = None) -> Path:
 ACTIVE: Config | None = None
 """The configuration this process's parameters hold (None: the paper's, unconfigured)."""
 
-_BOUND_FREE = {"tactstiff", "tactstiff.config", "tactstiff.params", "tactstiff.validation"}
+_BOUND_FREE = {
+    "tactstiff",
+    "tactstiff.__main__",
+    "tactstiff.config",
+    "tactstiff.io",
+    "tactstiff.params",
+    "tactstiff.pipeline",
+    "tactstiff.report",
+    "tactstiff.sweep",
+    "tactstiff.validation",
+}
+"""Modules that read no parameters when imported (the entry points and the writers)."""
 
 
 def modules_bound() -> list[str]:
     """Imported tactstiff modules that may have bound the parameters already."""
-    return sorted(
-        m
-        for m in sys.modules
-        if m.startswith("tactstiff.") and m not in _BOUND_FREE and m != "tactstiff.__main__"
-    )
+    return sorted(m for m in sys.modules if m.startswith("tactstiff.") and m not in _BOUND_FREE)
 
 
 def active() -> Config:

@@ -140,8 +140,20 @@ def build_chapter(
     return name, _title(nb)
 
 
-def build_index(chapters, out_dir: Path, figures_dir=FIGURES_DIR, data_dir=DATA_DIR) -> Path:
-    """Write ``index.html`` linking the chapters and showing the tables and figures."""
+def build_index(
+    chapters,
+    out_dir: Path,
+    figures_dir=FIGURES_DIR,
+    data_dir=DATA_DIR,
+    *,
+    claims_markdown: str | None = None,
+    config_name: str = "paper",
+) -> Path:
+    """Write ``index.html`` linking the chapters and showing the tables and figures.
+
+    ``claims_markdown`` is the claims table for the report's configuration (default: computed
+    here, for the paper's).
+    """
     import mistune
 
     md = mistune.create_markdown(plugins=["table"])
@@ -152,6 +164,14 @@ def build_index(chapters, out_dir: Path, figures_dir=FIGURES_DIR, data_dir=DATA_
         "<p class='sub'>Son, Monteverde &amp; Howe (1996), <i>Tactile Sensing and Stiffness "
         "Control with Multifingered Hands</i>. Every number below is computed by the package; "
         "the chapters were executed for this report.</p>",
+        *(
+            []
+            if config_name == "paper"
+            else [
+                f"<p class='sub'>Configuration <b>{html.escape(config_name)}</b>: the chapters, "
+                "the claims, the budget and the figures are computed for that hand.</p>"
+            ]
+        ),
         "<h2>Chapters</h2><ul>",
     ]
     parts += [f"<li><a href='{html.escape(f)}'>{html.escape(t)}</a></li>" for f, t in chapters]
@@ -161,7 +181,7 @@ def build_index(chapters, out_dir: Path, figures_dir=FIGURES_DIR, data_dir=DATA_
     parts += [
         "<h2>Paper value vs reproduced value</h2>",
         "<p>The claims registry (<code>tactstiff/claims.py</code>), computed for this report.</p>",
-        md(claims.markdown()),
+        md(claims.markdown() if claims_markdown is None else claims_markdown),
     ]
     budget = Path(data_dir) / "insertion_budget.md"
     if budget.exists():
@@ -196,10 +216,30 @@ def build_report(
     With ``config`` the chapters run for that configuration into ``out_dir/<config name>/``.
     """
     out_dir = Path(out_dir)
+    index_args: dict = {}
     if config is not None:
         from . import config as configuration
+        from . import pipeline
 
-        out_dir = out_dir / configuration.load(config).name
+        if not execute:
+            raise ValueError("--config needs the chapters executed (not --no-execute)")
+        cfg = configuration.load(config)
+        out_dir = out_dir / cfg.name
+        generated = out_dir / "generated"  # this hand's figures and data (the index shows them)
+        pipeline.run(
+            config=cfg,
+            figures_dir=generated / "figures",
+            data_dir=generated / "data",
+            progress=progress,
+        )
+        index_args = {
+            "figures_dir": generated / "figures",
+            "data_dir": generated / "data",
+            "claims_markdown": configuration.run_configured(
+                cfg, "tactstiff.claims", "markdown", (None,)
+            ),
+            "config_name": cfg.name,
+        }
     out_dir.mkdir(parents=True, exist_ok=True)
     os.environ.setdefault("MPLBACKEND", "Agg")
     paths = sorted(Path(notebooks_dir).glob("*.ipynb"))
@@ -211,7 +251,7 @@ def build_report(
         chapters.append(
             build_chapter(path, out_dir, execute=execute, mathjax_url=mathjax, config=config)
         )
-    return build_index(chapters, out_dir)
+    return build_index(chapters, out_dir, **index_args)
 
 
 def main(argv=None) -> int:

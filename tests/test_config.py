@@ -120,3 +120,16 @@ def _tracked_outputs_status() -> str:
         check=False,
     )
     return proc.stdout if proc.returncode == 0 else sys.platform
+
+
+def test_the_entry_points_import_no_parameter_reader():
+    # config.use() may run after these (the CLI, the report, a spawned pipeline process)
+    code = (
+        "import importlib, sys\n"
+        "for m in sorted(__import__('tactstiff.config').config._BOUND_FREE):\n"
+        "    importlib.import_module(m)\n"
+        "from tactstiff import config\n"
+        "print(config.modules_bound())\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
