@@ -128,6 +128,44 @@ def _cmd_figures(args) -> str:
     return message
 
 
+def _cmd_design(args) -> str:
+    from .studies.design import design_tradeoff
+
+    r = design_tradeoff(
+        args.sizes,
+        chamfer_mm=args.chamfer,
+        lever_arm_mm=args.lever_arm,
+        target=args.target,
+        scheduler=args.scheduler,
+        workers=args.workers,
+        cache_dir=args.cache,
+        progress=not args.quiet,
+    )
+
+    def line(d) -> str:
+        ks = ", ".join(
+            f"{s} {'>=' if not d['k_bounded'][s] else ''}{k:.3g}" for s, k in d["k_max"].items()
+        )
+        return (
+            f"  {d['rows']:>2} x {d['cols']:<2} {d['pitch_mm']:.2f} mm  {d['electronics']:<8} "
+            f"{d['readout']:<12} {d['rate_hz']:7.1f} Hz  touch {d['touch_tilt_deg']:.2f} deg  "
+            f"P {d['p']:.3f} [{d['p_low']:.3f}, {d['p_high']:.3f}]  K_max (N m/rad): {ks}"
+        )
+
+    ranked = r.ranked()
+    paper = r.design(8, 8, "paper")
+    head = (
+        f"arrays over 16 mm that insert a peg with a {args.chamfer:g} mm chamfer at a "
+        f"{args.lever_arm:g} mm lever arm with P >= {args.target:g} (95 % lower bound, from "
+        "touch alone: the controller's hold error is not included), fewest elements first:"
+    )
+    body = [line(d) for d in ranked] or ["  none in this grid"]
+    verdict = "meets" if paper["meets"] else "does not meet"
+    return "\n".join(
+        [head, *body, f"the paper's 8 x 8 / 2 mm array at 25 Hz {verdict} the task:", line(paper)]
+    )
+
+
 def _cmd_config(args) -> str:
     from . import config
 
@@ -678,6 +716,34 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("readme", help="regenerate the README's claims table from the registry")
     p.set_defaults(func=_cmd_readme)
+
+    p = sub.add_parser(
+        "design", help="which tactile array meets a peg task, and how stiff the grasp can be"
+    )
+    p.add_argument("--chamfer", type=_number(0.0, 20.0, unit="mm"), default=0.5, help="mm")
+    p.add_argument(
+        "--lever-arm", type=_number(1.0, 1000.0, unit="mm"), default=44.96, help="grasp-to-tip, mm"
+    )
+    p.add_argument(
+        "--target",
+        type=_number(0.0, 1.0, open_low=True, open_high=True),
+        default=0.95,
+        help="first-attempt insertion probability to reach (95 %% lower bound; default 0.95)",
+    )
+    p.add_argument(
+        "--sizes",
+        type=_integer(2, 64, "elements per side"),
+        nargs="+",
+        default=[4, 6, 8, 12, 16, 24, 32],
+        help="elements per side of the square arrays over 16 mm (default 4 6 8 12 16 24 32)",
+    )
+    p.add_argument("--workers", type=_integer(1, 64), default=2, help="Dask workers (default 2)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler")
+    p.add_argument("--cache", metavar="DIR", help="cache finished chunks here (resumable)")
+    p.add_argument("--quiet", action="store_true", help="no progress lines")
+    p.set_defaults(
+        func=_cmd_design, api_flags={"chamfer_mm": "--chamfer", "lever_arm_mm": "--lever-arm"}
+    )
 
     p = sub.add_parser("config", help="write the paper's configuration (a TOML file to edit)")
     p.add_argument("--write", metavar="FILE", required=True, help="the file to write")

@@ -163,3 +163,18 @@ def test_locate_frames_on_a_bad_file_is_one_line(tmp_path, capsys, damage):
     err = capsys.readouterr().err
     assert err.startswith("error: ") and err.count("\n") == 1 and "rec.npy" in err
     assert not (tmp_path / "est.csv").exists()
+
+
+def test_design_ranks_arrays_and_answers_for_the_papers(tmp_path, capfd):
+    import re
+
+    argv = ["design", "--sizes", "8", "--quiet", "--cache", str(tmp_path / "cache")]
+    assert main([*argv, "--chamfer", "0.5", "--lever-arm", "45"]) == 0
+    out = capfd.readouterr().out
+    assert "the paper's 8 x 8 / 2 mm array at 25 Hz" in out
+    line = out.strip().splitlines()[-1]
+    p, low, high = map(float, re.search(r"P ([\d.]+) \[([\d.]+), ([\d.]+)\]", line).groups())
+    assert low <= p <= high and "25.0 Hz" in line and "tactile_filtered" in line
+    # the rerun reuses every cached chunk and prints the same answer
+    assert main([*argv, "--chamfer", "0.5", "--lever-arm", "45"]) == 0
+    assert capfd.readouterr().out == out

@@ -272,11 +272,6 @@ SPECS = [
     ),
     Spec(readout.calibrated, {"name": st.sampled_from(["paper", "improved"])}),
     Spec(
-        readout.servo_rate_of,
-        {"rate_hz": reals(0.1, 5000.0), "servo_rate_hz": st.sampled_from([250.0, 500.0, 1000.0])},
-        check=lambda r, kw: 0 < r <= min(kw["rate_hz"] * (1 + 1e-12), kw["servo_rate_hz"]),
-    ),
-    Spec(
         tactile.angle_to_arc_mm,
         {"angle_deg": arrays_of(reals(-90.0, 90.0)), "fingertip": FINGERTIPS},
         check=check_same_shape(

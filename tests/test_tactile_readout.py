@@ -25,13 +25,6 @@ def test_rate_falls_with_resolution_and_row_parallel_reads_faster():
     )
 
 
-def test_the_controller_sees_whole_servo_periods():
-    assert readout.servo_rate_of(25.0) == 25.0
-    assert readout.servo_rate_of(30.0) == pytest.approx(500 / 17)
-    assert readout.servo_rate_of(1e4) == 500.0
-    assert readout.servo_rate_of(200.0) == pytest.approx(500 / 3)  # 2.5 ticks -> 3
-
-
 @pytest.mark.parametrize(
     ("call", "name"),
     [
@@ -39,8 +32,6 @@ def test_the_controller_sees_whole_servo_periods():
         (lambda: readout.update_rate(8, 2.5), "cols"),
         (lambda: readout.update_rate(8, 8, "fast"), "electronics"),
         (lambda: readout.update_rate(8, 8, readout="diagonal"), "readout"),
-        (lambda: readout.servo_rate_of(float("nan")), "rate_hz"),
-        (lambda: readout.servo_rate_of(25.0, -1.0), "servo_rate_hz"),
     ],
 )
 def test_bad_input_names_the_argument(call, name):

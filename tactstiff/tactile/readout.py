@@ -12,17 +12,16 @@ TactileArray`): the paper's, which reads it at 25 Hz, and the "improved version"
 "should attain 200 Hz" (Sec. 5.2). The processing times are *assumed* (2 ms and 1 ms; the
 paper gives only the rates), so ``t_element`` follows: 0.594 ms and 62.5 us.
 
-The hand's controller takes a new frame at a servo tick: :func:`servo_rate_of` rounds the
-frame period up to whole servo periods (500 Hz, Sec. 5.2).
+The hand's 500 Hz controller uses the newest frame at every servo tick, so a frame need not
+arrive on a whole tick (the simulation's tactile schedule, :mod:`tactstiff.simulation`).
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 from .. import validation as v
-from ..params import HAND, TACTILE_ARRAY, TactileArray
+from ..params import TACTILE_ARRAY, TactileArray
 
 READOUTS = ("serial", "row_parallel")
 """How elements are converted: one at a time, or a row at a time (a converter per column)."""
@@ -113,29 +112,3 @@ def update_rate(
     v.instance("electronics", e, Electronics)
     n_read = r * c if readout == "serial" else r
     return 1.0 / (n_read * e.element_time + e.processing_time)
-
-
-def servo_rate_of(rate_hz: float, servo_rate_hz: float = HAND.servo_rate) -> float:
-    """The rate at which the controller gets new frames: the period rounded up to servo ticks.
-
-    Parameters
-    ----------
-    rate_hz : float
-        The array's update rate, Hz, in [1e-6, 1e6].
-    servo_rate_hz : float
-        The hand's servo rate, Hz (500 Hz, Sec. 5.2).
-
-    Returns
-    -------
-    float
-        ``servo_rate / ceil(servo_rate / rate)``, Hz.
-
-    Examples
-    --------
-    >>> servo_rate_of(25.0), round(servo_rate_of(30.0), 3), servo_rate_of(1000.0)
-    (25.0, 29.412, 500.0)
-    """
-    rate = v.scalar_in("rate_hz", rate_hz, 1e-6, 1e6)
-    servo = v.scalar_in("servo_rate_hz", servo_rate_hz, 1.0, 1e6)
-    ticks = max(1, math.ceil(servo / rate - 1e-9))
-    return servo / ticks

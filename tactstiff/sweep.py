@@ -1,0 +1,485 @@
+"""A generic parameter sweep on Dask: chunks of points, a resumable cache, progress lines.
+
+:func:`run_sweep` evaluates ``function(point)`` for every point of a sequence of points
+(dicts of plain values) on a ``dask.distributed`` cluster: a
+:class:`distributed.LocalCluster` started and closed by the call, or an existing scheduler
+given by its address. The points are split, in the given order, into chunks; each chunk is
+one task that computes its points in order. Nothing here knows any physics.
+
+Reproducibility. A point's result must depend on the point alone, never on which worker,
+process or thread computed it, nor on how many workers there are. A function that draws
+random numbers therefore seeds its generator from the point's identity,
+:func:`point_seed` (a sha256 of the point's canonical JSON; Python's ``hash`` is salted per
+process and would differ between workers)::
+
+    def trial(point):
+        rng = np.random.default_rng(point_seed(point))
+        ...
+
+Cache. With ``cache_dir``, every finished chunk is written as one JSON file named by the
+sha256 of the caller's ``key`` (a version string: change it when the function's meaning
+changes), the function's qualified name and the chunk's points, through
+:func:`tactstiff.io.atomic_write_bytes`. A rerun loads the cached chunks and submits only
+the others, so a killed or failed sweep resumes where it stopped. The files are written by
+the calling process (a remote cluster's workers need not share its disk), with floats in
+``repr`` form, so they are byte-identical whichever worker or how many workers computed
+them.
+
+Worker threads. The local cluster's worker processes run with ``NUMBA_NUM_THREADS``,
+``OMP_NUM_THREADS``, ``OPENBLAS_NUM_THREADS`` and ``MKL_NUM_THREADS`` set to 1
+(:data:`WORKER_ENV`): the parallelism is the workers', and a worker that also ran numba's or
+BLAS's threads would oversubscribe the cores. On an existing cluster the variables are set in
+the workers before the first task, and each task limits numba to one thread where numba is
+already loaded.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import logging
+import math
+import os
+import sys
+import time
+import uuid
+from collections.abc import Callable, Mapping, Sequence
+from contextlib import ExitStack
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, TextIO
+
+import numpy as np
+
+from . import validation as v
+from .io import atomic_write_bytes
+
+if TYPE_CHECKING:
+    from distributed import Client, Future
+
+Value = bool | int | float | str
+"""A plain value of a point or of a result: JSON's scalars."""
+
+WORKER_ENV: dict[str, str] = {
+    "NUMBA_NUM_THREADS": "1",
+    "OMP_NUM_THREADS": "1",
+    "OPENBLAS_NUM_THREADS": "1",
+    "MKL_NUM_THREADS": "1",
+}
+"""The environment of every worker process: one numba and one BLAS thread each."""
+
+CACHE_FORMAT = "tactstiff.sweep chunk 1"
+"""The ``format`` entry of a cache file; a file of another format is recomputed."""
+
+MAX_CHUNK_SIZE = 10**6
+MAX_WORKERS = 64
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """The outcome of :func:`run_sweep`.
+
+    Attributes
+    ----------
+    points : list of dict
+        The points, in input order (numpy scalars converted to Python values).
+    rows : list of dict
+        ``function(point)`` for each point, in input order, as read back from its JSON form
+        (so that a computed row and a cached one are the same Python values).
+    n_chunks : int
+        Number of chunks the points were split into.
+    reused : int
+        Chunks loaded from the cache.
+    computed : int
+        Chunks computed by this call (``reused + computed == n_chunks``).
+    elapsed_s : float
+        Wall-clock time of the call, cluster start and shutdown included.
+    scheduler : str
+        The scheduler's address, ``"LocalCluster(N workers)"``, or ``"none (all cached)"``
+        when every chunk came from the cache and no cluster was started.
+    """
+
+    points: list[dict[str, Value]]
+    rows: list[dict[str, Value]]
+    n_chunks: int
+    reused: int
+    computed: int
+    elapsed_s: float
+    scheduler: str
+
+    def columns(self) -> dict[str, list[Value | None]]:
+        """The points and rows as columns: the point keys, then the result keys.
+
+        Keys appear in the order they first occur; a row without a key has ``None`` there.
+        """
+        names: dict[str, None] = {}
+        for point, row in zip(self.points, self.rows, strict=True):
+            names.update(dict.fromkeys(point))
+            names.update(dict.fromkeys(row))
+        merged = [{**p, **r} for p, r in zip(self.points, self.rows, strict=True)]
+        return {name: [m.get(name) for m in merged] for name in names}
+
+
+def canonical_json(value: Any) -> str:
+    """The canonical JSON of ``value``: sorted keys, no spaces, floats in ``repr`` form.
+
+    ``1``, ``1.0`` and ``True`` are different identities (``1``, ``1.0``, ``true``).
+    """
+    return json.dumps(value, sort_keys=True, separators=(",", ":"), ensure_ascii=True)
+
+
+def point_seed(point: Mapping[str, Value], salt: int = 0) -> int:
+    """A random seed in ``[0, 2**63)`` from a point's identity, the same in every process.
+
+    The sha256 of the point's canonical JSON (sorted keys: the order of the keys does not
+    matter) and of ``salt``; never Python's ``hash``, which is salted per process.
+
+    Parameters
+    ----------
+    point : mapping of str to bool, int, float or str
+        The point (as given to the sweep's function).
+    salt : int, optional
+        Distinguishes independent streams of one point (e.g. the noise and the initial
+        state), in ``[0, 2**63)``.
+
+    Returns
+    -------
+    int
+        A seed for :func:`numpy.random.default_rng` (fits an int64; reduce it modulo
+        ``2**32`` for generators that need 32 bits).
+
+    Examples
+    --------
+    >>> point_seed({"mu": 0.3, "width": 2}) == point_seed({"width": 2, "mu": 0.3})
+    True
+    >>> point_seed({"mu": 0.3}) != point_seed({"mu": 0.3}, salt=1)
+    True
+    """
+    plain = _plain_point("point", point, allow_nonfinite=False)
+    salt = v.integer("salt", salt, 0, 2**63 - 1)
+    digest = hashlib.sha256(f"{canonical_json(plain)}\n{salt}".encode()).digest()
+    return int.from_bytes(digest[:8], "big") >> 1
+
+
+def run_sweep(
+    function: Callable[[dict[str, Value]], Mapping[str, Value]],
+    points: Sequence[Mapping[str, Value]],
+    *,
+    chunk_size: int = 16,
+    cache_dir: str | os.PathLike | None = None,
+    key: str = "",
+    scheduler: str | None = None,
+    workers: int = 2,
+    threads_per_worker: int = 1,
+    progress: bool = True,
+    stream: TextIO | None = None,
+) -> SweepResult:
+    """Evaluate ``function`` at every point on a Dask cluster, in chunks, with a cache.
+
+    Parameters
+    ----------
+    function : callable
+        ``function(point) -> dict`` of str to bool, int, float or str (numpy scalars are
+        converted; NaN and infinities are allowed in results). A top-level, picklable
+        function; its result must depend on the point alone (seed random numbers with
+        :func:`point_seed`). A result key may not repeat a point key.
+    points : sequence of dict
+        Non-empty; each a dict of str to bool, int, float (finite) or str: the point's
+        identity, given to ``function`` as a new dict.
+    chunk_size : int, optional
+        Points per chunk, in ``[1, 10**6]``; the points are split in the given order and
+        each chunk is one task computing its points in order.
+    cache_dir : str or path, optional
+        Folder of the chunk cache (created when missing); ``None``: no cache. Requires a
+        top-level ``function`` (its qualified name is part of a chunk's identity).
+    key : str, optional
+        The caller's version string, part of every chunk's identity: change it when the
+        function's meaning changes so that old cache files are not reused.
+    scheduler : str, optional
+        ``None``: start a ``LocalCluster`` of ``workers`` processes with
+        ``threads_per_worker`` threads each and close it at the end; an address such as
+        ``"tcp://10.0.0.1:8786"``: use that scheduler's workers (the remote cluster is left
+        running; ``workers`` and ``threads_per_worker`` are then ignored).
+    workers : int, optional
+        Worker processes of the local cluster, in ``[1, 64]``.
+    threads_per_worker : int, optional
+        Threads per local worker, in ``[1, 64]``; above 1, ``function`` must be
+        thread-safe.
+    progress : bool, optional
+        Write one line per finished chunk, ``[done/total] elapsed s, about N s left
+        (R reused)``, and a final summary line to ``stream``.
+    stream : text file, optional
+        Where progress goes; default ``sys.stderr``.
+
+    Returns
+    -------
+    SweepResult
+        Points and rows in input order, the chunk counts, the time and the scheduler.
+
+    Raises
+    ------
+    ValueError
+        An invalid argument (named), or a result that is not a dict of plain values.
+    Exception
+        The first exception a chunk raised, once every other chunk has finished and been
+        cached; a note names the chunk, so a rerun computes only the failed chunks.
+    """
+    start = time.perf_counter()
+    if not callable(function):
+        raise ValueError(f"function must be callable (got {v.show(function)})")
+    points = _plain_points(points)
+    chunk_size = v.integer("chunk_size", chunk_size, 1, MAX_CHUNK_SIZE)
+    workers = v.integer("workers", workers, 1, MAX_WORKERS)
+    threads_per_worker = v.integer("threads_per_worker", threads_per_worker, 1, MAX_WORKERS)
+    if not isinstance(key, str) or len(key) > 1000:
+        raise ValueError(f"key must be a string of at most 1000 characters (got {v.show(key)})")
+    if scheduler is not None and not (isinstance(scheduler, str) and "://" in scheduler):
+        raise ValueError(
+            "scheduler must be None (a local cluster) or an address such as "
+            f"'tcp://127.0.0.1:8786' (got {v.show(scheduler)})"
+        )
+    progress = v.flag("progress", progress)
+    stream = sys.stderr if stream is None else stream
+    if not callable(getattr(stream, "write", None)):
+        raise ValueError(f"stream must be a text file with a write method (got {v.show(stream)})")
+    name = _qualified_name(function)
+    cache = None
+    if cache_dir is not None:
+        if not isinstance(cache_dir, (str, os.PathLike)) or str(cache_dir) == "":
+            raise ValueError(f"cache_dir must be a folder path or None (got {v.show(cache_dir)})")
+        if name is None:
+            raise ValueError(
+                "function must be a top-level function when cache_dir is given (its "
+                f"qualified name identifies the cache files; got {v.show(function)})"
+            )
+        cache = Path(cache_dir)
+
+    chunks = [points[i : i + chunk_size] for i in range(0, len(points), chunk_size)]
+    rows: list[list[dict[str, Value]] | None] = [None] * len(chunks)
+    files: list[Path | None] = [None] * len(chunks)
+    if cache is not None:
+        for i, chunk in enumerate(chunks):
+            files[i] = cache / f"{_chunk_id(key, name, chunk)}.json"
+            rows[i] = _load_chunk(files[i], key, name, chunk)
+    todo = [i for i, r in enumerate(rows) if r is None]
+    reused = len(chunks) - len(todo)
+    label = "none (all cached)"
+    failure: tuple[int, BaseException] | None = None
+    if todo:
+        with ExitStack() as stack:
+            client, label = _connect(stack, scheduler, workers, threads_per_worker)
+            out = stream if progress else None
+            failure = _compute(
+                client, function, chunks, todo, rows, files, key, name, start, reused, out
+            )
+    elapsed = time.perf_counter() - start
+    computed = sum(r is not None for r in rows) - reused
+    if failure is not None:
+        index, exc = failure
+        first, last = index * chunk_size, index * chunk_size + len(chunks[index]) - 1
+        missing = len(chunks) - reused - computed
+        where = f" (cached in {cache})" if cache is not None else " (no cache_dir: not kept)"
+        exc.add_note(
+            f"run_sweep: chunk {index + 1}/{len(chunks)} (points {first}-{last}) failed; "
+            f"{reused + computed} chunks finished{where}, {missing} did not"
+        )
+        raise exc
+    if progress:
+        print(
+            f"sweep: {len(points)} points in {len(chunks)} chunks, {computed} computed and "
+            f"{reused} reused, {elapsed:.1f} s on {label}",
+            file=stream,
+            flush=True,
+        )
+    return SweepResult(
+        points=[dict(p) for p in points],
+        rows=[dict(r) for chunk_rows in rows for r in chunk_rows],
+        n_chunks=len(chunks),
+        reused=reused,
+        computed=computed,
+        elapsed_s=elapsed,
+        scheduler=label,
+    )
+
+
+def _connect(stack: ExitStack, scheduler, workers: int, threads: int) -> tuple[Client, str]:
+    from distributed import Client, LocalCluster
+
+    if scheduler is not None:
+        client = stack.enter_context(Client(scheduler, set_as_default=False))
+        client.run(_set_worker_env)
+        return client, scheduler
+    cluster = stack.enter_context(
+        LocalCluster(
+            n_workers=workers,
+            threads_per_worker=threads,
+            processes=True,
+            host="127.0.0.1",
+            dashboard_address=None,
+            scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"},
+            silence_logs=logging.ERROR,
+            env=dict(WORKER_ENV),
+        )
+    )
+    client = stack.enter_context(Client(cluster, set_as_default=False))
+    return client, f"LocalCluster({workers} worker{'s' if workers > 1 else ''})"
+
+
+def _compute(
+    client, function, chunks, todo, rows, files, key, name, start, reused, stream
+) -> tuple[int, BaseException] | None:
+    """Submit the chunks ``todo``, fill ``rows`` and the cache as they finish; the first
+    failure (chunk index, exception) once all have finished, or None."""
+    from distributed import as_completed
+
+    token = uuid.uuid4().hex[:12]
+    futures: dict[Future, int] = {}
+    for i in todo:
+        future = client.submit(
+            _compute_chunk, function, chunks[i], key=f"tactstiff-sweep-{token}-{i}", pure=False
+        )
+        futures[future] = i
+    submitted = time.perf_counter()
+    failures: list[tuple[int, BaseException]] = []
+    done = 0
+    for future in as_completed(list(futures), loop=client.loop):
+        i = futures.pop(future)
+        try:
+            result = future.result()
+        except Exception as exc:  # the others still finish and are cached
+            failures.append((i, exc))
+            if stream is not None:
+                message = (str(exc).splitlines() or [""])[0]
+                print(
+                    f"chunk {i + 1}/{len(chunks)} failed: {type(exc).__name__}: {message}",
+                    file=stream,
+                    flush=True,
+                )
+            continue
+        finally:
+            future.release()
+        data = _encode_chunk(key, name, chunks[i], result)
+        if files[i] is not None:
+            atomic_write_bytes(files[i], data)
+        rows[i] = json.loads(data)["rows"]
+        done += 1
+        if stream is not None:
+            now = time.perf_counter()
+            left = (now - submitted) / done * (len(todo) - done - len(failures))
+            print(
+                f"[{reused + done}/{len(chunks)}] {now - start:.1f} s, about {left:.0f} s left "
+                f"({reused} reused)",
+                file=stream,
+                flush=True,
+            )
+    return min(failures, key=lambda f: f[0]) if failures else None
+
+
+def _compute_chunk(function, points: list[dict[str, Value]]) -> list[dict[str, Value]]:
+    """The task: ``function`` at each point of one chunk, in order (runs on a worker)."""
+    _limit_numba_threads()
+    rows = []
+    for point in points:
+        result = function(dict(point))
+        rows.append(_plain_result(result, point))
+    return rows
+
+
+def _set_worker_env() -> None:
+    os.environ.update(WORKER_ENV)
+
+
+def _limit_numba_threads() -> None:
+    numba = sys.modules.get("numba")
+    if numba is not None and numba.config.NUMBA_NUM_THREADS > 1:
+        numba.set_num_threads(1)
+
+
+def _qualified_name(function) -> str | None:
+    module = getattr(function, "__module__", None)
+    qualname = getattr(function, "__qualname__", None)
+    if not isinstance(module, str) or not isinstance(qualname, str) or "<" in qualname:
+        return None
+    return f"{module}.{qualname}"
+
+
+def _chunk_id(key: str, name: str | None, chunk: list[dict[str, Value]]) -> str:
+    identity = canonical_json({"key": key, "function": name, "points": chunk})
+    return hashlib.sha256(identity.encode("ascii")).hexdigest()
+
+
+def _encode_chunk(key: str, name: str | None, chunk, rows) -> bytes:
+    """A chunk's cache file: its identity, then one line per point and per row (floats in
+    ``repr`` form, NaN and infinities as JSON's ``NaN``/``Infinity`` extensions)."""
+    head = {"format": CACHE_FORMAT, "key": key, "function": name}
+    lines = [f" {json.dumps(k)}: {json.dumps(x)}," for k, x in head.items()]
+    for k, items in (("points", chunk), ("rows", rows)):
+        body = ",\n".join(f"  {json.dumps(x)}" for x in items)
+        lines.append(f' "{k}": [\n{body}\n ]' + ("," if k == "points" else ""))
+    return ("{\n" + "\n".join(lines) + "\n}\n").encode("ascii")
+
+
+def _load_chunk(path: Path, key: str, name: str | None, chunk) -> list[dict[str, Value]] | None:
+    """The cached rows of ``chunk``, or None when the file is missing, unreadable or not the
+    chunk's (then the chunk is computed again and the file replaced)."""
+    try:
+        document = json.loads(path.read_bytes())
+    except (OSError, ValueError):
+        return None
+    if not (
+        isinstance(document, dict)
+        and document.get("format") == CACHE_FORMAT
+        and document.get("key") == key
+        and document.get("function") == name
+        and canonical_json(document.get("points")) == canonical_json(chunk)
+        and isinstance(document.get("rows"), list)
+        and len(document["rows"]) == len(chunk)
+        and all(isinstance(r, dict) for r in document["rows"])
+    ):
+        return None
+    return document["rows"]
+
+
+def _plain_points(points) -> list[dict[str, Value]]:
+    if isinstance(points, (str, bytes, Mapping)) or not isinstance(points, Sequence):
+        raise ValueError(f"points must be a sequence of dicts (got {v.show(points)})")
+    if len(points) == 0:
+        raise ValueError("points must not be empty")
+    return [_plain_point(f"points[{i}]", p, allow_nonfinite=False) for i, p in enumerate(points)]
+
+
+def _plain_point(name: str, point, *, allow_nonfinite: bool) -> dict[str, Value]:
+    if not isinstance(point, Mapping):
+        raise ValueError(f"{name} must be a dict of plain values (got {v.show(point)})")
+    plain = {}
+    for k, value in point.items():
+        if not isinstance(k, str):
+            raise ValueError(f"{name} keys must be strings (got {v.show(k)})")
+        plain[k] = _plain_value(f"{name}[{k!r}]", value, allow_nonfinite)
+    return plain
+
+
+def _plain_value(name: str, value, allow_nonfinite: bool) -> Value:
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, (int, np.integer)):
+        return int(value)
+    if isinstance(value, (float, np.floating)):
+        value = float(value)
+        if not allow_nonfinite and not math.isfinite(value):
+            raise ValueError(f"{name} must be finite (got {value})")
+        return value
+    if isinstance(value, str):
+        return str(value)
+    raise ValueError(f"{name} must be a bool, int, float or str (got {v.show(value)})")
+
+
+def _plain_result(result, point: dict[str, Value]) -> dict[str, Value]:
+    where = f"the result at point {canonical_json(point)}"
+    if not isinstance(result, Mapping):
+        raise ValueError(f"{where} must be a dict of plain values (got {v.show(result)})")
+    plain = _plain_point(where, result, allow_nonfinite=True)
+    clash = [k for k in plain if k in point]
+    if clash:
+        raise ValueError(f"{where} repeats the point's key {clash[0]!r}")
+    return plain
