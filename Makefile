@@ -7,7 +7,7 @@ STAMP  := $(VENV)/.installed
 export MPLBACKEND := Agg
 export PYTHONHASHSEED := 0
 
-.PHONY: figures test fuzz lint format readme bench notebooks report mpl-hashes clean venv
+.PHONY: figures test fuzz sweep lint format readme bench notebooks report mpl-hashes clean venv
 MPL_HASHES := $(CURDIR)/tests/mpl_hashes.json
 
 venv: $(STAMP)
@@ -32,6 +32,11 @@ test: $(STAMP)
 # derandomised one); prints how many generated inputs ran.
 fuzz: $(STAMP)
 	$(PY) -m pytest tests/test_fuzz_*.py -q --hypothesis-profile=fuzz
+
+# The design study's full grid (every rows x cols of 4..32 elements, both electronics and
+# read-outs, the three Sec. 5.2 schemes) on a Dask LocalCluster; chunks cached in .sweep/.
+sweep: $(STAMP)
+	$(PY) -m tactstiff design --all-shapes --sizes 4 6 8 12 16 20 24 32 --cache .sweep
 
 lint: $(STAMP)
 	$(PY) -m ruff check .

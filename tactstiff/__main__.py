@@ -133,6 +133,7 @@ def _cmd_design(args) -> str:
 
     r = design_tradeoff(
         args.sizes,
+        square=not args.all_shapes,
         chamfer_mm=args.chamfer,
         lever_arm_mm=args.lever_arm,
         target=args.target,
@@ -736,6 +737,9 @@ def build_parser() -> argparse.ArgumentParser:
         nargs="+",
         default=[4, 6, 8, 12, 16, 24, 32],
         help="elements per side of the square arrays over 16 mm (default 4 6 8 12 16 24 32)",
+    )
+    p.add_argument(
+        "--all-shapes", action="store_true", help="every rows x cols pair of --sizes, not squares"
     )
     p.add_argument("--workers", type=_integer(1, 64), default=2, help="Dask workers (default 2)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler")

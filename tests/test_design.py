@@ -99,3 +99,7 @@ def test_ranking_and_the_papers_entry():
         "model",
     }
     assert not result.design(4, 4, "paper")["meets"]
+    # the 4 x 4 arrays have fewer elements, the 8 x 8 improved the rate and P: both fronts
+    front = {(d["rows"], d["electronics"]) for d in result.pareto()}
+    assert (8, "improved") in front and (4, "improved") in front
+    assert (8, "paper") not in front  # the improved 8 x 8 beats it on rate, ties on the rest

@@ -72,6 +72,16 @@ def plot_design_tradeoff(result: DesignTradeoff, ax: Axes | None = None) -> Figu
                     ax.annotate(
                         f"{k:.2g}", (x, y), textcoords="offset points", xytext=(6, -3), fontsize=7
                     )
+        front = result.pareto()
+        ax.scatter(
+            np.sqrt([d["elements"] for d in front]),
+            [d["rate_hz"] for d in front],
+            s=190,
+            facecolors="none",
+            edgecolors="C3",
+            linewidths=1.0,
+            label="Pareto front (elements, rate, P)",
+        )
         paper = result.design(8, 8, "paper")
         improved = result.design(8, 8, "improved")
         for d, text in ((paper, "paper's 8 x 8 at 25 Hz"), (improved, "improved, 200 Hz")):

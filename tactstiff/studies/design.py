@@ -92,6 +92,20 @@ class DesignTradeoff:
             )
         return sorted(designs.values(), key=lambda d: (d["elements"], -d["rate_hz"]))
 
+    def pareto(self) -> list[dict]:
+        """The designs no other design beats on all of: fewer elements, a higher update rate
+        and a higher P(success) (ties do not dominate)."""
+        ds = self.designs()
+
+        def beats(a, b) -> bool:
+            no_worse = (
+                a["elements"] <= b["elements"] and a["rate_hz"] >= b["rate_hz"] and a["p"] >= b["p"]
+            )
+            better = a["elements"] < b["elements"] or a["rate_hz"] > b["rate_hz"] or a["p"] > b["p"]
+            return no_worse and better
+
+        return [b for b in ds if not any(beats(a, b) for a in ds)]
+
     def ranked(self) -> list[dict]:
         """The arrays that meet the task, fewest elements first, then fastest."""
         return [d for d in self.designs() if d["meets"]]
