@@ -134,6 +134,7 @@ def _cmd_design(args) -> str:
     r = design_tradeoff(
         args.sizes,
         square=not args.all_shapes,
+        hold=args.hold,
         chamfer_mm=args.chamfer,
         lever_arm_mm=args.lever_arm,
         target=args.target,
@@ -157,8 +158,13 @@ def _cmd_design(args) -> str:
     paper = r.design(8, 8, "paper")
     head = (
         f"arrays over 16 mm that insert a peg with a {args.chamfer:g} mm chamfer at a "
-        f"{args.lever_arm:g} mm lever arm with P >= {args.target:g} (95 % lower bound, from "
-        "touch alone: the controller's hold error is not included), fewest elements first:"
+        f"{args.lever_arm:g} mm lever arm with P >= {args.target:g} (95 % lower bound, "
+        + (
+            "with the controller's hold error at each rate"
+            if args.hold
+            else "from touch alone: add --hold for the controller's hold error"
+        )
+        + "), fewest elements first:"
     )
     body = [line(d) for d in ranked] or ["  none in this grid"]
     verdict = "meets" if paper["meets"] else "does not meet"
@@ -740,6 +746,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--all-shapes", action="store_true", help="every rows x cols pair of --sizes, not squares"
+    )
+    p.add_argument(
+        "--hold",
+        action="store_true",
+        help="include the controller's hold error in P(success) (a grasp simulation per rate)",
     )
     p.add_argument("--workers", type=_integer(1, 64), default=2, help="Dask workers (default 2)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler")

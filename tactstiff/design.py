@@ -15,9 +15,10 @@ design point at a time, so a sweep (:func:`tactstiff.sweep.run_sweep`) can cover
   (:func:`tactstiff.simulation.max_stable_stiffness`, noise-free linearised analysis of the
   paper's hand: it depends on the rate and the scheme, not on the array's geometry);
 * the probability that the peg crosses the chamfer and enters on the first attempt with
-  that touch error (:func:`tactstiff.budget.success_rate`), *from touch alone*: the hold
-  error of the controller at the design's rate needs a simulation per rate and is not
-  included, which the result's name says.
+  that touch error (:func:`tactstiff.budget.success_rate`): *from touch alone*, and, with
+  the point's ``hold`` set, with the controller's hold bias and jitter at the design's
+  analysable rate (:func:`hold_terms`: simulated with the paper's sensor, an approximation
+  for other arrays; both numbers are kept, so the hold's effect is visible).
 
 Every array covers the paper's 16 mm x 16 mm (8 x 8 elements at 2 mm): ``pitch = 16 mm / n``.
 Seeds come from each point's identity (:func:`tactstiff.sweep.point_seed`), and the
@@ -50,6 +51,23 @@ BOOTSTRAP = 400
 
 SUCCESS_TRIALS = 20_000
 """Sampled grasps per design point for the insertion success (Wilson interval)."""
+
+HOLD_REPLICATES = 8
+"""Seeded grasp simulations per analysable rate for the controller's hold error."""
+
+
+@cache
+def hold_terms(rate_hz: float) -> tuple[float, float]:
+    """Hold bias and jitter of scheme (a) at ``rate_hz``, degrees (Sec. 5.1-5.2).
+
+    :func:`tactstiff.simulation.hold_error` over :data:`HOLD_REPLICATES` seeded grasps of
+    the paper's hand and 8 x 8 sensor: the rate is the design's, the sensor noise the
+    paper's (an approximation for other arrays, stated in the results).
+    """
+    from .simulation import hold_error
+
+    h = hold_error(rate_hz, replicates=HOLD_REPLICATES)
+    return float(h.bias_deg), float(h.jitter_deg)
 
 
 MAX_HYPERPERIOD_TICKS = 20
@@ -171,7 +189,7 @@ def evaluate(point: Mapping[str, object]) -> dict[str, float | int | bool | str]
         ``rows``, ``cols`` (int, 2..64; the array covers 16 mm x 16 mm), ``electronics``
         (``"paper"`` or ``"improved"``), ``readout`` (``"serial"`` or ``"row_parallel"``),
         ``scheme`` (a Sec. 5.2 control scheme), and the task: ``chamfer_mm`` and
-        ``lever_arm_mm``.
+        ``lever_arm_mm``; optional ``hold`` (bool): include the controller's hold error.
 
     Returns
     -------
@@ -200,20 +218,28 @@ def evaluate(point: Mapping[str, object]) -> dict[str, float | int | bool | str]
     geometry = {"rows": n_rows, "cols": n_cols}
     loc = localisation(n_rows, n_cols, point_seed(geometry))
     touch_deg = math.degrees(loc["arc_rms_mm"] * MM / FINGERTIP.sensor_radius) / math.sqrt(2)
+    with_hold = v.flag("hold", point.get("hold", False))
     peg = replace(PEG, chamfer=chamfer * MM)
     setup = replace(INSERTION, lever_arm=lever * MM)
-    success = budget.success_rate(
-        budget.friction.configured_friction(),
-        tactile=True,
-        scan_rate=min(rate, HAND.servo_rate),
-        trials=SUCCESS_TRIALS,
-        seed=point_seed({**geometry, "chamfer_mm": chamfer, "lever_arm_mm": lever}) % 2**32,
-        peg=peg,
-        setup=setup,
-        touch_error_deg=touch_deg,
-        hold_bias_deg=0.0,
-        hold_jitter_deg=0.0,
-    )
+
+    def success(bias: float, jitter: float):
+        return budget.success_rate(
+            budget.friction.configured_friction(),
+            tactile=True,
+            scan_rate=min(rate, HAND.servo_rate),
+            trials=SUCCESS_TRIALS,
+            seed=point_seed({**geometry, "chamfer_mm": chamfer, "lever_arm_mm": lever}) % 2**32,
+            peg=peg,
+            setup=setup,
+            touch_error_deg=touch_deg,
+            hold_bias_deg=bias,
+            hold_jitter_deg=jitter,
+        )
+
+    touch_only = success(0.0, 0.0)
+    nan = float("nan")
+    bias, jitter = hold_terms(analysed) if with_hold and math.isfinite(analysed) else (nan, nan)
+    full = success(bias, jitter) if math.isfinite(bias) else None
     nan = float("nan")
     k_max, k_unstable = stiffness_limit(scheme, analysed) if math.isfinite(analysed) else (nan, nan)
     return {
@@ -225,7 +251,12 @@ def evaluate(point: Mapping[str, object]) -> dict[str, float | int | bool | str]
         "touch_tilt_deg": touch_deg,
         "k_max": k_max,
         "k_unstable": k_unstable,
-        "p_success_touch_only": float(success.probability),
-        "p_low": float(success.low),
-        "p_high": float(success.high),
+        "p_success_touch_only": float(touch_only.probability),
+        "p_low_touch_only": float(touch_only.low),
+        "p_high_touch_only": float(touch_only.high),
+        "hold_bias_deg": bias,
+        "hold_jitter_deg": jitter,
+        "p_success": nan if full is None else float(full.probability),
+        "p_low": float(touch_only.low) if full is None else float(full.low),
+        "p_high": float(touch_only.high) if full is None else float(full.high),
     }

@@ -47,6 +47,7 @@ def test_the_papers_array_at_25_hz(paper_point):
     assert r["arc_rms_low_mm"] <= r["arc_rms_mm"] <= r["arc_rms_high_mm"]
     assert r["arc_p95_low_mm"] <= r["arc_p95_mm"] <= r["arc_p95_high_mm"]
     assert r["p_low"] <= r["p_success_touch_only"] <= r["p_high"]
+    assert math.isnan(r["p_success"]) and math.isnan(r["hold_bias_deg"])  # no hold asked
     # the whole-array error of the paper's 8 x 8: between the central-region 0.05 mm of
     # Sec. 4.2 and the 2 mm pitch
     assert 0.05 < r["arc_rms_mm"] < 0.3
@@ -81,6 +82,7 @@ def test_ranking_and_the_papers_entry():
                 "rate_hz": 25.0 if p["electronics"] == "paper" else 200.0,
                 "touch_tilt_deg": 0.3,
                 "p_success_touch_only": 0.97 if meets else 0.5,
+                "p_success": float("nan"),
                 "p_low": 0.96 if meets else 0.45,
                 "p_high": 0.98 if meets else 0.55,
                 "k_max": 0.3,
@@ -103,3 +105,15 @@ def test_ranking_and_the_papers_entry():
     front = {(d["rows"], d["electronics"]) for d in result.pareto()}
     assert (8, "improved") in front and (4, "improved") in front
     assert (8, "paper") not in front  # the improved 8 x 8 beats it on rate, ties on the rest
+
+
+def test_the_hold_error_lowers_or_keeps_the_success():
+    point = {**PAPER_ARRAY, "readout": "row_parallel", "hold": True}  # 148 Hz, analysed at 125
+    r = design.evaluate(point)
+    assert r["analysis_rate_hz"] == 125.0
+    bias, jitter = design.hold_terms(125.0)
+    assert (r["hold_bias_deg"], r["hold_jitter_deg"]) == (bias, jitter)
+    assert abs(bias) < 0.5 and 0 < jitter < 0.1  # small beside the 0.35 deg touch error
+    assert r["p_low"] <= r["p_success"] <= r["p_high"]
+    # the same grasps (common random numbers): adding an error cannot help much
+    assert r["p_success"] <= r["p_success_touch_only"] + 0.01

@@ -93,7 +93,8 @@ def plot_design_tradeoff(result: DesignTradeoff, ax: Axes | None = None) -> Figu
                 fontsize=8,
                 arrowprops={"arrowstyle": "-", "lw": 0.6},
             )
-        fig.colorbar(sc, ax=ax, label="P(first-attempt insertion), from touch alone")
+        source = "with the hold error" if designs[0]["with_hold"] else "from touch alone"
+        fig.colorbar(sc, ax=ax, label=f"P(first-attempt insertion), {source}")
         ax.set_xscale("log", base=2)
         sizes = sorted({d["rows"] for d in designs if d["rows"] == d["cols"]})
         ax.set_xticks(sizes, [str(n) for n in sizes])

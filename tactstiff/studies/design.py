@@ -79,7 +79,12 @@ class DesignTradeoff:
                     "pitch_mm": float(t["pitch_mm"][i]),
                     "rate_hz": float(t["rate_hz"][i]),
                     "touch_tilt_deg": float(t["touch_tilt_deg"][i]),
-                    "p": float(t["p_success_touch_only"][i]),
+                    "p": float(
+                        t["p_success"][i]
+                        if np.isfinite(t["p_success"][i])
+                        else t["p_success_touch_only"][i]
+                    ),
+                    "with_hold": bool(np.isfinite(t["p_success"][i])),
                     "p_low": float(t["p_low"][i]),
                     "p_high": float(t["p_high"][i]),
                     "meets": bool(t["p_low"][i] >= self.target),
@@ -135,6 +140,7 @@ def design_points(
     square: bool = True,
     chamfer_mm: float = PEG.chamfer / MM,
     lever_arm_mm: float = INSERTION.lever_arm / MM,
+    hold: bool = False,
 ) -> list[dict]:
     """The grid: arrays (square, or every rows x cols) x electronics x read-out x scheme."""
     from ..simulation.stability import SCHEMES
@@ -151,6 +157,7 @@ def design_points(
             "scheme": s,
             "chamfer_mm": float(chamfer_mm),
             "lever_arm_mm": float(lever_arm_mm),
+            "hold": bool(hold),
         }
         for r, c in arrays
         for e in ("paper", "improved")
@@ -166,6 +173,7 @@ def design_tradeoff(
     chamfer_mm: float = PEG.chamfer / MM,
     lever_arm_mm: float = INSERTION.lever_arm / MM,
     target: float = TARGET,
+    hold: bool = False,
     scheduler: str | None = None,
     workers: int = 2,
     cache_dir: str | None = None,
@@ -183,6 +191,8 @@ def design_tradeoff(
         The task (default the paper's 0.5 mm chamfer and 44.96 mm lever arm).
     target : float
         Insertion probability to reach, in (0, 1).
+    hold : bool
+        Include the controller's hold error in P(success) (a grasp simulation per rate).
     scheduler, workers, cache_dir, progress
         As in :func:`tactstiff.sweep.run_sweep` (default a 2-worker LocalCluster).
 
@@ -197,14 +207,18 @@ def design_tradeoff(
     lever = v.scalar_in("lever_arm_mm", lever_arm_mm, 1.0, 1000.0)
     goal = float(v.in_open_interval("target", v.scalar("target", target), 0.0, 1.0))
     points = design_points(
-        sizes, square=v.flag("square", square), chamfer_mm=chamfer, lever_arm_mm=lever
+        sizes,
+        square=v.flag("square", square),
+        chamfer_mm=chamfer,
+        lever_arm_mm=lever,
+        hold=v.flag("hold", hold),
     )
     result = run_sweep(
         design.evaluate,
         points,
         chunk_size=6,
         cache_dir=cache_dir,
-        key="design-v1",
+        key="design-v2",
         scheduler=scheduler,
         workers=workers,
         progress=progress,
@@ -219,6 +233,8 @@ def design_tradeoff(
         "coverage_mm": design.COVERAGE_MM,
         "contacts": design.CONTACTS,
         "success_trials": design.SUCCESS_TRIALS,
-        "p_success": "from touch alone: the controller's hold error is not included",
+        "p_success": "with the hold error (paper's sensor at each rate)"
+        if hold
+        else "from touch alone: the controller's hold error is not included",
     }
     return DesignTradeoff(table, goal, chamfer, lever, parameters)
