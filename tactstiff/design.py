@@ -43,6 +43,10 @@ from .tactile import readout
 COVERAGE_MM = TACTILE_ARRAY.rows * TACTILE_ARRAY.pitch / MM
 """Side of the square the arrays cover, mm (the paper's 8 x 2 mm = 16 mm)."""
 
+CONTACT_HALF_RANGE_MM = COVERAGE_MM / 2 - 2.0
+"""Contacts are drawn within +-6 mm of the centre for every array: half the coarsest pitch
+(4 mm, the 4 x 4 array) in from the edge, so every design is judged on the same contacts."""
+
 CONTACTS = 200
 """Random contacts per design point for the localisation error."""
 
@@ -147,15 +151,15 @@ def _bootstrap_ci(values: np.ndarray, statistic, seed: int) -> tuple[float, floa
 def localisation(n_rows: int, n_cols: int, seed: int) -> dict[str, float]:
     """Arc error of the thresholded centroid on an ``n_rows x n_cols`` array, mm (Sec. 4.2).
 
-    :data:`CONTACTS` contacts uniform over the array's central region (half a pitch in from
-    each edge), at the array's nominal force, with read-out noise and the sensor of
-    :func:`tactstiff.tactile.make_sensor` for that array.
+    :data:`CONTACTS` contacts uniform within :data:`CONTACT_HALF_RANGE_MM` of the centre
+    (the same region for every array), at the array's nominal force, with read-out noise and
+    a sensor pattern of :func:`tactstiff.tactile.make_sensor` for that array.
     """
     from .tactile import locate, make_sensor, render_frame
 
     array = _array(n_rows, n_cols)
     rng = np.random.default_rng(seed)
-    half = COVERAGE_MM / 2 - array.pitch / MM / 2
+    half = CONTACT_HALF_RANGE_MM
     arc = rng.uniform(-half, half, CONTACTS)
     axial = rng.uniform(-half, half, CONTACTS)
     sensor = make_sensor(rng, array=array)

@@ -48,9 +48,8 @@ def test_the_papers_array_at_25_hz(paper_point):
     assert r["arc_p95_low_mm"] <= r["arc_p95_mm"] <= r["arc_p95_high_mm"]
     assert r["p_low"] <= r["p_success_touch_only"] <= r["p_high"]
     assert math.isnan(r["p_success"]) and math.isnan(r["hold_bias_deg"])  # no hold asked
-    # the whole-array error of the paper's 8 x 8: between the central-region 0.05 mm of
-    # Sec. 4.2 and the 2 mm pitch
-    assert 0.05 < r["arc_rms_mm"] < 0.3
+    # the paper's 8 x 8 over +-6 mm: near Sec. 4.2's 0.05 mm central value, far below the pitch
+    assert 0.02 < r["arc_rms_mm"] < 0.2
 
 
 def test_electronics_share_the_contacts_of_one_array(paper_point):
@@ -117,3 +116,10 @@ def test_the_hold_error_lowers_or_keeps_the_success():
     assert r["p_low"] <= r["p_success"] <= r["p_high"]
     # the same grasps (common random numbers): adding an error cannot help much
     assert r["p_success"] <= r["p_success_touch_only"] + 0.01
+
+
+def test_finer_arrays_localise_better_over_the_same_contacts():
+    errors = [
+        design.localisation(n, n, 0)["arc_rms_mm"] for n in (4, 8, 16)
+    ]  # one seed for all: the same contact positions (the draws come first)
+    assert errors[0] > errors[1] > errors[2]

@@ -218,7 +218,7 @@ def design_tradeoff(
         points,
         chunk_size=6,
         cache_dir=cache_dir,
-        key="design-v2",
+        key="design-v3",
         scheduler=scheduler,
         workers=workers,
         progress=progress,
