@@ -8,9 +8,9 @@ design point at a time, so a sweep (:func:`tactstiff.sweep.run_sweep`) can cover
   rate the stability analysis uses: the largest analysable rate at most that one
   (:func:`analysis_rate`, a conservative rounding; the 500 Hz controller takes the newest
   frame at every servo tick, so frames need not arrive on whole ticks);
-* the localisation error of the array (RMS and 95th percentile of ``|arc error|``, each with
-  a bootstrap 95 % interval) over random contacts, and the tilt error it gives from touch
-  (two fingers averaged, Sec. 3.3);
+* the localisation error of the array (RMS and 95th percentile of ``|arc error|``, each the
+  mean over :data:`SEEDS` seeds with a 95 % interval) over random contacts, and the tilt
+  error it gives from touch (two fingers averaged, Sec. 3.3);
 * the largest stable rotational stiffness of the control scheme at that rate
   (:func:`tactstiff.simulation.max_stable_stiffness`, noise-free linearised analysis of the
   paper's hand: it depends on the rate and the scheme, not on the array's geometry);
@@ -50,8 +50,8 @@ CONTACT_HALF_RANGE_MM = COVERAGE_MM / 2 - 2.0
 CONTACTS = 200
 """Random contacts per design point for the localisation error."""
 
-BOOTSTRAP = 400
-"""Bootstrap resamples of the localisation error's intervals."""
+SEEDS = 32
+"""Seeds (sensor pattern, contacts and noise) per array for the localisation error."""
 
 SUCCESS_TRIALS = 20_000
 """Sampled grasps per design point for the insertion success (Wilson interval)."""
@@ -139,49 +139,46 @@ def _array(n_rows: int, n_cols: int):
     return replace(TACTILE_ARRAY, rows=n_rows, cols=n_cols, pitch=pitch)
 
 
-def _bootstrap_ci(values: np.ndarray, statistic, seed: int) -> tuple[float, float]:
-    rng = np.random.default_rng(seed)
-    idx = rng.integers(0, values.size, (BOOTSTRAP, values.size))
-    stats = statistic(values[idx])
-    low, high = np.percentile(stats, [2.5, 97.5])
-    return float(low), float(high)
-
-
 @cache
-def localisation(n_rows: int, n_cols: int, seed: int) -> dict[str, float]:
+def localisation(n_rows: int, n_cols: int, seeds: tuple[int, ...]) -> dict[str, float]:
     """Arc error of the thresholded centroid on an ``n_rows x n_cols`` array, mm (Sec. 4.2).
 
-    :data:`CONTACTS` contacts uniform within :data:`CONTACT_HALF_RANGE_MM` of the centre
-    (the same region for every array), at the array's nominal force, with read-out noise and
-    a sensor pattern of :func:`tactstiff.tactile.make_sensor` for that array.
+    Per seed: :data:`CONTACTS` contacts uniform within :data:`CONTACT_HALF_RANGE_MM` of the
+    centre (the same region for every array; the same positions for every array with that
+    seed), at the array's nominal force, read through a sensor pattern of
+    :func:`tactstiff.tactile.make_sensor` for that array with read-out noise. The RMS and
+    the 95th percentile of ``|arc error|`` of each seed are averaged over the seeds, with a
+    95 % t-interval (:func:`tactstiff.simulation.mean_ci`): it covers the sensor pattern and
+    the contacts.
     """
+    from .simulation import mean_ci
     from .tactile import locate, make_sensor, render_frame
 
     array = _array(n_rows, n_cols)
-    rng = np.random.default_rng(seed)
-    half = CONTACT_HALF_RANGE_MM
-    arc = rng.uniform(-half, half, CONTACTS)
-    axial = rng.uniform(-half, half, CONTACTS)
-    sensor = make_sensor(rng, array=array)
-    frames = render_frame(
-        arc, axial, TACTILE_MODEL.nominal_force, rng=rng, sensor=sensor, array=array
-    )
-    est = locate(frames, "thresholded_centroid", array=array)
-    found = np.asarray(est.found, dtype=bool)
-    err = np.abs(np.asarray(est.arc_mm)[found] - arc[found])
-    rms = float(np.sqrt(np.mean(err**2)))
-    p95 = float(np.percentile(err, 95))
-    rms_ci = _bootstrap_ci(err, lambda e: np.sqrt(np.mean(e**2, axis=-1)), seed + 1)
-    p95_ci = _bootstrap_ci(err, lambda e: np.percentile(e, 95, axis=-1), seed + 2)
-    return {
-        "found_fraction": float(found.mean()),
-        "arc_rms_mm": rms,
-        "arc_rms_low_mm": rms_ci[0],
-        "arc_rms_high_mm": rms_ci[1],
-        "arc_p95_mm": p95,
-        "arc_p95_low_mm": p95_ci[0],
-        "arc_p95_high_mm": p95_ci[1],
-    }
+    rms, p95, found_fraction = [], [], []
+    for seed in seeds:
+        rng = np.random.default_rng(seed)
+        half = CONTACT_HALF_RANGE_MM
+        arc = rng.uniform(-half, half, CONTACTS)
+        axial = rng.uniform(-half, half, CONTACTS)
+        sensor = make_sensor(rng, array=array)
+        frames = render_frame(
+            arc, axial, TACTILE_MODEL.nominal_force, rng=rng, sensor=sensor, array=array
+        )
+        est = locate(frames, "thresholded_centroid", array=array)
+        found = np.asarray(est.found, dtype=bool)
+        err = np.abs(np.asarray(est.arc_mm)[found] - arc[found])
+        rms.append(float(np.sqrt(np.mean(err**2))))
+        p95.append(float(np.percentile(err, 95)))
+        found_fraction.append(float(found.mean()))
+    out = {"found_fraction": float(np.mean(found_fraction)), "seeds": len(seeds)}
+    for name, values in (("arc_rms", rms), ("arc_p95", p95)):
+        if len(values) > 1:
+            mean, (low, high) = mean_ci(values)
+        else:
+            mean = low = high = values[0]
+        out |= {f"{name}_mm": mean, f"{name}_low_mm": low, f"{name}_high_mm": high}
+    return out
 
 
 def evaluate(point: Mapping[str, object]) -> dict[str, float | int | bool | str]:
@@ -199,10 +196,14 @@ def evaluate(point: Mapping[str, object]) -> dict[str, float | int | bool | str]
     -------
     dict
         ``rate_hz``, ``analysis_rate_hz`` (NaN below 2.5 Hz); the localisation error
-        (``arc_rms_mm``, ``arc_p95_mm`` and their ``_low``/``_high`` 95 % bounds,
-        ``found_fraction``); ``touch_tilt_deg``; ``k_max`` and ``k_unstable`` (N m/rad, NaN where
-        not analysable; ``k_unstable`` inf: ``k_max`` is a lower bound);
-        ``p_success_touch_only`` with ``p_low``/``p_high`` (Wilson 95 %).
+        (``arc_rms_mm``, ``arc_p95_mm`` and their ``_low``/``_high`` 95 % bounds over
+        ``seeds`` seeds, ``found_fraction``); ``touch_tilt_deg``; ``k_max`` and
+        ``k_unstable`` (N m/rad, NaN where not analysable; ``k_unstable`` inf: ``k_max`` is a
+        lower bound); ``p_success_touch_only`` with ``p_low_touch_only`` and
+        ``p_high_touch_only`` (Wilson 95 %); with ``hold`` true, ``hold_bias_deg``,
+        ``hold_jitter_deg`` (:func:`hold_terms`) and ``p_success`` with them (NaN without);
+        ``p_low``/``p_high``: the interval of ``p_success`` where computed, else of the
+        touch-only value.
     """
     from . import budget
     from .simulation.stability import SCHEMES
@@ -220,7 +221,7 @@ def evaluate(point: Mapping[str, object]) -> dict[str, float | int | bool | str]
     rate = readout.update_rate(n_rows, n_cols, electronics, mode)
     analysed = analysis_rate(rate)
     geometry = {"rows": n_rows, "cols": n_cols}
-    loc = localisation(n_rows, n_cols, point_seed(geometry))
+    loc = localisation(n_rows, n_cols, tuple(point_seed(geometry, salt=r) for r in range(SEEDS)))
     touch_deg = math.degrees(loc["arc_rms_mm"] * MM / FINGERTIP.sensor_radius) / math.sqrt(2)
     with_hold = v.flag("hold", point.get("hold", False))
     peg = replace(PEG, chamfer=chamfer * MM)

@@ -46,6 +46,7 @@ def test_the_papers_array_at_25_hz(paper_point):
     assert r["touch_tilt_deg"] == pytest.approx(closed, rel=1e-12)
     assert r["arc_rms_low_mm"] <= r["arc_rms_mm"] <= r["arc_rms_high_mm"]
     assert r["arc_p95_low_mm"] <= r["arc_p95_mm"] <= r["arc_p95_high_mm"]
+    assert r["seeds"] == design.SEEDS == 32
     assert r["p_low"] <= r["p_success_touch_only"] <= r["p_high"]
     assert math.isnan(r["p_success"]) and math.isnan(r["hold_bias_deg"])  # no hold asked
     # the paper's 8 x 8 over +-6 mm: near Sec. 4.2's 0.05 mm central value, far below the pitch
@@ -120,6 +121,6 @@ def test_the_hold_error_lowers_or_keeps_the_success():
 
 def test_finer_arrays_localise_better_over_the_same_contacts():
     errors = [
-        design.localisation(n, n, 0)["arc_rms_mm"] for n in (4, 8, 16)
+        design.localisation(n, n, (0,))["arc_rms_mm"] for n in (4, 8, 16)
     ]  # one seed for all: the same contact positions (the draws come first)
     assert errors[0] > errors[1] > errors[2]

@@ -218,7 +218,7 @@ def design_tradeoff(
         points,
         chunk_size=6,
         cache_dir=cache_dir,
-        key="design-v3",
+        key="design-v4",
         scheduler=scheduler,
         workers=workers,
         progress=progress,
@@ -232,6 +232,7 @@ def design_tradeoff(
         "target": goal,
         "coverage_mm": design.COVERAGE_MM,
         "contacts": design.CONTACTS,
+        "seeds": design.SEEDS,
         "success_trials": design.SUCCESS_TRIALS,
         "p_success": "with the hold error (paper's sensor at each rate)"
         if hold
