@@ -108,10 +108,10 @@ def test_ranking_and_the_papers_entry():
 
 
 def test_the_hold_error_lowers_or_keeps_the_success():
-    point = {**PAPER_ARRAY, "readout": "row_parallel", "hold": True}  # 148 Hz, analysed at 125
-    r = design.evaluate(point)
-    assert r["analysis_rate_hz"] == 125.0
-    bias, jitter = design.hold_terms(125.0)
+    # at 25 Hz the hold replicates are the paper runs' (computed once per session)
+    r = design.evaluate({**PAPER_ARRAY, "hold": True})
+    assert r["analysis_rate_hz"] == 25.0
+    bias, jitter = design.hold_terms(25.0)
     assert (r["hold_bias_deg"], r["hold_jitter_deg"]) == (bias, jitter)
     assert abs(bias) < 0.5 and 0 < jitter < 0.1  # small beside the 0.35 deg touch error
     assert r["p_low"] <= r["p_success"] <= r["p_high"]
