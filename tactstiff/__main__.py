@@ -211,15 +211,17 @@ def _cmd_claims(args) -> str:
 def _cmd_stiffness_error(args) -> str:
     import numpy as np
 
+    from .params import HAND
     from .stiffness import in_length_unit, stiffness_error
 
     unit = UNITS[args.units]
+    finger = HAND.finger_type if args.finger is None else args.finger
     E = stiffness_error(
         args.tilt,
         args.tip_radius * unit,
         args.width * unit,
         xi_calc_deg=args.assumed_tilt,
-        finger=args.finger,
+        finger=finger,
         convention=args.convention,
     )
     shown = np.round(in_length_unit(E, unit), args.decimals) + 0.0  # + 0.0: no "-0.000"
@@ -233,7 +235,7 @@ def _cmd_stiffness_error(args) -> str:
     u = args.units
     return "\n".join(
         [
-            f"stiffness error matrix E, K_act = E K_obj (Sec. 3.2, eq 11): {args.finger} finger, "
+            f"stiffness error matrix E, K_act = E K_obj (Sec. 3.2, eq 11): {finger} finger, "
             f"{args.convention} convention",
             f"actual tilt {args.tilt:g} deg, assumed {args.assumed_tilt:g} deg; r_f = "
             f"{args.tip_radius:g} {u}, d = {args.width:g} {u}; CC midway between the contacts",
@@ -509,8 +511,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--finger",
         choices=["parallel", "serial"],
-        default="parallel",
-        help="parallel-linkage finger (Sec. 4.1, default) or serial 2R finger",
+        default=None,
+        help="parallel-linkage finger (Sec. 4.1) or serial 2R finger (default: the "
+        "configuration's [hand] finger_type, the paper's parallel)",
     )
     p.add_argument(
         "--decimals", type=_integer(0, 12), default=3, help="decimals printed (default 3)"

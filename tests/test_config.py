@@ -133,3 +133,13 @@ def test_the_entry_points_import_no_parameter_reader():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_the_configured_finger_type_is_the_stiffness_error_default(tmp_path, capfd):
+    path = tmp_path / "serial.toml"
+    path.write_text('[hand]\nfinger_type = "serial"\n')
+    argv = ["stiffness-error", "--tilt", "5", "--tip-radius", "15", "--width", "20"]
+    assert main([*argv, "--config", str(path)]) == 0
+    assert "serial finger" in capfd.readouterr().out.splitlines()[0]
+    assert main(argv) == 0
+    assert "parallel finger" in capfd.readouterr().out.splitlines()[0]
