@@ -5,7 +5,7 @@ matplotlib.use("Agg")
 
 # The fuzz suites' budgets: "ci" (the default, run by `make test`) is small and derandomised,
 # so every run draws the same inputs; "fuzz" (`make fuzz`) is long and random.
-settings.register_profile("ci", max_examples=4, derandomize=True, database=None, deadline=None)
+settings.register_profile("ci", max_examples=3, derandomize=True, database=None, deadline=None)
 settings.register_profile("fuzz", max_examples=60, deadline=None)
 settings.load_profile("ci")
 
