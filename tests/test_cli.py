@@ -168,16 +168,7 @@ def test_locate_frames_on_a_bad_file_is_one_line(tmp_path, capsys, damage):
 def test_design_ranks_arrays_and_answers_for_the_papers(tmp_path, capfd):
     import re
 
-    argv = [
-        "design",
-        "--sizes",
-        "8",
-        "--workers",
-        "1",
-        "--quiet",
-        "--cache",
-        str(tmp_path / "cache"),
-    ]
+    argv = ["design", "--sizes", "8", "--quiet", "--cache", str(tmp_path / "cache")]
     assert main([*argv, "--chamfer", "0.5", "--lever-arm", "45"]) == 0
     out = capfd.readouterr().out
     assert "the paper's 8 x 8 / 2 mm array at 25 Hz" in out
