@@ -504,21 +504,7 @@ def describe(value: object) -> str:
 def check_model(name: str, m: object) -> SimulationModel:
     """``m`` itself if it is a :class:`~tactstiff.params.SimulationModel`.
 
-    Parameters
-    ----------
-    name : str
-        The argument's name, for the message.
-    m : object
-        The argument.
-
-    Returns
-    -------
-    SimulationModel
-
-    Raises
-    ------
-    TypeError
-        Naming the argument.
+    Else a ``TypeError`` naming ``name``.
     """
     return v.instance(name, m, SimulationModel, "")
 

@@ -238,45 +238,17 @@ def _flags(name: str, value: object) -> np.ndarray:
 
 
 def check_trials(name: str, trials: object) -> Trials:
-    """``trials`` itself if it is a :class:`Trials` (from :func:`make_trials`).
+    """``trials`` itself if it is a :class:`Trials` (:func:`make_trials`).
 
-    Parameters
-    ----------
-    name : str
-        The argument's name, for the message.
-    trials : object
-        The argument.
-
-    Returns
-    -------
-    Trials
-
-    Raises
-    ------
-    TypeError
-        Naming the argument.
+    Else a ``TypeError`` naming ``name``.
     """
     return v.instance(name, trials, Trials, "make_trials")
 
 
 def check_run(name: str, run: object) -> Run:
-    """``run`` itself if it is a :class:`Run` (from :func:`simulate` or :func:`squeeze`).
+    """``run`` itself if it is a :class:`Run` (:func:`simulate`, :func:`squeeze`).
 
-    Parameters
-    ----------
-    name : str
-        The argument's name, for the message.
-    run : object
-        The argument.
-
-    Returns
-    -------
-    Run
-
-    Raises
-    ------
-    TypeError
-        Naming the argument.
+    Else a ``TypeError`` naming ``name``.
     """
     return v.instance(name, run, Run, "simulate")
 
