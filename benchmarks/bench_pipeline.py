@@ -32,6 +32,6 @@ def main() -> None:
         cold, _ = _run(f"{tmp}/cold")
         warm, steps = _run(f"{tmp}/warm")
     report("make figures, first run in a fresh process (cold)", cold, "s")
-    report("make figures, rerun (warm)", warm, "s", "(target < 30 s)")
+    report("make figures, rerun (warm)", warm, "s", "(target < 15 s)")
     for name, took in sorted(steps.items(), key=lambda kv: -kv[1])[:5]:
         report(f"  of which {name}", took, "s")

@@ -8,10 +8,11 @@ arguments and the equation it evaluates.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping, Sequence
 
 import numpy as np
 import sympy as sp
+from sympy.printing.pycode import PythonCodePrinter
 
 
 class NumericFunction:
@@ -127,3 +128,43 @@ def lambdify_one(
 ) -> Callable:
     """A single :class:`NumericFunction` (see :func:`lambdify_named`)."""
     return NumericFunction(name, expr, args, doc, modules)
+
+
+def scalar_source(
+    name: str, outputs: Sequence[object], args: Mapping[str, sp.Symbol], doc: str = ""
+) -> str:
+    """Python source of a scalar function returning the tuple ``outputs`` (for numba).
+
+    The compiled simulation kernel cannot call a numpy :class:`NumericFunction` per trial and
+    servo tick; it calls a plain scalar function, generated here from the same sympy
+    expressions (common subexpressions eliminated, ``math`` functions only), so the kernel and
+    the numpy functions share one derivation.
+
+    Parameters
+    ----------
+    name : str
+        Function name.
+    outputs : sequence of sympy expressions
+        The returned values, in order.
+    args : mapping of str to sympy.Symbol
+        Argument name -> symbol, in positional order.
+    doc : str
+        One line naming the equation (the function's docstring).
+
+    Returns
+    -------
+    str
+        ``def name(args): ... return (out0, out1, ...)``, without decorators or imports
+        beyond ``math``.
+    """
+    printer = PythonCodePrinter({"fully_qualified_modules": True})
+    renamed = {sym: sp.Symbol(arg, real=True) for arg, sym in args.items()}
+    exprs = [sp.sympify(e).xreplace(renamed) for e in outputs]
+    temps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("_t"))
+    typed = ", ".join(f"{a}: float" for a in args)
+    lines = [f"def {name}({typed}) -> tuple[{', '.join(['float'] * len(exprs))}]:"]
+    if doc:
+        lines.append(f'    """{doc}"""')
+    lines += [f"    {t} = {printer.doprint(e)}" for t, e in temps]
+    lines.append(f"    return ({', '.join(printer.doprint(e) for e in reduced)},)")
+    return "\n".join(lines) + "\n"

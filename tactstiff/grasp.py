@@ -38,7 +38,7 @@ from sympy.polys.matrices import DomainMatrix
 
 from . import friction
 from . import validation as v
-from .codegen import NumericFunction, NumericFunctions, lambdify_named, lambdify_one
+from .codegen import NumericFunction, NumericFunctions, lambdify_named, lambdify_one, scalar_source
 from .params import FINGER_LINKAGE, FingerLinkage
 
 FINGERS = ("parallel", "serial")
@@ -276,6 +276,20 @@ def _tip_forces_numeric() -> NumericFunction:
     product = dv.grasp_map_transpose * sp.Matrix(list(f.values()))
     args = {**f, **_grasp_symbols(dv)}
     return lambdify_one("tip_forces", product, args, "eq 4: f_tip = G^T f_obj, (..., 4, 1)")
+
+
+def tip_forces_source(name: str = "tip_forces") -> str:
+    """Scalar Python source of ``f_tip = G^T f_obj`` (eq 4), for the compiled simulation.
+
+    The same symbolic product as :func:`tip_forces`, printed by
+    :func:`tactstiff.codegen.scalar_source`: arguments ``(f_x, f_y, tau, f_z, x1, y1, x2, y2,
+    cx, cy)``, returns ``(f1x, f1y, f2x, f2y)``, N.
+    """
+    numeric = _tip_forces_numeric()
+    dv = derivation()
+    names = ("f_x", "f_y", "tau", "f_z")
+    symbols = {**dict(zip(names, sp.symbols(names, real=True), strict=True)), **_grasp_symbols(dv)}
+    return scalar_source(name, list(numeric.expr), symbols, "eq 4: f_tip = G^T f_obj")
 
 
 @cache

@@ -79,13 +79,14 @@ P_TABLE_TANGENTIAL_DAMPING = MODEL_FIELDS.index("table_tangential_damping")
 P_DT = MODEL_FIELDS.index("dt")
 P_GRAVITY = MODEL_FIELDS.index("gravity")
 
-# layout of the contact output vector of ``_contacts`` (forces on the peg, then on the fingers)
-_OUT_PEG_FORCE = 0  # Fx, Fy on the peg
-_OUT_PEG_TORQUE = 2  # torque on the peg about its centre of mass
-_OUT_TIP_FORCE = 3  # fx, fy on finger 1, then on finger 2
-_OUT_NORMAL = 7  # normal force of tip 1, tip 2
-_OUT_POINT = 9  # px, py of contact 1, then of contact 2
-_OUT_SIZE = 13
+# layout of the output vector of ``contact_forces`` (forces on the peg, then on the fingers);
+# public for the compiled servo loop of :mod:`.kernel`
+OUT_PEG_FORCE = 0  # Fx, Fy on the peg
+OUT_PEG_TORQUE = 2  # torque on the peg about its centre of mass
+OUT_TIP_FORCE = 3  # fx, fy on finger 1, then on finger 2
+OUT_NORMAL = 7  # normal force of tip 1, tip 2
+OUT_POINT = 9  # px, py of contact 1, then of contact 2
+OUT_SIZE = 13
 
 
 def model_vector(m: SimulationModel) -> np.ndarray:
@@ -218,7 +219,9 @@ def _friction(z, rate, normal, mu, k, b, b_slide, dt, update):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _contacts(i, com, vel, theta, omega, tip, tip_vel, stick_tip, stick_table, mu, p, update, out):
+def contact_forces(
+    i, com, vel, theta, omega, tip, tip_vel, stick_tip, stick_table, mu, p, update, out
+) -> None:
     """Contact wrench on the peg and forces on the tips for trial ``i``.
 
     Writes ``out`` (layout ``_OUT_*``): [Fx, Fy, torque, f1x, f1y, f2x, f2y, N1, N2, px1, py1,
@@ -257,11 +260,11 @@ def _contacts(i, com, vel, theta, omega, tip, tip_vel, stick_tip, stick_table, m
         fx_tot += fx
         fy_tot += fy
         tq += rx * fy - ry * fx
-        out[_OUT_TIP_FORCE + 2 * f] = -fx
-        out[_OUT_TIP_FORCE + 2 * f + 1] = -fy
-        out[_OUT_NORMAL + f] = fn
-        out[_OUT_POINT + 2 * f] = px
-        out[_OUT_POINT + 2 * f + 1] = py
+        out[OUT_TIP_FORCE + 2 * f] = -fx
+        out[OUT_TIP_FORCE + 2 * f + 1] = -fy
+        out[OUT_NORMAL + f] = fn
+        out[OUT_POINT + 2 * f] = px
+        out[OUT_POINT + 2 * f + 1] = py
     for j in range(2):
         side = -1.0 if j == 0 else 1.0
         cy_world = by + side * w * s
@@ -277,7 +280,7 @@ def _contacts(i, com, vel, theta, omega, tip, tip_vel, stick_tip, stick_table, m
             tq += rx * tn - ry * tt
         elif update:
             stick_table[j, i] = 0.0
-    out[_OUT_PEG_FORCE], out[_OUT_PEG_FORCE + 1], out[_OUT_PEG_TORQUE] = fx_tot, fy_tot, tq
+    out[OUT_PEG_FORCE], out[OUT_PEG_FORCE + 1], out[OUT_PEG_TORQUE] = fx_tot, fy_tot, tq
 
 
 @njit(cache=True, error_model="numpy", parallel=True)
@@ -317,34 +320,46 @@ def advance(
     normal : (2, N) array
         Output: tip normal forces, N.
     """
+    scratch = np.empty((theta.shape[0], OUT_SIZE))
+    for i in prange(theta.shape[0]):  # trials are independent: threads cannot change results
+        advance_trial(
+            i, steps, com, vel, theta, omega, tip, tip_vel, stick_tip, stick_table, command,
+            mu, p, normal, scratch[i],
+        )  # fmt: skip
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def advance_trial(
+    i, steps, com, vel, theta, omega, tip, tip_vel, stick_tip, stick_table, command, mu, p,
+    normal, out,
+) -> None:  # fmt: skip
+    """:func:`advance` for trial ``i`` alone (``out``: scratch of ``OUT_SIZE``); the compiled
+    servo loop of :mod:`.kernel` calls it between its controller ticks."""
     mp, ip = p[P_PEG_MASS], p[P_PEG_INERTIA]
     mf, bf = p[P_FINGER_MASS], p[P_FINGER_DAMPING]
     dt, g = p[P_DT], p[P_GRAVITY]
-    scratch = np.empty((theta.shape[0], _OUT_SIZE))
-    for i in prange(theta.shape[0]):  # trials are independent: threads cannot change results
-        out = scratch[i]
-        for _ in range(steps):
-            _contacts(
-                i, com, vel, theta, omega, tip, tip_vel, stick_tip, stick_table, mu, p, True, out
-            )
-            for f in range(2):
-                fx, fy = out[_OUT_TIP_FORCE + 2 * f], out[_OUT_TIP_FORCE + 2 * f + 1]
-                ax = (command[f, 0, i] + fx - bf * tip_vel[f, 0, i]) / mf
-                ay = (command[f, 1, i] + fy - bf * tip_vel[f, 1, i]) / mf - g
-                tip_vel[f, 0, i] += ax * dt
-                tip_vel[f, 1, i] += ay * dt
-                tip[f, 0, i] += tip_vel[f, 0, i] * dt
-                tip[f, 1, i] += tip_vel[f, 1, i] * dt
-            vel[0, i] += out[_OUT_PEG_FORCE] / mp * dt
-            vel[1, i] += (out[_OUT_PEG_FORCE + 1] / mp - g) * dt
-            omega[i] += out[_OUT_PEG_TORQUE] / ip * dt
-            com[0, i] += vel[0, i] * dt
-            com[1, i] += vel[1, i] * dt
-            theta[i] += omega[i] * dt
-        _contacts(
-            i, com, vel, theta, omega, tip, tip_vel, stick_tip, stick_table, mu, p, False, out
+    for _ in range(steps):
+        contact_forces(
+            i, com, vel, theta, omega, tip, tip_vel, stick_tip, stick_table, mu, p, True, out
         )
-        normal[0, i], normal[1, i] = out[_OUT_NORMAL], out[_OUT_NORMAL + 1]
+        for f in range(2):
+            fx, fy = out[OUT_TIP_FORCE + 2 * f], out[OUT_TIP_FORCE + 2 * f + 1]
+            ax = (command[f, 0, i] + fx - bf * tip_vel[f, 0, i]) / mf
+            ay = (command[f, 1, i] + fy - bf * tip_vel[f, 1, i]) / mf - g
+            tip_vel[f, 0, i] += ax * dt
+            tip_vel[f, 1, i] += ay * dt
+            tip[f, 0, i] += tip_vel[f, 0, i] * dt
+            tip[f, 1, i] += tip_vel[f, 1, i] * dt
+        vel[0, i] += out[OUT_PEG_FORCE] / mp * dt
+        vel[1, i] += (out[OUT_PEG_FORCE + 1] / mp - g) * dt
+        omega[i] += out[OUT_PEG_TORQUE] / ip * dt
+        com[0, i] += vel[0, i] * dt
+        com[1, i] += vel[1, i] * dt
+        theta[i] += omega[i] * dt
+    contact_forces(
+        i, com, vel, theta, omega, tip, tip_vel, stick_tip, stick_table, mu, p, False, out
+    )
+    normal[0, i], normal[1, i] = out[OUT_NORMAL], out[OUT_NORMAL + 1]
 
 
 def advance_state(
@@ -447,18 +462,20 @@ def unchecked_contact_wrench(s: State, mu: np.ndarray, m: SimulationModel) -> di
     n = s.theta.shape[0]
     p = model_vector(m)
     mu = np.broadcast_to(np.asarray(mu, dtype=float), (n,)).copy()
-    res = np.empty((_OUT_SIZE, n))
-    out = np.empty(_OUT_SIZE)
+    res = np.empty((OUT_SIZE, n))
+    out = np.empty(OUT_SIZE)
     st, sb = s.stick_tip.copy(), s.stick_table.copy()
     for i in range(n):
-        _contacts(i, s.com, s.vel, s.theta, s.omega, s.tip, s.tip_vel, st, sb, mu, p, False, out)
+        contact_forces(
+            i, s.com, s.vel, s.theta, s.omega, s.tip, s.tip_vel, st, sb, mu, p, False, out
+        )
         res[:, i] = out
     return {
-        "force_peg": res[_OUT_PEG_FORCE : _OUT_PEG_FORCE + 2],
-        "torque_peg": res[_OUT_PEG_TORQUE],
-        "force_tip": res[_OUT_TIP_FORCE : _OUT_TIP_FORCE + 4].reshape(2, 2, n),
-        "normal": res[_OUT_NORMAL : _OUT_NORMAL + 2],
-        "point": res[_OUT_POINT : _OUT_POINT + 4].reshape(2, 2, n),
+        "force_peg": res[OUT_PEG_FORCE : OUT_PEG_FORCE + 2],
+        "torque_peg": res[OUT_PEG_TORQUE],
+        "force_tip": res[OUT_TIP_FORCE : OUT_TIP_FORCE + 4].reshape(2, 2, n),
+        "normal": res[OUT_NORMAL : OUT_NORMAL + 2],
+        "point": res[OUT_POINT : OUT_POINT + 4].reshape(2, 2, n),
     }
 
 

@@ -11,6 +11,7 @@ from numpy.typing import ArrayLike
 from .. import friction
 from .. import validation as v
 from ..params import HAND, PAPER, SIMULATION, TACTILE_ARRAY, SimulationModel
+from . import kernel
 from .controller import (
     FINAL_HOLD,
     ControllerState,
@@ -27,6 +28,7 @@ from .physics import (
     advance_state,
     check_model,
     check_state,
+    choice,
     clockwise_deg,
     describe,
     model_vector,
@@ -593,6 +595,7 @@ def simulate(
     state: State | None = None,
     record_every: int = 1,
     progress: bool = False,
+    engine: str = "compiled",
 ) -> Run:
     """Run every trial of ``trials`` at once through the Sec. 5.1 scenario.
 
@@ -614,6 +617,11 @@ def simulate(
         the trials must not exceed :data:`MAX_SAMPLES`.
     progress : bool
         Show a progress bar (tqdm, stderr).
+    engine : {"compiled", "numpy"}
+        ``"compiled"``: the servo loop of :mod:`.kernel` (controller, tactile scan and
+        physics in one compiled loop per trial). ``"numpy"``: the reference loop, the
+        controller of :func:`.controller.controller_tick` stepping the whole batch per tick
+        (about a hundred times slower; the tests hold the two to 1e-9).
 
     Returns
     -------
@@ -656,8 +664,11 @@ def simulate(
     advance_state(s, 0, ctl.command, mu, p, normal)
     start = s.copy()
     diverged = np.full(n, np.inf)
-    rec = _Recorder()
     bar = _progress(ticks, progress, f"simulate {n} trial(s)")
+    if choice("engine", engine, ENGINES) == "compiled":
+        return _simulate_compiled(s, start, ctl, normal, trials, gens, model, ticks, sub,
+                                  record_every, diverged, bar if progress else None)  # fmt: skip
+    rec = _Recorder()
     for tick in range(ticks):
         t = tick / HAND.servo_rate
         theta_est, theta_des, lift = controller_tick(tick, t, s, normal, ctl, trials, gens, model)
@@ -668,6 +679,63 @@ def simulate(
         bar(1)
     bar(None)
     return rec.run(ctl.t_switch.copy(), trials, diverged)
+
+
+ENGINES = ("compiled", "numpy")
+"""The servo loops of :func:`simulate`: the compiled kernel and the numpy reference."""
+
+_NOISE_CHUNK_BYTES = 64 * 2**20
+"""Largest read-out noise drawn ahead for one chunk of ticks of :func:`simulate`, bytes."""
+
+
+def _simulate_compiled(
+    s, start, ctl, normal, trials, gens, model, ticks, sub, record_every, diverged, bar
+) -> Run:
+    """:func:`simulate`'s servo loop in the compiled kernel, in chunks of ticks (the noise
+    each chunk may use is drawn ahead; the progress bar moves per chunk)."""
+    n = trials.n
+    p, q, settings, array = kernel.inputs(trials, model, ctl, sub)
+    noise = kernel.NoiseFrames(gens, trials.tactile_rate)
+    rows = -(-ticks // record_every)
+    shapes = [(), (), (), (), (2,), (2,), (2, 2), (2, 2), (), ()]
+    rec = tuple(np.full((rows, *sh, n), np.nan) for sh in shapes)
+    chunk = ticks
+    if noise.noisy.size:  # noise drawn ahead: about rate / servo blocks per trial and tick
+        block = np.prod(noise.shape) * 8 * noise.rates.max() / HAND.servo_rate
+        chunk = max(1, int(_NOISE_CHUNK_BYTES / (block * noise.noisy.size)))
+    if bar is not None:
+        chunk = min(chunk, max(1, -(-ticks // 20)))  # at least 20 progress updates
+    st, st0, cs = kernel.state_arrays(s), kernel.state_arrays(start), kernel.controller_arrays(ctl)
+    for tick0 in range(0, ticks, chunk):
+        tick1 = min(ticks, tick0 + chunk)
+        z, zrow, zused = noise.buffer(tick1 - tick0)
+        kernel.run_ticks(tick0, tick1, record_every, st, st0, cs, settings, p, q, array, normal,
+                         z, zrow, zused, diverged, rec)  # fmt: skip
+        noise.keep()
+        if bar is not None:
+            bar(tick1 - tick0)
+    if bar is not None:
+        bar(None)
+    des, calc, act, force, nrm, tang, point, tip, lift, base = rec
+    time_s = np.arange(0, ticks, record_every) / HAND.servo_rate
+    dead = time_s[:, None] >= diverged[None, :]
+    nan_after = lambda a: np.where(dead.reshape(dead.shape[0], *([1] * (a.ndim - 2)), n), np.nan, a)  # noqa: E731
+    return Run(
+        time_s=time_s,
+        desired_deg=clockwise_deg(nan_after(des)),
+        calculated_deg=clockwise_deg(nan_after(calc)),
+        actual_deg=clockwise_deg(nan_after(act)),
+        grasp_force_n=nan_after(force),
+        contact_normal_n=nan_after(nrm),
+        contact_tangential_n=nan_after(tang),
+        contact_point_m=nan_after(point),
+        tip_m=nan_after(tip),
+        lift_m=nan_after(lift),
+        peg_height_m=nan_after(base),
+        t_grasp_s=ctl.t_switch.copy(),
+        diverged_s=diverged,
+        trials=trials,
+    )
 
 
 def _duration(name: str, value: object) -> float:

@@ -34,12 +34,12 @@ from dataclasses import dataclass, replace
 from functools import cache
 from math import gcd
 
-import numba
 import numpy as np
 from numpy.typing import ArrayLike
 
 from ..params import HAND, SIMULATION, TACTILE_ARRAY, SimulationModel
 from ..validation import as_real, broadcast, in_closed_interval, one_of, positive
+from . import kernel
 from .controller import FRAME_FIELDS, ControllerState, controller_tick
 from .physics import (
     K_THETA_RANGE,
@@ -117,18 +117,13 @@ _WARM: dict = {}  # (scheme, rate, model, scan) -> settled (State, ControllerSta
 
 @contextlib.contextmanager
 def _session() -> Iterator[None]:
-    """One public computation: its own warm-ups (memoised only inside it, so a result never
-    depends on what ran before), and the compiled contact kernel on one thread (these batches
-    are small, and on a busy two-core machine a parallel launch per servo tick costs
-    milliseconds of waiting for the second core)."""
-    before = numba.get_num_threads()
-    numba.set_num_threads(1)
+    """One public computation: its own warm-ups, memoised only inside it, so a result never
+    depends on what ran before."""
     _WARM.clear()
     try:
         yield
     finally:
         _WARM.clear()
-        numba.set_num_threads(before)
 
 
 # --- trials and their identity ----------------------------------------------------------
@@ -336,36 +331,63 @@ def _run(
     ticks: int,
     at=None,
     gens: list | None = None,
+    *,
+    stops: tuple[int, ...] | None = None,
+    trace: np.ndarray | None = None,
+    engine: str = "compiled",
 ) -> np.ndarray:
     """Advance ``ticks`` servo periods from just after the controller tick ``tick0``,
     noise-free unless ``gens`` gives the noisy trials their generators; ``s`` and ``c`` updated
-    in place; ``at(k)`` is called after the k-th tick.
+    in place.
+
+    ``at(k)`` is called after the k-th tick for each ``k`` of ``stops`` (every tick if None);
+    ``trace`` (``(ticks, N)``), if given, receives the orientation after each tick's physics.
+    ``engine="numpy"`` steps the batch with :func:`.controller.controller_tick` per tick (the
+    reference the tests hold the compiled loop of :func:`.kernel.hold_ticks` to).
 
     Returns the tick (after ``tick0``) at which each trial left the valid range (non-finite,
     spinning or flung away; ``ticks + 1`` if never): such a trial is put back to its starting
     state and its command zeroed, so the batch runs on.
     """
-    p = model_vector(m)
-    mu = np.ascontiguousarray(trials.mu, dtype=float)
     sub = round(1 / (m.dt * SERVO))
     normal = np.zeros((2, trials.n))
     gens = [None] * trials.n if gens is None else gens
     start = s.copy()
     failed = np.full(trials.n, ticks + 1)
-    for j in range(tick0 + 1, tick0 + ticks + 1):
-        advance_state(s, sub, c.command, mu, p, normal)
-        with np.errstate(invalid="ignore"):
-            bad = ~(np.isfinite(s.theta) & (np.abs(s.theta) < 1.0) & (np.abs(s.omega) < 1e3))
-            bad |= ~(np.abs(s.tip - start.tip) < 0.05).all(axis=(0, 1))
-        if bad.any():
-            for f in State.__dataclass_fields__:
-                getattr(s, f)[..., bad] = getattr(start, f)[..., bad]
-            normal[:, bad] = 0.0
-            failed = np.where(bad & (failed > ticks), j - tick0, failed)
-        controller_tick(j, j / SERVO, s, normal, c, trials, gens, m)
-        c.command[..., failed <= ticks] = 0.0
-        if at is not None:
-            at(j - tick0)
+    if engine == "numpy":
+        p, mu = model_vector(m), np.ascontiguousarray(trials.mu, dtype=float)
+        for j in range(tick0 + 1, tick0 + ticks + 1):
+            advance_state(s, sub, c.command, mu, p, normal)
+            with np.errstate(invalid="ignore"):
+                bad = ~(np.isfinite(s.theta) & (np.abs(s.theta) < 1.0) & (np.abs(s.omega) < 1e3))
+                bad |= ~(np.abs(s.tip - start.tip) < 0.05).all(axis=(0, 1))
+            if bad.any():
+                for f in State.__dataclass_fields__:
+                    getattr(s, f)[..., bad] = getattr(start, f)[..., bad]
+                normal[:, bad] = 0.0
+                failed = np.where(bad & (failed > ticks), j - tick0, failed)
+            controller_tick(j, j / SERVO, s, normal, c, trials, gens, m)
+            c.command[..., failed <= ticks] = 0.0
+            if trace is not None:
+                trace[j - tick0 - 1] = s.theta
+            if at is not None and (stops is None or j - tick0 in stops):
+                at(j - tick0)
+        return failed
+    p, q, settings, array = kernel.inputs(trials, m, c, sub)
+    noise = kernel.NoiseFrames(gens, trials.tactile_rate)
+    st, st0, cs = kernel.state_arrays(s), kernel.state_arrays(start), kernel.controller_arrays(c)
+    rows = np.zeros((0, trials.n)) if trace is None else trace
+    every = range(1, ticks + 1) if stops is None else stops
+    points = sorted({k for k in every if 1 <= k <= ticks} | {ticks}) if at else [ticks]
+    done = 0
+    for k in points:
+        z, zrow, zused = noise.buffer(k - done)
+        kernel.hold_ticks(tick0 + done + 1, tick0 + k + 1, tick0, ticks, st, st0, cs, settings,
+                          p, q, array, normal, z, zrow, zused, failed, rows)  # fmt: skip
+        noise.keep()
+        done = k
+        if at is not None and (stops is None or k in stops):
+            at(k)
     return failed
 
 
@@ -461,7 +483,8 @@ def _evaluate(items: list, model: SimulationModel, scan: ScanTiming, jacobian: b
             jac = (x_end[:, 1::2] - x_end[:, 2::2]) / (2 * steps) if jacobian else None
             out[q] = (lay, steps, x_end[:, 0], jac, ticks)
 
-    failed = _run(s, c, trials, m, WARMUP_TICKS, max(b[5] for b in blocks), read)
+    periods = tuple(sorted({b[5] for b in blocks}))
+    failed = _run(s, c, trials, m, WARMUP_TICKS, periods[-1], read, stops=periods)
     for q, _, _, first, cols, period in blocks:  # left the valid range within its period
         if (failed[first : first + cols] <= period).any():
             out[q] = None
@@ -1073,11 +1096,8 @@ def hold_response(
         trials = make_trials(scheme, k_theta=gains, tactile_rate=rate, noise=False, model=m)
         ticks = round(duration * SERVO)
         trace = np.empty((ticks, n))
-
-        def at(j: int) -> None:
-            trace[j - 1] = s.theta - base
-
-        _run(s, c, trials, m, WARMUP_TICKS, ticks, at)
+        _run(s, c, trials, m, WARMUP_TICKS, ticks, trace=trace)
+        trace -= base
     return HoldResponse(
         np.arange(1, ticks + 1) / SERVO,
         clockwise_deg(trace),
@@ -1401,13 +1421,9 @@ def _noisy_hold(schemes, rates, gains, n, first, combos, eq, model, scan) -> Jit
     gens = [np.random.default_rng(int(q)) for q in seeds]
     settle = round(JITTER_SETTLE_S * SERVO)
     window = round(JITTER_WINDOW_S * SERVO)
-    record = np.empty((window, trials.n))
-
-    def at(j: int) -> None:
-        if j > settle:
-            record[j - settle - 1] = s.theta
-
-    failed = _run(s, c, trials, m, WARMUP_TICKS, settle + window, at, gens)
+    trace = np.empty((settle + window, trials.n))
+    failed = _run(s, c, trials, m, WARMUP_TICKS, settle + window, gens=gens, trace=trace)
+    record = trace[settle:]
     if (failed <= settle + window).any():
         raise ValueError("a noisy hold left the valid range: lower the jitter gains")
     deg = clockwise_deg(record)  # desired orientation: vertical (hold_model)

@@ -39,9 +39,9 @@ stacks of frames at most :data:`MAX_FRAME_ELEMENTS` elements (memory); a ``model
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cache
-from typing import TypeAlias
+from typing import NamedTuple, TypeAlias
 
 import numpy as np
 import sympy as sp
@@ -547,6 +547,65 @@ def ideal_frame(
         along = _axial_profile(axial_u, length, cols_mm, width, z, pitch)[which]
         np.multiply((force[sl, None] * across)[:, :, None], along[:, None, :], out=out[sl])
     return out[0] if scalar else out
+
+
+class RowModel(NamedTuple):
+    """The forward model of one array row, tabulated for a compiled renderer.
+
+    A row reads the same as a one-row array centred on it (the model is invariant along the
+    arc), so the simulation's row-by-row scan (:mod:`tactstiff.simulation.kernel`) renders
+    row ``r`` from ``x = arc - row_centre``: across the arc, the Gauss-Chebyshev sum over the
+    Hertz profile of the element's kernel CDF between ``edges``; along the axis, ``along``.
+
+    Attributes
+    ----------
+    nodes, weights : (K,) arrays
+        Quadrature across the Hertz half-width (weights sum 1).
+    edges : (2,) array
+        The element's edges across the arc about its centre, mm.
+    along : (cols,) array
+        Fraction of the load each column reads for a contact centred on the axis.
+    """
+
+    nodes: np.ndarray
+    weights: np.ndarray
+    edges: np.ndarray
+    along: np.ndarray
+
+
+def row_model(
+    model: _Model = TACTILE_MODEL,
+    array: TactileArray = TACTILE_ARRAY,
+    fingertip: Fingertip = FINGERTIP,
+) -> RowModel:
+    """:class:`RowModel` of ``array``'s rows (what :func:`ideal_frame` computes per row).
+
+    Parameters
+    ----------
+    model, array, fingertip
+        The sensor, the array and the tip.
+
+    Returns
+    -------
+    RowModel
+    """
+    check_model(model)
+    array = check_array(array)
+    check_fingertip(fingertip)
+    one_row = replace(array, rows=1)
+    _, cols_mm = element_centres_mm(one_row)
+    width = model.element_width / MM
+    along = _axial_profile(
+        np.zeros(1),
+        model.contact_length / MM,
+        cols_mm,
+        width,
+        fingertip.cover_thickness / MM,
+        one_row.pitch / MM,
+    )[0]
+    nodes, weights = _gauss_chebyshev(_QUAD_NODES)
+    edges = np.round(np.array([-width / 2, width / 2]), 12)
+    return RowModel(nodes.copy(), weights.copy(), edges, along)
 
 
 # --- sensor read-out and calibration --------------------------------------------------------
