@@ -8,11 +8,26 @@ arguments and the equation it evaluates.
 
 from __future__ import annotations
 
+import functools
+import hashlib
+import os
+import pickle
+import sys
 from collections.abc import Callable, Iterator, Mapping, Sequence
+from pathlib import Path
+from typing import TypeVar
 
 import numpy as np
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
+
+from .io import atomic_write_bytes
+
+T = TypeVar("T")
+
+CACHE_ENV = "TACTSTIFF_CACHE"
+"""Environment variable naming the derivation cache's folder (``off``: no disk cache).
+Default ``$XDG_CACHE_HOME/tactstiff`` (``~/.cache/tactstiff``)."""
 
 
 class NumericFunction:
@@ -168,3 +183,62 @@ def scalar_source(
     lines += [f"    {t} = {printer.doprint(e)}" for t, e in temps]
     lines.append(f"    return ({', '.join(printer.doprint(e) for e in reduced)},)")
     return "\n".join(lines) + "\n"
+
+
+def cache_dir() -> Path | None:
+    """The folder of :func:`cached_derivation`'s files, or None when :data:`CACHE_ENV` is
+    ``off``."""
+    setting = os.environ.get(CACHE_ENV, "")
+    if setting.lower() == "off":
+        return None
+    if setting:
+        return Path(setting)
+    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+    return Path(base) / "tactstiff"
+
+
+@functools.cache
+def source_key() -> str:
+    """sha256 of the package's Python sources and the sympy and Python versions: a cached
+    derivation is reused only by exactly the code that derived it."""
+    digest = hashlib.sha256(f"{sp.__version__} {sys.version}".encode())
+    package = Path(__file__).resolve().parent
+    for path in sorted(package.rglob("*.py")):
+        digest.update(str(path.relative_to(package)).encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()[:20]
+
+
+def cached_derivation(func: Callable[[], T]) -> Callable[[], T]:
+    """Cache a zero-argument symbolic derivation in memory and on disk.
+
+    A derivation (sympy ``simplify``, ``solve``, ``integrate``) takes seconds and gives the
+    same expressions every time, so every process of ``make figures``, the tests and the
+    notebooks would repeat it. The result is pickled into :func:`cache_dir` under the
+    function's name and :func:`source_key`; a missing, unreadable or foreign file is simply
+    derived again (and rewritten atomically). ``func.__wrapped__`` derives afresh.
+    """
+
+    @functools.cache
+    @functools.wraps(func)
+    def cached() -> T:
+        folder = cache_dir()
+        path = None
+        if folder is not None:
+            path = folder / f"{func.__module__}.{func.__qualname__}-{source_key()}.pickle"
+            try:
+                return pickle.loads(path.read_bytes())
+            except Exception:
+                pass
+        result = func()
+        if path is not None:
+            try:
+                atomic_write_bytes(path, pickle.dumps(result, protocol=pickle.HIGHEST_PROTOCOL))
+                for old in folder.glob(f"{func.__module__}.{func.__qualname__}-*.pickle"):
+                    if old != path:  # derived by other code: never read again
+                        old.unlink(missing_ok=True)
+            except OSError:  # a read-only home: derive each time
+                pass
+        return result
+
+    return cached

@@ -33,7 +33,7 @@ import sympy as sp
 from numpy.typing import ArrayLike
 
 from . import validation as v
-from .codegen import NumericFunctions, lambdify_named
+from .codegen import NumericFunctions, cached_derivation, lambdify_named
 
 
 @dataclass(frozen=True)
@@ -91,7 +91,7 @@ class FrictionDerivation:
     phi_ratio: sp.Expr
 
 
-@cache
+@cached_derivation
 def derivation() -> FrictionDerivation:
     """Derive contact points, eq 2, eq 1 and the limiting orientation symbolically.
 

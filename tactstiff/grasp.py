@@ -38,7 +38,14 @@ from sympy.polys.matrices import DomainMatrix
 
 from . import friction
 from . import validation as v
-from .codegen import NumericFunction, NumericFunctions, lambdify_named, lambdify_one, scalar_source
+from .codegen import (
+    NumericFunction,
+    NumericFunctions,
+    cached_derivation,
+    lambdify_named,
+    lambdify_one,
+    scalar_source,
+)
 from .params import FINGER_LINKAGE, FingerLinkage
 
 FINGERS = ("parallel", "serial")
@@ -158,7 +165,7 @@ def _primitive_denominator(e: sp.Expr) -> sp.Expr:
     return sp.expand(num / content) / den
 
 
-@cache
+@cached_derivation
 def derivation() -> GraspDerivation:
     """Derive ``A``, ``N``, ``W = G^{-T}`` and ``G^T`` for arbitrary contacts and CC (eq 4).
 
@@ -192,7 +199,7 @@ def derivation() -> GraspDerivation:
     )
 
 
-@cache
+@cached_derivation
 def finger_derivation() -> FingerDerivation:
     """Derive the parallel-linkage and serial 2R finger kinematics and Jacobians (eq 5).
 

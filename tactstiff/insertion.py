@@ -30,7 +30,7 @@ import sympy as sp
 from numpy.typing import ArrayLike
 
 from . import validation as v
-from .codegen import NumericFunctions, lambdify_one
+from .codegen import NumericFunctions, cached_derivation, lambdify_one
 from .params import INSERTION, PAPER, PEG, Insertion, Peg
 
 # --- the closed forms -----------------------------------------------------------------------
@@ -79,7 +79,7 @@ class InsertionDerivation:
     wedge_tilt_small: sp.Expr
 
 
-@cache
+@cached_derivation
 def derivation() -> InsertionDerivation:
     """Derive the tip error, two-point-contact depth, entry limit and wedging tilt.
 

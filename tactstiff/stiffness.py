@@ -51,7 +51,7 @@ from numpy.typing import ArrayLike
 
 from . import friction, grasp
 from . import validation as v
-from .codegen import NumericFunctions, lambdify_one
+from .codegen import NumericFunctions, cached_derivation, lambdify_one
 from .grasp import (
     FINGERS,
     as_points,
@@ -121,7 +121,7 @@ def _simplify_entries(m: sp.Matrix) -> sp.Matrix:
     return m.applyfunc(lambda e: sp.simplify(e).replace(sp.Abs, lambda a: a))
 
 
-@cache
+@cached_derivation
 def derivation() -> StiffnessDerivation:
     """Derive E in both conventions symbolically (eqs 8-11).
 

@@ -45,3 +45,36 @@ def test_lambdify_one():
     t = sp.Symbol("t")
     g = lambdify_one("g", sp.cos(t), {"t": t}, "cosine")
     assert g(t=0.0) == 1.0 and g.__name__ == "g"
+
+
+def test_cached_derivations_equal_fresh_ones():
+    """The disk cache returns exactly what the derivation gives."""
+    from tactstiff import friction, grasp
+    from tactstiff.tactile import sensor
+
+    for derivation in (grasp.derivation, friction.derivation, sensor.kernel_derivation):
+        assert derivation() == derivation.__wrapped__()
+
+
+def test_unreadable_cache_file_is_derived_again(tmp_path, monkeypatch):
+    from tactstiff import codegen
+
+    monkeypatch.setenv(codegen.CACHE_ENV, str(tmp_path))
+    calls = []
+
+    def derive():
+        calls.append(1)
+        return sp.Symbol("x") ** 2
+
+    derive.__module__, derive.__qualname__ = "tactstiff.tests", "derive"
+    first = codegen.cached_derivation(derive)
+    assert first() == sp.Symbol("x") ** 2 and len(calls) == 1
+    (file,) = tmp_path.glob("tactstiff.tests.derive-*.pickle")
+    again = codegen.cached_derivation(derive)
+    assert again() == sp.Symbol("x") ** 2 and len(calls) == 1  # read back from the file
+    file.write_bytes(b"not a pickle")
+    third = codegen.cached_derivation(derive)
+    assert third() == sp.Symbol("x") ** 2 and len(calls) == 2  # derived again, rewritten
+    assert file.read_bytes() != b"not a pickle"
+    monkeypatch.setenv(codegen.CACHE_ENV, "off")
+    assert codegen.cached_derivation(derive)() == sp.Symbol("x") ** 2 and len(calls) == 3

@@ -48,7 +48,7 @@ import sympy as sp
 from numpy.typing import ArrayLike
 
 from .. import validation as v
-from ..codegen import NumericFunctions, lambdify_named, lambdify_one
+from ..codegen import NumericFunctions, cached_derivation, lambdify_named, lambdify_one
 from ..params import FINGERTIP, MM, TACTILE_ARRAY, TACTILE_MODEL, Fingertip, TactileArray
 from ..params import TactileModel as _Model
 
@@ -242,7 +242,7 @@ class KernelDerivation:
     kernel_cdf_antiderivative: sp.Expr
 
 
-@cache
+@cached_derivation
 def kernel_derivation() -> KernelDerivation:
     """Derive the Flamant kernel, its CDF and the CDF's antiderivative symbolically.
 
@@ -265,7 +265,7 @@ def kernel_derivation() -> KernelDerivation:
     )
 
 
-@cache
+@cached_derivation
 def derivation() -> TactileDerivation:
     """Derive the kernel integrals and the centroid's periodic bias symbolically.
 
