@@ -151,14 +151,15 @@ def _cmd_design(args) -> str:
         return (
             f"  {d['rows']:>2} x {d['cols']:<2} {d['pitch_mm']:.2f} mm  {d['electronics']:<8} "
             f"{d['readout']:<12} {d['rate_hz']:7.1f} Hz  touch {d['touch_tilt_deg']:.2f} deg  "
-            f"P {d['p']:.3f} [{d['p_low']:.3f}, {d['p_high']:.3f}]  K_max (N m/rad): {ks}"
+            f"P {d['p']:.4f} [{d['p_low']:.4f}, {d['p_high']:.4f}]  K_max (N m/rad): {ks}"
         )
 
     ranked = r.ranked()
     paper = r.design(8, 8, "paper")
     head = (
         f"arrays over 16 mm that insert a peg with a {args.chamfer:g} mm chamfer at a "
-        f"{args.lever_arm:g} mm lever arm with P >= {args.target:g} (95 % lower bound, "
+        f"{args.lever_arm:g} mm lever arm with P >= {args.target:g} (lower end of the 95 % "
+        "interval: the hull of the t-interval over the sensor seeds and the Wilson interval, "
         + (
             "with the controller's hold error at each rate"
             if args.hold
@@ -756,7 +757,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="include the controller's hold error in P(success) (a grasp simulation per rate)",
     )
     p.add_argument("--workers", type=_integer(1, 64), default=2, help="Dask workers (default 2)")
-    p.add_argument("--scheduler", metavar="ADDRESS", help="an existing Dask scheduler")
+    p.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="an existing Dask scheduler, or 'inline': this process, no cluster",
+    )
     p.add_argument("--cache", metavar="DIR", help="cache finished chunks here (resumable)")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
     p.set_defaults(

@@ -628,6 +628,73 @@ def _no_tactile_rate() -> Value:
     )
 
 
+# --- Sec. 6: the design study ---------------------------------------------------------------
+
+
+@cache
+def _array_success(n: int):
+    """Touch-only insertion success of the n x n array over 16 mm, the configured task."""
+    from . import design
+
+    return design.insertion_success(n, n)
+
+
+def _exact_meets(n: int) -> tuple[float, float]:
+    """The closed form over the same seeds' touch errors: mean and the lower end of its
+    95 % t-interval over the seeds (the Monte Carlo's grasps replaced by the integral)."""
+    from . import design
+    from .simulation import mean_ci
+
+    exact = [design.touch_success_exact(t) for t in _array_success(n).touch_deg]
+    mean, (low, _) = mean_ci(exact, design.CONFIDENCE)
+    return float(mean), float(low)
+
+
+def _success_text(s) -> str:
+    return f"P = {s.probability:.5f} [{s.low:.5f}, {s.high:.5f}]"
+
+
+def _paper_array() -> Value:
+    from .params import TACTILE_ARRAY
+    from .studies.design import TARGET
+    from .tactile import readout
+
+    rows, cols = TACTILE_ARRAY.rows, TACTILE_ARRAY.cols
+    s = _array_success(rows)
+    mean, _ = _exact_meets(rows)
+    ok = s.low >= TARGET and s.low <= mean <= s.high
+    rate = readout.update_rate(rows, cols)
+    return Value(
+        ok,
+        f"{_success_text(s)} over {len(s.per_seed)} seeds x {s.trials} grasps at "
+        f"{rate:.1f} Hz; closed form over the seeds' touch errors {mean:.5f}",
+    )
+
+
+def _smallest_array() -> Value:
+    from .design import COVERAGE_MM
+    from .studies.design import FIGURE_SIZES, TARGET
+    from .tactile import readout
+
+    meets = [n for n in FIGURE_SIZES if _array_success(n).low >= TARGET]
+    exact = [n for n in FIGURE_SIZES if _exact_meets(n)[1] >= TARGET]
+    if not meets:
+        return Value(False, f"none of {FIGURE_SIZES} per side meets the task")
+    n = meets[0]
+    smaller = [m for m in FIGURE_SIZES if m < n]
+    fails = [m for m in FIGURE_SIZES if m > n and m not in meets]
+    parts = [
+        f"{n} x {n} ({COVERAGE_MM / n:.2f} mm pitch, {readout.update_rate(n, n):.1f} Hz with the "
+        f"paper's electronics): {_success_text(_array_success(n))}"
+    ]
+    if smaller:
+        m = smaller[-1]
+        parts.append(f"{m} x {m}: {_success_text(_array_success(m))}")
+    parts += [f"{m} x {m} does not: {_success_text(_array_success(m))}" for m in fails]
+    parts.append(f"closed form: {exact[0]} x {exact[0]}" if exact else "closed form: none")
+    return Value(bool(exact) and exact[0] == n, "; ".join(parts))
+
+
 CLAIMS: tuple[Claim, ...] = (
     Claim(
         "sec2-point-contact",
@@ -941,6 +1008,29 @@ CLAIMS: tuple[Claim, ...] = (
         holds("closed form inside the 95 % band"),
         _no_tactile_rate,
         "`budget.success_rate`, `budget.no_tactile_success_exact`",
+    ),
+    Claim(
+        "design-paper-array",
+        "5.2, 6",
+        "the paper's 8 x 8 / 2 mm array read at 25 Hz inserts the peg (0.5 mm chamfer, "
+        "44.96 mm lever arm) on the first attempt, from touch alone",
+        "succeeded at 25 Hz; the resolution-rate trade-off is not quantified",
+        holds(
+            "the lower end of P's 95 % interval (hull of the t-interval over the seeds and "
+            "Wilson) ≥ 0.95, and the closed form lies inside the interval"
+        ),
+        _paper_array,
+        "`design.insertion_success(8, 8)`, `design.touch_success_exact`; "
+        "`python -m tactstiff design`",
+    ),
+    Claim(
+        "design-smallest-array",
+        "6",
+        "the smallest square array over 16 mm (4 to 32 per side) that meets the same task",
+        "not stated (the trade-off the paper leaves open)",
+        holds("the Monte Carlo and the closed form over the seeds pick the same array"),
+        _smallest_array,
+        "`studies.design.design_tradeoff_figure()` (`make figures`: design_tradeoff)",
     ),
 )
 """Every claim, in paper order."""

@@ -5,9 +5,11 @@ number of array elements) and increasing update rates". This module answers it f
 design point at a time, so a sweep (:func:`tactstiff.sweep.run_sweep`) can cover a grid:
 
 * the update rate of the array (:func:`tactstiff.tactile.readout.update_rate`) and the
-  rate the stability analysis uses: the largest analysable rate at most that one
-  (:func:`analysis_rate`, a conservative rounding; the 500 Hz controller takes the newest
-  frame at every servo tick, so frames need not arrive on whole ticks);
+  rate the stability analysis uses: the largest rate of a set at most that one
+  (:func:`analysis_rate`, a rounding down; the 500 Hz controller takes the newest frame at
+  every servo tick, so frames need not arrive on whole ticks). The set is every analysable
+  rate (:func:`analysable_rates`, the full sweep) or, cheaper, the Sec. 5.2 study's rates
+  and the servo rate (:func:`study_rates`, what ``make figures`` draws);
 * the localisation error of the array (RMS and 95th percentile of ``|arc error|``, each the
   mean over :data:`SEEDS` seeds with a 95 % interval) over random contacts, and the tilt
   error it gives from touch (two fingers averaged, Sec. 3.3);
@@ -15,10 +17,10 @@ design point at a time, so a sweep (:func:`tactstiff.sweep.run_sweep`) can cover
   (:func:`tactstiff.simulation.max_stable_stiffness`, noise-free linearised analysis of the
   paper's hand: it depends on the rate and the scheme, not on the array's geometry);
 * the probability that the peg crosses the chamfer and enters on the first attempt with
-  that touch error (:func:`tactstiff.budget.success_rate`): *from touch alone*, and, with
-  the point's ``hold`` set, with the controller's hold bias and jitter at the design's
-  analysable rate (:func:`hold_terms`: simulated with the paper's sensor, an approximation
-  for other arrays; both numbers are kept, so the hold's effect is visible).
+  that touch error (:func:`insertion_success`, over the same seeds): *from touch alone*,
+  and, with the point's ``hold`` set, with the controller's hold bias and jitter
+  (:func:`hold_terms`: the grasp simulated reading the design's own array at its own rate;
+  both numbers are kept, so the hold's effect is visible).
 
 Every array covers the paper's 16 mm x 16 mm (8 x 8 elements at 2 mm): ``pitch = 16 mm / n``.
 Seeds come from each point's identity (:func:`tactstiff.sweep.point_seed`), and the
@@ -30,13 +32,22 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from functools import cache
 
 import numpy as np
 
 from . import validation as v
-from .params import FINGERTIP, HAND, INSERTION, MM, PEG, TACTILE_ARRAY, TACTILE_MODEL
+from .params import (
+    FINGERTIP,
+    HAND,
+    INSERTION,
+    MM,
+    PEG,
+    TACTILE_ARRAY,
+    TACTILE_MODEL,
+    TactileModel,
+)
 from .sweep import point_seed
 from .tactile import readout
 
@@ -51,26 +62,50 @@ CONTACTS = 200
 """Random contacts per design point for the localisation error."""
 
 SEEDS = 32
-"""Seeds (sensor pattern, contacts and noise) per array for the localisation error."""
+"""Seeds (sensor pattern, contacts, noise and grasps) per array."""
 
 SUCCESS_TRIALS = 20_000
-"""Sampled grasps per design point for the insertion success (Wilson interval)."""
+"""Sampled grasps per seed for the insertion success (:data:`SEEDS` x this per point)."""
+
+CONFIDENCE = 0.95
+"""Level of every interval of the design study."""
 
 HOLD_REPLICATES = 8
 """Seeded grasp simulations per analysable rate for the controller's hold error."""
 
+STIFFNESS_RATES = ("analysable", "study")
+"""The rate sets a point's ``stiffness_rates`` names: :func:`analysable_rates` (default) or
+:func:`study_rates`."""
+
 
 @cache
-def hold_terms(rate_hz: float) -> tuple[float, float]:
-    """Hold bias and jitter of scheme (a) at ``rate_hz``, degrees (Sec. 5.1-5.2).
+def hold_terms(rate_hz: float, n_rows: int = 8, n_cols: int = 8) -> tuple[float, float]:
+    """Hold bias and jitter of scheme (a) with an ``n_rows x n_cols`` array, degrees.
 
     :func:`tactstiff.simulation.hold_error` over :data:`HOLD_REPLICATES` seeded grasps of
-    the paper's hand and 8 x 8 sensor: the rate is the design's, the sensor noise the
-    paper's (an approximation for other arrays, stated in the results).
-    """
-    from .simulation import hold_error
+    the paper's hand (Sec. 5.1-5.2) reading the design's own array and read-out
+    (:func:`sensor_model`) at ``rate_hz`` (at most the servo rate: the controller cannot use
+    frames faster than it runs). The paper's 8 x 8 array at 25 or 200 Hz reuses the
+    replicates of :func:`tactstiff.simulation.paper_runs`.
 
-    h = hold_error(rate_hz, replicates=HOLD_REPLICATES)
+    Parameters
+    ----------
+    rate_hz : float
+        The array's update rate, Hz, > 0.
+    n_rows, n_cols : int
+        Elements of the array over :data:`COVERAGE_MM`, 2..64.
+
+    Returns
+    -------
+    tuple of float
+        ``(bias_deg, jitter_deg)``.
+    """
+    from .simulation import ArraySensor, hold_error
+
+    rate = min(v.scalar_in("rate_hz", rate_hz, 1e-3, 1e6), HAND.servo_rate)
+    n_rows, n_cols = v.integer("n_rows", n_rows, 2, 64), v.integer("n_cols", n_cols, 2, 64)
+    sensor = ArraySensor(_array(n_rows, n_cols), sensor_model(n_rows, n_cols))
+    h = hold_error(rate, replicates=HOLD_REPLICATES, sensor=sensor)
     return float(h.bias_deg), float(h.jitter_deg)
 
 
@@ -101,23 +136,42 @@ def analysable_rates(servo_rate_hz: float = HAND.servo_rate) -> tuple[float, ...
     return tuple(sorted(rates))
 
 
-def analysis_rate(rate_hz: float) -> float:
-    """The largest analysable rate (:func:`analysable_rates`) at most ``rate_hz``, Hz.
+def study_rates() -> tuple[float, ...]:
+    """The Sec. 5.2 stiffness study's rates and the servo rate, Hz: 25, 50, 100, 200, 500.
 
-    A conservative rounding: a slower tactile update never allows a stiffer grasp (Fig. 7).
-    NaN below the slowest (2.5 Hz: one frame per 200-tick warm-up).
+    The cheap set of :func:`analysis_rate`: the pipeline has the limits at the first four
+    already (:func:`tactstiff.simulation.stability.paper_stiffness_limits`), so only the
+    servo rate is analysed anew. Below 25 Hz nothing is analysed (NaN).
+    """
+    from .simulation.stability import RATES_HZ
+
+    return (*RATES_HZ, HAND.servo_rate)
+
+
+def analysis_rate(rate_hz: float, rates: str = "analysable") -> float:
+    """The largest rate of the set ``rates`` at most ``rate_hz``, Hz.
+
+    A rounding down. For scheme (a) it is conservative at and above 25 Hz: its limit grows
+    with the rate there (Fig. 7; 0.29 N m/rad at 25 Hz to 1.6 at 500 Hz), so the rounded
+    value understates it. Scheme (b)'s limit falls from 50 Hz up (the recorded Sec. 5.2
+    departure), and scheme (a)'s is not monotone below 25 Hz: there the rounding can
+    overstate the limit. NaN below the slowest rate of the set.
 
     Parameters
     ----------
     rate_hz : float
         The array's update rate, Hz, in [0, 1e6] (rates above the servo rate are the servo's).
+    rates : {"analysable", "study"}
+        :func:`analysable_rates` (2.5 Hz up) or :func:`study_rates` (25 Hz up).
 
     Returns
     -------
     float
     """
     rate = min(v.scalar_in("rate_hz", rate_hz, 0.0, 1e6), HAND.servo_rate)
-    below = [r for r in analysable_rates() if r <= rate * (1 + 1e-12)]
+    which = v.one_of("rates", rates, STIFFNESS_RATES)
+    ladder = analysable_rates() if which == "analysable" else study_rates()
+    below = [r for r in ladder if r <= rate * (1 + 1e-12)]
     return max(below) if below else float("nan")
 
 
@@ -134,9 +188,148 @@ def stiffness_limit(scheme: str, rate_hz: float) -> tuple[float, float]:
     return float(limits.k_max[0, 0]), float(limits.k_unstable[0, 0])
 
 
+def known_limits(limits) -> dict[tuple[str, float], tuple[float, float]]:
+    """``{(scheme, rate): (k_max, k_unstable)}`` of a computed stiffness study.
+
+    Parameters
+    ----------
+    limits : tactstiff.simulation.stability.StiffnessLimits
+        E.g. :func:`~tactstiff.simulation.stability.paper_stiffness_limits`. Each (scheme,
+        rate) pair of :func:`~tactstiff.simulation.max_stable_stiffness` is refined on its
+        own, so its bracket is the one :func:`stiffness_limit` computes for the pair alone.
+
+    Returns
+    -------
+    dict
+        N m/rad, for :func:`evaluate`'s ``limits``.
+    """
+    from .simulation.stability import StiffnessLimits
+
+    if not isinstance(limits, StiffnessLimits):
+        raise ValueError(f"limits must be a StiffnessLimits (got {v.show(limits)})")
+    return {
+        (str(s), float(r)): (float(limits.k_max[i, j]), float(limits.k_unstable[i, j]))
+        for i, s in enumerate(limits.schemes)
+        for j, r in enumerate(limits.rates)
+    }
+
+
 def _array(n_rows: int, n_cols: int):
     pitch = COVERAGE_MM / max(n_rows, n_cols) * MM
     return replace(TACTILE_ARRAY, rows=n_rows, cols=n_cols, pitch=pitch)
+
+
+def sensor_model(n_rows: int, n_cols: int, electronics_scale: str = "pressure") -> TactileModel:
+    """The read-out of an ``n_rows x n_cols`` design: elements that fill the pitch.
+
+    *Assumed*: each element is as wide as the pitch, as the paper's 2 mm elements at 2 mm
+    pitch are (no overlap below 2 mm, no dead band above). Its electronics either keep the
+    paper's full-scale *pressure* (``"pressure"``, default: the gain is set so that an element
+    reaches ADC full scale at the paper's 1 N per 4 mm^2, so the full-scale, calibration and
+    detection forces scale with the element's area and the 1-count noise stays the same
+    fraction of the signal), or the paper's per-element *force* scale (``"force"``: counts per
+    newton unchanged, so a finer array's smaller elements read less over the same noise; from
+    24 x 24 the peak element falls below the 0.04 N detection force and the contact is lost).
+    :func:`localisation` compares both (the sensitivity of the design answer to it).
+
+    Parameters
+    ----------
+    n_rows, n_cols : int
+        Elements of the array over :data:`COVERAGE_MM`.
+    electronics_scale : {"pressure", "force"}
+        What the element electronics keep from the paper's array.
+
+    Returns
+    -------
+    tactstiff.params.TactileModel
+    """
+    if electronics_scale not in ELECTRONICS_SCALES:
+        raise ValueError(
+            f"electronics_scale must be one of {ELECTRONICS_SCALES} "
+            f"(got {v.show(electronics_scale)})"
+        )
+    pitch = _array(n_rows, n_cols).pitch
+    model = replace(TACTILE_MODEL, element_width=pitch)
+    if electronics_scale == "force":
+        return model
+    area = (pitch / TACTILE_MODEL.element_width) ** 2
+    return replace(
+        model,
+        full_scale_force=TACTILE_MODEL.full_scale_force * area,
+        calibration_force=TACTILE_MODEL.calibration_force * area,
+        detection_force=TACTILE_MODEL.detection_force * area,
+    )
+
+
+ELECTRONICS_SCALES = ("pressure", "force")
+"""What a design's element electronics keep from the paper's array (:func:`sensor_model`)."""
+
+
+def _seeds(n_rows: int, n_cols: int) -> tuple[int, ...]:
+    """The :data:`SEEDS` localisation seeds of an array (from its geometry alone)."""
+    geometry = {"rows": n_rows, "cols": n_cols}
+    return tuple(point_seed(geometry, salt=r) for r in range(SEEDS))
+
+
+@cache
+def _seed_errors(
+    n_rows: int, n_cols: int, seed: int, electronics_scale: str = "pressure"
+) -> tuple[float, float, float]:
+    """(RMS, 95th percentile of ``|arc error|`` in mm, found fraction) of one seed."""
+    from .tactile import locate, make_sensor, render_frame
+
+    array, model = _array(n_rows, n_cols), sensor_model(n_rows, n_cols, electronics_scale)
+    rng = np.random.default_rng(seed)
+    half = CONTACT_HALF_RANGE_MM
+    arc = rng.uniform(-half, half, CONTACTS)
+    axial = rng.uniform(-half, half, CONTACTS)
+    sensor = make_sensor(rng, model=model, array=array)
+    frames = render_frame(
+        arc, axial, model.nominal_force, rng=rng, sensor=sensor, model=model, array=array
+    )
+    est = locate(frames, "thresholded_centroid", model=model, array=array)
+    found = np.asarray(est.found, dtype=bool)
+    if not found.any():  # every contact lost (only with electronics_scale="force")
+        return math.nan, math.nan, 0.0
+    err = np.abs(np.asarray(est.arc_mm)[found] - arc[found])
+    return float(np.sqrt(np.mean(err**2))), float(np.percentile(err, 95)), float(found.mean())
+
+
+def electronics_sensitivity(
+    sizes: tuple[int, ...] = (4, 8, 16, 24, 32), seeds: int = 8
+) -> dict[str, np.ndarray]:
+    """How the design's localisation depends on the element electronics (:func:`sensor_model`).
+
+    For square arrays of ``sizes`` elements per side: the arc RMS error (mean over the first
+    ``seeds`` seeds of :func:`localisation`, mm, over the contacts found) and the fraction of
+    contacts found, with the full-scale pressure kept (the design study's assumption) and with
+    the paper's per-element force scale.
+
+    Parameters
+    ----------
+    sizes : tuple of int
+        Elements per side, 2..64.
+    seeds : int
+        Seeds per array, 1..:data:`SEEDS`.
+
+    Returns
+    -------
+    dict of numpy.ndarray
+        ``n``, ``arc_rms_pressure_mm``, ``found_pressure``, ``arc_rms_force_mm``,
+        ``found_force`` (NaN RMS where no contact is found).
+    """
+    sizes = tuple(v.integer("sizes", n, 2, 64) for n in sizes)
+    seeds = v.integer("seeds", seeds, 1, SEEDS)
+    out: dict[str, list] = {"n": list(sizes)}
+    for scale in ELECTRONICS_SCALES:
+        rows = [
+            np.array([_seed_errors(n, n, q, scale) for q in _seeds(n, n)[:seeds]]) for n in sizes
+        ]
+        out[f"arc_rms_{scale}_mm"] = [
+            float(np.mean(r[r[:, 2] > 0, 0])) if (r[:, 2] > 0).any() else math.nan for r in rows
+        ]
+        out[f"found_{scale}"] = [float(r[:, 2].mean()) for r in rows]
+    return {k: np.asarray(x) for k, x in out.items()}
 
 
 @cache
@@ -152,36 +345,266 @@ def localisation(n_rows: int, n_cols: int, seeds: tuple[int, ...]) -> dict[str, 
     the contacts.
     """
     from .simulation import mean_ci
-    from .tactile import locate, make_sensor, render_frame
 
-    array = _array(n_rows, n_cols)
-    rms, p95, found_fraction = [], [], []
-    for seed in seeds:
-        rng = np.random.default_rng(seed)
-        half = CONTACT_HALF_RANGE_MM
-        arc = rng.uniform(-half, half, CONTACTS)
-        axial = rng.uniform(-half, half, CONTACTS)
-        sensor = make_sensor(rng, array=array)
-        frames = render_frame(
-            arc, axial, TACTILE_MODEL.nominal_force, rng=rng, sensor=sensor, array=array
-        )
-        est = locate(frames, "thresholded_centroid", array=array)
-        found = np.asarray(est.found, dtype=bool)
-        err = np.abs(np.asarray(est.arc_mm)[found] - arc[found])
-        rms.append(float(np.sqrt(np.mean(err**2))))
-        p95.append(float(np.percentile(err, 95)))
-        found_fraction.append(float(found.mean()))
-    out = {"found_fraction": float(np.mean(found_fraction)), "seeds": len(seeds)}
-    for name, values in (("arc_rms", rms), ("arc_p95", p95)):
+    per_seed = np.array([_seed_errors(n_rows, n_cols, s) for s in seeds])
+    out = {"found_fraction": float(per_seed[:, 2].mean()), "seeds": len(seeds)}
+    for name, values in (("arc_rms", per_seed[:, 0]), ("arc_p95", per_seed[:, 1])):
         if len(values) > 1:
-            mean, (low, high) = mean_ci(values)
+            mean, (low, high) = mean_ci(values, CONFIDENCE)
         else:
-            mean = low = high = values[0]
+            mean = low = high = float(values[0])
         out |= {f"{name}_mm": mean, f"{name}_low_mm": low, f"{name}_high_mm": high}
     return out
 
 
-def evaluate(point: Mapping[str, object]) -> dict[str, float | int | bool | str]:
+def touch_tilt_deg(arc_rms_mm: float) -> float:
+    """Tilt error from touch of an arc RMS, degrees (Sec. 3.3).
+
+    The arc on the sensing radius ``R_s`` as an angle, two fingers averaged:
+    ``degrees(arc / R_s) / sqrt(2)``.
+
+    Parameters
+    ----------
+    arc_rms_mm : float
+        RMS arc error of the contact localisation, mm, in [0, 100].
+
+    Returns
+    -------
+    float
+    """
+    arc = v.scalar_in("arc_rms_mm", arc_rms_mm, 0.0, 100.0)
+    return math.degrees(arc * MM / FINGERTIP.sensor_radius) / math.sqrt(2)
+
+
+@dataclass(frozen=True)
+class InsertionSuccess:
+    """First-attempt insertion probability of one array over its seeds (Sec. 5.2).
+
+    Attributes
+    ----------
+    probability : float
+        Mean over the seeds of each seed's fraction of successful grasps.
+    seeds_t : (float, float)
+        95 % Student-t interval of the per-seed fractions over the seeds (clipped to
+        [0, 1]): it covers the seed-to-seed variation of the touch error (sensor pattern,
+        contacts, noise) and the sampling of the grasps; zero width when every seed gives
+        the same fraction.
+    wilson : (float, float)
+        95 % Wilson interval of the pooled successes over all seeds' grasps: the grasp
+        sampling alone, never of zero width.
+    low, high : float
+        The reported interval: the hull of the two (the lower of the lows, the higher of
+        the highs). A design meets a target when ``low`` reaches it.
+    per_seed : tuple of float
+        Each seed's fraction.
+    touch_deg : tuple of float
+        Each seed's touch error RMS, degrees (:func:`touch_tilt_deg` of its arc RMS).
+    trials : int
+        Grasps per seed.
+    """
+
+    probability: float
+    seeds_t: tuple[float, float]
+    wilson: tuple[float, float]
+    per_seed: tuple[float, ...]
+    touch_deg: tuple[float, ...]
+    trials: int
+
+    @property
+    def low(self) -> float:
+        """Lower end of the hull interval."""
+        return min(self.seeds_t[0], self.wilson[0])
+
+    @property
+    def high(self) -> float:
+        """Upper end of the hull interval."""
+        return max(self.seeds_t[1], self.wilson[1])
+
+
+def insertion_success(
+    n_rows: int,
+    n_cols: int,
+    chamfer_mm: float = PEG.chamfer / MM,
+    lever_arm_mm: float = INSERTION.lever_arm / MM,
+    hold_bias_deg: float = 0.0,
+    hold_jitter_deg: float = 0.0,
+) -> InsertionSuccess:
+    """P(first-attempt insertion) with an ``n_rows x n_cols`` array's touch error (Sec. 5.2).
+
+    For each of the array's :data:`SEEDS` seeds, :data:`SUCCESS_TRIALS` grasps of
+    :func:`tactstiff.budget.success_rate` (the configured friction, tactile) with a normal
+    touch error of that seed's RMS (:func:`touch_tilt_deg` of the seed's arc RMS,
+    :func:`localisation`) and the given hold terms; each seed's grasps have their own
+    stream, from the geometry, the task and the seed's index. The probability is the mean
+    over the seeds, reported with the hull of the t-interval over the seeds and the pooled
+    Wilson interval (:class:`InsertionSuccess`). The hold terms' own uncertainty is not
+    included.
+
+    Parameters
+    ----------
+    n_rows, n_cols : int
+        Elements, 2..64 each (the array covers :data:`COVERAGE_MM` square).
+    chamfer_mm : float
+        Chamfer, mm, in [0, 20].
+    lever_arm_mm : float
+        Grasp-to-tip lever arm, mm, in [1, 1000].
+    hold_bias_deg, hold_jitter_deg : float
+        The controller's hold bias (signed, in [-10, 10]) and jitter RMS (in [0, 10]),
+        degrees; 0: from touch alone.
+
+    Returns
+    -------
+    InsertionSuccess
+    """
+    return _insertion_success(
+        v.integer("n_rows", n_rows, 2, 64),
+        v.integer("n_cols", n_cols, 2, 64),
+        v.scalar_in("chamfer_mm", chamfer_mm, 0.0, 20.0),
+        v.scalar_in("lever_arm_mm", lever_arm_mm, 1.0, 1000.0),
+        v.scalar_in("hold_bias_deg", hold_bias_deg, -10.0, 10.0),
+        v.scalar_in("hold_jitter_deg", hold_jitter_deg, 0.0, 10.0),
+    )
+
+
+@cache
+def _insertion_success(
+    n_rows: int, n_cols: int, chamfer: float, lever: float, bias: float, jitter: float
+) -> InsertionSuccess:
+    from . import budget
+    from .simulation import mean_ci
+
+    peg = replace(PEG, chamfer=chamfer * MM)
+    setup = replace(INSERTION, lever_arm=lever * MM)
+    task = {"rows": n_rows, "cols": n_cols, "chamfer_mm": chamfer, "lever_arm_mm": lever}
+    mu = budget.friction.configured_friction()
+    successes, touch = [], []
+    for r, seed in enumerate(_seeds(n_rows, n_cols)):
+        touch.append(touch_tilt_deg(_seed_errors(n_rows, n_cols, seed)[0]))
+        sr = budget.success_rate(
+            mu,
+            tactile=True,
+            trials=SUCCESS_TRIALS,
+            seed=point_seed(task, salt=r) % 2**32,
+            peg=peg,
+            setup=setup,
+            touch_error_deg=touch[-1],
+            hold_bias_deg=bias,
+            hold_jitter_deg=jitter,
+        )
+        successes.append(int(sr.successes))
+    k = np.array(successes)
+    fractions = k / SUCCESS_TRIALS
+    mean, (t_low, t_high) = mean_ci(fractions, CONFIDENCE)
+    w_low, w_high = budget.wilson_interval(k.sum(), k.size * SUCCESS_TRIALS, CONFIDENCE)
+    return InsertionSuccess(
+        probability=float(mean),
+        seeds_t=(max(float(t_low), 0.0), min(float(t_high), 1.0)),
+        wilson=(float(w_low), float(w_high)),
+        per_seed=tuple(float(f) for f in fractions),
+        touch_deg=tuple(touch),
+        trials=SUCCESS_TRIALS,
+    )
+
+
+def touch_success_exact(
+    touch_error_deg: float,
+    chamfer_mm: float = PEG.chamfer / MM,
+    lever_arm_mm: float = INSERTION.lever_arm / MM,
+) -> float:
+    """Closed form of the touch-only success probability, no hold error (checks the Monte Carlo).
+
+    With the tilt sensed (the initial tilt uniform in ``+-xi_max``, sensed within the
+    array's half range ``h``: a fraction ``min(1, h / xi_max)``) and compensated, the tilt
+    left is a normal touch error ``t`` of RMS ``s``; the tip error ``L sin t + u`` adds a
+    positioning error ``u`` uniform in ``+-e``. The peg crosses the chamfer allowance ``A``
+    and enters below ``theta_m``, so
+
+    .. math::
+
+        P = \\min(1, h / \\xi_{max}) \\frac{1}{2e} \\int_{-e}^{e}
+            \\Phi\\left(\\frac{\\min(\\theta_m, \\operatorname{asin}((A - u) / L))}{s}\\right)
+            - \\Phi\\left(\\frac{\\max(-\\theta_m, \\operatorname{asin}((-A - u) / L))}{s}
+            \\right) du
+
+    (Gauss-Legendre quadrature, 64 nodes; the plain average of ``Phi`` when ``e = 0``).
+
+    Parameters
+    ----------
+    touch_error_deg : float
+        RMS of the touch error, degrees, in (0, 90].
+    chamfer_mm : float
+        Chamfer, mm, in [0, 20].
+    lever_arm_mm : float
+        Grasp-to-tip lever arm, mm, in [1, 1000].
+
+    Returns
+    -------
+    float
+    """
+    from scipy.special import ndtr
+
+    from . import budget, friction, insertion
+
+    s = math.radians(v.scalar_in("touch_error_deg", touch_error_deg, 0.0, 90.0))
+    if not s > 0:
+        raise ValueError("touch_error_deg must be positive (got 0)")
+    chamfer = v.scalar_in("chamfer_mm", chamfer_mm, 0.0, 20.0) * MM
+    lever = v.scalar_in("lever_arm_mm", lever_arm_mm, 1.0, 1000.0) * MM
+    allowance = float(insertion.chamfer_allowance(chamfer, PEG.diameter, PEG.clearance))
+    theta_m = math.radians(float(insertion.max_entry_tilt(PEG.diameter, PEG.clearance)))
+    mu = friction.configured_friction()
+    xi_max = float(friction.limiting_orientation(mu, PEG.handle_width, FINGERTIP.contact_radius))
+    sensed = min(1.0, budget.array_half_range_deg() / xi_max) if xi_max > 0 else 1.0
+    e = INSERTION.positioning_error
+    nodes, weights = np.polynomial.legendre.leggauss(64)
+    u, w = (e * nodes, weights / 2) if e > 0 else (np.zeros(1), np.ones(1))
+    high = np.minimum(theta_m, np.arcsin(np.clip((allowance - u) / lever, -1, 1)))
+    low = np.maximum(-theta_m, np.arcsin(np.clip((-allowance - u) / lever, -1, 1)))
+    inside = np.clip(ndtr(high / s) - ndtr(low / s), 0.0, 1.0)
+    return float(sensed * np.sum(w * inside))
+
+
+def limit_at(
+    scheme: str,
+    rate_hz: float,
+    limits: Mapping[tuple[str, float], tuple[float, float]] | None = None,
+) -> tuple[float, float]:
+    """``(k_max, k_unstable)`` of ``scheme`` at an analysis rate, N m/rad (Sec. 5.2).
+
+    Parameters
+    ----------
+    scheme : str
+        A Sec. 5.2 scheme (:data:`~tactstiff.simulation.stability.SCHEMES`).
+    rate_hz : float
+        An analysis rate (:func:`analysis_rate`), Hz; NaN: not analysed, NaN limits.
+    limits : mapping, optional
+        Brackets already computed (:func:`known_limits`): used where they hold the pair,
+        else :func:`stiffness_limit` computes it.
+
+    Returns
+    -------
+    (float, float)
+    """
+    if not math.isfinite(rate_hz):
+        return float("nan"), float("nan")
+    if limits is not None and (scheme, rate_hz) in limits:
+        k_max, k_unstable = limits[(scheme, rate_hz)]
+        return float(k_max), float(k_unstable)
+    return stiffness_limit(scheme, rate_hz)
+
+
+def _success_columns(prefix: str, s: InsertionSuccess | None) -> dict[str, float]:
+    nan = float("nan")
+    values = (nan,) * 5 if s is None else (s.probability, *s.seeds_t, *s.wilson)
+    names = ("", "_seeds_t_low", "_seeds_t_high", "_wilson_low", "_wilson_high")
+    return {f"{prefix}{n}": x for n, x in zip(names, values, strict=True)}
+
+
+def evaluate(
+    point: Mapping[str, object],
+    *,
+    limits: Mapping[tuple[str, float], tuple[float, float]] | None = None,
+) -> dict[str, float | int | bool | str]:
     """Every metric of one design point (a top-level function for the sweep).
 
     Parameters
@@ -190,22 +613,30 @@ def evaluate(point: Mapping[str, object]) -> dict[str, float | int | bool | str]
         ``rows``, ``cols`` (int, 2..64; the array covers 16 mm x 16 mm), ``electronics``
         (``"paper"`` or ``"improved"``), ``readout`` (``"serial"`` or ``"row_parallel"``),
         ``scheme`` (a Sec. 5.2 control scheme), and the task: ``chamfer_mm`` and
-        ``lever_arm_mm``; optional ``hold`` (bool): include the controller's hold error.
+        ``lever_arm_mm``; optional ``hold`` (bool): include the controller's hold error;
+        optional ``stiffness_rates`` (``"analysable"``, default, or ``"study"``): the rate
+        set of :func:`analysis_rate`.
+    limits : mapping, optional
+        Stiffness brackets already computed, ``{(scheme, rate): (k_max, k_unstable)}``
+        (:func:`known_limits`), used instead of computing them again; they must be those of
+        the same analysis (the rows are then identical).
 
     Returns
     -------
     dict
-        ``rate_hz``, ``analysis_rate_hz`` (NaN below 2.5 Hz); the localisation error
-        (``arc_rms_mm``, ``arc_p95_mm`` and their ``_low``/``_high`` 95 % bounds over
-        ``seeds`` seeds, ``found_fraction``); ``touch_tilt_deg``; ``k_max`` and
-        ``k_unstable`` (N m/rad, NaN where not analysable; ``k_unstable`` inf: ``k_max`` is a
-        lower bound); ``p_success_touch_only`` with ``p_low_touch_only`` and
-        ``p_high_touch_only`` (Wilson 95 %); with ``hold`` true, ``hold_bias_deg``,
-        ``hold_jitter_deg`` (:func:`hold_terms`) and ``p_success`` with them (NaN without);
-        ``p_low``/``p_high``: the interval of ``p_success`` where computed, else of the
-        touch-only value.
+        ``pitch_mm``, ``elements``, ``rate_hz``, ``analysis_rate_hz`` (NaN below the rate
+        set); the localisation error (``arc_rms_mm``, ``arc_p95_mm`` and their
+        ``_low``/``_high`` 95 % bounds over ``seeds`` seeds, ``found_fraction``);
+        ``touch_tilt_deg``; ``k_max`` and ``k_unstable`` (N m/rad, NaN where not analysed;
+        ``k_unstable`` inf: ``k_max`` is a lower bound); the insertion probability from
+        touch alone, ``p_touch_only``, with its 95 % intervals ``p_touch_only_seeds_t_low``
+        / ``_high`` (Student-t over the seeds) and ``p_touch_only_wilson_low`` / ``_high``
+        (pooled grasps), see :func:`insertion_success`; with ``hold`` true,
+        ``hold_bias_deg``, ``hold_jitter_deg`` (:func:`hold_terms`) and the same five
+        ``p_with_hold`` columns (NaN without); ``p_success`` (with the hold where computed,
+        else from touch alone) and its reported interval ``p_hull_low`` / ``p_hull_high``,
+        the hull of its t and Wilson intervals.
     """
-    from . import budget
     from .simulation.stability import SCHEMES
 
     n_rows = v.integer("rows", point.get("rows"), 2, 64)
@@ -217,51 +648,38 @@ def evaluate(point: Mapping[str, object]) -> dict[str, float | int | bool | str]
     lever = v.scalar_in(
         "lever_arm_mm", point.get("lever_arm_mm", INSERTION.lever_arm / MM), 1.0, 1000.0
     )
+    rate_set = v.one_of(
+        "stiffness_rates", point.get("stiffness_rates", "analysable"), STIFFNESS_RATES
+    )
+    with_hold = v.flag("hold", point.get("hold", False))
+    if limits is not None and not isinstance(limits, Mapping):
+        raise ValueError(f"limits must be a mapping or None (got {v.show(limits)})")
 
     rate = readout.update_rate(n_rows, n_cols, electronics, mode)
-    analysed = analysis_rate(rate)
-    geometry = {"rows": n_rows, "cols": n_cols}
-    loc = localisation(n_rows, n_cols, tuple(point_seed(geometry, salt=r) for r in range(SEEDS)))
-    touch_deg = math.degrees(loc["arc_rms_mm"] * MM / FINGERTIP.sensor_radius) / math.sqrt(2)
-    with_hold = v.flag("hold", point.get("hold", False))
-    peg = replace(PEG, chamfer=chamfer * MM)
-    setup = replace(INSERTION, lever_arm=lever * MM)
-
-    def success(bias: float, jitter: float):
-        return budget.success_rate(
-            budget.friction.configured_friction(),
-            tactile=True,
-            scan_rate=min(rate, HAND.servo_rate),
-            trials=SUCCESS_TRIALS,
-            seed=point_seed({**geometry, "chamfer_mm": chamfer, "lever_arm_mm": lever}) % 2**32,
-            peg=peg,
-            setup=setup,
-            touch_error_deg=touch_deg,
-            hold_bias_deg=bias,
-            hold_jitter_deg=jitter,
-        )
-
-    touch_only = success(0.0, 0.0)
+    analysed = analysis_rate(rate, rate_set)
+    loc = localisation(n_rows, n_cols, _seeds(n_rows, n_cols))
+    touch_only = insertion_success(n_rows, n_cols, chamfer, lever)
     nan = float("nan")
-    bias, jitter = hold_terms(analysed) if with_hold and math.isfinite(analysed) else (nan, nan)
-    full = success(bias, jitter) if math.isfinite(bias) else None
-    nan = float("nan")
-    k_max, k_unstable = stiffness_limit(scheme, analysed) if math.isfinite(analysed) else (nan, nan)
+    bias, jitter = hold_terms(rate, n_rows, n_cols) if with_hold else (nan, nan)
+    full = None
+    if math.isfinite(bias):
+        full = insertion_success(n_rows, n_cols, chamfer, lever, bias, jitter)
+    k_max, k_unstable = limit_at(scheme, analysed, limits)
+    reported = touch_only if full is None else full
     return {
         "pitch_mm": COVERAGE_MM / max(n_rows, n_cols),
         "elements": n_rows * n_cols,
         "rate_hz": rate,
         "analysis_rate_hz": analysed,
         **loc,
-        "touch_tilt_deg": touch_deg,
+        "touch_tilt_deg": touch_tilt_deg(loc["arc_rms_mm"]),
         "k_max": k_max,
         "k_unstable": k_unstable,
-        "p_success_touch_only": float(touch_only.probability),
-        "p_low_touch_only": float(touch_only.low),
-        "p_high_touch_only": float(touch_only.high),
+        **_success_columns("p_touch_only", touch_only),
         "hold_bias_deg": bias,
         "hold_jitter_deg": jitter,
-        "p_success": nan if full is None else float(full.probability),
-        "p_low": float(touch_only.low) if full is None else float(full.low),
-        "p_high": float(touch_only.high) if full is None else float(full.high),
+        **_success_columns("p_with_hold", full),
+        "p_success": reported.probability,
+        "p_hull_low": reported.low,
+        "p_hull_high": reported.high,
     }

@@ -2,10 +2,11 @@
 
 :data:`OUTPUTS` names every output of ``make figures`` (the file stem) with the study that
 computes it. Results flow in memory: a study that needs another's result (the insertion
-budget needs the simulated Figure 5 run, the measured touch error and the hold error) names
-it in ``needs``, and :func:`run` computes it once and passes it on; nothing is read back from
-disk. Every file is written atomically (:mod:`tactstiff.io`), so an interrupted run leaves the
-old file or the new one, and a rerun gives byte-identical files.
+budget needs the simulated Figure 5 run, the measured touch error and the hold error; the
+design trade-off the Sec. 5.2 stiffness limits) names it in ``needs``, and :func:`run`
+computes it once and passes it on; nothing is read back from disk. Every file is written
+atomically (:mod:`tactstiff.io`), so an interrupted run leaves the old file or the new one,
+and a rerun gives byte-identical files.
 """
 
 from __future__ import annotations
@@ -119,6 +120,18 @@ _NODES = (
         "studies.insertion:insertion_success",
         needs={"touch": "touch_error", "hold": "hold_error"},
         section="Sec. 5.2",
+    ),
+    Output(
+        "stiffness_limits",
+        "simulation.stability:paper_stiffness_limits",
+        files="none",
+        section="Sec. 5.2",
+    ),
+    Output(
+        "design_tradeoff",
+        "studies.design:design_tradeoff_figure",
+        needs={"limits": "stiffness_limits"},
+        section="Sec. 5.2, 6",
     ),
 )
 

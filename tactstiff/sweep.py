@@ -3,8 +3,10 @@
 :func:`run_sweep` evaluates ``function(point)`` for every point of a sequence of points
 (dicts of plain values) on a ``dask.distributed`` cluster: a
 :class:`distributed.LocalCluster` started and closed by the call, or an existing scheduler
-given by its address. The points are split, in the given order, into chunks; each chunk is
-one task that computes its points in order. Nothing here knows any physics.
+given by its address; or, with ``scheduler="inline"``, in the calling process with no
+cluster (a small sweep, e.g. the one ``make figures`` draws, where starting workers would
+cost more than the points). The points are split, in the given order, into chunks; each
+chunk is one task that computes its points in order. Nothing here knows any physics.
 
 Reproducibility. A point's result must depend on the point alone, never on which worker,
 process or thread computed it, nor on how many workers there are. A function that draws
@@ -30,7 +32,8 @@ Worker threads. The local cluster's worker processes run with ``NUMBA_NUM_THREAD
 (:data:`WORKER_ENV`): the parallelism is the workers', and a worker that also ran numba's or
 BLAS's threads would oversubscribe the cores. On an existing cluster the variables are set in
 the workers before the first task, and each task limits numba to one thread where numba is
-already loaded.
+already loaded. Inline, numba runs one thread for the sweep (the caller's count is restored
+after it), as on a worker; BLAS keeps the calling process's threads.
 """
 
 from __future__ import annotations
@@ -43,7 +46,7 @@ import os
 import sys
 import time
 import uuid
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import ExitStack
 from dataclasses import dataclass
 from pathlib import Path
@@ -74,6 +77,12 @@ CACHE_FORMAT = "tactstiff.sweep chunk 1"
 MAX_CHUNK_SIZE = 10**6
 MAX_WORKERS = 64
 
+INLINE = "inline"
+"""The ``scheduler`` of :func:`run_sweep` that computes the chunks in the calling process."""
+
+INLINE_LABEL = "inline (this process)"
+""":attr:`SweepResult.scheduler` of an inline sweep that computed a chunk."""
+
 
 @dataclass(frozen=True)
 class SweepResult:
@@ -95,8 +104,9 @@ class SweepResult:
     elapsed_s : float
         Wall-clock time of the call, cluster start and shutdown included.
     scheduler : str
-        The scheduler's address, ``"LocalCluster(N workers)"``, or ``"none (all cached)"``
-        when every chunk came from the cache and no cluster was started.
+        The scheduler's address, ``"LocalCluster(N workers)"``, :data:`INLINE_LABEL`, or
+        ``"none (all cached)"`` when every chunk came from the cache and nothing was
+        computed.
     """
 
     points: list[dict[str, Value]]
@@ -199,7 +209,10 @@ def run_sweep(
         ``None``: start a ``LocalCluster`` of ``workers`` processes with
         ``threads_per_worker`` threads each and close it at the end; an address such as
         ``"tcp://10.0.0.1:8786"``: use that scheduler's workers (the remote cluster is left
-        running; ``workers`` and ``threads_per_worker`` are then ignored).
+        running); ``"inline"``: compute the chunks one after another in this process, no
+        cluster, ``function`` need not be picklable. The rows are the same whichever runs
+        them; with an address or ``"inline"``, ``workers`` and ``threads_per_worker`` are
+        ignored.
     workers : int, optional
         Worker processes of the local cluster, in ``[1, 64]``.
     threads_per_worker : int, optional
@@ -233,10 +246,12 @@ def run_sweep(
     threads_per_worker = v.integer("threads_per_worker", threads_per_worker, 1, MAX_WORKERS)
     if not isinstance(key, str) or len(key) > 1000:
         raise ValueError(f"key must be a string of at most 1000 characters (got {v.show(key)})")
-    if scheduler is not None and not (isinstance(scheduler, str) and "://" in scheduler):
+    if scheduler is not None and not (
+        isinstance(scheduler, str) and (scheduler == INLINE or "://" in scheduler)
+    ):
         raise ValueError(
-            "scheduler must be None (a local cluster) or an address such as "
-            f"'tcp://127.0.0.1:8786' (got {v.show(scheduler)})"
+            "scheduler must be None (a local cluster), 'inline' (this process) or an address "
+            f"such as 'tcp://127.0.0.1:8786' (got {v.show(scheduler)})"
         )
     progress = v.flag("progress", progress)
     stream = sys.stderr if stream is None else stream
@@ -267,11 +282,13 @@ def run_sweep(
     failure: tuple[int, BaseException] | None = None
     if todo:
         with ExitStack() as stack:
-            client, label = _connect(stack, scheduler, workers, threads_per_worker)
+            if scheduler == INLINE:
+                finished, label = _inline(function, chunks, todo), INLINE_LABEL
+            else:
+                client, label = _connect(stack, scheduler, workers, threads_per_worker)
+                finished = _distributed(client, function, chunks, todo)
             out = stream if progress else None
-            failure = _compute(
-                client, function, chunks, todo, rows, files, key, name, start, reused, out
-            )
+            failure = _collect(finished, chunks, todo, rows, files, key, name, start, reused, out)
     elapsed = time.perf_counter() - start
     computed = sum(r is not None for r in rows) - reused
     if failure is not None:
@@ -325,11 +342,12 @@ def _connect(stack: ExitStack, scheduler, workers: int, threads: int) -> tuple[C
     return client, f"LocalCluster({workers} worker{'s' if workers > 1 else ''})"
 
 
-def _compute(
-    client, function, chunks, todo, rows, files, key, name, start, reused, stream
-) -> tuple[int, BaseException] | None:
-    """Submit the chunks ``todo``, fill ``rows`` and the cache as they finish; the first
-    failure (chunk index, exception) once all have finished, or None."""
+Finished = Iterator[tuple[int, list | None, Exception | None]]
+"""Chunks as they finish: ``(chunk index, rows, None)`` or ``(chunk index, None, error)``."""
+
+
+def _distributed(client: Client, function, chunks, todo) -> Finished:
+    """Submit the chunks ``todo`` to the cluster; yield each as it finishes."""
     from distributed import as_completed
 
     token = uuid.uuid4().hex[:12]
@@ -339,14 +357,47 @@ def _compute(
             _compute_chunk, function, chunks[i], key=f"tactstiff-sweep-{token}-{i}", pure=False
         )
         futures[future] = i
-    submitted = time.perf_counter()
-    failures: list[tuple[int, BaseException]] = []
-    done = 0
     for future in as_completed(list(futures), loop=client.loop):
         i = futures.pop(future)
         try:
             result = future.result()
         except Exception as exc:  # the others still finish and are cached
+            yield i, None, exc
+            continue
+        finally:
+            future.release()
+        yield i, result, None
+
+
+def _inline(function, chunks, todo) -> Finished:
+    """Compute the chunks ``todo`` in order in this process, numba on one thread as on a
+    worker (the caller's thread count restored at the end); yield each."""
+    numba = sys.modules.get("numba")
+    threads = numba.get_num_threads() if numba is not None else None
+    try:
+        for i in todo:
+            try:
+                result = _compute_chunk(function, chunks[i])
+            except Exception as exc:  # the others still run and are cached
+                yield i, None, exc
+                continue
+            yield i, result, None
+    finally:
+        numba = sys.modules.get("numba")  # a chunk may have imported it
+        if numba is not None:
+            numba.set_num_threads(numba.config.NUMBA_NUM_THREADS if threads is None else threads)
+
+
+def _collect(
+    finished: Finished, chunks, todo, rows, files, key, name, start, reused, stream
+) -> tuple[int, BaseException] | None:
+    """Fill ``rows`` and the cache as the chunks finish; the first failure (chunk index,
+    exception) once all have finished, or None."""
+    submitted = time.perf_counter()
+    failures: list[tuple[int, BaseException]] = []
+    done = 0
+    for i, result, exc in finished:
+        if exc is not None:
             failures.append((i, exc))
             if stream is not None:
                 message = (str(exc).splitlines() or [""])[0]
@@ -356,8 +407,6 @@ def _compute(
                     flush=True,
                 )
             continue
-        finally:
-            future.release()
         data = _encode_chunk(key, name, chunks[i], result)
         if files[i] is not None:
             atomic_write_bytes(files[i], data)

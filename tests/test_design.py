@@ -4,11 +4,18 @@ import math
 
 import numpy as np
 import pytest
+from scipy import stats
 
-from tactstiff import design
+from tactstiff import budget, design
 from tactstiff.params import FINGERTIP, MM
 from tactstiff.simulation import max_stable_stiffness
-from tactstiff.studies.design import DesignTradeoff, design_points
+from tactstiff.studies.design import (
+    FIGURE_SIZES,
+    DesignTradeoff,
+    design_points,
+    design_tradeoff_figure,
+)
+from tactstiff.sweep import canonical_json, run_sweep
 
 PAPER_ARRAY = {
     "rows": 8,
@@ -47,8 +54,13 @@ def test_the_papers_array_at_25_hz(paper_point):
     assert r["arc_rms_low_mm"] <= r["arc_rms_mm"] <= r["arc_rms_high_mm"]
     assert r["arc_p95_low_mm"] <= r["arc_p95_mm"] <= r["arc_p95_high_mm"]
     assert r["seeds"] == design.SEEDS == 32
-    assert r["p_low"] <= r["p_success_touch_only"] <= r["p_high"]
-    assert math.isnan(r["p_success"]) and math.isnan(r["hold_bias_deg"])  # no hold asked
+    p = r["p_touch_only"]
+    assert r["p_touch_only_seeds_t_low"] <= p <= r["p_touch_only_seeds_t_high"]
+    assert r["p_touch_only_wilson_low"] <= p <= r["p_touch_only_wilson_high"]
+    assert r["p_success"] == p  # no hold asked: the reported P is the touch-only one
+    assert r["p_hull_low"] == min(r["p_touch_only_seeds_t_low"], r["p_touch_only_wilson_low"])
+    assert r["p_hull_high"] == max(r["p_touch_only_seeds_t_high"], r["p_touch_only_wilson_high"])
+    assert math.isnan(r["p_with_hold"]) and math.isnan(r["hold_bias_deg"])
     # the paper's 8 x 8 over +-6 mm: near Sec. 4.2's 0.05 mm central value, far below the pitch
     assert 0.02 < r["arc_rms_mm"] < 0.2
 
@@ -57,7 +69,7 @@ def test_electronics_share_the_contacts_of_one_array(paper_point):
     improved = design.evaluate({**PAPER_ARRAY, "electronics": "improved"})
     assert improved["rate_hz"] == pytest.approx(200.0, rel=1e-12)
     assert improved["arc_rms_mm"] == paper_point["arc_rms_mm"]  # common random numbers
-    assert improved["p_success_touch_only"] == paper_point["p_success_touch_only"]
+    assert improved["p_touch_only"] == paper_point["p_touch_only"]
 
 
 @pytest.mark.parametrize(
@@ -81,16 +93,17 @@ def test_ranking_and_the_papers_entry():
                 "pitch_mm": 16 / p["rows"],
                 "rate_hz": 25.0 if p["electronics"] == "paper" else 200.0,
                 "touch_tilt_deg": 0.3,
-                "p_success_touch_only": 0.97 if meets else 0.5,
-                "p_success": float("nan"),
-                "p_low": 0.96 if meets else 0.45,
-                "p_high": 0.98 if meets else 0.55,
+                "analysis_rate_hz": 25.0 if p["electronics"] == "paper" else 200.0,
+                "p_success": 0.97 if meets else 0.5,
+                "p_with_hold": float("nan"),
+                "p_hull_low": 0.96 if meets else 0.45,
+                "p_hull_high": 0.98 if meets else 0.55,
                 "k_max": 0.3,
                 "k_unstable": 0.31,
             }
         )
     table = {k: np.array([r[k] for r in rows]) for k in rows[0]}
-    result = DesignTradeoff(table, 0.95, 0.5, 45.0, {})
+    result = DesignTradeoff(table, 0.95, 0.5, 45.0, {}, {})
     ranked = result.ranked()
     assert {(d["rows"], d["electronics"]) for d in ranked} == {(8, "paper"), (8, "improved")}
     assert ranked[0]["rate_hz"] == 200.0  # same elements: the faster first
@@ -114,9 +127,10 @@ def test_the_hold_error_lowers_or_keeps_the_success():
     bias, jitter = design.hold_terms(25.0)
     assert (r["hold_bias_deg"], r["hold_jitter_deg"]) == (bias, jitter)
     assert abs(bias) < 0.5 and 0 < jitter < 0.1  # small beside the 0.35 deg touch error
-    assert r["p_low"] <= r["p_success"] <= r["p_high"]
+    assert r["p_hull_low"] <= r["p_with_hold"] <= r["p_hull_high"]
+    assert r["p_success"] == r["p_with_hold"]
     # the same grasps (common random numbers): adding an error cannot help much
-    assert r["p_success"] <= r["p_success_touch_only"] + 0.01
+    assert r["p_with_hold"] <= r["p_touch_only"] + 0.01
 
 
 def test_finer_arrays_localise_better_over_the_same_contacts():
@@ -124,3 +138,156 @@ def test_finer_arrays_localise_better_over_the_same_contacts():
         design.localisation(n, n, (0,))["arc_rms_mm"] for n in (4, 8, 16)
     ]  # one seed for all: the same contact positions (the draws come first)
     assert errors[0] > errors[1] > errors[2]
+
+
+def test_the_study_rates_round_down_to_the_sec52_rates_and_the_servo():
+    assert design.study_rates() == (25.0, 50.0, 100.0, 200.0, 500.0)
+    assert design.analysis_rate(148.15, "study") == 100.0
+    assert design.analysis_rate(666.7, "study") == 500.0
+    assert math.isnan(design.analysis_rate(24.9, "study"))  # nothing analysed below 25 Hz
+    with pytest.raises(ValueError, match="rates"):
+        design.analysis_rate(25.0, "coarse")
+
+
+def test_success_interval_is_the_hull_of_the_seeds_t_and_wilson():
+    s = design.insertion_success(5, 5)  # the touch error there sits on the chamfer's edge
+    n = len(s.per_seed)
+    assert n == design.SEEDS and s.trials == design.SUCCESS_TRIALS
+    per_seed = np.array(s.per_seed)
+    assert s.probability == pytest.approx(per_seed.mean(), rel=1e-12)
+    half = stats.t.ppf(0.975, n - 1) * per_seed.std(ddof=1) / math.sqrt(n)
+    assert s.seeds_t == pytest.approx((per_seed.mean() - half, per_seed.mean() + half), rel=1e-9)
+    pooled = np.round(per_seed * s.trials).sum()
+    low, high = budget.wilson_interval(pooled, n * s.trials)
+    assert s.wilson == pytest.approx((float(low), float(high)), rel=1e-12)
+    assert (s.low, s.high) == (min(s.seeds_t[0], s.wilson[0]), max(s.seeds_t[1], s.wilson[1]))
+    # the sensor seeds' spread of the touch error dominates the grasp sampling here: the
+    # Wilson interval alone (the former report) would be several times too narrow
+    assert s.seeds_t[1] - s.seeds_t[0] > 3 * (s.wilson[1] - s.wilson[0])
+    assert np.ptp(s.touch_deg) > 0.01
+
+
+def test_success_at_a_saturated_array_keeps_a_wilson_width():
+    s = design.insertion_success(12, 12)
+    assert s.seeds_t[1] - s.seeds_t[0] < 1e-4  # every seed (nearly) always succeeds
+    assert s.low < s.probability <= s.high <= 1.0 and s.low == s.wilson[0] < 1.0
+
+
+def test_closed_form_success_matches_the_monte_carlo():
+    mu = budget.friction.configured_friction()
+    for sigma in (0.2, 0.35, 0.6):  # degrees: across the chamfer's 0.64 deg allowance
+        mc = budget.success_rate(
+            mu,
+            tactile=True,
+            trials=200_000,
+            seed=3,
+            touch_error_deg=sigma,
+            hold_bias_deg=0.0,
+            hold_jitter_deg=0.0,
+        )
+        exact = design.touch_success_exact(sigma)
+        assert float(mc.low) <= exact <= float(mc.high), sigma
+    # limits: a tiny touch error always crosses (positioning 0.1 mm < 0.505 mm allowance)
+    assert design.touch_success_exact(1e-6) == pytest.approx(1.0, abs=1e-12)
+    # P falls with the touch error
+    values = [design.touch_success_exact(x) for x in (0.1, 0.2, 0.4, 0.8)]
+    assert values == sorted(values, reverse=True) and values[-1] < 0.6
+    with pytest.raises(ValueError, match="touch_error_deg"):
+        design.touch_success_exact(0.0)
+
+
+def test_known_limits_give_the_rows_computed_alone():
+    limits = max_stable_stiffness(("tactile_filtered",), (25.0,))
+    known = design.known_limits(limits)
+    assert known == {("tactile_filtered", 25.0): design.stiffness_limit("tactile_filtered", 25.0)}
+    alone = canonical_json(design.evaluate(PAPER_ARRAY))
+    assert canonical_json(design.evaluate(PAPER_ARRAY, limits=known)) == alone
+    sentinel = {("tactile_filtered", 25.0): (0.125, 0.25)}  # a given pair is used, not redone
+    row = design.evaluate(PAPER_ARRAY, limits=sentinel)
+    assert (row["k_max"], row["k_unstable"]) == (0.125, 0.25)
+    with pytest.raises(ValueError, match="limits"):
+        design.known_limits({"k": 1})
+
+
+def test_inline_rows_are_bit_identical_to_a_one_worker_cluster():
+    points = design_points(
+        (6, 8), schemes=("tactile_filtered",), readouts=("serial",), stiffness_rates="study"
+    )
+    kw = {"chunk_size": 2, "progress": False}
+    inline = run_sweep(design.evaluate, points, scheduler="inline", **kw)
+    cluster = run_sweep(design.evaluate, points, workers=1, **kw)
+    assert cluster.scheduler == "LocalCluster(1 worker)" and inline.scheduler.startswith("inline")
+    assert canonical_json(inline.rows) == canonical_json(cluster.rows)
+    assert [r["analysis_rate_hz"] for r in inline.rows] == [25.0, 200.0, 25.0, 200.0]
+
+
+@pytest.fixture(scope="module")
+def figure_result():
+    return design_tradeoff_figure()
+
+
+def test_the_figure_study(figure_result):
+    r = figure_result
+    assert sorted({d["rows"] for d in r.designs()}) == list(FIGURE_SIZES)
+    assert set(r.table["scheme"]) == {"tactile_filtered"}
+    assert set(r.table["stiffness_rates"]) == {"study"}
+    smap = r.stiffness_map
+    np.testing.assert_array_equal(smap["rates_hz"], design.study_rates())
+    expected = [design.stiffness_limit("tactile_filtered", x)[0] for x in design.study_rates()]
+    np.testing.assert_array_equal(smap["k_max"], expected)
+    assert np.all(np.diff(smap["k_max"]) > 0)  # scheme (a): stiffer with every faster rate
+    paper, improved = r.design(8, 8, "paper"), r.design(8, 8, "improved")
+    assert paper["rate_hz"] == pytest.approx(25.0) and improved["rate_hz"] == pytest.approx(200.0)
+    assert paper["meets"] and paper["p"] == design.insertion_success(8, 8).probability
+    assert paper["k_max"]["tactile_filtered"] == smap["k_max"][0]
+    assert improved["k_max"]["tactile_filtered"] == smap["k_max"][3]
+    ranked = r.ranked()
+    # the smallest meeting array is the closed form's too (claim design-smallest-array)
+    assert ranked[0]["rows"] == 5 and ranked[0]["readout"] == "row_parallel"
+    assert not r.design(4, 4, "paper")["meets"] and r.design(8, 8, "paper")["meets"]
+    # each curve is the scan-time model: it passes through its arrays' rates
+    n, rate = r.curves["paper serial"]
+    assert np.interp(np.log(8.0), np.log(n), np.log(rate)) == pytest.approx(np.log(25.0), 1e-3)
+    front = r.pareto()
+    assert {d["electronics"] for d in front} == {"improved"}  # the fast electronics dominate
+    assert r.parameters["p_interval"].startswith("p_hull_low/high: the hull")
+
+
+@pytest.mark.parametrize(
+    ("call", "name"),
+    [
+        (lambda: design_points((8,), schemes=("fast",)), "schemes"),
+        (lambda: design_points((8,), schemes=()), "schemes"),
+        (lambda: design_points((8,), readouts=("serial", "serial")), "readouts"),
+        (lambda: design_points((8,), stiffness_rates="all"), "stiffness_rates"),
+        (lambda: design.insertion_success(1, 8), r"n_rows must be an integer in \[2, 64\]"),
+        (lambda: design.insertion_success(8, 8, chamfer_mm=-1), "chamfer_mm"),
+        (lambda: design.insertion_success(8, 8, hold_jitter_deg=-0.1), "hold_jitter_deg"),
+        (lambda: design.evaluate({**PAPER_ARRAY, "stiffness_rates": "x"}), "stiffness_rates"),
+        (lambda: design.evaluate(PAPER_ARRAY, limits=[1]), "limits"),
+    ],
+)
+def test_bad_design_inputs_name_the_parameter(call, name):
+    with pytest.raises(ValueError, match=name):
+        call()
+
+
+def test_limits_and_a_cache_are_refused_together(tmp_path):
+    from tactstiff.studies.design import design_tradeoff
+
+    limits = max_stable_stiffness(("tactile_filtered",), (25.0,))
+    with pytest.raises(ValueError, match="limits and cache_dir"):
+        design_tradeoff((8,), limits=limits, cache_dir=str(tmp_path), scheduler="inline")
+
+
+def test_elements_fill_the_pitch_and_the_electronics_assumption_matters_only_for_fine_arrays():
+    paper = design.sensor_model(8, 8)
+    assert paper == design.sensor_model(8, 8, "force")  # the paper's array: both the same
+    assert design.sensor_model(16, 16).element_width == pytest.approx(1e-3)
+    assert design.sensor_model(16, 16).full_scale_force == pytest.approx(0.25)  # area 1/4
+    s = design.electronics_sensitivity((8, 24), seeds=2)
+    assert s["arc_rms_pressure_mm"][0] == s["arc_rms_force_mm"][0]  # identical models at 8 x 8
+    assert s["found_pressure"][1] == 1.0 and s["found_force"][1] < 0.5  # 0.67 mm elements
+    assert s["arc_rms_pressure_mm"][1] < s["arc_rms_pressure_mm"][0] / 2
+    with pytest.raises(ValueError, match="electronics_scale"):
+        design.sensor_model(8, 8, "current")

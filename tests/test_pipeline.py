@@ -87,6 +87,43 @@ def test_dependencies_flow_in_memory(monkeypatch):
     assert calls == ["RUN"]  # took the cached run, once; nothing simulated, nothing read
 
 
+def test_the_design_study_takes_the_sec52_limits_from_memory(monkeypatch):
+    from tactstiff import design
+    from tactstiff.simulation.stability import StiffnessLimits
+
+    rates = np.array([25.0, 50.0, 100.0, 200.0])
+    k = np.array([[0.3, 0.4, 0.6, 0.9]])  # stand-ins: the design rows must carry them
+    fake = StiffnessLimits(
+        ("tactile_filtered",), rates, k, 1.05 * k, k, k, k, k > 0, rates, k[..., None]
+    )
+    computed = []
+
+    def alone(scheme, rate):
+        computed.append((scheme, rate))
+        return 1.5, 1.6
+
+    monkeypatch.setattr(design, "stiffness_limit", alone)
+    assert pipeline.NODES["design_tradeoff"].needs == {"limits": "stiffness_limits"}
+    result = pipeline.compute("design_tradeoff", {"stiffness_limits": fake})
+    assert set(computed) == {("tactile_filtered", 500.0)}  # only the servo rate is new
+    np.testing.assert_array_equal(result.stiffness_map["k_max"], [0.3, 0.4, 0.6, 0.9, 1.5])
+    assert result.design(8, 8, "paper")["k_max"]["tactile_filtered"] == 0.3
+    assert result.design(8, 8, "improved")["k_max"]["tactile_filtered"] == 0.9
+
+
+def test_the_design_outputs_are_the_committed_ones_and_rerun_identically(tmp_path):
+    for sub in ("a", "b"):
+        out = tmp_path / sub
+        pipeline.run(["design_tradeoff"], figures_dir=out, data_dir=out, progress=False)
+    names = sorted(p.name for p in (tmp_path / "a").iterdir())
+    assert names == [f"design_tradeoff.{x}" for x in ("csv", "json", "png", "svg")]
+    for name in names:
+        data = (tmp_path / "a" / name).read_bytes()
+        assert data == (tmp_path / "b" / name).read_bytes(), name
+        folder = io.FIGURES_DIR if name.endswith(("png", "svg")) else io.DATA_DIR
+        assert data == (folder / name).read_bytes(), f"{name} differs from the committed file"
+
+
 def test_unknown_output_is_one_clear_error(tmp_path):
     with pytest.raises(ValueError, match=r"unknown output 'fig9'.*fig2_orientation_uncertainty"):
         pipeline.run(["fig9"], figures_dir=tmp_path, data_dir=tmp_path)

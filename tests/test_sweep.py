@@ -178,6 +178,53 @@ def test_progress_lines_count_the_chunks(address, tmp_path):
     assert quiet.getvalue() == ""
 
 
+def test_inline_gives_the_clusters_rows_and_cache_bytes(default_run, tmp_path):
+    two, two_cache = default_run
+    out = io.StringIO()
+    inline = run_sweep(
+        toy, POINTS, chunk_size=CHUNK, cache_dir=tmp_path, scheduler="inline", stream=out
+    )
+    assert inline.scheduler == "inline (this process)"
+    assert canonical_json(inline.rows) == canonical_json(two.rows)  # bit-identical floats
+    assert inline.points == two.points
+    assert (inline.n_chunks, inline.computed, inline.reused) == (10, 10, 0)
+    assert _cache(tmp_path) == _cache(two_cache)  # the same files as the cluster wrote
+    lines = out.getvalue().splitlines()
+    assert len(lines) == 11 and lines[-1].endswith("s on inline (this process)")
+    for name in sorted(_cache(tmp_path))[:2]:  # resumes like a cluster run
+        (tmp_path / name).unlink()
+    again = run_sweep(toy, POINTS, chunk_size=CHUNK, cache_dir=tmp_path, scheduler="inline")
+    assert (again.reused, again.computed, again.rows) == (8, 2, two.rows)
+
+
+def test_inline_runs_numba_on_one_thread_and_restores_the_callers():
+    import numba
+
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)  # all of them (2 here)
+    before = numba.get_num_threads()
+    rows = run_sweep(worker_threads, POINTS[:2], chunk_size=1, scheduler="inline").rows
+    assert [r["numba"] for r in rows] == [1, 1]
+    assert numba.get_num_threads() == before
+
+
+def test_inline_takes_a_local_function_and_keeps_the_others_after_a_failure(tmp_path):
+    def local(point):  # not picklable: fine in this process
+        return {"twice": 2 * point["i"]}
+
+    assert run_sweep(local, POINTS[:3], scheduler="inline", progress=False).rows == [
+        {"twice": 0},
+        {"twice": 2},
+        {"twice": 4},
+    ]
+    points = [{**p, "fail": p["i"] == 13, "marker": str(tmp_path / "crashed")} for p in POINTS]
+    kw = dict(chunk_size=CHUNK, cache_dir=tmp_path / "cache", scheduler="inline", progress=False)
+    with pytest.raises(RuntimeError, match="simulated crash") as info:
+        run_sweep(fail_once, points, **kw)
+    assert "chunk 4/10 (points 12-15) failed; 9 chunks finished" in "".join(info.value.__notes__)
+    rerun = run_sweep(fail_once, points, **kw)
+    assert (rerun.reused, rerun.computed, rerun.rows) == (9, 1, _plain(SERIAL))
+
+
 def test_results_must_be_dicts_of_plain_values_without_the_points_keys(address):
     with pytest.raises(ValueError, match=r"the result at point .* must be a dict"):
         run_sweep(not_a_dict, POINTS[:2], scheduler=address, progress=False)
@@ -214,7 +261,8 @@ def test_nonfinite_results_survive_the_cache_bit_for_bit(address, tmp_path):
         ({"workers": 65}, "workers"),
         ({"threads_per_worker": 0}, "threads_per_worker"),
         ({"scheduler": 5}, "scheduler"),
-        ({"scheduler": "localhost"}, "scheduler"),
+        ({"scheduler": "localhost"}, "scheduler.*'inline'"),
+        ({"scheduler": "Inline"}, "scheduler"),
         ({"progress": "yes"}, "progress"),
         ({"stream": 3}, "stream"),
         ({"key": 3}, "key"),

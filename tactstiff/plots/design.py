@@ -1,112 +1,299 @@
-"""The design study's plot: resolution against update rate, success and stiffness marked."""
+"""The design study's plot: resolution against update rate, success and stiffness mapped."""
 
 from __future__ import annotations
 
+import textwrap
+from functools import partial
 from typing import TYPE_CHECKING
 
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.axes import Axes
+from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
 
 from .style import style
 
 if TYPE_CHECKING:
     from ..studies.design import DesignTradeoff
 
-LABELLED_SCHEME = "tactile_filtered"
-"""The control scheme whose stiffness limit labels each point (it depends most on the rate)."""
+COLOURS = {"paper": "#1a1a1a", "improved": "#6a3d9a"}
+"""Line colour of each electronics."""
 
-MARKERS = {
-    ("paper", "serial"): "o",
-    ("paper", "row_parallel"): "s",
-    ("improved", "serial"): "^",
-    ("improved", "row_parallel"): "D",
-}
+LINESTYLES = {"serial": "-", "row_parallel": "--"}
+"""Line style of each read-out."""
+
+MARKERS = {"serial": "o", "row_parallel": "s"}
+"""Marker of each read-out."""
+
+P_LEVELS = (0.5, 0.9, 0.99, 0.999)
+"""Boundaries of the P(success) map besides 0, 1 and the target."""
+
+RATE_RANGE_HZ = (1.0, 4000.0)
+"""The rate axis, Hz."""
+
+REFERENCE_LABELS = {"paper": (4.25, 5.0), "improved": (5.3, 2200.0)}
+"""Where the labels of the paper's array go (elements per side, Hz), per electronics."""
+
+K_COLOUR = "#08519c"
+"""Colour of the stiffness contours."""
+
+
+def _label(electronics: str, readout: str) -> str:
+    return f"{electronics} electronics, {readout.replace('_', '-')} read-out"
 
 
 def plot_design_tradeoff(result: DesignTradeoff, ax: Axes | None = None) -> Figure:
-    """Each array: elements per side against update rate, coloured by P(success).
+    """Elements per side against update rate: P(success) as a filled map, the stiffness
+    limit as contours, each electronics' scan-time curve with its arrays, the Pareto front
+    and the paper's array marked.
 
     Parameters
     ----------
     result : DesignTradeoff
         From :func:`tactstiff.studies.design.design_tradeoff`.
     ax : matplotlib.axes.Axes, optional
-        Draw into this Axes; default a new 9 x 5.2 in figure.
+        Draw into this Axes; default a new 10 x 8 in figure.
 
     Returns
     -------
     matplotlib.figure.Figure
     """
     designs = result.designs()
+    sides = sorted({d["rows"] for d in designs if d["rows"] == d["cols"]})
     with style():
         if ax is None:
-            fig, ax = plt.subplots(figsize=(9.0, 5.2))
+            fig, ax = plt.subplots(figsize=(10.0, 8.0))
+            fig.subplots_adjust(left=0.08, right=0.97, top=0.87, bottom=0.31)
         else:
             fig = ax.figure
-        norm = plt.Normalize(0.0, 1.0)
-        for (electronics, readout), marker in MARKERS.items():
-            ds = [d for d in designs if (d["electronics"], d["readout"]) == (electronics, readout)]
-            if not ds:
-                continue
-            side = np.sqrt([d["elements"] for d in ds])
-            rate = [d["rate_hz"] for d in ds]
-            p = [d["p"] for d in ds]
-            edge = ["k" if d["meets"] else "none" for d in ds]
-            sc = ax.scatter(
-                side,
-                rate,
-                c=p,
-                cmap="viridis",
-                norm=norm,
-                marker=marker,
-                s=70,
-                edgecolors=edge,
-                linewidths=1.2,
-                label=f"{electronics} electronics, {readout.replace('_', '-')} read-out",
-            )
-            for d, x, y in zip(ds, side, rate, strict=True):
-                k = d["k_max"].get(LABELLED_SCHEME, np.nan)
-                if np.isfinite(k):
-                    ax.annotate(
-                        f"{k:.2g}", (x, y), textcoords="offset points", xytext=(6, -3), fontsize=7
-                    )
+        x_range = (min(sides) / 1.08, max(sides) * 1.08)
+        ax.set_xscale("log", base=2)
+        ax.set_yscale("log")  # before the secondary axes, which take the scales
+        ax.set_xlim(*x_range)
+        ax.set_ylim(*RATE_RANGE_HZ)
+        ax.grid(False)
+        handles = _success_map(fig, ax, result, designs)
+        handles += _stiffness_contours(ax, result)
+        handles += _curves(ax, result, designs)
         front = result.pareto()
         ax.scatter(
             np.sqrt([d["elements"] for d in front]),
             [d["rate_hz"] for d in front],
-            s=190,
+            s=230,
             facecolors="none",
-            edgecolors="C3",
-            linewidths=1.0,
-            label="Pareto front (elements, rate, P)",
+            edgecolors="crimson",
+            linewidths=1.4,
+            zorder=4,
         )
-        paper = result.design(8, 8, "paper")
-        improved = result.design(8, 8, "improved")
-        for d, text in ((paper, "paper's 8 x 8 at 25 Hz"), (improved, "improved, 200 Hz")):
-            ax.annotate(
-                text,
-                (8, d["rate_hz"]),
-                textcoords="offset points",
-                xytext=(12, 10),
-                fontsize=8,
-                arrowprops={"arrowstyle": "-", "lw": 0.6},
+        handles.append(
+            Line2D(
+                [],
+                [],
+                ls="none",
+                marker="o",
+                ms=13,
+                mfc="none",
+                mec="crimson",
+                label="Pareto front: no design has fewer elements, a higher rate and a higher P",
             )
-        source = "with the hold error" if designs[0]["with_hold"] else "from touch alone"
-        fig.colorbar(sc, ax=ax, label=f"P(first-attempt insertion), {source}")
-        ax.set_xscale("log", base=2)
-        sizes = sorted({d["rows"] for d in designs if d["rows"] == d["cols"]})
-        ax.set_xticks(sizes, [str(n) for n in sizes])
-        ax.minorticks_off()
-        ax.set_yscale("log")
-        ax.set_xlabel("elements per side, sqrt(rows x cols) (16 mm square: pitch = 16 mm / n)")
-        ax.set_ylabel("array update rate (Hz)")
-        ax.set_title(
-            "Sec. 5.2-6: resolution vs update rate; outlined: meets "
-            f"P ≥ {result.target:g} (95 % lower bound)\nlabels: K_max of the {LABELLED_SCHEME} "
-            "scheme (N m/rad)"
         )
-        ax.legend(loc="upper left", bbox_to_anchor=(0.0, -0.14), ncol=2, fontsize=8)
-        fig.subplots_adjust(bottom=0.27)
+        handles += _reference(ax, result)
+        ax.set_xticks(sides, [str(n) for n in sides])
+        ax.minorticks_off()
+        coverage = float(result.parameters.get("coverage_mm", 16.0))
+        side = f"{coverage:g} mm"
+        ax.set_xlabel(f"elements per side n (an n x n array over {side} x {side})")
+        ax.set_ylabel("array update rate (Hz), scan-time model")
+        pitch = partial(_inverse, coverage)
+        top = ax.secondary_xaxis("top", functions=(pitch, pitch))
+        top.set_xticks([coverage / n for n in sides], [f"{coverage / n:.2g}" for n in sides])
+        top.minorticks_off()
+        top.set_xlabel("pitch (mm)")
+        source = "with the hold error" if designs[0]["with_hold"] else "from touch alone"
+        ax.set_title(
+            "Tactile array design (Sec. 5.2, 6): resolution against update rate\n"
+            f"task: {result.chamfer_mm:g} mm chamfer at a {result.lever_arm_mm:.3g} mm lever "
+            f"arm; P(first-attempt insertion) {source}",
+            pad=34,
+        )
+        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(-0.07, -0.09), ncol=2)
+        fig.text(0.02, 0.025, _caption(result), fontsize=7.5, va="bottom")
     return fig
+
+
+def _inverse(scale: float, x):
+    """``scale / x`` (the pitch of n elements, and back), inf at 0."""
+    with np.errstate(divide="ignore"):
+        return scale / np.asarray(x, dtype=float)
+
+
+def _success_map(fig: Figure, ax: Axes, result: DesignTradeoff, designs: list[dict]) -> list:
+    """The lower 95 % bound of P(success) of each square array as a column over the rates."""
+    square = {d["rows"]: d for d in designs if d["rows"] == d["cols"]}
+    sides = np.array(sorted(square), dtype=float)
+    p_low = np.array([square[n]["p_low"] for n in sorted(square)])
+    mids = np.sqrt(sides[1:] * sides[:-1])
+    edges = np.concatenate([[sides[0] / 1.08], mids, [sides[-1] * 1.08]])
+    levels = sorted({0.0, *P_LEVELS, result.target, 0.999, 1.0})
+    colours = plt.get_cmap("RdYlGn")(np.linspace(0.05, 0.9, len(levels) - 1))
+    cmap = ListedColormap(colours)
+    norm = BoundaryNorm(levels, cmap.N)
+    mesh = ax.pcolormesh(
+        edges, np.array(RATE_RANGE_HZ), p_low[None, :], cmap=cmap, norm=norm, alpha=0.4, zorder=0
+    )
+    bar = fig.colorbar(mesh, ax=ax, pad=0.1, fraction=0.03, ticks=levels)
+    bar.ax.set_yticklabels([f"{x:g}" for x in levels])
+    bar.set_label("P(first-attempt insertion): lower end of its 95 % interval")
+    bar.ax.axhline(result.target, color="k", lw=1.2)
+    return [
+        Patch(
+            facecolor=colours[levels.index(result.target)],
+            alpha=0.6,
+            label=f"columns: P's lower bound (colour bar); meets the task from {result.target:g}",
+        )
+    ]
+
+
+def _stiffness_contours(ax: Axes, result: DesignTradeoff) -> list:
+    """K_max of the map's scheme: constant from each of the map's rates to the next; the
+    values on a right-hand axis at those rates."""
+    smap = result.stiffness_map
+    if smap is None:
+        return []
+    rates = np.asarray(smap["rates_hz"], dtype=float)
+    k = np.asarray(smap["k_max"], dtype=float)
+    for r in rates:
+        ax.axhline(r, color=K_COLOUR, lw=1.0, zorder=2)
+    right = ax.secondary_yaxis("right")
+    right.set_yticks(rates, [f"{value:.2f}" for value in k])
+    right.minorticks_off()
+    right.tick_params(colors=K_COLOUR)
+    right.set_ylabel("K_max of scheme (a) from this rate up (N m/rad)")
+    right.yaxis.label.set_color(K_COLOUR)
+    return [
+        Line2D(
+            [],
+            [],
+            color=K_COLOUR,
+            lw=1.0,
+            label=f"K_max of scheme (a), {smap['scheme'].replace('_', ' ')}: contours (right axis)",
+        )
+    ]
+
+
+def _curves(ax: Axes, result: DesignTradeoff, designs: list[dict]) -> list:
+    """Each electronics' scan-time curve, with its computed arrays (filled: meets)."""
+    handles = []
+    for name, (n, rate) in result.curves.items():
+        electronics, readout = name.split(" ")
+        colour = COLOURS[electronics]
+        ax.plot(n, rate, color=colour, ls=LINESTYLES[readout], lw=1.3, zorder=3)
+        ds = [d for d in designs if (d["electronics"], d["readout"]) == (electronics, readout)]
+        for meets in (True, False):
+            pick = [d for d in ds if d["meets"] is meets]
+            ax.scatter(
+                np.sqrt([d["elements"] for d in pick]),
+                [d["rate_hz"] for d in pick],
+                marker=MARKERS[readout],
+                s=42,
+                facecolors=colour if meets else "white",
+                edgecolors=colour,
+                linewidths=1.2,
+                zorder=5,
+            )
+        handles.append(
+            Line2D(
+                [],
+                [],
+                color=colour,
+                ls=LINESTYLES[readout],
+                marker=MARKERS[readout],
+                label=_label(electronics, readout),
+            )
+        )
+    handles += [
+        Line2D([], [], ls="none", marker="o", mfc="#3b3b3b", mec="#3b3b3b", label="meets"),
+        Line2D([], [], ls="none", marker="o", mfc="white", mec="#3b3b3b", label="fails"),
+    ]
+    return handles
+
+
+def _reference(ax: Axes, result: DesignTradeoff) -> list:
+    """Mark the configured array with the paper's and the improved electronics."""
+    rows, cols = result.reference
+    marked = False
+    for electronics, where in REFERENCE_LABELS.items():
+        try:
+            d = result.design(rows, cols, electronics)
+        except ValueError:
+            continue
+        marked = True
+        k = d["k_max"].get("tactile_filtered", np.nan)
+        k_text = f"K_max(a) {k:.2f} N m/rad" if np.isfinite(k) else "K_max not analysed"
+        what = "the paper's" if electronics == "paper" else "its improved version:"
+        verdict = "meets" if d["meets"] else "fails"
+        ax.annotate(
+            f"{what} {rows} x {cols}, {d['pitch_mm']:g} mm, {d['rate_hz']:.0f} Hz: {verdict}\n"
+            f"P = {d['p']:.4f} [{d['p_low']:.4f}, {d['p_high']:.4f}], {k_text}",
+            (np.sqrt(d["elements"]), d["rate_hz"]),
+            xytext=where,
+            textcoords="data",
+            fontsize=8,
+            ha="left",
+            va="center",
+            bbox={"boxstyle": "round,pad=0.3", "fc": "white", "ec": "0.5", "lw": 0.6},
+            arrowprops={"arrowstyle": "->", "lw": 0.9, "color": "0.15"},
+            zorder=7,
+        )
+        ax.scatter(
+            [np.sqrt(d["elements"])],
+            [d["rate_hz"]],
+            marker="*",
+            s=190,
+            facecolors="gold",
+            edgecolors="k",
+            linewidths=0.8,
+            zorder=7,
+        )
+    if not marked:
+        return []
+    return [
+        Line2D(
+            [],
+            [],
+            ls="none",
+            marker="*",
+            ms=12,
+            mfc="gold",
+            mec="k",
+            label=f"the paper's {rows} x {cols} array, with its and the improved electronics",
+        )
+    ]
+
+
+def _caption(result: DesignTradeoff) -> str:
+    p = result.parameters
+    smap = result.stiffness_map
+    if smap is None:
+        stiffness = "K_max of every design: the CSV."
+    else:
+        rates = [f"{r:g}" for r in smap["rates_hz"]]
+        stiffness = (
+            "K_max: the largest stable rotational stiffness of scheme (a) (noise-free "
+            f"linearised analysis, Sec. 5.2) at the largest of {', '.join(rates)} Hz at most "
+            f"the array's rate (rounded down; none below {rates[0]} Hz)."
+        )
+    text = (
+        f"{stiffness} P(success): the mean over {p.get('seeds')} sensor seeds (pattern, "
+        f"contacts, noise) x {p.get('success_trials_per_seed')} sampled grasps; its 95 % "
+        "interval is the hull of the t-interval over the seeds and the Wilson interval of "
+        "the pooled grasps; a design meets the task when the interval's lower end reaches "
+        f"{result.target:g}. Rates: 1 / (n_read t_element + t_processing), calibrated to "
+        "25 Hz (the paper's electronics) and 200 Hz (the improved) on the 8 x 8 array; "
+        "row-parallel reads a row at a time. Assumed: elements fill the pitch and keep the "
+        "paper's full-scale pressure (design.sensor_model)."
+    )
+    return "\n".join(textwrap.wrap(text, 175))

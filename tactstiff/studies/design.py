@@ -3,28 +3,41 @@
 A grid of arrays (rows x cols over the paper's 16 mm square), electronics (the paper's and
 the improved, :mod:`tactstiff.tactile.readout`), read-out (serial or row-parallel) and
 Sec. 5.2 control scheme, each point evaluated by :func:`tactstiff.design.evaluate` and the
-grid run by :func:`tactstiff.sweep.run_sweep` (Dask; cached and resumable).
+grid run by :func:`tactstiff.sweep.run_sweep` (Dask, cached and resumable; or in this
+process). :func:`design_tradeoff_figure` is the small grid ``make figures`` draws.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import partial
 from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
 from .. import validation as v
-from ..params import INSERTION, MM, PEG
+from ..params import INSERTION, MM, PEG, TACTILE_ARRAY
 
 if TYPE_CHECKING:
     from ..plots.style import Figure
+    from ..simulation.stability import StiffnessLimits
 
 SIZES = (4, 6, 8, 12, 16, 24, 32)
 """Elements per side of the square arrays of the default grid."""
 
+FIGURE_SIZES = (4, 5, 6, 7, 8, 10, 12, 16, 24, 32)
+"""Elements per side of the square arrays ``make figures`` draws."""
+
+FIGURE_SCHEME = "tactile_filtered"
+"""The control scheme of the figure's stiffness map: (a), the filtered centroid of Fig. 6,
+whose limit depends most on the rate ((b) and (c) reach the servo loop's limit)."""
+
 TARGET = 0.95
-"""First-attempt insertion probability a design must reach (its Wilson lower bound)."""
+"""First-attempt insertion probability a design must reach (by its lower 95 % bound)."""
+
+CURVE_POINTS = 97
+"""Points of each electronics' rate-against-size curve of the figure."""
 
 
 @dataclass(frozen=True)
@@ -35,14 +48,24 @@ class DesignTradeoff:
     ----------
     table : dict of str to numpy.ndarray
         One entry per point: the point's keys (``rows``, ``cols``, ``electronics``,
-        ``readout``, ``scheme``, the task) and every metric of
-        :func:`tactstiff.design.evaluate`.
+        ``readout``, ``scheme``, the task, ``hold``, ``stiffness_rates``) and every metric
+        of :func:`tactstiff.design.evaluate`.
     target : float
-        The insertion probability a design must reach (by its 95 % lower bound).
+        The insertion probability a design must reach (by the lower end of its interval).
     chamfer_mm, lever_arm_mm : float
         The task.
     parameters : dict
         The inputs, as written to the JSON sidecar.
+    curves : dict of str to (numpy.ndarray, numpy.ndarray)
+        ``"<electronics> <readout>"`` -> (elements per side, update rate in Hz): the
+        scan-time model over the grid's sizes, continuous in the size.
+    stiffness_map : dict or None
+        ``scheme``, ``rates_hz`` (the rate set of :func:`tactstiff.design.study_rates`)
+        and ``k_max`` (N m/rad at each): the limit of every rate from one of them to the
+        next (the rounding of :func:`tactstiff.design.analysis_rate`); None when the points
+        use every analysable rate (the map would need them all).
+    reference : (int, int)
+        Rows and cols of the configured array (the paper's 8 x 8), marked in the figure.
     """
 
     stem: ClassVar[str] = "design_tradeoff"
@@ -51,20 +74,24 @@ class DesignTradeoff:
     chamfer_mm: float
     lever_arm_mm: float
     parameters: dict
+    curves: dict
+    stiffness_map: dict | None = None
+    reference: tuple[int, int] = (TACTILE_ARRAY.rows, TACTILE_ARRAY.cols)
 
     def columns(self) -> dict[str, Sequence]:
         """CSV table: one row per design point."""
         return dict(self.table)
 
     def meets(self) -> np.ndarray:
-        """Which points reach :attr:`target` by the lower bound of their interval."""
-        return np.asarray(self.table["p_low"]) >= self.target
+        """Which points reach :attr:`target` by the lower end of their interval."""
+        return np.asarray(self.table["p_hull_low"]) >= self.target
 
     def designs(self) -> list[dict]:
         """One entry per array (rows, cols, electronics, readout), fewest elements first.
 
-        Its pitch, rate, touch error, P(success) with its interval, whether it meets the
-        target, and ``k_max`` of every scheme.
+        Its pitch, rate, touch error, P(success) (``p``) with its interval (``p_low``,
+        ``p_high``: the hull of the t-interval over seeds and the Wilson interval), whether
+        it meets the target, and ``k_max`` of every scheme.
         """
         t = self.table
         keys = ("rows", "cols", "electronics", "readout")
@@ -78,23 +105,20 @@ class DesignTradeoff:
                     "elements": int(t["elements"][i]),
                     "pitch_mm": float(t["pitch_mm"][i]),
                     "rate_hz": float(t["rate_hz"][i]),
+                    "analysis_rate_hz": float(t["analysis_rate_hz"][i]),
                     "touch_tilt_deg": float(t["touch_tilt_deg"][i]),
-                    "p": float(
-                        t["p_success"][i]
-                        if np.isfinite(t["p_success"][i])
-                        else t["p_success_touch_only"][i]
-                    ),
-                    "with_hold": bool(np.isfinite(t["p_success"][i])),
-                    "p_low": float(t["p_low"][i]),
-                    "p_high": float(t["p_high"][i]),
-                    "meets": bool(t["p_low"][i] >= self.target),
+                    "p": float(t["p_success"][i]),
+                    "with_hold": bool(np.isfinite(t["p_with_hold"][i])),
+                    "p_low": float(t["p_hull_low"][i]),
+                    "p_high": float(t["p_hull_high"][i]),
+                    "meets": bool(t["p_hull_low"][i] >= self.target),
                     "k_max": {},
+                    "k_bounded": {},
                 },
             )
-            entry["k_max"][str(t["scheme"][i])] = float(t["k_max"][i])
-            entry.setdefault("k_bounded", {})[str(t["scheme"][i])] = bool(
-                np.isfinite(t["k_unstable"][i])
-            )
+            scheme = str(t["scheme"][i])
+            entry["k_max"][scheme] = float(t["k_max"][i])
+            entry["k_bounded"][scheme] = bool(np.isfinite(t["k_unstable"][i]))
         return sorted(designs.values(), key=lambda d: (d["elements"], -d["rate_hz"]))
 
     def pareto(self) -> list[dict]:
@@ -141,13 +165,25 @@ def design_points(
     chamfer_mm: float = PEG.chamfer / MM,
     lever_arm_mm: float = INSERTION.lever_arm / MM,
     hold: bool = False,
+    schemes: Sequence[str] | None = None,
+    readouts: Sequence[str] | None = None,
+    stiffness_rates: str = "analysable",
 ) -> list[dict]:
-    """The grid: arrays (square, or every rows x cols) x electronics x read-out x scheme."""
+    """The grid: arrays (square, or every rows x cols) x electronics x read-out x scheme.
+
+    ``schemes`` and ``readouts`` default to all (:data:`~tactstiff.simulation.stability.
+    SCHEMES`, :data:`~tactstiff.tactile.readout.READOUTS`); ``stiffness_rates`` is the rate
+    set of :func:`tactstiff.design.analysis_rate` (``"analysable"`` or ``"study"``).
+    """
+    from ..design import STIFFNESS_RATES
     from ..simulation.stability import SCHEMES
     from ..tactile.readout import READOUTS
 
     sizes = [v.integer("sizes", n, 2, 64) for n in v.real_sequence("sizes", sizes, 2, 64)]
     arrays = [(n, n) for n in sizes] if square else [(r, c) for r in sizes for c in sizes]
+    schemes = _names("schemes", SCHEMES if schemes is None else schemes, SCHEMES)
+    readouts = _names("readouts", READOUTS if readouts is None else readouts, READOUTS)
+    rate_set = v.one_of("stiffness_rates", stiffness_rates, STIFFNESS_RATES)
     return [
         {
             "rows": r,
@@ -158,12 +194,24 @@ def design_points(
             "chamfer_mm": float(chamfer_mm),
             "lever_arm_mm": float(lever_arm_mm),
             "hold": bool(hold),
+            "stiffness_rates": rate_set,
         }
         for r, c in arrays
         for e in ("paper", "improved")
-        for m in READOUTS
-        for s in SCHEMES
+        for m in readouts
+        for s in schemes
     ]
+
+
+def _names(name: str, values, allowed: Sequence[str]) -> tuple[str, ...]:
+    """A non-empty tuple of distinct names from ``allowed`` (one name alone is one)."""
+    values = (values,) if isinstance(values, str) else values
+    if not isinstance(values, (tuple, list)) or not values:
+        raise ValueError(f"{name} must be a non-empty list of {', '.join(allowed)}")
+    out = tuple(v.one_of(name, x, allowed) for x in values)
+    if len(set(out)) != len(out):
+        raise ValueError(f"{name} must not repeat a name (got {v.show(values)})")
+    return out
 
 
 def design_tradeoff(
@@ -174,12 +222,16 @@ def design_tradeoff(
     lever_arm_mm: float = INSERTION.lever_arm / MM,
     target: float = TARGET,
     hold: bool = False,
+    schemes: Sequence[str] | None = None,
+    readouts: Sequence[str] | None = None,
+    stiffness_rates: str = "analysable",
+    limits: StiffnessLimits | None = None,
     scheduler: str | None = None,
     workers: int = 2,
     cache_dir: str | None = None,
     progress: bool = True,
 ) -> DesignTradeoff:
-    """Evaluate the design grid on Dask and return the trade-off.
+    """Evaluate the design grid (on Dask, or in this process) and return the trade-off.
 
     Parameters
     ----------
@@ -188,13 +240,25 @@ def design_tradeoff(
     square : bool
         Square arrays only (else every rows x cols pair).
     chamfer_mm, lever_arm_mm : float
-        The task (default the paper's 0.5 mm chamfer and 44.96 mm lever arm).
+        The task, mm (default the configured peg's chamfer and lever arm: the paper's 0.5
+        mm and 44.96 mm).
     target : float
-        Insertion probability to reach, in (0, 1).
+        Insertion probability to reach, in (0, 1), by the lower end of the interval.
     hold : bool
         Include the controller's hold error in P(success) (a grasp simulation per rate).
+    schemes, readouts : sequence of str, optional
+        The Sec. 5.2 schemes and the read-outs of the grid (default all of each).
+    stiffness_rates : {"analysable", "study"}
+        The rate set of :func:`tactstiff.design.analysis_rate`; with ``"study"`` the result
+        has a stiffness map of scheme (a) over the rates (:attr:`DesignTradeoff.
+        stiffness_map`), if (a) is in ``schemes``.
+    limits : tactstiff.simulation.stability.StiffnessLimits, optional
+        Stiffness brackets already computed (e.g. the pipeline's
+        :func:`~tactstiff.simulation.stability.paper_stiffness_limits`): their (scheme,
+        rate) pairs are not computed again (the rows are the same). Not with ``cache_dir``.
     scheduler, workers, cache_dir, progress
-        As in :func:`tactstiff.sweep.run_sweep` (default a 2-worker LocalCluster).
+        As in :func:`tactstiff.sweep.run_sweep` (default a 2-worker LocalCluster;
+        ``"inline"``: this process).
 
     Returns
     -------
@@ -202,6 +266,7 @@ def design_tradeoff(
     """
     from .. import design
     from ..sweep import run_sweep
+    from ..tactile import readout
 
     chamfer = v.scalar_in("chamfer_mm", chamfer_mm, 0.0, 20.0)
     lever = v.scalar_in("lever_arm_mm", lever_arm_mm, 1.0, 1000.0)
@@ -212,30 +277,99 @@ def design_tradeoff(
         chamfer_mm=chamfer,
         lever_arm_mm=lever,
         hold=v.flag("hold", hold),
+        schemes=schemes,
+        readouts=readouts,
+        stiffness_rates=stiffness_rates,
     )
+    known = None
+    if limits is not None:
+        if cache_dir is not None:
+            raise ValueError(
+                "limits and cache_dir: give one (the cache identifies the function by name)"
+            )
+        known = design.known_limits(limits)
+    function = design.evaluate if known is None else partial(design.evaluate, limits=known)
     result = run_sweep(
-        design.evaluate,
+        function,
         points,
         chunk_size=6,
         cache_dir=cache_dir,
-        key="design-v4",
+        key="design-v6",
         scheduler=scheduler,
         workers=workers,
         progress=progress,
     )
     table = {k: np.asarray(col) for k, col in result.columns().items()}
+    used_schemes = tuple(dict.fromkeys(p["scheme"] for p in points))
+    used_readouts = tuple(dict.fromkeys(p["readout"] for p in points))
+    side = np.sqrt(table["elements"].astype(float))
+    n = np.geomspace(side.min(), side.max(), CURVE_POINTS)
+    curves = {}
+    for e in ("paper", "improved"):
+        timing = readout.calibrated(e)
+        for m in used_readouts:
+            n_read = n**2 if m == "serial" else n
+            curves[f"{e} {m}"] = (n, 1.0 / (n_read * timing.element_time + timing.processing_time))
+    stiffness_map = None
+    if points[0]["stiffness_rates"] == "study" and FIGURE_SCHEME in used_schemes:
+        rates = np.array(design.study_rates())
+        k = [design.limit_at(FIGURE_SCHEME, float(r), known)[0] for r in rates]
+        stiffness_map = {"scheme": FIGURE_SCHEME, "rates_hz": rates, "k_max": np.array(k)}
     parameters = {
         "sizes": [int(n) for n in sizes],
         "square": square,
         "chamfer_mm": chamfer,
         "lever_arm_mm": lever,
         "target": goal,
+        "schemes": list(used_schemes),
+        "readouts": list(used_readouts),
+        "stiffness_rates": points[0]["stiffness_rates"],
         "coverage_mm": design.COVERAGE_MM,
         "contacts": design.CONTACTS,
         "seeds": design.SEEDS,
-        "success_trials": design.SUCCESS_TRIALS,
+        "success_trials_per_seed": design.SUCCESS_TRIALS,
         "p_success": "with the hold error (paper's sensor at each rate)"
         if hold
         else "from touch alone: the controller's hold error is not included",
+        "p_interval": "p_hull_low/high: the hull of the 95 % Student-t interval of the "
+        "per-seed success fractions over the seeds (touch error's seed-to-seed variation "
+        "and grasp sampling) and the 95 % Wilson interval of the pooled grasps",
+        "meets": "p_hull_low >= target",
     }
-    return DesignTradeoff(table, goal, chamfer, lever, parameters)
+    if stiffness_map is not None:
+        parameters["stiffness_map"] = {
+            "scheme": FIGURE_SCHEME,
+            "rates_hz": stiffness_map["rates_hz"].tolist(),
+            "k_max": stiffness_map["k_max"].tolist(),
+        }
+    return DesignTradeoff(table, goal, chamfer, lever, parameters, curves, stiffness_map)
+
+
+def design_tradeoff_figure(limits: StiffnessLimits | None = None) -> DesignTradeoff:
+    """The trade-off ``make figures`` draws, computed in this process in about 2 s.
+
+    Square arrays of :data:`FIGURE_SIZES` elements per side over the 16 mm square, both
+    electronics and read-outs, scheme (a) only, the configured task (the paper's 0.5 mm
+    chamfer and 44.96 mm lever arm), P(success) from touch alone, and the stiffness limit at
+    the study's rates (:func:`tactstiff.design.study_rates`: 25-500 Hz, rounded down; none
+    below 25 Hz). ``make sweep`` runs the full grid.
+
+    Parameters
+    ----------
+    limits : tactstiff.simulation.stability.StiffnessLimits, optional
+        The Sec. 5.2 limits already computed (the pipeline passes
+        :func:`~tactstiff.simulation.stability.paper_stiffness_limits`); only the servo
+        rate's is then computed.
+
+    Returns
+    -------
+    DesignTradeoff
+    """
+    return design_tradeoff(
+        FIGURE_SIZES,
+        schemes=(FIGURE_SCHEME,),
+        stiffness_rates="study",
+        limits=limits,
+        scheduler="inline",
+        progress=False,
+    )
