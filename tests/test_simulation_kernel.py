@@ -127,3 +127,31 @@ def test_held_grasp_loop_agrees_with_the_numpy_reference():
     np.testing.assert_allclose(t1, t2, rtol=0, atol=1e-11)
     np.testing.assert_allclose(e1, e2, rtol=0, atol=1e-11)
     np.testing.assert_allclose(c1, c2, rtol=0, atol=1e-9)
+
+
+def test_another_array_is_read_row_by_row_with_its_own_sensor():
+    from dataclasses import replace
+
+    from tactstiff import design
+    from tactstiff.params import TACTILE_ARRAY
+
+    fine = simulation.ArraySensor(
+        replace(TACTILE_ARRAY, rows=16, cols=16, pitch=1e-3), design.sensor_model(16, 16)
+    )
+    trials = simulation.make_trials("tactile_filtered", seed=5)
+    paper = simulation.simulate(trials)
+    own = simulation.simulate(trials, sensor=fine)
+    assert np.isfinite(own.calculated_deg).all()
+    # each estimate tracks its own peg over the final hold, and the two sensors differ
+    for run in (paper, own):
+        hold = simulation.final_hold(run, None)[:, 0]
+        error = run.calculated_deg[hold, 0] - run.actual_deg[hold, 0]
+        assert np.abs(error).max() < 0.3
+    assert np.abs(own.calculated_deg - paper.calculated_deg).max() > 1e-3
+    paper = simulation.simulate(trials, duration=3.0)
+    default = simulation.simulate(trials, duration=3.0, sensor=simulation.PAPER_SENSOR)
+    np.testing.assert_array_equal(default.calculated_deg, paper.calculated_deg)
+    with pytest.raises(ValueError, match="compiled"):
+        simulation.simulate(trials, duration=0.1, sensor=fine, engine="numpy")
+    with pytest.raises(TypeError, match="ArraySensor"):
+        simulation.simulate(trials, duration=0.1, sensor="8x8")

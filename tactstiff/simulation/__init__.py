@@ -58,7 +58,7 @@ from .scenario import (
     tracking_error_deg,
     trial_seed,
 )
-from .sensing import SENSING, TACTILE_SCHEMES, Sensing, is_tactile
+from .sensing import PAPER_SENSOR, SENSING, TACTILE_SCHEMES, ArraySensor, Sensing, is_tactile
 from .stability import (
     SCHEMES,
     StiffnessLimits,
@@ -73,10 +73,12 @@ __all__ = [
     "FINAL_HOLD",
     "PAPER_RATES_HZ",
     "PAPER_REPLICATES",
+    "PAPER_SENSOR",
     "PAPER_TRIALS",
     "SCHEMES",
     "SENSING",
     "TACTILE_SCHEMES",
+    "ArraySensor",
     "FrictionMargin",
     "GraspSummary",
     "HoldError",

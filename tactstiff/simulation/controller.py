@@ -326,7 +326,9 @@ class ControllerState:
     scan: ScanTiming = SCAN
 
     @classmethod
-    def start(cls, n: int, latency: int, scan: ScanTiming = SCAN) -> ControllerState:
+    def start(
+        cls, n: int, latency: int, scan: ScanTiming = SCAN, rows: int = TACTILE_ARRAY.rows
+    ) -> ControllerState:
         """Memory of ``n`` trials in the approach, with ``latency`` frames of delay.
 
         Parameters
@@ -338,20 +340,21 @@ class ControllerState:
             (the model's ``tactile_latency_frames``); the scan must end by then.
         scan : ScanTiming
             When the rows are read (default :data:`~.sensing.SCAN`).
+        rows : int
+            Rows of the tactile array (the paper's 8 by default).
 
         Returns
         -------
         ControllerState
         """
         latency = int(latency)
-        last_row = scan.row_offsets(TACTILE_ARRAY.rows)[-1]
+        last_row = scan.row_offsets(rows)[-1]
         if latency < 0 or last_row > latency:
             raise ValueError(
                 f"tactile latency must be >= 0 frames and the scan (rows read over "
                 f"{scan.scan_fraction:g} of the frame) must end by the delivery (got {latency})"
             )
         z = np.zeros(n)
-        rows = TACTILE_ARRAY.rows
         return cls(
             mode=np.full(n, int(Mode.APPROACH)),
             t_switch=np.full(n, np.inf),

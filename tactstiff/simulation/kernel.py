@@ -29,7 +29,7 @@ import numpy as np
 from numba import njit, prange
 
 from .. import tactile
-from ..params import FINGERTIP, HAND, MM, TACTILE_ARRAY, TACTILE_MODEL, SimulationModel
+from ..params import FINGERTIP, HAND, MM, SimulationModel
 from ..tactile import sensor as _sensor
 from ._closed_forms import kernel, kernel_cdf, tip_forces
 from .controller import FRAME_FIELDS, ControllerState, Mode
@@ -44,7 +44,7 @@ from .physics import (
     contact_forces,
     model_vector,
 )
-from .sensing import Sensing, filter_gain
+from .sensing import PAPER_SENSOR, ArraySensor, Sensing, filter_gain
 
 CONTROLLER_FIELDS = (
     "handle_width",
@@ -120,7 +120,9 @@ _F_ROLLED = FRAME_FIELDS.index("rolled")
 MAX_POSITION_MM = _sensor.MAX_POSITION_MM
 
 
-def controller_vector(m: SimulationModel, substeps: int) -> np.ndarray:
+def controller_vector(
+    m: SimulationModel, substeps: int, sensor: ArraySensor = PAPER_SENSOR
+) -> np.ndarray:
     """The controller, scan and read-out parameters as the float vector the kernel reads.
 
     Parameters
@@ -129,13 +131,15 @@ def controller_vector(m: SimulationModel, substeps: int) -> np.ndarray:
         Controller parameters.
     substeps : int
         Integration steps per servo tick.
+    sensor : ArraySensor
+        The tactile array and its read-out.
 
     Returns
     -------
     numpy.ndarray
         Shape ``(len(CONTROLLER_FIELDS),)``, in that order.
     """
-    model, tip = TACTILE_MODEL, FINGERTIP
+    model, tip = sensor.model, FINGERTIP
     width = model.element_width / MM
     values = {
         "handle_width": m.handle_width,
@@ -175,7 +179,7 @@ def controller_vector(m: SimulationModel, substeps: int) -> np.ndarray:
         "contact_modulus": model.contact_modulus,
         "element_width": width,
         "cover_depth": tip.cover_thickness / MM,
-        "pitch": TACTILE_ARRAY.pitch / MM,
+        "pitch": sensor.array.pitch / MM,
         "edge_low": 0.0,  # set from the row model by :func:`inputs`
         "edge_high": 0.0,
         "mm": MM,
@@ -185,7 +189,13 @@ def controller_vector(m: SimulationModel, substeps: int) -> np.ndarray:
     return np.array([values[k] for k in CONTROLLER_FIELDS], dtype=float)
 
 
-def inputs(trials, model: SimulationModel, ctl: ControllerState, substeps: int) -> tuple:
+def inputs(
+    trials,
+    model: SimulationModel,
+    ctl: ControllerState,
+    substeps: int,
+    sensor: ArraySensor = PAPER_SENSOR,
+) -> tuple:
     """Everything the kernel reads besides the state: parameters, the array and the sensors.
 
     Parameters
@@ -198,15 +208,18 @@ def inputs(trials, model: SimulationModel, ctl: ControllerState, substeps: int) 
         Its scan timing and latency.
     substeps : int
         Integration steps per servo tick.
+    sensor : ArraySensor
+        The tactile array and its read-out.
 
     Returns
     -------
     tuple
         ``(p, q, settings, array)`` as :func:`run_ticks` takes them.
     """
+    arr = sensor.array
     p = model_vector(model)
-    q = controller_vector(model, substeps)
-    q[Q_REF] = ctl.scan.reference_offset(TACTILE_ARRAY.rows)
+    q = controller_vector(model, substeps, sensor)
+    q[Q_REF] = ctl.scan.reference_offset(arr.rows)
     q[Q_LAT] = ctl.latency
     settings = (
         np.ascontiguousarray(trials.sensing, dtype=np.int64),
@@ -214,12 +227,12 @@ def inputs(trials, model: SimulationModel, ctl: ControllerState, substeps: int) 
         np.ascontiguousarray(trials.k_theta, dtype=float),
         np.ascontiguousarray(trials.tactile_rate, dtype=float),
     )
-    rows_mm, cols_mm = tactile.element_centres_mm(TACTILE_ARRAY)
-    row = _sensor.row_model()
+    rows_mm, cols_mm = tactile.element_centres_mm(arr)
+    row = _sensor.row_model(sensor.model, arr)
     q[Q_ELO], q[Q_EHI] = row.edges
-    sensors = [tactile.default_sensor(f) for f in (1, 2)]
+    sensors = [tactile.default_sensor(f, model=sensor.model, array=arr) for f in (1, 2)]
     array = (
-        np.ascontiguousarray(ctl.scan.row_offsets(TACTILE_ARRAY.rows), dtype=float),
+        np.ascontiguousarray(ctl.scan.row_offsets(arr.rows), dtype=float),
         np.ascontiguousarray(rows_mm, dtype=float),
         np.ascontiguousarray(cols_mm, dtype=float),
         np.ascontiguousarray(row.along, dtype=float),
@@ -277,6 +290,8 @@ class NoiseFrames:
         One :class:`numpy.random.Generator` per trial, None where a trial draws no noise.
     rates : (N,) array
         Tactile rate of each trial, Hz (how many frames a chunk can finish).
+    sensor : ArraySensor
+        The array (its rows and columns set the block shape).
     """
 
     THREADS = 2
@@ -286,13 +301,13 @@ class NoiseFrames:
     """Draws above which the buffer is filled on :attr:`THREADS` threads (below, starting
     them costs more than it saves)."""
 
-    def __init__(self, gens: list, rates: np.ndarray) -> None:
+    def __init__(self, gens: list, rates: np.ndarray, sensor: ArraySensor = PAPER_SENSOR) -> None:
         self.rows = np.array([-1 if g is None else 0 for g in gens], dtype=np.int64)
         self.noisy = np.flatnonzero(self.rows >= 0)
         self.rows[self.noisy] = np.arange(self.noisy.size)
         self.gens = [gens[i] for i in self.noisy]
         self.rates = np.asarray(rates, dtype=float)[self.noisy]
-        self.shape = (2, TACTILE_ARRAY.rows, TACTILE_ARRAY.cols)
+        self.shape = (2, sensor.array.rows, sensor.array.cols)
         self.left = np.zeros(self.noisy.size, dtype=np.int64)  # unused blocks at the front
         self.z = np.zeros((self.noisy.size, 0, *self.shape))
         self.used = np.zeros(len(gens), dtype=np.int64)

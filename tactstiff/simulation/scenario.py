@@ -37,7 +37,7 @@ from .physics import (
     unchecked_contact_wrench,
     whole,
 )
-from .sensing import SENSING, Sensing, is_tactile
+from .sensing import PAPER_SENSOR, SENSING, ArraySensor, Sensing, is_tactile
 
 _HELD_CLEARANCE = 0.05
 """Height by which :func:`grasped_state` lifts the peg and tips clear of the table, m."""
@@ -596,6 +596,7 @@ def simulate(
     record_every: int = 1,
     progress: bool = False,
     engine: str = "compiled",
+    sensor: ArraySensor = PAPER_SENSOR,
 ) -> Run:
     """Run every trial of ``trials`` at once through the Sec. 5.1 scenario.
 
@@ -622,6 +623,9 @@ def simulate(
         physics in one compiled loop per trial). ``"numpy"``: the reference loop, the
         controller of :func:`.controller.controller_tick` stepping the whole batch per tick
         (about a hundred times slower; the tests hold the two to 1e-9).
+    sensor : ArraySensor
+        The tactile array on each fingertip and its read-out (default the paper's 8 x 8;
+        another array needs the compiled engine).
 
     Returns
     -------
@@ -650,8 +654,13 @@ def simulate(
         check_state("state", state)
         if state.theta.shape != (n,):
             raise ValueError(f"state has {state.theta.shape[0]} trials, trials has {n}")
+    if not isinstance(sensor, ArraySensor):
+        raise TypeError(f"sensor must be an ArraySensor (got {describe(sensor)})")
+    engine = choice("engine", engine, ENGINES)
+    if engine == "numpy" and sensor != PAPER_SENSOR:
+        raise ValueError("engine='numpy' reads the paper's array only: use engine='compiled'")
     s = standing_state(trials, model) if state is None else state.copy()
-    ctl = ControllerState.start(n, model.tactile_latency_frames)
+    ctl = ControllerState.start(n, model.tactile_latency_frames, rows=sensor.array.rows)
     # one generator per noisy tactile trial, so a trial's noise does not depend on the batch
     noisy = trials.noise & is_tactile(trials.sensing)
     gens = [
@@ -665,9 +674,10 @@ def simulate(
     start = s.copy()
     diverged = np.full(n, np.inf)
     bar = _progress(ticks, progress, f"simulate {n} trial(s)")
-    if choice("engine", engine, ENGINES) == "compiled":
+    if engine == "compiled":
         return _simulate_compiled(s, start, ctl, normal, trials, gens, model, ticks, sub,
-                                  record_every, diverged, bar if progress else None)  # fmt: skip
+                                  record_every, diverged, bar if progress else None,
+                                  sensor)  # fmt: skip
     rec = _Recorder()
     for tick in range(ticks):
         t = tick / HAND.servo_rate
@@ -689,13 +699,13 @@ _NOISE_CHUNK_BYTES = 64 * 2**20
 
 
 def _simulate_compiled(
-    s, start, ctl, normal, trials, gens, model, ticks, sub, record_every, diverged, bar
+    s, start, ctl, normal, trials, gens, model, ticks, sub, record_every, diverged, bar, sensor
 ) -> Run:
     """:func:`simulate`'s servo loop in the compiled kernel, in chunks of ticks (the noise
     each chunk may use is drawn ahead; the progress bar moves per chunk)."""
     n = trials.n
-    p, q, settings, array = kernel.inputs(trials, model, ctl, sub)
-    noise = kernel.NoiseFrames(gens, trials.tactile_rate)
+    p, q, settings, array = kernel.inputs(trials, model, ctl, sub, sensor)
+    noise = kernel.NoiseFrames(gens, trials.tactile_rate, sensor)
     rows = -(-ticks // record_every)
     shapes = [(), (), (), (), (2,), (2,), (2, 2), (2, 2), (), ()]
     rec = tuple(np.full((rows, *sh, n), np.nan) for sh in shapes)
@@ -1292,17 +1302,22 @@ class HoldError:
 
 
 def _replicate_run(
-    rate_hz: float, replicates: int, model: SimulationModel
+    rate_hz: float, replicates: int, model: SimulationModel, sensor: ArraySensor
 ) -> tuple[Run, np.ndarray]:
     """The run holding the replicates and their indices: :func:`paper_runs` when it has them."""
-    if float(rate_hz) in [float(r) for r in PAPER_RATES_HZ] and replicates <= PAPER_REPLICATES:
+    paper_rate = float(rate_hz) in [float(r) for r in PAPER_RATES_HZ]
+    if paper_rate and replicates <= PAPER_REPLICATES and sensor == PAPER_SENSOR:
         return paper_runs(model), paper_replicates(rate_hz)[:replicates]
-    return _own_replicates(float(rate_hz), int(replicates), model), np.arange(int(replicates))
+    run = _own_replicates(float(rate_hz), int(replicates), model, sensor)
+    return run, np.arange(int(replicates))
 
 
 @cache
-def _own_replicates(rate_hz: float, replicates: int, model: SimulationModel) -> Run:
-    return simulate(_replicate_trials(rate_hz, replicates, model), model=model)
+def _own_replicates(
+    rate_hz: float, replicates: int, model: SimulationModel, sensor: ArraySensor
+) -> Run:
+    trials = _replicate_trials(rate_hz, replicates, model)
+    return simulate(trials, model=model, sensor=sensor)
 
 
 def hold_error(
@@ -1310,6 +1325,7 @@ def hold_error(
     *,
     replicates: int = PAPER_REPLICATES,
     model: SimulationModel = SIMULATION,
+    sensor: ArraySensor = PAPER_SENSOR,
 ) -> HoldError:
     """Hold error of tactile scheme (a) at ``scan_rate`` over seeded replicates (cached).
 
@@ -1332,6 +1348,8 @@ def hold_error(
         Number of seeded replicates, 2 to :data:`MAX_REPLICATES`.
     model : SimulationModel
         Physical and controller parameters.
+    sensor : ArraySensor
+        The tactile array read (default the paper's; another array runs its own batch).
 
     Returns
     -------
@@ -1349,7 +1367,9 @@ def hold_error(
     rate = scalar("scan_rate", scan_rate)
     if not 0 < rate <= HAND.servo_rate:
         raise ValueError(f"scan_rate must lie in (0, {HAND.servo_rate:g}] Hz (got {rate:g})")
-    return _hold_error(rate, replicates, model)
+    if not isinstance(sensor, ArraySensor):
+        raise TypeError(f"sensor must be an ArraySensor (got {describe(sensor)})")
+    return _hold_error(rate, replicates, model, sensor)
 
 
 MAX_REPLICATES = 1024
@@ -1357,11 +1377,13 @@ MAX_REPLICATES = 1024
 
 
 @cache
-def _hold_error(scan_rate: float, replicates: int, model: SimulationModel) -> HoldError:
+def _hold_error(
+    scan_rate: float, replicates: int, model: SimulationModel, sensor: ArraySensor = PAPER_SENSOR
+) -> HoldError:
     """:func:`hold_error`, cached on its normalised arguments."""
     from . import margins
 
-    run, idx = _replicate_run(scan_rate, replicates, model)
+    run, idx = _replicate_run(scan_rate, replicates, model, sensor)
     hold = final_hold(run, None, model)[:, idx]
     act, des = run.actual_deg[:, idx], run.desired_deg[:, idx]
     calc = run.calculated_deg[:, idx]

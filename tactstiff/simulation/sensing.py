@@ -17,7 +17,7 @@ from enum import IntEnum
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..params import HAND, TACTILE_ARRAY
+from ..params import HAND, TACTILE_ARRAY, TACTILE_MODEL, TactileArray, TactileModel
 
 
 class Sensing(IntEnum):
@@ -264,3 +264,38 @@ def filter_gain(servo_rate: float = HAND.servo_rate) -> float:
     float
     """
     return float(1 - np.exp(-2 * np.pi * TACTILE_ARRAY.centroid_filter_cutoff / servo_rate))
+
+
+@dataclass(frozen=True)
+class ArraySensor:
+    """The tactile array the controller reads on each fingertip, and its read-out (Sec. 4.2).
+
+    The simulation renders every row of this array from the contact at the row's read time,
+    reads it out through the model's gain/offset pattern, noise, ADC and calibration
+    (:func:`tactstiff.tactile.default_sensor` of this model and array) and localises it with
+    the thresholded centroid. The default is the paper's 8 x 8 / 2 mm array; the design study
+    passes its own arrays.
+
+    Attributes
+    ----------
+    array : tactstiff.params.TactileArray
+        Rows, columns and pitch (1 to 64 elements per side).
+    model : tactstiff.params.TactileModel
+        Read-out, threshold and detection force.
+    """
+
+    array: TactileArray = TACTILE_ARRAY
+    model: TactileModel = TACTILE_MODEL
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.array, TactileArray) or not isinstance(self.model, TactileModel):
+            raise TypeError("ArraySensor takes a TactileArray and a TactileModel")
+        if not (1 <= self.array.rows <= 64 and 1 <= self.array.cols <= 64):
+            raise ValueError(
+                f"the array must have 1 to 64 rows and columns (got {self.array.rows} x "
+                f"{self.array.cols})"
+            )
+
+
+PAPER_SENSOR = ArraySensor()
+"""The paper's 8 x 8 / 2 mm array with its read-out (the default of every simulation)."""
