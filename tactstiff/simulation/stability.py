@@ -821,7 +821,7 @@ def max_stable_stiffness(
     ``k_range``, then rounds of interior points between the largest stable gain below the
     first unstable one and that gain, until the bracket ratio is at most ``ratio``. Each
     (scheme, rate) pair is refined on its own, so its limit does not depend on which other
-    pairs share the batch. About 3 s for the paper's three schemes at four rates.
+    pairs share the batch. About 2 s for the paper's three schemes at four rates.
 
     Parameters
     ----------
@@ -988,7 +988,7 @@ STABILITY_CRITERION = (
 
 def paper_stiffness_limits(model: SimulationModel = SIMULATION) -> StiffnessLimits:
     """:func:`max_stable_stiffness` for the paper's three schemes at :data:`RATES_HZ`
-    (Sec. 5.2; cached; about 3 s).
+    (Sec. 5.2; cached; about 2 s).
 
     Parameters
     ----------
@@ -1441,7 +1441,7 @@ def _noisy_hold(schemes, rates, gains, n, first, combos, eq, model, scan) -> Jit
 @cache
 def paper_jitter(model: SimulationModel = SIMULATION) -> Jitter:
     """:func:`jitter` for the paper's three schemes at :data:`RATES_HZ` and
-    :data:`JITTER_GAINS`, :data:`JITTER_SEEDS` seeds each (Sec. 5.2; cached; about 2.5 s).
+    :data:`JITTER_GAINS`, :data:`JITTER_SEEDS` seeds each (Sec. 5.2; cached; about 1 s).
 
     Parameters
     ----------

@@ -147,7 +147,7 @@ def stiffness_vs_rate() -> StiffnessVsRate:
     sampled-data model at the same points and along :data:`CURVE_RATES_HZ`
     (:func:`tactstiff.simulation.sampled_data_limit`), the damper-dominated bound, the
     servo-rate limit of schemes (b) and (c), and the jitter at the Figure 6 gain
-    (:func:`tactstiff.simulation.stability.paper_jitter`, cached). About 6 s.
+    (:func:`tactstiff.simulation.stability.paper_jitter`, cached). About 3 s.
 
     Returns
     -------
