@@ -12,13 +12,14 @@ _COLD = (
     "import time; t0 = time.perf_counter(); import tactstiff.grasp as g; t1 = time.perf_counter();"
     " g.tip_forces([1.0, 2.0, 0.1, 3.0], [-0.01, 0.0], [0.01, 0.0]); t2 = time.perf_counter();"
     " import tactstiff.stiffness as s; s.derivation(); t3 = time.perf_counter(); s._numeric();"
-    " t4 = time.perf_counter(); print(t1 - t0, t2 - t1, t3 - t2, t4 - t3)"
+    " t4 = time.perf_counter(); s.derivation.derive(); t5 = time.perf_counter();"
+    " print(t1 - t0, t2 - t1, t3 - t2, t4 - t3, t5 - t4)"
 )
 
 
 def main() -> None:
     out = subprocess.run([sys.executable, "-c", _COLD], capture_output=True, text=True, check=True)
-    t_import, t_tip, t_derive, t_lambdify = map(float, out.stdout.split())
+    t_import, t_tip, t_cached, t_lambdify, t_derive = map(float, out.stdout.split())
     report("import tactstiff.grasp (fresh process, no sympy work)", t_import * 1e3, "ms")
     report(
         "grasp.tip_forces first call (grasp map derived + lambdified)",
@@ -26,7 +27,8 @@ def main() -> None:
         "ms",
         "(target < 300 ms)",
     )
-    report("stiffness.derivation() once (sympy, cached)", t_derive, "s", "(one-off, target < 10 s)")
+    report("stiffness.derivation() fresh (sympy)", t_derive, "s", "(one-off, target < 10 s)")
+    report("stiffness.derivation() from the disk cache", t_cached, "s")
     report("lambdify E once", t_lambdify, "s")
 
     n = 1_000_000

@@ -54,7 +54,7 @@ def main() -> None:
     one = simulation.make_trials("none", k_theta=SIMULATION.k_theta, noise=False)
     wall = best_of(lambda: simulation.simulate(one), 5)
     report(
-        f"one Figure 5 trial ({scenario.scenario_duration():.1f} s simulated)",
+        f"one Figure 5 trial ({scenario.scenario_duration():.2f} s simulated)",
         wall,
         "s",
         "(target < 0.2 s)",

@@ -216,10 +216,9 @@ def cached_derivation(func: Callable[[], T]) -> Callable[[], T]:
     same expressions every time, so every process of ``make figures``, the tests and the
     notebooks would repeat it. The result is pickled into :func:`cache_dir` under the
     function's name and :func:`source_key`; a missing, unreadable or foreign file is simply
-    derived again (and rewritten atomically). ``func.__wrapped__`` derives afresh.
+    derived again (and rewritten atomically). ``.derive()`` derives afresh, bypassing both.
     """
 
-    @functools.cache
     @functools.wraps(func)
     def cached() -> T:
         folder = cache_dir()
@@ -241,4 +240,6 @@ def cached_derivation(func: Callable[[], T]) -> Callable[[], T]:
                 pass
         return result
 
-    return cached
+    memoised = functools.cache(cached)
+    memoised.derive = func  # type: ignore[attr-defined]
+    return memoised

@@ -53,7 +53,7 @@ def test_cached_derivations_equal_fresh_ones():
     from tactstiff.tactile import sensor
 
     for derivation in (grasp.derivation, friction.derivation, sensor.kernel_derivation):
-        assert derivation() == derivation.__wrapped__()
+        assert derivation() == derivation.derive()
 
 
 def test_unreadable_cache_file_is_derived_again(tmp_path, monkeypatch):
