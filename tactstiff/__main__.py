@@ -129,6 +129,7 @@ def _cmd_figures(args) -> str:
 
 
 def _cmd_design(args) -> str:
+    from . import design
     from .studies.design import design_tradeoff
 
     r = design_tradeoff(
@@ -144,10 +145,15 @@ def _cmd_design(args) -> str:
         progress=not args.quiet,
     )
 
+    slowest = min(design.analysable_rates())
+
+    def stiffness(scheme: str, k: float, bounded: bool) -> str:
+        if k != k:  # NaN: the rate is below every analysable one
+            return f"{scheme} not analysed (below {slowest:g} Hz)"
+        return f"{scheme} {'' if bounded else '>='}{k:.3g}"
+
     def line(d) -> str:
-        ks = ", ".join(
-            f"{s} {'>=' if not d['k_bounded'][s] else ''}{k:.3g}" for s, k in d["k_max"].items()
-        )
+        ks = ", ".join(stiffness(s, k, d["k_bounded"][s]) for s, k in d["k_max"].items())
         return (
             f"  {d['rows']:>2} x {d['cols']:<2} {d['pitch_mm']:.2f} mm  {d['electronics']:<8} "
             f"{d['readout']:<12} {d['rate_hz']:7.1f} Hz  touch {d['touch_tilt_deg']:.2f} deg  "
@@ -155,7 +161,8 @@ def _cmd_design(args) -> str:
         )
 
     ranked = r.ranked()
-    paper = r.design(8, 8, "paper")
+    in_grid = any(d["rows"] == d["cols"] == 8 for d in r.designs())
+    paper = r.design(8, 8, "paper") if in_grid else None
     head = (
         f"arrays over 16 mm that insert a peg with a {args.chamfer:g} mm chamfer at a "
         f"{args.lever_arm:g} mm lever arm with P >= {args.target:g} (lower end of the 95 % "
@@ -168,6 +175,8 @@ def _cmd_design(args) -> str:
         + "), fewest elements first:"
     )
     body = [line(d) for d in ranked] or ["  none in this grid"]
+    if paper is None:
+        return "\n".join([head, *body, "the paper's 8 x 8 array is not in this grid (--sizes 8)"])
     verdict = "meets" if paper["meets"] else "does not meet"
     return "\n".join(
         [head, *body, f"the paper's 8 x 8 / 2 mm array at 25 Hz {verdict} the task:", line(paper)]

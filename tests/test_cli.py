@@ -178,3 +178,12 @@ def test_design_ranks_arrays_and_answers_for_the_papers(tmp_path, capfd):
     # the rerun reuses every cached chunk and prints the same answer
     assert main([*argv, "--chamfer", "0.5", "--lever-arm", "45"]) == 0
     assert capfd.readouterr().out == out
+
+
+def test_design_without_the_papers_array_and_below_the_analysable_rates(capfd):
+    argv = ["design", "--sizes", "32", "--quiet", "--scheduler", "inline"]
+    assert main([*argv, "--chamfer", "0.5", "--lever-arm", "45"]) == 0
+    out = capfd.readouterr().out
+    assert out.strip().endswith("the paper's 8 x 8 array is not in this grid (--sizes 8)")
+    slow = next(x for x in out.splitlines() if "paper    serial" in x)  # 32 x 32 at 1.6 Hz
+    assert "1.6 Hz" in slow and "not analysed (below 2.5 Hz)" in slow and "nan" not in slow
