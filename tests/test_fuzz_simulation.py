@@ -17,7 +17,7 @@ from fuzzing import Spec, fuzz_ids, reals
 from hypothesis import strategies as st
 
 from tactstiff import simulation
-from tactstiff.params import SIMULATION
+from tactstiff.params import SIMULATION, TACTILE_ARRAY, TACTILE_MODEL
 from tactstiff.simulation import stability
 from tactstiff.simulation.sensing import SCAN, SNAPSHOT
 
@@ -32,6 +32,12 @@ FAST = replace(
 """The Sec. 5.1 scenario shortened to 1.45 s (faster approach, short phases)."""
 
 TRIALS = simulation.make_trials(["none", "tactile_filtered"], seed=[1, 2], model=FAST)
+SMALL_SENSOR = simulation.ArraySensor(
+    replace(TACTILE_ARRAY, rows=4, cols=4, pitch=4e-3),
+    replace(TACTILE_MODEL, element_width=4e-3, full_scale_force=4.0, detection_force=0.16),
+)
+"""A coarse 4 x 4 / 4 mm array (elements filling the pitch, the paper's full-scale pressure)."""
+SENSORS = st.sampled_from([simulation.PAPER_SENSOR, SMALL_SENSOR])
 RUN = simulation.simulate(TRIALS, model=FAST)
 STATE = simulation.grasped_state(TRIALS, 2.0, FAST)
 N = TRIALS.n
@@ -324,6 +330,8 @@ SPECS = [
             "trials": st.just(TRIALS),
             "state": optional(st.just(STATE)),
             "record_every": st.integers(1, 4),
+            "engine": st.sampled_from(["compiled", "numpy"]),
+            "sensor": SENSORS,
             **FAST_MODEL,
         },
         fixed={"duration": 0.02},
@@ -392,6 +400,7 @@ SPECS = [
         {
             "scan_rate": st.sampled_from(simulation.PAPER_RATES_HZ),
             "replicates": st.integers(2, simulation.PAPER_REPLICATES),
+            "sensor": SENSORS,
             **FAST_MODEL,
         },
         weight=0.5,
