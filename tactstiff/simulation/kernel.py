@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 from concurrent.futures import ThreadPoolExecutor
 
+import numba
 import numpy as np
 from numba import njit, prange
 
@@ -281,7 +282,7 @@ class NoiseFrames:
     Each noisy trial has its own generator; a rendered frame takes the next ``(2, rows,
     cols)`` standard-normal block of it. :meth:`buffer` draws the blocks a chunk can use at
     most, after the ones the last chunk left (each generator fills its own trial's blocks,
-    on a few threads: the draws do not depend on which thread made them); :meth:`keep` keeps
+    on numba's threads: the draws do not depend on which thread made them); :meth:`keep` keeps
     the unused ones.
 
     Parameters
@@ -294,12 +295,9 @@ class NoiseFrames:
         The array (its rows and columns set the block shape).
     """
 
-    THREADS = 2
-    """Threads filling a large buffer (numpy's generators release the GIL while they fill)."""
-
     THREADED = 1_000_000
-    """Draws above which the buffer is filled on :attr:`THREADS` threads (below, starting
-    them costs more than it saves)."""
+    """Draws above which the buffer is filled on numba's threads
+    (:func:`numba.get_num_threads`; below, starting them costs more than it saves)."""
 
     def __init__(self, gens: list, rates: np.ndarray, sensor: ArraySensor = PAPER_SENSOR) -> None:
         self.rows = np.array([-1 if g is None else 0 for g in gens], dtype=np.int64)
@@ -327,9 +325,10 @@ class NoiseFrames:
             grown[:, : self.z.shape[1]] = self.z
             self.z = grown
         self.need = need
-        if self.z[:, :need].size > self.THREADED:
-            parts = [range(k, len(self.gens), self.THREADS) for k in range(self.THREADS)]
-            with ThreadPoolExecutor(self.THREADS) as pool:
+        threads = numba.get_num_threads()  # the caller's budget (one on a sweep worker)
+        if self.z[:, :need].size > self.THREADED and threads > 1:
+            parts = [range(k, len(self.gens), threads) for k in range(threads)]
+            with ThreadPoolExecutor(threads) as pool:
                 list(pool.map(self._fill, parts))
         else:
             self._fill(range(len(self.gens)))
