@@ -1,4 +1,4 @@
-"""Interactive explorers of chapters 01-03: ipywidgets panels over the studies (Sec. 2, 3.2, 4.2).
+"""Interactive explorers of chapters 01-04: ipywidgets panels over the studies (Sec. 2-5).
 
 Each builder returns an :class:`Explorer`: sliders (units in their descriptions), a readout of
 the numbers and the figure, drawn by the same study and plot functions as ``make figures``:
@@ -10,6 +10,8 @@ the numbers and the figure, drawn by the same study and plot functions as ``make
   error matrix ``E`` (``K_act = E K_obj``) and its largest coupling term ``(E - I) K_obj``.
 - :func:`tactile_frame` (Sec. 4.2): the contact's arc and axial position, its force and the
   read-out noise seed move the rendered frame and each localisation scheme's estimate.
+- :func:`grasp_trial` (Sec. 5.1-5.2, Figures 5-6): the sensing scheme, gain, tactile rate,
+  noise seed and grasp tilt rerun a whole grasp-lift-rotate trial (milliseconds, compiled).
 
 :meth:`Explorer.update` is the panel's callback and a pure function of its settings: it
 recomputes, redraws the panel's figure and returns the numbers the readout shows, so a test (or a
@@ -126,7 +128,8 @@ class Control:
 class Explorer:
     """An interactive panel: controls, a readout and a figure drawn by the package's plots.
 
-    Built by :func:`friction_cone`, :func:`stiffness_error` and :func:`tactile_frame`.
+    Built by :func:`friction_cone`, :func:`stiffness_error`, :func:`tactile_frame` and
+    :func:`grasp_trial`.
 
     Attributes
     ----------
@@ -612,3 +615,114 @@ def tactile_frame(
     )
     values = {"arc_mm": arc_mm, "axial_mm": axial_mm, "force_n": force_n, "seed": seed}
     return Explorer("tactile_frame", controls, values, _tactile_numbers, _tactile_readout)
+
+
+# --- Sec. 5.1-5.2: one grasp-lift-rotate trial, rerun live ----------------------------------------
+
+GRASP_SCHEMES = ("none", "tactile_filtered", "tactile_interpolated", "model", "perfect")
+"""The sensing schemes of the grasp explorer (:data:`tactstiff.simulation.SENSING`)."""
+
+
+def _grasp_numbers(
+    sensing: str, k_theta: float, tactile_rate_hz: float, seed: int, initial_tilt_deg: float
+) -> tuple[dict, Any]:
+    from .studies import simulation as study
+
+    result = study.grasp_trial(sensing, k_theta, tactile_rate_hz, seed, initial_tilt_deg)
+    s = result.summary
+    bias, jitter = result.hold_error_deg
+    numbers = {
+        "sensing": sensing,
+        "k_theta": k_theta,
+        "tactile_rate_hz": tactile_rate_hz,
+        "seed": seed,
+        "initial_tilt_deg": float(s.initial_tilt_deg),
+        "settled_tilt_deg": float(s.settled_tilt_deg),
+        "lifted_error_deg": float(s.lifted_error_deg),
+        "persistent_error_deg": float(s.persistent_error_deg),
+        "hold_bias_deg": bias,
+        "hold_jitter_deg": jitter,
+        "tracking_rms_deg": float(s.tracking_rms_deg),
+        "min_friction_margin": float(result.min_friction_margin),
+        "diverged_s": float(result.diverged_s),
+    }
+    return numbers, result
+
+
+def _grasp_readout(n: dict) -> str:
+    rows = [
+        ["tilt when the grasp closes (paper: 14)", f"{n['initial_tilt_deg']:.2f}"],
+        ["tilt after the squeeze, before the lift", f"{n['settled_tilt_deg']:.2f}"],
+        ["actual − calculated after the lift", f"{n['lifted_error_deg']:+.3f}"],
+        ["actual − calculated at the end", f"{n['persistent_error_deg']:+.3f}"],
+        ["actual − desired over the final hold: mean", f"{n['hold_bias_deg']:+.3f}"],
+        ["actual − desired over the final hold: RMS jitter", f"{n['hold_jitter_deg']:.3f}"],
+        ["RMS tracking error over the rotation", f"{n['tracking_rms_deg']:.3f}"],
+    ]
+    state = (
+        f"least friction-cone margin while carried {n['min_friction_margin']:.3f}"
+        if math.isinf(n["diverged_s"])
+        else f"<b>unstable</b>: the motion diverged at {n['diverged_s']:.2f} s (Sec. 5.2)"
+    )
+    return (
+        f"<b>{n['sensing']}</b>, k_theta {n['k_theta']:g} N m/rad, "
+        f"{n['tactile_rate_hz']:g} Hz, seed {n['seed']}; {state}"
+        + _table(["Sec. 5.1 number", "degrees"], rows)
+    )
+
+
+def grasp_trial(
+    sensing: str = "tactile_filtered",
+    k_theta: float = params.SIMULATION.k_theta_tactile,
+    tactile_rate_hz: float = 25.0,
+    seed: int = 0,
+    initial_tilt_deg: float = params.PAPER.initial_tilt_deg,
+) -> Explorer:
+    """Sec. 5.1-5.2: one grasp-lift-rotate trial (Figures 5 and 6), rerun on every move.
+
+    The compiled simulation runs the 8.75 s scenario in a few milliseconds, so each slider
+    move reruns the whole trial (:func:`tactstiff.studies.simulation.grasp_trial`): the
+    sensing scheme (``none`` is Figure 5's rolling model, ``tactile_filtered`` Figure 6's
+    scheme (a)), the rotational stiffness, the tactile update rate, the read-out noise seed and
+    the tilt the grasp closes at.
+
+    Parameters
+    ----------
+    sensing : str
+        One of :data:`GRASP_SCHEMES`.
+    k_theta : float
+        Rotational stiffness, N m/rad, in [0.01, 2] (beyond a scheme's limit at its rate the
+        grasp goes unstable: Sec. 5.2).
+    tactile_rate_hz : float
+        Tactile update rate, Hz, in [5, 500].
+    seed : int
+        Read-out noise seed, in [0, 100].
+    initial_tilt_deg : float
+        Tilt when the grasp closes, degrees, in [0, 20].
+
+    Returns
+    -------
+    Explorer
+        ``update(...)`` returns the settings and the trial's Sec. 5.1 numbers (degrees):
+        ``initial_tilt_deg``, ``settled_tilt_deg``, ``lifted_error_deg``,
+        ``persistent_error_deg``, ``hold_bias_deg``, ``hold_jitter_deg``, ``tracking_rms_deg``,
+        ``min_friction_margin`` and ``diverged_s`` (inf unless the gain made the trial
+        unstable; its numbers are then NaN).
+    """
+    controls = (
+        Control("sensing", "sensing scheme", options=GRASP_SCHEMES),
+        Control("k_theta", "rotational stiffness k_theta (N m/rad)", 0.01, 2.0, 0.01),
+        Control(
+            "tactile_rate_hz", "tactile update rate (Hz)", 5.0, 500.0, 5.0, readout_format=".0f"
+        ),
+        Control("seed", "noise seed", 0, 100, 1, integer=True),
+        Control("initial_tilt_deg", "tilt when the grasp closes (deg)", 0.0, 20.0, 0.5),
+    )
+    values = {
+        "sensing": sensing,
+        "k_theta": k_theta,
+        "tactile_rate_hz": tactile_rate_hz,
+        "seed": seed,
+        "initial_tilt_deg": initial_tilt_deg,
+    }
+    return Explorer("grasp_trial", controls, values, _grasp_numbers, _grasp_readout)

@@ -287,3 +287,46 @@ def test_importing_explore_is_cheap():
         "assert 'ipywidgets' not in sys.modules and 'matplotlib' not in sys.modules"
     )
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+@pytest.fixture(scope="module")
+def grasp_panel():
+    return explore.grasp_trial()
+
+
+def test_grasp_trial_is_figure_6_replicate_0(grasp_panel):
+    """The default panel is Figure 6's trial: scheme (a) at 25 Hz, the Figure 6 gain, seed of
+    replicate 0 aside (the panel's seed is its own), and its numbers are the run's."""
+    from tactstiff import simulation
+
+    n = grasp_panel.numbers
+    assert n["sensing"] == "tactile_filtered" and n["tactile_rate_hz"] == 25.0
+    run = simulation.simulate(
+        simulation.make_trials(
+            "tactile_filtered", k_theta=params.SIMULATION.k_theta_tactile, seed=0
+        )
+    )
+    hold = simulation.final_hold(run, 0)
+    err = run.actual_deg[hold, 0] - run.desired_deg[hold, 0]
+    assert n["hold_bias_deg"] == pytest.approx(float(np.mean(err)), abs=1e-12)
+    assert n["hold_jitter_deg"] == pytest.approx(float(np.std(err)), abs=1e-12)
+    assert n["initial_tilt_deg"] == pytest.approx(params.PAPER.initial_tilt_deg, abs=1.5)
+
+
+def test_grasp_trial_without_touch_keeps_its_kinematic_error(grasp_panel):
+    none = grasp_panel.update(sensing="none", k_theta=params.SIMULATION.k_theta)
+    touch = grasp_panel.update(sensing="tactile_filtered", k_theta=0.06)
+    # Figure 5: the rolling model's error persists; Figure 6: touch removes it
+    assert abs(none["persistent_error_deg"]) > 5 * abs(touch["persistent_error_deg"])
+    assert grasp_panel.figure.axes[0].get_ylabel().startswith("peg orientation")
+    with pytest.raises(ValueError, match="k_theta"):
+        grasp_panel.update(k_theta=5.0)
+    assert grasp_panel.values["k_theta"] == 0.06  # a refused setting changes nothing
+
+
+def test_grasp_trial_beyond_the_stiffness_limit_reports_the_divergence(grasp_panel):
+    n = grasp_panel.update(sensing="tactile_filtered", tactile_rate_hz=25.0, k_theta=1.0)
+    assert 1.0 < n["diverged_s"] < 8.75 and math.isnan(n["hold_bias_deg"])
+    assert "unstable" in grasp_panel.readout.value
+    assert "diverged" in grasp_panel.figure.axes[0].get_title()
+    grasp_panel.update(k_theta=0.06)

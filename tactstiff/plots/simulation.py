@@ -13,7 +13,7 @@ from matplotlib.figure import Figure
 from .style import style
 
 if TYPE_CHECKING:
-    from ..studies.simulation import GraspNoTactile, GraspTactile, GraspTrial
+    from ..studies.simulation import GraspNoTactile, GraspTactile, GraspTrial, LiveGrasp
 
 
 def _deg(x: float, digits: int = 2) -> str:
@@ -109,6 +109,50 @@ def _draw_force(result: GraspTrial, axf: Axes) -> Axes:
         ncols=2,
     )
     return axu
+
+
+def plot_grasp_trial(
+    result: LiveGrasp, ax: Sequence[Axes] | None = None, *, close: bool = False
+) -> Figure:
+    """One grasp-lift-rotate trial of any scheme (Sec. 5.1-5.2; the chapter 04 explorer).
+
+    Panels: desired, calculated and actual orientation, with actual - desired over the final
+    hold in the title; grasp force and friction-cone use. Shaded: the lift, then the rotation.
+
+    Parameters
+    ----------
+    result : tactstiff.studies.simulation.LiveGrasp
+    ax : two Axes, optional
+        Orientation and force axes; default a new figure.
+    close : bool
+        Detach the figure from pyplot before returning it (``plt.close``), as the explorers do.
+    """
+    with style():
+        ax, axf = _grasp_axes(ax, (3.0, 1.1))
+        _draw_phases(result, (ax, axf))
+        _draw_orientation(result, ax)
+        bias, jitter = result.hold_error_deg
+        touch = (
+            f"{result.sensing} at {result.tactile_rate_hz:g} Hz, noise seed {result.seed}"
+            if result.sensing != "none"
+            else "no tactile sensing (rolling model from the grasp)"
+        )
+        outcome = (
+            f"over the final hold actual − desired {_deg(bias)} (mean), {_deg(jitter, 3)} "
+            "(RMS jitter)"
+            if not np.isfinite(result.diverged_s)
+            else f"unstable: the motion diverged at {result.diverged_s:.2f} s (Sec. 5.2)"
+        )
+        ax.set_title(
+            f"Grasp-lift-rotate (simulated, Sec. 5.1): {touch}\n"
+            f"k_theta {result.k_theta:g} N m/rad; {outcome}"
+        )
+        ax.legend(loc="upper right")
+        _draw_force(result, axf)
+        ax.figure.align_ylabels([ax, axf])
+    if close:
+        plt.close(ax.figure)
+    return ax.figure
 
 
 def plot_grasp_no_tactile(result: GraspNoTactile, ax: Sequence[Axes] | None = None) -> Figure:

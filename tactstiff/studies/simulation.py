@@ -12,13 +12,16 @@ insertion, :func:`tactstiff.studies.insertion.hold_errors`.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass
+from types import SimpleNamespace
 from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
-from ..params import SIMULATION, SimulationModel
+from .. import validation as v
+from ..params import PAPER, SIMULATION, SimulationModel
 
 if TYPE_CHECKING:
     from ..plots.style import Figure
@@ -102,6 +105,39 @@ class GraspTrial:
             "contact2_x_mm": pts[:, 1, 0],
             "contact2_y_mm": pts[:, 1, 1],
         }
+
+
+@dataclass(frozen=True)
+class LiveGrasp(GraspTrial):
+    """One grasp-lift-rotate trial of any scheme, gain, rate and noise seed (Sec. 5.1-5.2).
+
+    The fields of :class:`GraspTrial`, and the settings that made it; drawn by
+    :func:`tactstiff.plots.simulation.plot_grasp_trial`. Built by :func:`grasp_trial` (a few
+    milliseconds of compiled simulation: the chapter 04 explorer reruns it live).
+    """
+
+    sensing: str = "tactile_filtered"
+    k_theta: float = 0.0
+    tactile_rate_hz: float = 25.0
+    seed: int = 0
+    final_hold: np.ndarray | None = None
+    """``(T,)`` bool: the final hold (:func:`tactstiff.simulation.final_hold`)."""
+    diverged_s: float = math.inf
+    """When the trial went unstable (a gain beyond the scheme's limit), s; inf if never."""
+
+    @property
+    def hold_error_deg(self) -> tuple[float, float]:
+        """Actual - desired over the final hold: its mean and RMS about the mean, degrees."""
+        err = self.actual_deg[self.final_hold] - self.desired_deg[self.final_hold]
+        if not np.isfinite(err).all():  # went unstable before the hold
+            return math.nan, math.nan
+        return float(np.mean(err)), float(np.std(err))
+
+    def plot(self, ax=None, *, close: bool = False) -> Figure:
+        """Draw the trial (:func:`tactstiff.plots.simulation.plot_grasp_trial`)."""
+        from ..plots.simulation import plot_grasp_trial
+
+        return plot_grasp_trial(self, ax, close=close)
 
 
 @dataclass(frozen=True)
@@ -502,4 +538,72 @@ def grasp_tactile(run: Run | None = None) -> GraspTactile:
         end_bias_mean_deg=bias_mean,
         end_bias_ci_deg=bias_ci,
         min_friction_margin_all=float(np.nanmin(margin.min_margin[idx])),
+    )
+
+
+def grasp_trial(
+    sensing: str = "tactile_filtered",
+    k_theta: float | None = None,
+    tactile_rate_hz: float = 25.0,
+    seed: int = 0,
+    initial_tilt_deg: float | None = None,
+) -> LiveGrasp:
+    """One Sec. 5.1 grasp-lift-rotate trial of any sensing scheme, gain, rate and seed.
+
+    Parameters
+    ----------
+    sensing : str
+        A scheme of :data:`tactstiff.simulation.SENSING` (``"none"``: Figure 5's rolling
+        model; ``"tactile_filtered"``: Figure 6's scheme (a)).
+    k_theta : float, optional
+        Rotational stiffness, N m/rad, in [0.001, 10] (default: Figure 5's gain without touch,
+        Figure 6's with it).
+    tactile_rate_hz : float
+        Tactile update rate, Hz, in [1, 500] (the paper's 25; ignored without touch).
+    seed : int
+        Read-out noise seed, 0 to 10**6 (ignored without touch: no sensor, no noise).
+    initial_tilt_deg : float, optional
+        Tilt the grasp closes at, degrees, in [0, 25] (default the paper's 14).
+
+    Returns
+    -------
+    LiveGrasp
+    """
+    from .. import simulation
+
+    model = SIMULATION
+    sensing = v.one_of("sensing", sensing, tuple(simulation.SENSING))
+    tactile = simulation.SENSING[sensing].uses_tactile
+    default_k = model.k_theta_tactile if tactile else model.k_theta
+    k = default_k if k_theta is None else v.scalar_in("k_theta", k_theta, 1e-3, 10.0)
+    rate = v.scalar_in("tactile_rate_hz", tactile_rate_hz, 1.0, 500.0)
+    seed = v.integer("seed", seed, 0, 10**6)
+    tilt = PAPER.initial_tilt_deg if initial_tilt_deg is None else initial_tilt_deg
+    tilt = v.scalar_in("initial_tilt_deg", tilt, 0.0, 25.0)
+    trials = simulation.make_trials(
+        sensing,
+        k_theta=k,
+        tactile_rate=rate,
+        noise=tactile,
+        seed=seed,
+        offset=simulation.offset_for_initial_tilt(tilt, model),
+        model=model,
+    )
+    run = simulation.simulate(trials, model=model)
+    diverged = float(run.diverged_s[0])
+    if math.isfinite(diverged):  # an unstable gain: traces NaN from then on, no margin
+        nan = np.full((run.time_s.size, 1), np.nan)
+        margin = SimpleNamespace(margin=nan, min_margin=np.array([np.nan]))
+    else:
+        margin = simulation.friction_margin(run, model=model)
+    fields = _trial_fields(run, 0, model, 6 if tactile else 5, margin)
+    return LiveGrasp(
+        **fields,
+        parameters=_simulation_parameters(run, model, 0),
+        sensing=sensing,
+        k_theta=float(k),
+        tactile_rate_hz=float(rate),
+        seed=seed,
+        final_hold=simulation.final_hold(run, 0, model),
+        diverged_s=diverged,
     )
