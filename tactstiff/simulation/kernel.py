@@ -713,6 +713,9 @@ def _restore(i, st, start, normal):
             tip[a, x, i], tip_vel[a, x, i] = tip0[a, x, i], tip_vel0[a, x, i]
 
 
+# parallel=True rather than threads over nogil functions: numba outlines the prange body with its
+# array arguments marked noalias, which doubles the per-trial speed (measured); the price is about
+# 16 s of compilation per loop, once per machine (cached).
 @njit(cache=True, error_model="numpy", parallel=True)
 def run_ticks(
     tick0, tick1, record_every, st, start, cs, settings, p, q, array, normal, z, zrow, zused,
