@@ -740,22 +740,36 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser(
         "design", help="which tactile array meets a peg task, and how stiff the grasp can be"
     )
-    p.add_argument("--chamfer", type=_number(0.0, 20.0, unit="mm"), default=0.5, help="mm")
+    from .params import INSERTION, MM, PEG  # after --config: the configured task's defaults
+    from .studies.design import SIZES, TARGET
+
+    chamfer, lever = PEG.chamfer / MM, INSERTION.lever_arm / MM
     p.add_argument(
-        "--lever-arm", type=_number(1.0, 1000.0, unit="mm"), default=44.96, help="grasp-to-tip, mm"
+        "--chamfer",
+        type=_number(0.0, 20.0, unit="mm"),
+        default=chamfer,
+        help=f"peg chamfer, mm (default {chamfer:g})",
+    )
+    p.add_argument(
+        "--lever-arm",
+        type=_number(1.0, 1000.0, unit="mm"),
+        default=lever,
+        help=f"grasp-to-tip, mm (default {lever:.4g})",
     )
     p.add_argument(
         "--target",
         type=_number(0.0, 1.0, open_low=True, open_high=True),
-        default=0.95,
-        help="first-attempt insertion probability to reach (95 %% lower bound; default 0.95)",
+        default=TARGET,
+        help="first-attempt insertion probability to reach "
+        f"(95 %% lower bound; default {TARGET:g})",
     )
     p.add_argument(
         "--sizes",
         type=_integer(2, 64, "elements per side"),
         nargs="+",
-        default=[4, 6, 8, 12, 16, 24, 32],
-        help="elements per side of the square arrays over 16 mm (default 4 6 8 12 16 24 32)",
+        default=list(SIZES),
+        help="elements per side of the square arrays over 16 mm "
+        f"(default {' '.join(map(str, SIZES))})",
     )
     p.add_argument(
         "--all-shapes", action="store_true", help="every rows x cols pair of --sizes, not squares"

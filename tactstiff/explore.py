@@ -31,12 +31,10 @@ import numpy as np
 
 from . import params
 from . import validation as v
+from .params import MM
 
 if TYPE_CHECKING:
     from .plots.style import Figure
-
-MM = 1e-3
-"""One millimetre in metres."""
 
 SCHEME_NAMES = {
     "centroid": "centroid, all elements",

@@ -187,3 +187,17 @@ def test_design_without_the_papers_array_and_below_the_analysable_rates(capfd):
     assert out.strip().endswith("the paper's 8 x 8 array is not in this grid (--sizes 8)")
     slow = next(x for x in out.splitlines() if "paper    serial" in x)  # 32 x 32 at 1.6 Hz
     assert "1.6 Hz" in slow and "not analysed (below 2.5 Hz)" in slow and "nan" not in slow
+
+
+def test_design_defaults_are_the_configured_task(tmp_path):
+    config = tmp_path / "task.toml"
+    config.write_text("[task]\nchamfer_mm = 1.25\nlever_arm_mm = 60.0\n")
+    proc = subprocess.run(
+        [sys.executable, "-m", "tactstiff", "design", "--config", str(config), "--help"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert proc.returncode == 0, proc.stderr
+    text = " ".join(proc.stdout.split())
+    assert "peg chamfer, mm (default 1.25)" in text and "grasp-to-tip, mm (default 60)" in text

@@ -201,6 +201,13 @@ MODEL = {"model": st.just(SIMULATION)}
 FAST_MODEL = {"model": st.just(FAST)}
 GRASP_FORCE = optional(vector(reals(0.25, 100.0)))
 CONE_MU = optional(vector(reals(1e-3, 1e3)))
+CONE = {
+    "relative_tilt_deg": vector(reals(-89.0, 89.0)),
+    "grasp_force": GRASP_FORCE,
+    "mu": CONE_MU,
+    **MODEL,
+}
+"""The friction-cone functions' arguments (tilt, grasp force, friction, model)."""
 
 SPECS = [
     # --- controller: phases and the desired trajectory -----------------------------------
@@ -430,28 +437,18 @@ SPECS = [
     ),
     Spec(
         simulation.cone_utilisation,
-        {
-            "relative_tilt_deg": vector(reals(-89.0, 89.0)),
-            "grasp_force": GRASP_FORCE,
-            "mu": CONE_MU,
-            **MODEL,
-        },
+        CONE,
         check=check_broadcast("relative_tilt_deg", "grasp_force", "mu"),
     ),
     Spec(
         simulation.usable_relative_tilt_deg,
-        {"grasp_force": GRASP_FORCE, "mu": CONE_MU, **MODEL},
+        {k: x for k, x in CONE.items() if k != "relative_tilt_deg"},
         finite=False,  # NaN where the weight alone exceeds the friction (documented)
         check=check_usable,
     ),
     Spec(
         simulation.max_rotation_amplitude_deg,
-        {
-            "relative_tilt_deg": vector(reals(-89.0, 89.0)),
-            "grasp_force": GRASP_FORCE,
-            "mu": CONE_MU,
-            **MODEL,
-        },
+        CONE,
         finite=False,  # NaN where the weight alone exceeds the friction (documented)
         check=check_amplitude,
     ),

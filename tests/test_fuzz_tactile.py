@@ -12,6 +12,7 @@ uncertainty that was not given (``orientation_from_touch`` without ``angle_sigma
 """
 
 import math
+from functools import partial
 
 import numpy as np
 import pytest
@@ -390,23 +391,14 @@ SPECS = [
         check=check_estimate,
         finite=False,  # NaN position where not found (documented)
     ),
-    Spec(
-        tactile.locate_centroid,
-        {"frame": FRAMES},
-        check=lambda r, kw: check_estimate(r, kw, "centroid"),
-        finite=False,
-    ),
-    Spec(
-        tactile.locate_fit,
-        {"frame": FRAMES},
-        check=lambda r, kw: check_estimate(r, kw, "fit"),
-        finite=False,
-    ),
-    Spec(
-        tactile.locate_peak,
-        {"frame": FRAMES},
-        check=lambda r, kw: check_estimate(r, kw, "peak"),
-        finite=False,
+    *(
+        Spec(
+            getattr(tactile, f"locate_{scheme}"),
+            {"frame": FRAMES},
+            check=partial(check_estimate, scheme=scheme),
+            finite=False,
+        )
+        for scheme in ("centroid", "fit", "peak")
     ),
     Spec(
         tactile.locate_thresholded_centroid,

@@ -207,10 +207,8 @@ def inputs(
         Physical and controller parameters.
     ctl : ControllerState
         Its scan timing and latency.
-    substeps : int
-        Integration steps per servo tick.
-    sensor : ArraySensor
-        The tactile array and its read-out.
+    substeps, sensor
+        As :func:`controller_vector`.
 
     Returns
     -------

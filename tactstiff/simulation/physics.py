@@ -33,6 +33,10 @@ from numpy.typing import ArrayLike
 from .. import validation as v
 from ..params import SimulationModel
 
+# the argument checks of the simulation's public functions are validation's own
+describe = v.show
+scalar = v.scalar
+
 MODEL_FIELDS = (
     "tip_radius",
     "handle_width",
@@ -499,57 +503,12 @@ POSITION_LIMIT_M = 1.0
 workspace is a few centimetres; beyond this the geometry's products could overflow)."""
 
 
-def describe(value: object) -> str:
-    """A one-line description of ``value`` for an error message (its repr when short).
-
-    Parameters
-    ----------
-    value : object
-        The offending argument.
-
-    Returns
-    -------
-    str
-    """
-    text = repr(value)
-    if "\n" in text or len(text) > 80:
-        shape = getattr(value, "shape", None)
-        return f"a {type(value).__name__}" + (f" of shape {shape}" if shape is not None else "")
-    return text
-
-
 def check_model(name: str, m: object) -> SimulationModel:
     """``m`` itself if it is a :class:`~tactstiff.params.SimulationModel`.
 
     Else a ``TypeError`` naming ``name``.
     """
     return v.instance(name, m, SimulationModel, "")
-
-
-def scalar(name: str, value: object, *, allow_inf: bool = False) -> float:
-    """``value`` as a float, refusing NaN, infinity (unless allowed), arrays and non-numbers.
-
-    Parameters
-    ----------
-    name : str
-        The argument's name, for the message.
-    value : object
-        The argument.
-    allow_inf : bool
-        Whether an infinite value is accepted.
-
-    Returns
-    -------
-    float
-    """
-    if isinstance(value, (str, bytes)):
-        raise ValueError(f"{name} must be a real number (got {describe(value)})")
-    arr = np.asarray(value) if isinstance(value, np.ndarray) else None
-    if arr is not None and arr.ndim:
-        raise ValueError(f"{name} must be a single number (got an array of shape {arr.shape})")
-    if isinstance(value, (list, tuple, dict, set)):
-        raise ValueError(f"{name} must be a single number (got {describe(value)})")
-    return float(v.as_real(name, value, allow_inf=allow_inf))
 
 
 def whole(name: str, value: object, low: int, high: int, *, why: str = "") -> int:
