@@ -7,8 +7,8 @@ STAMP  := $(VENV)/.installed
 export MPLBACKEND := Agg
 export PYTHONHASHSEED := 0
 
-.PHONY: figures test fuzz sweep lint format readme bench notebooks report mpl-hashes clean venv
-MPL_HASHES := $(CURDIR)/tests/mpl_hashes.json
+.PHONY: figures test test-portable check-data fuzz sweep lint format readme bench notebooks report \
+	mpl-baseline clean venv
 
 venv: $(STAMP)
 
@@ -25,8 +25,19 @@ figures: $(STAMP)
 test: $(STAMP)
 	$(PY) -m ruff check .
 	$(PY) -m ruff format --check .
-	$(PY) -m pytest --nbval --nbval-current-env --nbval-sanitize-with tests/nbval.cfg \
-		--mpl --mpl-hash-library=$(MPL_HASHES)
+	$(PY) -m pytest --nbval --nbval-current-env --nbval-sanitize-with tests/nbval.cfg --mpl
+	$(PY) -m tactstiff check-data --quiet
+
+# Regenerate the data into a temporary folder and compare with data/ (numbers within their
+# stated tolerances, text equal, Monte Carlo cells identical: tactstiff/reproducibility.py).
+check-data: $(STAMP)
+	$(PY) -m tactstiff check-data
+
+# The data check under other code paths of this machine (one numba thread, numpy without
+# AVX-512, numba for a generic CPU, no derivation cache), one at a time and together. Slow
+# (numba recompiles for the generic CPU, about 2 min): not part of `make test`.
+test-portable: $(STAMP)
+	PY=$(PY) bash tests/portable.sh
 
 # The property-based fuzz suites with the long random profile (make test runs the short,
 # derandomised one); prints how many generated inputs ran.
@@ -61,9 +72,10 @@ notebooks: $(STAMP)
 report: figures
 	$(PY) -m tactstiff.report $(if $(CONFIG),--config $(CONFIG))
 
-# After an intended figure change: rewrite the pytest-mpl hashes, then commit them.
-mpl-hashes: $(STAMP)
-	$(PY) -m pytest tests/test_figure_regression.py -q --mpl-generate-hash-library=$(MPL_HASHES)
+# After an intended figure change: rewrite the pytest-mpl baseline images, look at them, then
+# commit them (the test compares within an RMS tolerance: tests/test_figure_regression.py).
+mpl-baseline: $(STAMP)
+	$(PY) -m pytest tests/test_figure_regression.py -q --mpl-generate-path=tests/figure_baselines
 
 clean:
 	rm -rf $(VENV) build *.egg-info .pytest_cache .ruff_cache report

@@ -128,6 +128,39 @@ def _cmd_figures(args) -> str:
     return message
 
 
+class DataMismatch(Exception):
+    """The regenerated data lie outside the reproducibility tolerances (exit status 1)."""
+
+
+def _cmd_check_data(args) -> str:
+    import tempfile
+    from pathlib import Path
+
+    from . import config, io, pipeline, reproducibility
+
+    if not config.active().is_paper:
+        raise UsageError("check-data compares the paper's committed set: drop --config")
+    if args.regenerated is not None:
+        fresh = Path(args.regenerated)
+        if not fresh.is_dir():
+            raise UsageError(f"--regenerated {args.regenerated}: no such folder")
+        report = reproducibility.compare_data(io.DATA_DIR, fresh)
+    else:
+        with tempfile.TemporaryDirectory(prefix="tactstiff-check-data-") as tmp:
+            out = Path(tmp)
+            pipeline.run(
+                figures_dir=out / "figures",
+                data_dir=out / "data",
+                progress=not args.quiet,
+                jobs=args.jobs,
+            )
+            report = reproducibility.compare_data(io.DATA_DIR, out / "data")
+    text = "\n".join(report.lines())
+    if not report.ok:
+        raise DataMismatch(text)
+    return text
+
+
 def _cmd_design(args) -> str:
     from . import design
     from .studies.design import design_tradeoff
@@ -730,6 +763,25 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true", help="no progress lines")
     p.set_defaults(func=_cmd_figures)
 
+    p = sub.add_parser(
+        "check-data",
+        help="regenerate the data into a temporary folder and compare with data/",
+        description=(
+            "Regenerate every data file into a temporary folder and compare it with the "
+            "committed data/: text equal, numbers within 1e-6 relative (1e-9 of their "
+            "column's scale, 1e-12 absolute), Monte Carlo cells within 1e-9 (an identical "
+            "draw). Exit status 1 when a file lies outside its tolerance."
+        ),
+    )
+    p.add_argument(
+        "--regenerated",
+        metavar="DIR",
+        help="compare this already regenerated data folder instead of regenerating",
+    )
+    p.add_argument("--jobs", type=int, choices=(1, 2), default=2, help="processes (default 2)")
+    p.add_argument("--quiet", action="store_true", help="no progress lines")
+    p.set_defaults(func=_cmd_check_data)
+
     p = sub.add_parser("claims", help="every claim of the paper, computed, with its verdict")
     p.add_argument("--markdown", action="store_true", help="the README's Markdown table")
     p.set_defaults(func=_cmd_claims)
@@ -852,6 +904,9 @@ def main(argv: list[str] | None = None) -> int:
     except UsageError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    except DataMismatch as exc:
+        print(exc)
+        return 1
     except ValueError as exc:
         message = _as_flags(str(exc), getattr(args, "api_flags", {}))
         print(f"error: tactstiff {args.command}: {message}", file=sys.stderr)

@@ -59,6 +59,7 @@ from .insertion import (
     wedging_tilt,
 )
 from .params import FINGERTIP, INSERTION, MM, PEG, TACTILE_ARRAY, Insertion, Peg
+from .seeds import identity_seed
 
 if TYPE_CHECKING:
     from .simulation import HoldError, Run
@@ -768,9 +769,10 @@ def not_sensed_exact(mu: ArrayLike, *, d_over_rf: ArrayLike | None = None) -> np
 
 def _point_seed(seed: int, mu: float, ratio: float) -> np.random.SeedSequence:
     """The random stream of one Monte Carlo point, from its identity ``(seed, mu, d/r_f)``:
-    a point computed alone equals the same point inside a sweep."""
-    bits = np.array([mu, ratio], dtype=np.float64).view(np.uint32)
-    return np.random.SeedSequence([int(seed), *(int(b) for b in bits)])
+    a point computed alone equals the same point inside a sweep. ``mu`` and ``d/r_f`` enter
+    rounded to 10 significant digits (:func:`tactstiff.seeds.identity_seed`), so a computed
+    ``mu`` one ulp off on another processor draws the same grasps."""
+    return np.random.SeedSequence([int(seed), identity_seed("insertion", mu, ratio)])
 
 
 def _hold_terms(

@@ -609,6 +609,7 @@ _BOUND_FREE = {
     "tactstiff.pipeline",
     "tactstiff.report",
     "tactstiff.sweep",
+    "tactstiff.seeds",
     "tactstiff.validation",
 }
 """Modules that read no parameters when imported (the entry points and the writers)."""

@@ -82,7 +82,7 @@ def _format(value) -> str:
     if isinstance(value, (bool, np.bool_)):
         return str(bool(value)).lower()
     if isinstance(value, (float, np.floating)):
-        return f"{float(value):.10g}"
+        return f"{float(value):.{SIGNIFICANT_DIGITS}g}"
     return str(value)
 
 
@@ -98,7 +98,12 @@ def write_csv(
     and the column names, so a table can be traced back to the call that made it.
     """
     names = list(columns)
-    arrays = [np.asarray(columns[n]).ravel() for n in names]
+    # a list mixing numbers and text ("" for a blank cell) stays a list of objects, so each
+    # number keeps its 10 digits (numpy would turn the whole column into repr strings)
+    arrays = [
+        columns[n].ravel() if isinstance(columns[n], np.ndarray) else _objects(columns[n])
+        for n in names
+    ]
     lengths = {len(a) for a in arrays}
     if len(lengths) > 1:
         raise ValueError(f"columns must have equal length (got {sorted(lengths)})")
@@ -110,11 +115,41 @@ def write_csv(
     path = Path(path)
     atomic_write_text(path, buf.getvalue())
     sidecar = {"columns": names, "parameters": dict(parameters or {})}
-    atomic_write_text(
-        path.with_suffix(".json"),
-        json.dumps(sidecar, indent=2, sort_keys=True, default=_json) + "\n",
-    )
+    atomic_write_text(path.with_suffix(".json"), json_text(sidecar))
     return path
+
+
+SIGNIFICANT_DIGITS = 10
+"""Significant digits of every float written to a CSV or JSON file: the digits beyond are
+rounding noise that differs between processors (:mod:`tactstiff.reproducibility`)."""
+
+
+def json_text(value) -> str:
+    """``value`` as indented JSON with sorted keys and floats at 10 significant digits."""
+    return json.dumps(_rounded(value), indent=2, sort_keys=True, default=_json) + "\n"
+
+
+def _rounded(value):
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, (float, np.floating)):
+        x = float(value)
+        return float(f"{x:.{SIGNIFICANT_DIGITS}g}") if np.isfinite(x) else x
+    if isinstance(value, Mapping):
+        return {k: _rounded(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_rounded(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return _rounded(value.tolist())
+    return value
+
+
+def _objects(values) -> np.ndarray:
+    arr = np.asarray(values)
+    if arr.ndim == 1 and arr.dtype.kind == "U" and any(isinstance(x, float) for x in values):
+        arr = np.empty(len(values), dtype=object)
+        arr[:] = list(values)
+    return arr.ravel()
 
 
 def _json(value):

@@ -11,8 +11,9 @@ chunk is one task that computes its points in order. Nothing here knows any phys
 Reproducibility. A point's result must depend on the point alone, never on which worker,
 process or thread computed it, nor on how many workers there are. A function that draws
 random numbers therefore seeds its generator from the point's identity,
-:func:`point_seed` (a sha256 of the point's canonical JSON; Python's ``hash`` is salted per
-process and would differ between workers)::
+:func:`point_seed` (a sha256 of the point's canonical JSON with floats rounded to 10
+significant digits; Python's ``hash`` is salted per process and would differ between
+workers)::
 
     def trial(point):
         rng = np.random.default_rng(point_seed(point))
@@ -56,6 +57,7 @@ import numpy as np
 
 from . import validation as v
 from .io import atomic_write_bytes
+from .seeds import identity_seed
 
 if TYPE_CHECKING:
     from distributed import Client, Future
@@ -141,8 +143,10 @@ def canonical_json(value: Any) -> str:
 def point_seed(point: Mapping[str, Value], salt: int = 0) -> int:
     """A random seed in ``[0, 2**63)`` from a point's identity, the same in every process.
 
-    The sha256 of the point's canonical JSON (sorted keys: the order of the keys does not
-    matter) and of ``salt``; never Python's ``hash``, which is salted per process.
+    :func:`tactstiff.seeds.identity_seed` of the point (sorted keys: the order of the keys
+    does not matter; floats rounded to :data:`~tactstiff.seeds.SEED_DIGITS` significant
+    digits, so a last-bit difference between processors seeds the same draw) and of
+    ``salt``; never Python's ``hash``, which is salted per process.
 
     Parameters
     ----------
@@ -167,8 +171,7 @@ def point_seed(point: Mapping[str, Value], salt: int = 0) -> int:
     """
     plain = _plain_point("point", point, allow_nonfinite=False)
     salt = v.integer("salt", salt, 0, 2**63 - 1)
-    digest = hashlib.sha256(f"{canonical_json(plain)}\n{salt}".encode()).digest()
-    return int.from_bytes(digest[:8], "big") >> 1
+    return identity_seed(plain, salt)
 
 
 def run_sweep(

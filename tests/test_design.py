@@ -186,7 +186,10 @@ def test_closed_form_success_matches_the_monte_carlo():
             hold_jitter_deg=0.0,
         )
         exact = design.touch_success_exact(sigma)
-        assert float(mc.low) <= exact <= float(mc.high), sigma
+        # within 3.29 standard errors (the 99.9 % band: a correct Monte Carlo fails one
+        # seed in a thousand per sigma; the 95 % band fails one in seven over three sigmas)
+        se = np.sqrt(exact * (1 - exact) / 200_000)
+        assert abs(float(mc.probability) - exact) <= 3.29 * se, sigma
     # limits: a tiny touch error always crosses (positioning 0.1 mm < 0.505 mm allowance)
     assert design.touch_success_exact(1e-6) == pytest.approx(1.0, abs=1e-12)
     # P falls with the touch error

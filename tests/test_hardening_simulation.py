@@ -73,9 +73,14 @@ def test_the_lowest_unstable_gain_names_k_range():
 
 
 def test_spectral_radius_numbers_are_unchanged():
-    # the rescaled product only enters far beyond the limit: these are the old values
-    assert simulation.spectral_radius(0.1, "tactile_filtered", 25.0) == 0.9190574991058399
-    assert simulation.sampled_data_limit("tactile_filtered", 25.0) == 0.12306902131714614
+    # the rescaled product only enters far beyond the limit: these are the old values, to a
+    # deterministic chain's tolerance (another processor's libm moves the last digits)
+    assert simulation.spectral_radius(0.1, "tactile_filtered", 25.0) == pytest.approx(
+        0.9190574991058399, rel=1e-9
+    )
+    assert simulation.sampled_data_limit("tactile_filtered", 25.0) == pytest.approx(
+        0.12306902131714614, rel=1e-9
+    )
     # far beyond the limit the product is rescaled: the same radius to rounding
     assert simulation.spectral_radius(1e3, "model", 5.0) == pytest.approx(2.6237547467642726e166)
     # and where the growth exceeds the float range (an overflow warning before), k_theta named

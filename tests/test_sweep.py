@@ -1,5 +1,6 @@
 """The Dask sweep runner: serial-equal rows, worker-independent cache bytes, resume, progress."""
 
+import hashlib
 import io
 import logging
 import os
@@ -279,7 +280,10 @@ def test_invalid_arguments_are_named(changes, name):
 def test_point_seed_is_the_points_identity():
     seed = point_seed({"mu": 0.3, "width": 2, "name": "a", "on": True})
     assert seed == point_seed({"on": True, "name": "a", "width": 2, "mu": np.float64(0.3)})
-    assert seed == 2354424598084703240  # the same in every process and session
+    # the same in every process and session: the sha256 of the canonical JSON of the point
+    # (floats at 10 significant digits) and the salt, built here independently
+    text = '[{"mu":0.3,"name":"a","on":true,"width":2},0]'
+    assert seed == int.from_bytes(hashlib.sha256(text.encode()).digest()[:8], "big") >> 1
     assert 0 <= seed < 2**63
     assert seed != point_seed({"mu": 0.3, "width": 2, "name": "a", "on": True}, salt=1)
     assert point_seed({"w": 1}) != point_seed({"w": 1.0}) != point_seed({"w": True})
