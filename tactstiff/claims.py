@@ -917,7 +917,10 @@ CLAIMS: tuple[Claim, ...] = (
         lambda: _rate_order(25.0),
         "`simulation.stability.paper_stiffness_limits()` (noise-free spectral radius per frame)",
         departure="(a) is far below (b) as the paper says, but (b) reaches (c): at 25 Hz both "
-        "are limited by the 500 Hz servo loop, not by touch, so their brackets coincide",
+        "sit at the servo's damping ceiling 2 (b_theta + b_drive d^2 / 2) / T = 2 (0.005 + "
+        "0.0001) / 0.002 = 5.10 N m/rad (tactstiff.contact), set by the assumed servo design "
+        "b_theta = d^2 m_f / (2 T), not by touch; at 50 Hz (b) 5.17-5.39 even lies one "
+        "bracket above (c) 4.96-5.17",
     ),
     Claim(
         "sec5.2-rate-order-100hz",
@@ -945,10 +948,12 @@ CLAIMS: tuple[Claim, ...] = (
         above(1.0, "", "upper bracket at 200 Hz / lower bracket at 25 Hz"),
         _interpolated_faster,
         "`simulation.stability.stick_spring_sensitivity()`",
-        departure="each frame feeds the peg's rotation on the compliant tip-handle stick "
-        "springs back one frame late; the unstable mode (about 35 Hz) comes closer to the frame "
-        "rate as it rises, and a stiffer stick spring moves the 200 Hz limit up (1e4 / 2e4 / 4e4 "
-        "N/m: 1.41 / 2.15 / 3.13 N m/rad)",
+        departure="the 200 Hz limit is set by the assumed tip-handle stick spring k_t, not by "
+        "the frame latency: k_t 5e3 / 1e4 / 2e4 / 4e4 N/m gives 0.89 / 1.41 / 2.15 / 3.13 "
+        "N m/rad (the unstable mode 23 / 29 / 36 / 42 Hz), while one more frame of latency "
+        "raises it (1 frame 2.15-2.24, 2 frames 2.43-2.54); at the cover's derived "
+        "G A_eff / h = 1.7e4 N/m (tactstiff.contact) it is 1.97-2.06, below 25 Hz's 4.96 "
+        "either way",
     ),
     Claim(
         "sec5.2-faster-sensor-precise",

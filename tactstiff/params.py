@@ -287,7 +287,7 @@ class TactileModel:
         contact reaches it at about 0.5 N).
     sensor_seed : int
         Seed of the default sensors' gain/offset pattern and calibration (finger 1 uses it,
-        finger 2 uses it + 1; assumed, for reproducibility).
+        finger 2 uses it + 1): a reproducibility choice, not a physical parameter.
     """
 
     elastic_modulus: float = 1.0e6
@@ -358,10 +358,17 @@ class SimulationModel:
         Viscous damping of each finger's drive, N s/m (assumed; direct drive has little).
     contact_stiffness, contact_damping : float
         Normal stiffness (N/m) and damping (N s/m) of the 2.4 mm silicone cover (assumed:
-        0.5 mm indentation at 2 N).
+        0.5 mm indentation at 2 N, 4000 N/m). The hardware derivation
+        (:mod:`tactstiff.contact`) gives ``E A / h`` over the 2 N Hertz patch = 1.44e4 N/m
+        (0.14 mm) and, with the cover's loss factor 0.15, ``eta sqrt(k m_f)`` = 4.0 N s/m;
+        both lie in the plausible range of :data:`ASSUMED`, and the stiffer cover removes
+        the Fig. 6 hold bias (-0.10 deg at 4000 N/m, -0.00 deg at 1.44e4).
     tangential_stiffness, tangential_damping : float
-        Stick spring of the tip-handle friction model, N/m and N s/m (assumed; stiff enough
-        that its elastic stretch under a 2 N grasp turns the peg by less than 0.1 deg).
+        Stick spring of the tip-handle friction model, N/m and N s/m (assumed: 2e4 N/m,
+        stiff enough that its stretch under a 2 N grasp turns the peg by less than
+        0.1 deg). The derivation gives ``G A_eff / h`` = 1.7e4 N/m with the shear spread one
+        layer thickness around the patch, 4.8e3 without it. It, not the frame latency,
+        carries the (b) scheme's fall with the tactile rate (Sec. 5.2).
     sliding_damping : float
         Viscous loss of the silicone cover while sliding, added to Coulomb friction, N s/m
         (assumed). It sets how far a grasp started outside the cone overshoots the limit
@@ -410,7 +417,12 @@ class SimulationModel:
     k_xy, b_xy : float
         Commanded object translational stiffness (N/m) and damping (N s/m).
     k_theta, b_theta : float
-        Commanded object rotational stiffness (N m/rad) and damping (N m s/rad).
+        Commanded object rotational stiffness (N m/rad) and damping (N m s/rad). ``b_theta``
+        is a servo design (:mod:`tactstiff.contact`): each finger's velocity loop
+        is stable for ``b_theta < d^2 m_f / T`` = 0.01 at 500 Hz; half of it, 0.005, leaves a
+        gain margin of 2. It sets the ceiling ``K < 2 (b_theta + b_drive d^2 / 2) / T`` =
+        5.10 N m/rad of the schemes that do not feed touch back each frame, (b) at 25 Hz and
+        (c) at every rate.
     k_theta_tactile : float
         Rotational stiffness used with the filtered 25 Hz tactile centroid (Fig. 6): half the
         one-axis sampled-data limit of that loop with a snapshot frame (0.12 N m/rad), a
@@ -553,6 +565,10 @@ class Contact:
     friction: float | None = None
 
 
+COVER_LOSS_FACTOR = 0.15
+"""Loss factor of the silicone cover (assumed 0.15; silicone rubbers 0.05-0.3 at 10-100 Hz):
+sets the contact dampings ``eta sqrt(k m_f)`` (:mod:`tactstiff.contact`)."""
+
 FINGERTIP = Fingertip()
 TACTILE_ARRAY = TactileArray()
 HAND = Hand()
@@ -620,3 +636,335 @@ def configure(targets: dict[str, dict[str, float | int | str]]) -> None:
         else:
             obj = replace(base, **fields)
         g[name] = obj
+
+
+# The assumed parameters: nominal (the instance's value), plausible range and its source
+
+
+@dataclass(frozen=True)
+class Assumption:
+    """A parameter the paper does not give: its plausible range and what the range rests on.
+
+    Attributes
+    ----------
+    owner : str
+        Name of the module-level instance that holds it (``"SIMULATION"``, ...).
+    name : str
+        Field name.
+    low, high : float
+        Plausible range, in the field's SI unit (the nominal lies inside it).
+    unit : str
+        The field's unit.
+    source : str
+        What the nominal and the range rest on (a derivation, the hardware, a datasheet
+        class).
+    sensitivity : bool
+        Whether the Sec. 5 sensitivity study varies it (the parameters that can move a
+        Sec. 5 headline).
+    """
+
+    owner: str
+    name: str
+    low: float
+    high: float
+    unit: str
+    source: str
+    sensitivity: bool = False
+
+    @property
+    def nominal(self) -> float:
+        """The value in force (the owner instance's field), SI."""
+        value = getattr(globals()[self.owner], self.name)
+        if value is None and (self.owner, self.name) == ("CONTACT", "friction"):
+            return _BOUND_FRICTION
+        return float(value)
+
+
+_BOUND_FRICTION = 0.4532
+"""The friction at which eqs 1-2 give Figure 2's 10 deg for the 20 mm handle and 15.7 mm
+tips (:func:`tactstiff.friction.paper_bound_friction`, to 4 digits)."""
+
+_A = Assumption
+ASSUMED: tuple[Assumption, ...] = (
+    # Sec. 4.2: the tactile array's read-out
+    _A(
+        "TACTILE_ARRAY",
+        "processing_time",
+        1e-3,
+        5e-3,
+        "s",
+        "host transfer of 64 bytes and a centroid on a 1990s host: 1-5 ms per frame",
+    ),
+    _A(
+        "TACTILE_ARRAY",
+        "improved_processing_time",
+        0.5e-3,
+        2e-3,
+        "s",
+        "the improved electronics at half the paper's per-frame time, within a factor 2",
+    ),
+    # Sec. 3: finger links
+    _A(
+        "FINGER_LINKAGE",
+        "proximal_length",
+        50e-3,
+        90e-3,
+        "m",
+        "two links whose annulus spans the 10 cm workspace (Sec. 4.1)",
+    ),
+    _A(
+        "FINGER_LINKAGE",
+        "distal_length",
+        50e-3,
+        90e-3,
+        "m",
+        "two links whose annulus spans the 10 cm workspace (Sec. 4.1)",
+    ),
+    _A("FINGER_LINKAGE", "base_x", 15e-3, 35e-3, "m", "bases below the tip centres, mid-annulus"),
+    _A(
+        "FINGER_LINKAGE", "base_y", -100e-3, -70e-3, "m", "bases below the tip centres, mid-annulus"
+    ),
+    # Sec. 4.2: the cover and the read-out
+    _A(
+        "TACTILE_MODEL",
+        "elastic_modulus",
+        0.5e6,
+        2.0e6,
+        "Pa",
+        "Shore 20A-40A silicone rubber (cast covers of tactile arrays)",
+    ),
+    _A("TACTILE_MODEL", "poisson_ratio", 0.45, 0.5, "1", "rubber is nearly incompressible"),
+    _A(
+        "TACTILE_MODEL",
+        "contact_length",
+        6e-3,
+        16e-3,
+        "m",
+        "the handle's depth out of the grasp plane, at most the 16 mm array",
+    ),
+    _A(
+        "TACTILE_MODEL",
+        "element_width",
+        1.5e-3,
+        2.0e-3,
+        "m",
+        "crossed 2 mm strips with at most a 0.5 mm dead band",
+    ),
+    _A("TACTILE_MODEL", "nominal_force", 1.0, 3.0, "N", "the grasp force (SIMULATION.grasp_force)"),
+    _A(
+        "TACTILE_MODEL", "full_scale_force", 0.5, 2.0, "N", "per-element range of a 1 N class array"
+    ),
+    _A("TACTILE_MODEL", "adc_bits", 8, 12, "bits", "array scanners of the 1990s: 8-12 bits"),
+    _A("TACTILE_MODEL", "offset_mean_counts", 10.0, 40.0, "counts", "baseline capacitance"),
+    _A("TACTILE_MODEL", "offset_spread_counts", 2.0, 10.0, "counts", "element-to-element spread"),
+    _A("TACTILE_MODEL", "gain_spread", 0.05, 0.3, "1", "hand-built strip overlap: 5-30 % rms"),
+    _A(
+        "TACTILE_MODEL",
+        "noise_counts",
+        0.5,
+        2.0,
+        "counts",
+        "read-out noise of an 8-bit capacitive scanner: 0.5-2 counts rms",
+        True,
+    ),
+    _A("TACTILE_MODEL", "calibration_force", 0.25, 1.0, "N", "a known weight per element"),
+    _A("TACTILE_MODEL", "calibration_frames", 8, 128, "frames", "averaged calibration frames"),
+    _A(
+        "TACTILE_MODEL",
+        "threshold",
+        0.2,
+        0.4,
+        "1",
+        "the thresholded centroid's fraction: the noisy RMS error is flat over 0.2-0.4 "
+        "(notebook 03)",
+    ),
+    _A(
+        "TACTILE_MODEL",
+        "detection_force",
+        0.03,
+        0.08,
+        "N",
+        "above the largest noise-only peak (0.028 N in 20000 frames)",
+    ),
+    # Sec. 5.1: the peg, the fingers, the contacts, the servo
+    _A(
+        "SIMULATION",
+        "grasp_height",
+        40e-3,
+        50e-3,
+        "m",
+        "the lever arm implied by '6 deg -> 4.7 mm' (44.96 mm), +-5 mm",
+    ),
+    _A("SIMULATION", "com_height", 30e-3, 50e-3, "m", "pin and handle of the peg"),
+    _A(
+        "SIMULATION",
+        "peg_mass",
+        0.05,
+        0.12,
+        "kg",
+        "12.7 mm steel gauge pin (about 50 g) and an aluminium handle of 0-70 g; at most the "
+        "weight the 2 N grasp holds with margin",
+        True,
+    ),
+    _A("SIMULATION", "peg_inertia", 1.5e-5, 5e-5, "kg m^2", "the peg as a 65 x 20 mm box, +-50 %"),
+    _A(
+        "SIMULATION",
+        "finger_mass",
+        0.03,
+        0.1,
+        "kg",
+        "effective tip mass of a direct-drive parallel-link finger",
+        True,
+    ),
+    _A(
+        "SIMULATION",
+        "finger_damping",
+        0.1,
+        2.0,
+        "N s/m",
+        "back-EMF and bearing loss of a direct drive (little)",
+        True,
+    ),
+    _A(
+        "SIMULATION",
+        "contact_stiffness",
+        4.0e3,
+        2.5e4,
+        "N/m",
+        "4e3: a 0.5 mm indentation at 2 N (the nominal); the hardware derivation E A / h of "
+        "the 2.4 mm cover over the 2 N Hertz patch gives 1.44e4 (tactstiff.contact); 2.5e4 "
+        "the cover at 2 MPa",
+        True,
+    ),
+    _A(
+        "SIMULATION",
+        "contact_damping",
+        1.3,
+        8.0,
+        "N s/m",
+        "the derivation eta sqrt(k_n m_f) with silicone's loss factor eta 0.15 gives 4.0; "
+        "eta 0.05-0.3 over the k_n range",
+        True,
+    ),
+    _A(
+        "SIMULATION",
+        "tangential_stiffness",
+        4.8e3,
+        4.0e4,
+        "N/m",
+        "the derivation G A_eff / h gives 1.7e4 with the shear spread one layer thickness "
+        "around the patch, 4.8e3 without it (tactstiff.contact); 4e4 a bonded, confined "
+        "cover",
+        True,
+    ),
+    _A(
+        "SIMULATION",
+        "tangential_damping",
+        1.0,
+        8.0,
+        "N s/m",
+        "eta sqrt(k_t m_f) with eta 0.05-0.3 (4.4 at eta 0.15, k_t 1.7e4)",
+    ),
+    _A("SIMULATION", "sliding_damping", 0.0, 2.0, "N s/m", "viscous loss of a sliding cover"),
+    _A("SIMULATION", "table_stiffness", 1e4, 1e5, "N/m", "steel base corner on a steel table"),
+    _A("SIMULATION", "table_damping", 5.0, 50.0, "N s/m", "steel on steel, lightly damped"),
+    _A("SIMULATION", "table_mu", 0.15, 0.6, "1", "steel on steel, dry to lightly oiled", True),
+    _A("SIMULATION", "table_tangential_stiffness", 2e3, 2e4, "N/m", "stick spring of the base"),
+    _A("SIMULATION", "table_tangential_damping", 1.0, 10.0, "N s/m", "stick damping of the base"),
+    _A("SIMULATION", "approach_speed", 10e-3, 40e-3, "m/s", "a slow, careful approach"),
+    _A("SIMULATION", "approach_gap", 10e-3, 30e-3, "m", "fingers opened around the handle"),
+    _A("SIMULATION", "approach_kp", 200.0, 800.0, "N/m", "position servo of the approach"),
+    _A("SIMULATION", "approach_kd", 3.0, 12.0, "N s/m", "position servo of the approach"),
+    _A(
+        "SIMULATION",
+        "contact_threshold",
+        0.1,
+        0.4,
+        "N",
+        "fingertip force sensors: above their noise, below the peg's 0.2 N tipping force x 2",
+    ),
+    _A(
+        "SIMULATION",
+        "grasp_force",
+        1.5,
+        3.0,
+        "N",
+        "a light precision grasp; at least twice the weight over 2 mu",
+        True,
+    ),
+    _A(
+        "SIMULATION",
+        "grasp_rise_time",
+        2e-3,
+        30e-3,
+        "s",
+        "one servo tick (2 ms) to the drive's force bandwidth of a few tens of ms",
+        True,
+    ),
+    _A(
+        "SIMULATION",
+        "b_theta",
+        2.5e-3,
+        7.5e-3,
+        "N m s/rad",
+        "derived: half the finger-level velocity-loop bound d^2 m_f / T (tactstiff.contact); "
+        "the bound itself, 0.01, is unstable",
+        True,
+    ),
+    _A(
+        "SIMULATION",
+        "k_xy",
+        100.0,
+        1000.0,
+        "N/m",
+        "commanded translational stiffness: not given; compliant object-level control",
+        True,
+    ),
+    _A("SIMULATION", "rotation_pause", 0.1, 0.5, "s", "the paper gives no timing"),
+    _A(
+        "SIMULATION",
+        "rotation_amplitude_deg",
+        1.0,
+        2.0,
+        "deg",
+        "inside the carried peg's friction cones (Sec. 5.1)",
+    ),
+    _A(
+        "SIMULATION",
+        "tactile_latency_frames",
+        0,
+        2,
+        "frames",
+        "scan and processing of a frame before the controller reads it",
+        True,
+    ),
+    # Sec. 5.2: the insertion
+    _A(
+        "INSERTION",
+        "positioning_error",
+        0.05e-3,
+        0.2e-3,
+        "m",
+        "direct-drive parallel-link fingers with no backlash",
+    ),
+    _A("INSERTION", "slot_friction", 0.1, 0.3, "1", "hardened steel pin on steel, oiled to dry"),
+    # Sec. 2, 5.1: the fingertip-object friction
+    _A(
+        "CONTACT",
+        "friction",
+        0.35,
+        0.6,
+        "1",
+        "Figure 2's 10 deg bound gives 0.453; silicone on anodised aluminium 0.35-0.6",
+        True,
+    ),
+)
+"""Every parameter the paper does not give, with its plausible range and source (SI)."""
+
+
+def assumption(owner: str, name: str) -> Assumption:
+    """The :class:`Assumption` of ``owner.name`` (``KeyError`` if it is not assumed)."""
+    for a in ASSUMED:
+        if (a.owner, a.name) == (owner, name):
+            return a
+    raise KeyError(f"{owner}.{name} is not an assumed parameter")
