@@ -7,7 +7,7 @@ STAMP  := $(VENV)/.installed
 export MPLBACKEND := Agg
 export PYTHONHASHSEED := 0
 
-.PHONY: figures test test-portable check-data fuzz sweep lint format readme bench notebooks report \
+.PHONY: figures test test-portable check-data sensitivity fuzz sweep lint format readme bench notebooks report \
 	mpl-baseline clean venv
 
 venv: $(STAMP)
@@ -38,6 +38,12 @@ check-data: $(STAMP)
 # (numba recompiles for the generic CPU, about 2 min): not part of `make test`.
 test-portable: $(STAMP)
 	PY=$(PY) bash tests/portable.sh
+
+# The Sec. 5 sensitivity study (Morris over every assumed parameter of the Sec. 5 box, then
+# Sobol over those that matter; about 6 minutes, cached and resumable in .sweep/sensitivity):
+# writes figures/ and data/sec5_sensitivity.*, whose nominal column the data check verifies.
+sensitivity: $(STAMP)
+	$(PY) -m tactstiff sensitivity --write
 
 # The property-based fuzz suites with the long random profile (make test runs the short,
 # derandomised one); prints how many generated inputs ran.

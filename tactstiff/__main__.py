@@ -128,6 +128,31 @@ def _cmd_figures(args) -> str:
     return message
 
 
+def _cmd_sensitivity(args) -> str:
+    from . import config, pipeline
+
+    if args.write and not config.active().is_paper:
+        raise UsageError("--write writes the paper's figures/ and data/: drop --config")
+    kwargs = {"r": args.r, "n": args.n, "progress": not args.quiet}
+    if args.sobol:
+        kwargs["sobol_parameters"] = args.sobol
+    if args.no_cache:
+        kwargs["cache_dir"] = None
+    kwargs["scheduler"] = None if args.workers > 0 else "inline"
+    if args.workers > 0:
+        kwargs["workers"] = args.workers
+    try:
+        result = pipeline.sensitivity(**kwargs)
+    except ValueError as exc:
+        message = str(exc).replace("sobol_parameters", "--sobol").replace("r must", "--r must")
+        raise ValueError(message.replace("n must", "--n must")) from None
+    lines = result.summary_lines()
+    if args.write:
+        paths = pipeline.write_result(result)
+        lines.append("wrote " + ", ".join(str(p.relative_to(pipeline.ROOT)) for p in paths))
+    return "\n".join(lines)
+
+
 class DataMismatch(Exception):
     """The regenerated data lie outside the reproducibility tolerances (exit status 1)."""
 
@@ -140,11 +165,12 @@ def _cmd_check_data(args) -> str:
 
     if not config.active().is_paper:
         raise UsageError("check-data compares the paper's committed set: drop --config")
+    on_demand = [n for n, o in pipeline.OUTPUTS.items() if o.on_demand]
     if args.regenerated is not None:
         fresh = Path(args.regenerated)
         if not fresh.is_dir():
             raise UsageError(f"--regenerated {args.regenerated}: no such folder")
-        report = reproducibility.compare_data(io.DATA_DIR, fresh)
+        report = reproducibility.compare_data(io.DATA_DIR, fresh, skip=on_demand)
     else:
         with tempfile.TemporaryDirectory(prefix="tactstiff-check-data-") as tmp:
             out = Path(tmp)
@@ -154,7 +180,10 @@ def _cmd_check_data(args) -> str:
                 progress=not args.quiet,
                 jobs=args.jobs,
             )
-            report = reproducibility.compare_data(io.DATA_DIR, out / "data")
+            report = reproducibility.compare_data(io.DATA_DIR, out / "data", skip=on_demand)
+    extra = reproducibility.check_sensitivity(io.DATA_DIR)
+    if extra is not None:
+        report = reproducibility.DataCheck((*report.files, extra))
     text = "\n".join(report.lines())
     if not report.ok:
         raise DataMismatch(text)
@@ -762,6 +791,31 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--quiet", action="store_true", help="no progress lines")
     p.set_defaults(func=_cmd_figures)
+
+    p = sub.add_parser(
+        "sensitivity",
+        help="Sec. 5 headlines against the assumed parameters (Morris, then Sobol; SALib)",
+        description=(
+            "Morris screening of the Sec. 5 headlines (pre-lift tilt, persisting error, "
+            "Fig. 6 residual, K_max of (a)/(b)/(c) at 25 and 200 Hz, P(insertion) at 25 and "
+            "200 Hz) over the plausible box of the assumed parameters (params.ASSUMED), then "
+            "Sobol indices with 95 % intervals over the parameters that matter. Prints, per "
+            "headline, the nominal value, its range over the box and the indices. The sweeps "
+            "are cached and resumable in .sweep/sensitivity."
+        ),
+    )
+    p.add_argument("--r", type=int, default=8, help="Morris trajectories (default 8)")
+    p.add_argument("--n", type=int, default=32, help="Sobol base samples, a power of 2 (32)")
+    p.add_argument("--sobol", nargs="+", metavar="NAME", help="the Sobol parameters (owner.name)")
+    p.add_argument(
+        "--workers", type=int, choices=(0, 1, 2), default=0, help="Dask workers (0: inline)"
+    )
+    p.add_argument("--no-cache", action="store_true", help="do not read or write the cache")
+    p.add_argument(
+        "--write", action="store_true", help="write figures/ and data/sec5_sensitivity.*"
+    )
+    p.add_argument("--quiet", action="store_true", help="no progress lines")
+    p.set_defaults(func=_cmd_sensitivity)
 
     p = sub.add_parser(
         "check-data",

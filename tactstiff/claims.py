@@ -94,6 +94,67 @@ def holds(text: str) -> Criterion:
     return Criterion(lambda: text, lambda x: bool(x))
 
 
+# --- the Sec. 5 claims over the plausible box of the assumed parameters ----------------------
+
+
+@cache
+def _sensitivity() -> dict | None:
+    """The committed sensitivity study, for the paper's setup only (another hand's box would
+    need its own ``make sensitivity``)."""
+    from . import config, io
+
+    return io.read_sensitivity() if config.active().is_paper else None
+
+
+def _verdict(fraction: float) -> str:
+    if fraction >= 0.99:
+        return "holds everywhere"
+    if fraction <= 0.01:
+        return "fails everywhere"
+    return "holds for a sub-range"
+
+
+def _over_box(statement: str, what: str, headline: str | None = None) -> Callable[[], str]:
+    """``() -> str``: how often ``what`` holds over the box, and the headline's spread."""
+
+    def text() -> str:
+        study = _sensitivity()
+        if study is None:
+            return "not studied (run `make sensitivity`)"
+        f = study["fractions"].get(statement)
+        if f is None:
+            return "not in the committed study (rerun `make sensitivity`)"
+        out = f"{_verdict(f['fraction'])}: {what} at {f['fraction']:.0%} of {f['points']} points"
+        if headline is not None:
+            h = study["headlines"][headline]
+            unit = "" if h["unit"] == "1" else f" {h['unit']}"
+            top, st = h["top"]
+            out += (
+                f"; nominal {h['nominal']:.3g}{unit}, 5-95 % {h['p05']:.3g} to {h['p95']:.3g}{unit}"
+            )
+            if top:
+                out += f", carried most by {top.split('.')[-1]} (total Sobol index {st:.2f})"
+        return out
+
+    return text
+
+
+def _settled_near_paper() -> Value:
+    s5 = _fig5().summary
+    study = _sensitivity()
+    x = s5.settled_tilt_deg
+    text = (
+        f"{x:.2f} deg at the end of the squeeze (grasp force stepped at contact), "
+        f"{s5.lifted_tilt_deg:.2f} deg after the lift"
+    )
+    if study is None:
+        return Value(abs(x - 6.5) <= 1.0, text + " (no sensitivity study: nominal only)")
+    h = study["headlines"]["prelift_tilt_deg"]
+    inside = h["p05"] <= 6.5 <= h["p95"]
+    text += f"; over the plausible box 5-95 % {h['p05']:.1f} to {h['p95']:.1f} deg"
+    return Value(bool(inside and abs(x - 6.5) <= 1.0), text)
+
+
 # --- claims ---------------------------------------------------------------------------------
 
 
@@ -128,6 +189,9 @@ class Claim:
     departure : str
         Empty when the reproduction agrees; otherwise the recorded cause of the difference
         (the criterion is then expected to fail).
+    box : callable, optional
+        ``() -> str``: for a Sec. 5 claim, whether its statement survives the plausible range
+        of the assumed parameters (the committed sensitivity study, ``make sensitivity``).
     """
 
     id: str
@@ -138,6 +202,7 @@ class Claim:
     compute: Callable[[], Value]
     how: str
     departure: str = ""
+    box: Callable[[], str] | None = None
 
 
 @dataclass(frozen=True)
@@ -148,6 +213,11 @@ class Evaluation:
     value: Any
     text: str
     passes: bool
+
+    @property
+    def box(self) -> str:
+        """Whether the statement survives the plausible box (Sec. 5 claims; else empty)."""
+        return "" if self.claim.box is None else self.claim.box()
 
     @property
     def verdict(self) -> str:
@@ -437,15 +507,6 @@ def _fig6():
 def _initial_tilt() -> Value:
     s5 = _fig5().summary
     return Value(s5.initial_tilt_deg, f"{s5.initial_tilt_deg:.2f} deg")
-
-
-def _settled_tilt() -> Value:
-    s5 = _fig5().summary
-    return Value(
-        s5.settled_tilt_deg,
-        f"{s5.settled_tilt_deg:.2f} deg at the end of the squeeze (grasp force stepped at "
-        f"contact), {s5.lifted_tilt_deg:.2f} deg after the lift",
-    )
 
 
 def _persists() -> Value:
@@ -866,10 +927,13 @@ CLAIMS: tuple[Claim, ...] = (
         "5.1",
         "tilt at the end of the squeeze, before the lift, simulated",
         "about 6.5 deg",
-        between(5.8, 7.5, "deg"),
-        _settled_tilt,
-        "`studies.simulation.grasp_no_tactile()`; rise time and k_xy sensitivity: "
-        "`simulation.squeeze_sensitivity`",
+        holds(
+            "the paper's 6.5 deg lies inside the model's 5-95 % range over the plausible box "
+            "of the assumed parameters, and the nominal within 1 deg of it"
+        ),
+        _settled_near_paper,
+        "`studies.simulation.grasp_no_tactile()`; `python -m tactstiff sensitivity`",
+        box=_over_box("prelift_near_6_5", "within 1 deg of 6.5", "prelift_tilt_deg"),
     ),
     Claim(
         "sec5.1-fig5-error-persists",
@@ -879,6 +943,7 @@ CLAIMS: tuple[Claim, ...] = (
         above(0.7, "", "error over the final hold / error after the lift"),
         _persists,
         "`studies.simulation.grasp_no_tactile()`",
+        box=_over_box("error_persists", "more than 1 deg persists", "persisting_error_deg"),
     ),
     Claim(
         "sec5.1-fig5-calculated-offset",
@@ -907,6 +972,7 @@ CLAIMS: tuple[Claim, ...] = (
         below(0.5, "deg", "largest |end of the 95 % interval|"),
         _tactile_upright,
         "`studies.simulation.grasp_tactile()` (filtered 25 Hz centroid, 32 seeds)",
+        box=_over_box("fig6_upright", "|residual| < 0.5 deg", "fig6_residual_deg"),
     ),
     Claim(
         "sec5.2-rate-order-25hz",
@@ -921,6 +987,7 @@ CLAIMS: tuple[Claim, ...] = (
         "0.0001) / 0.002 = 5.10 N m/rad (tactstiff.contact), set by the assumed servo design "
         "b_theta = d^2 m_f / (2 T), not by touch; at 50 Hz (b) 5.17-5.39 even lies one "
         "bracket above (c) 4.96-5.17",
+        box=_over_box("order_25", "(a) < (b) < (c) by more than a bracket"),
     ),
     Claim(
         "sec5.2-rate-order-100hz",
@@ -930,6 +997,7 @@ CLAIMS: tuple[Claim, ...] = (
         holds("the brackets are strictly ordered"),
         lambda: _rate_order(100.0),
         "`simulation.stability.paper_stiffness_limits()`",
+        box=_over_box("order_200", "at 200 Hz (the study's faster rate), (a) < (b) < (c)"),
     ),
     Claim(
         "sec5.2-model-rate-free",
@@ -939,6 +1007,7 @@ CLAIMS: tuple[Claim, ...] = (
         holds("the brackets at every rate overlap"),
         _model_rate_free,
         "`simulation.stability.paper_stiffness_limits()`",
+        box=_over_box("c_rate_free", "(c) the same at 25 and 200 Hz", "kmax_c_25"),
     ),
     Claim(
         "sec5.2-faster-sensor-stiffer",
@@ -954,6 +1023,7 @@ CLAIMS: tuple[Claim, ...] = (
         "raises it (1 frame 2.15-2.24, 2 frames 2.43-2.54); at the cover's derived "
         "G A_eff / h = 1.7e4 N/m (tactstiff.contact) it is 1.97-2.06, below 25 Hz's 4.96 "
         "either way",
+        box=_over_box("b_faster_stiffer", "(b) stiffer at 200 Hz than at 25 Hz", "kmax_b_200"),
     ),
     Claim(
         "sec5.2-faster-sensor-precise",
@@ -972,6 +1042,7 @@ CLAIMS: tuple[Claim, ...] = (
         below(0.25, "", "largest (a) upper / (c) lower bracket over the rates"),
         _filtered_lowest,
         "`simulation.stability.paper_stiffness_limits()`",
+        box=_over_box("a_limits_most", "(a) below a quarter of (c) at 25 and 200 Hz", "kmax_a_25"),
     ),
     Claim(
         "sec5.2-tip-error",
@@ -1008,6 +1079,7 @@ CLAIMS: tuple[Claim, ...] = (
         above(0.99, "", "lower 95 % bound of P(success)"),
         _tactile_succeeds,
         "`budget.success_rate(mu, tactile=True)`, 10^5 grasps",
+        box=_over_box("inserts_25", "P(insertion) >= 0.99 at 25 Hz", "p_insert_25"),
     ),
     Claim(
         "sec5.2-no-tactile-rate",
@@ -1070,13 +1142,14 @@ def markdown(evaluations: Iterable[Evaluation] | None = None) -> str:
     """The claims table in Markdown, as the README, the overview and the report show it."""
     evaluations = evaluate() if evaluations is None else evaluations
     lines = [
-        "| Sec. | quantity | paper | tactstiff | criterion | verdict | how |",
-        "|---|---|---|---|---|---|---|",
+        "| Sec. | quantity | paper | tactstiff | criterion | verdict | over the plausible box "
+        "| how |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for e in evaluations:
         c = e.claim
         verdict = e.verdict if not c.departure else f"{e.verdict}: {c.departure}"
-        cells = (c.section, c.quantity, c.paper, e.text, c.criterion.text, verdict, c.how)
+        cells = (c.section, c.quantity, c.paper, e.text, c.criterion.text, verdict, e.box, c.how)
         lines.append("| " + " | ".join(_cell(x) for x in cells) + " |")
     return "\n".join(lines) + "\n"
 
@@ -1090,5 +1163,6 @@ def text_table(evaluations: Iterable[Evaluation] | None = None) -> str:
         lines.append(
             f"[{e.verdict}] Sec. {c.section}: {c.quantity}. paper: {c.paper}; "
             f"tactstiff: {e.text}; criterion: {c.criterion.text}"
+            + (f"; over the plausible box: {e.box}" if e.box else "")
         )
     return "\n".join(lines)

@@ -41,7 +41,15 @@ import numpy as np
 import sympy as sp
 
 from .codegen import NumericFunctions, cached_derivation, lambdify_named
-from .params import COVER_LOSS_FACTOR, FINGERTIP, HAND, PEG, SIMULATION, TACTILE_MODEL
+from .params import (
+    COVER_LOSS_FACTOR,
+    FINGERTIP,
+    HAND,
+    PEG,
+    SIMULATION,
+    TACTILE_MODEL,
+    SimulationModel,
+)
 
 
 @dataclass(frozen=True)
@@ -275,4 +283,31 @@ def derived_parameters(
                 b_theta=model.b_theta, b_drive=model.finger_damping, d=peg.handle_width, T=period
             )
         ),
+    )
+
+
+def derived_model(
+    model: SimulationModel | None = None, *, loss_factor: float = COVER_LOSS_FACTOR
+) -> SimulationModel:
+    """``model`` with its contact constants replaced by the hardware-derived ones.
+
+    The normal and tangential stiffnesses and dampings of :func:`derived_parameters`
+    (``E A / h``, ``G A_eff / h``, ``eta sqrt(k m_f)``); every other field as in ``model``
+    (default the paper's :data:`~tactstiff.params.SIMULATION`, whose contact constants are
+    the older assumptions). Figure 5 and 6 at both are compared in notebook 04.
+
+    Returns
+    -------
+    SimulationModel
+    """
+    from dataclasses import replace
+
+    model = SIMULATION if model is None else model
+    c = derived_parameters(model=model, loss_factor=loss_factor)
+    return replace(
+        model,
+        contact_stiffness=c.normal_stiffness,
+        tangential_stiffness=c.tangential_stiffness,
+        contact_damping=c.normal_damping,
+        tangential_damping=c.tangential_damping,
     )

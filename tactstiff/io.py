@@ -201,3 +201,35 @@ def save_figure(fig, stem: str, figures_dir: str | os.PathLike = FIGURES_DIR) ->
 
 # Fixed metadata so that re-running `make figures` gives byte-identical files.
 _METADATA = {"png": {"Software": "tactstiff"}, "svg": {"Date": None, "Creator": "tactstiff"}}
+
+
+def read_sensitivity(data_dir: str | os.PathLike = DATA_DIR) -> dict | None:
+    """The committed sensitivity study (``make sensitivity``), or None when it is absent.
+
+    Returns
+    -------
+    dict or None
+        ``{"headlines": {name: {"nominal", "p05", "p95", "range_low", "range_high", "unit",
+        "top": (parameter, ST)}}, "fractions": {statement: {"fraction", "points"}},
+        "box": [parameter keys]}``.
+    """
+    path = Path(data_dir) / "sec5_sensitivity.csv"
+    if not path.is_file():
+        return None
+    cols = read_csv(path)
+    sidecar = json.loads(path.with_suffix(".json").read_text(encoding="utf-8"))
+    headlines: dict[str, dict] = {}
+    for i, name in enumerate(cols["headline"]):
+        entry = headlines.setdefault(
+            str(name),
+            {k: float(cols[k][i]) for k in ("nominal", "p05", "p95", "range_low", "range_high")}
+            | {"unit": str(cols["unit"][i]), "top": ("", -1.0)},
+        )
+        st = float(cols["st"][i])
+        if st == st and st > entry["top"][1]:
+            entry["top"] = (str(cols["parameter"][i]), st)
+    return {
+        "headlines": headlines,
+        "fractions": sidecar["parameters"].get("box_fractions", {}),
+        "box": sorted({str(x) for x in cols["parameter"]}),
+    }

@@ -932,10 +932,11 @@ ASSUMED: tuple[Assumption, ...] = (
     _A(
         "SIMULATION",
         "tactile_latency_frames",
-        0,
+        1,
         2,
         "frames",
-        "scan and processing of a frame before the controller reads it",
+        "scan and processing of a frame before the controller reads it; at least one (the "
+        "scan must end before the frame is delivered)",
         True,
     ),
     # Sec. 5.2: the insertion

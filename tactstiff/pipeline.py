@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .io import DATA_DIR, FIGURES_DIR, atomic_write_text, save_figure, write_csv
+from .io import DATA_DIR, FIGURES_DIR, ROOT, atomic_write_text, save_figure, write_csv
 
 
 @dataclass(frozen=True)
@@ -41,6 +41,10 @@ class Output:
         and ``<name>.md``; ``none``: an intermediate kept in memory.
     section : str
         The paper's section or figure.
+    on_demand : bool
+        Written only when named (``make sensitivity``: minutes of simulation), not by
+        ``make figures``; the data check verifies its committed file another way
+        (:mod:`tactstiff.reproducibility`).
     """
 
     name: str
@@ -48,6 +52,7 @@ class Output:
     needs: Mapping[str, str] = field(default_factory=dict)
     files: str = "figure"
     section: str = ""
+    on_demand: bool = False
 
     def function(self) -> Callable[..., Any]:
         """The study function."""
@@ -122,6 +127,12 @@ _NODES = (
         section="Sec. 5.2",
     ),
     Output(
+        "sec5_sensitivity",
+        lambda: sensitivity(),
+        section="Sec. 5.1-5.2",
+        on_demand=True,
+    ),
+    Output(
         "stiffness_limits",
         "simulation.stability:paper_stiffness_limits",
         files="none",
@@ -135,11 +146,26 @@ _NODES = (
     ),
 )
 
+SENSITIVITY_CACHE = ROOT / ".sweep" / "sensitivity"
+"""The sensitivity study's resumable sweep cache (``make sensitivity``)."""
+
+
+def sensitivity(**kwargs) -> Any:
+    """The Sec. 5 sensitivity study (:func:`tactstiff.studies.sensitivity.sensitivity_study`)
+    with its sweeps cached in :data:`SENSITIVITY_CACHE`."""
+    from .studies.sensitivity import sensitivity_study
+
+    return sensitivity_study(**{"cache_dir": SENSITIVITY_CACHE, **kwargs})
+
+
 NODES: dict[str, Output] = {node.name: node for node in _NODES}
 """Every node of the pipeline, in paper order, by name."""
 
 OUTPUTS: dict[str, Output] = {n: node for n, node in NODES.items() if node.files != "none"}
-"""The outputs ``make figures`` writes, in paper order, by file stem."""
+"""Every output, in paper order, by file stem."""
+
+DEFAULT_OUTPUTS: dict[str, Output] = {n: o for n, o in OUTPUTS.items() if not o.on_demand}
+"""The outputs ``make figures`` writes (all but the on-demand ones)."""
 
 
 def compute(name: str, cache: dict[str, Any] | None = None) -> Any:
@@ -239,7 +265,7 @@ def run(
     jobs: int = 1,
     config=None,
 ) -> list[str]:
-    """Compute and write the outputs (all of :data:`OUTPUTS`, or those named in ``only``).
+    """Compute and write the outputs (:data:`DEFAULT_OUTPUTS`, or those named in ``only``).
 
     Prints one progress line per output with the time it took (to ``stream``, default
     stderr). With ``jobs=2`` the outputs that do not need the Sec. 5.1 simulation batch
@@ -263,7 +289,7 @@ def run(
         if not configuration.same(cfg, configuration.active()):
             args = (only, str(figures_dir), str(data_dir), progress, jobs)
             return configuration.run_configured(cfg, "tactstiff.pipeline", "_run_in_child", args)
-    wanted = list(OUTPUTS) if only is None else list(dict.fromkeys(only))
+    wanted = list(DEFAULT_OUTPUTS) if only is None else list(dict.fromkeys(only))
     for name in wanted:
         if name not in OUTPUTS:
             raise ValueError(f"unknown output {name!r}; choose from {', '.join(OUTPUTS)}")

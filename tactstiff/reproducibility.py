@@ -272,7 +272,11 @@ _COMPARE = {".csv": compare_csv, ".json": compare_json, ".md": compare_text}
 
 
 def compare_data(
-    committed_dir: str | Path, fresh_dir: str | Path, names: Iterable[str] | None = None
+    committed_dir: str | Path,
+    fresh_dir: str | Path,
+    names: Iterable[str] | None = None,
+    *,
+    skip: Iterable[str] = (),
 ) -> DataCheck:
     """Compare every CSV, JSON and Markdown file of ``committed_dir`` with ``fresh_dir``.
 
@@ -283,6 +287,9 @@ def compare_data(
     names : iterable of str, optional
         File names to compare (default every ``.csv``, ``.json`` and ``.md`` file of either
         folder); a file present in one folder only is a mismatch.
+    skip : iterable of str
+        File stems left out (outputs not regenerated, e.g. the on-demand sensitivity study,
+        checked by :func:`check_sensitivity` instead).
 
     Returns
     -------
@@ -294,7 +301,8 @@ def compare_data(
         found = {
             p.name for d in (committed_dir, fresh_dir) for p in d.iterdir() if p.suffix in _COMPARE
         }
-        names = sorted(found)
+        skipped = set(skip)
+        names = sorted(n for n in found if Path(n).stem not in skipped)
     checks = []
     for name in sorted(names):
         a, b = committed_dir / name, fresh_dir / name
@@ -304,3 +312,30 @@ def compare_data(
             continue
         checks.append(_COMPARE[Path(name).suffix](a, b))
     return DataCheck(tuple(checks))
+
+
+def check_sensitivity(committed_dir: str | Path) -> FileCheck | None:
+    """The committed sensitivity study's nominal headlines against a fresh computation.
+
+    The full study takes minutes (``make sensitivity``); its nominal column is the headlines
+    at the values in force, recomputed here in about 2 s (:func:`tactstiff.sensitivity.headlines`)
+    and compared within the tolerances above (stiffness limits and probabilities as numbers of
+    their kind). A stale file (another box or other nominal values) fails. None when the
+    study is not committed.
+    """
+    from . import io, sensitivity
+
+    path = Path(committed_dir) / "sec5_sensitivity.csv"
+    study = io.read_sensitivity(committed_dir)
+    if study is None:
+        return None
+    fresh = sensitivity.headlines(sensitivity.nominal_point())
+    c = _Comparison()
+    for name, h in study["headlines"].items():
+        kind = "monte_carlo" if name.startswith("p_") else "number"
+        c.numbers(f"nominal {name}", h["nominal"], float(fresh[name]), 0.0, kind)
+    box = {sensitivity.key(a) for a in sensitivity.box()}
+    committed_box = set(study["box"])
+    if box != committed_box:
+        c.mismatches.append(f"the box differs from params.ASSUMED: {sorted(box ^ committed_box)}")
+    return FileCheck(f"{path.name} (nominal headlines)", c.cells, tuple(c.mismatches), c.worst)

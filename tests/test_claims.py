@@ -75,3 +75,38 @@ def test_cli_prints_the_claims(capsys):
     assert main(["claims", "--markdown"]) == 0
     table = capsys.readouterr().out
     assert table == pipeline.readme_table((io.ROOT / "README.md").read_text(encoding="utf-8"))
+
+
+SEC5_BOX = (
+    "sec5.1-settled-tilt",
+    "sec5.1-fig5-error-persists",
+    "sec5.1-fig6-upright",
+    "sec5.2-rate-order-25hz",
+    "sec5.2-rate-order-100hz",
+    "sec5.2-model-rate-free",
+    "sec5.2-faster-sensor-stiffer",
+    "sec5.2-filtered-lowest",
+    "sec5.2-tactile-succeeds",
+)
+
+
+def test_every_sec5_headline_claim_says_whether_it_survives_the_box():
+    for claim_id in SEC5_BOX:
+        text = claims.claim(claim_id).box()
+        assert text.split(":")[0] in {
+            "holds everywhere",
+            "holds for a sub-range",
+            "fails everywhere",
+        }
+        assert " points" in text, text
+
+
+def test_the_committed_sensitivity_study_is_of_the_current_box():
+    from tactstiff import sensitivity
+
+    study = io.read_sensitivity()
+    assert study is not None, "run `make sensitivity`"
+    assert set(study["box"]) == {sensitivity.key(a) for a in sensitivity.box()}
+    assert set(study["headlines"]) == set(sensitivity.HEADLINES)
+    # the stick spring carries (b) at 200 Hz, as the departure's cause says
+    assert study["headlines"]["kmax_b_200"]["top"][0] == "SIMULATION.tangential_stiffness"

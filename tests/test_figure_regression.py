@@ -36,7 +36,7 @@ compare = pytest.mark.mpl_image_compare(
     deterministic=True,
     savefig_kwargs={"dpi": 100},
 )
-FIGURES = [name for name, out in pipeline.OUTPUTS.items() if out.files == "figure"]
+FIGURES = [name for name, out in pipeline.DEFAULT_OUTPUTS.items() if out.files == "figure"]
 _RESULTS: dict = {}  # one computation of each study for the whole module
 
 

@@ -100,3 +100,11 @@ def test_check_data_names_a_missing_folder(capsys):
     assert main(["check-data", "--regenerated", "/nonexistent/folder"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "--regenerated /nonexistent/folder" in err[0]
+
+
+def test_the_committed_sensitivity_nominal_matches_a_fresh_computation():
+    check = reproducibility.check_sensitivity(io.DATA_DIR)
+    assert check is not None and check.ok, check.mismatches if check else "not committed"
+    from tactstiff import sensitivity
+
+    assert check.cells == len(sensitivity.HEADLINES)  # every headline compared
