@@ -580,8 +580,22 @@ def toml_text(config: Config | None = None) -> str:
         lines += ["", f"[{section}]"]
         for key in _keys_of(section):
             value = _toml_value(config.values[section][key.name])
-            lines += [*_wrap(f"{key.doc}; {key.range_text()}"), f"{key.name} = {value}"]
+            text = f"{key.doc}; {key.range_text()}{_plausible(key)}"
+            lines += [*_wrap(text), f"{key.name} = {value}"]
     return "\n".join(lines) + "\n"
+
+
+def _plausible(key: Key) -> str:
+    """The plausible range and its source of an assumed parameter (``params.ASSUMED``)."""
+    from . import params
+
+    const, attr, scale = key.targets[0]  # the key's own parameter, not what follows from it
+    try:
+        a = params.assumption(const, attr)
+    except KeyError:
+        return ""
+    unit = f" {key.unit}" if key.unit and key.unit != "1" else ""
+    return f"; plausible {a.low / scale:g} to {a.high / scale:g}{unit} ({a.source})"
 
 
 def _wrap(text: str, width: int = 94) -> list[str]:
