@@ -418,9 +418,14 @@ def _cmd_simulate(args) -> str:
         "model",
     ):
         raise UsageError(f"--rate applies to tactile sensing, not --sensing {args.sensing}")
+    from .params import SIMULATION
+
+    gain = args.gain
+    if gain is None and args.sensing != "none":
+        gain = SIMULATION.k_theta_tactile
     trials = make_trials(
         args.sensing,
-        k_theta=args.gain,
+        k_theta=gain,
         tactile_rate=args.rate,
         seed=args.seed,
         noise=not args.no_noise,
@@ -430,19 +435,37 @@ def _cmd_simulate(args) -> str:
         f"grasp-lift-rotate (Sec. 5.1), sensing {args.sensing}, rotational stiffness "
         f"{trials.k_theta[0]:g} N m/rad, tactile {trials.tactile_rate[0]:g} Hz:"
     )
-    diverged = float(run.diverged_s[0])
-    if math.isfinite(diverged):
+    from .simulation.outcomes import DIVERGED, trial_outcome
+
+    outcome = trial_outcome(run, 0)
+    if outcome.outcome == DIVERGED:
         return (
-            f"{head}\n  the grasp went unstable at t = {diverged:.2f} s and the run was stopped: "
-            f"{trials.k_theta[0]:g} N m/rad is above the stable stiffness at this tactile rate "
-            f"(see `tactstiff stiffness-limit --rate {trials.tactile_rate[0]:g}`; Sec. 5.2)"
+            f"{head}\n  the grasp went unstable at t = {outcome.when_s:.2f} s and the run was "
+            f"stopped: {trials.k_theta[0]:g} N m/rad is above the stable stiffness at this "
+            f"tactile rate (see `tactstiff stiffness-limit --rate {trials.tactile_rate[0]:g}`; "
+            "Sec. 5.2)"
         )
     r = summarize(run, 0)
+    lines = [
+        head,
+        f"  outcome                      {outcome.outcome}: {outcome.detail}",
+        f"  tilt when the grasp closes   {r.initial_tilt_deg:6.2f} deg   (paper 14)",
+        f"  after the squeeze            {r.settled_tilt_deg:6.2f} deg   (paper about 6.5)",
+    ]
+    if not outcome.held:
+        hint = (
+            f"; `tactstiff stiffness-limit --scheme {args.sensing}` gives the usable range"
+            if args.sensing in ("tactile_filtered", "tactile_interpolated", "model")
+            else ""
+        )
+        lines.append(
+            "  no lift, hold or tracking numbers: the grasp did not hold the peg (try a lower "
+            f"--gain{hint})"
+        )
+        return "\n".join(lines)
     return "\n".join(
         [
-            head,
-            f"  tilt when the grasp closes   {r.initial_tilt_deg:6.2f} deg   (paper 14)",
-            f"  after the squeeze            {r.settled_tilt_deg:6.2f} deg   (paper about 6.5)",
+            *lines,
             f"  after the lift               {r.lifted_tilt_deg:6.2f} deg",
             f"  actual - calculated, lift    {r.lifted_error_deg:+6.2f} deg",
             f"  actual - calculated, end     {r.persistent_error_deg:+6.2f} deg (final hold)",
@@ -456,23 +479,37 @@ def _cmd_stiffness_limit(args) -> str:
     from .simulation import damper_dominated_bound, sampled_data_limit
     from .simulation.sensing import SCAN, SNAPSHOT
     from .simulation.stability import axis_parameters, max_stable_stiffness
+    from .simulation.usable import usable_stiffness
 
     lim = max_stable_stiffness((args.scheme,), (args.rate,))
     low, high = float(lim.k_max[0, 0]), float(lim.k_unstable[0, 0])
+    use = usable_stiffness((args.scheme,), (args.rate,), ceilings=lim.k_unstable)
     rows = sampled_data_limit(args.scheme, args.rate, scan=SCAN)
     snapshot = sampled_data_limit(args.scheme, args.rate, scan=SNAPSHOT)
     _, b = axis_parameters()
     bound = damper_dominated_bound(b, 1 / args.rate, 1)
-    return (
-        f"largest stable rotational stiffness, {args.scheme} at {args.rate:g} Hz (Sec. 5.2): "
-        f"{low:.3g}-{high:.3g} N m/rad (full model, noise-free: the held grasp's spectral "
-        f"radius per frame crosses 1; unstable mode {float(lim.frequency_hz[0, 0]):.3g} Hz); "
-        f"one-axis sampled-data model {rows:.4g} N m/rad with the rows read over the frame, "
-        f"{snapshot:.4g} with a snapshot (damper-dominated bound (2b/T) sin(pi/6) = {bound:.4g})"
+
+    def bracket(q: int) -> str:
+        a, c = float(use.low[q, 0, 0]), float(use.high[q, 0, 0])
+        if not math.isfinite(a):
+            return "none"
+        return f"{a:.3g}-{c:.3g}" if math.isfinite(c) else f">= {a:.3g}"
+
+    half = use.shares[0] * use.allowance_deg
+    return "\n".join(
+        [
+            f"rotational stiffness, {args.scheme} at {args.rate:g} Hz (Sec. 5.2), N m/rad:",
+            f"  usable for the task      {bracket(0):14s} {use.seeds} noisy lift-rotate-hold "
+            f"trials per gain: none dropped or slid, 3 sigma <= {half:.2f} deg (half the "
+            f"{use.allowance_deg:.2f} deg chamfer allowance); above it: {use.failure[0, 0, 0]}",
+            f"  usable, whole allowance  {bracket(1):14s} above it: {use.failure[1, 0, 0]}",
+            f"  stability ceiling        {low:.3g}-{high:.3g}{'':6s} full model, noise-free: the "
+            f"held grasp stops decaying (unstable mode {float(lim.frequency_hz[0, 0]):.3g} Hz)",
+            f"  one-axis models          {rows:.3g} (rows read over the frame), {snapshot:.3g} "
+            f"(snapshot), damper bound {bound:.3g}",
+            "design with the usable stiffness: the ceiling ignores noise, drops and slides.",
+        ]
     )
-
-
-# Sec. 5.2 insertion commands
 
 
 def _cmd_budget(args) -> str:
@@ -688,7 +725,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--gain",
         type=_number(0.0, 100.0, open_low=True, unit="N m/rad"),
         default=None,
-        help="rotational stiffness, N m/rad (default 0.3)",
+        help="rotational stiffness, N m/rad (default: 0.3 without touch; with touch the Fig. 6 "
+        "gain 0.06, inside the usable range of every tactile scheme that has one)",
     )
     p.add_argument(
         "--rate",

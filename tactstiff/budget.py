@@ -691,21 +691,24 @@ def wilson_interval(
 class SuccessRate:
     """Monte Carlo outcome of sampled grasps, arrays over the sweep.
 
-    Every grasp ends in one of three outcomes: a successful insertion, a failed insertion
-    (the peg was sensed, or not needed to be, and missed the chamfer or could not enter), or
-    *not sensed* (tactile cases only: the contact lay beyond the array's edge, the hand
-    knows it has no tilt reading and regrasps instead of inserting; see :func:`success_rate`).
+    Every grasp ends in one outcome: *inserted*; *jammed* (it crossed the chamfer but its
+    tilt could not enter or could wedge); *missed* (the tip missed the chamfer); or *not
+    sensed* (tactile cases only: the contact lay beyond the array's edge, the hand knows it
+    has no tilt reading and regrasps instead of inserting; see :func:`success_rate`).
 
     Attributes
     ----------
     probability, low, high : numpy.ndarray
-        Fraction of grasps that insert on the first attempt, with its Wilson 95 % band.
+        P(inserted): the fraction of grasps that insert on the first attempt, jamming
+        counted, with its Wilson 95 % band.
     successes : numpy.ndarray
-        Number of successful insertions.
+        Number of insertions.
     trials : int
         Grasps per point.
     not_sensed : numpy.ndarray
         Number of grasps not sensed (zeros without tactile sensing).
+    crossed : numpy.ndarray
+        Number of grasps whose tip crossed the chamfer (inserted or jammed).
     """
 
     probability: np.ndarray
@@ -714,6 +717,22 @@ class SuccessRate:
     successes: np.ndarray
     trials: int
     not_sensed: np.ndarray
+    crossed: np.ndarray
+
+    @property
+    def jammed(self) -> np.ndarray:
+        """Number of grasps that crossed the chamfer but jammed or could wedge."""
+        return self.crossed - self.successes
+
+    @property
+    def p_crosses(self) -> np.ndarray:
+        """P(the tip crosses the chamfer)."""
+        return self.crossed / self.trials
+
+    @property
+    def p_jams(self) -> np.ndarray:
+        """P(crosses the chamfer, then jams or can wedge)."""
+        return self.jammed / self.trials
 
     @property
     def failed(self) -> np.ndarray:
@@ -825,9 +844,9 @@ def success_rate(
     hold_bias_deg: float | None = None,
     hold_jitter_deg: float | None = None,
     initial_tilt_deg: float | None = None,
-    require_no_wedging: bool = False,
+    require_no_wedging: bool = True,
 ) -> SuccessRate:
-    """Probability that a grasp ends in a successful insertion, by Monte Carlo (Sec. 5.2).
+    """Probability that a grasp inserts the peg on the first attempt, by Monte Carlo (Sec. 5.2).
 
     The analytic chain, per sampled grasp: initial tilt uniform in ``+-xi_max(mu, d, r_f)``
     (eqs 1-2: every tilt inside the friction cones is an equilibrium, and nothing in the paper
@@ -838,8 +857,14 @@ def success_rate(
     without them), plus the hold bias ``b`` (a constant shift with its sign) and the hold
     jitter (zero-mean normal of RMS ``s``), both from :func:`tactstiff.simulation.hold_error`.
     The tip error adds a uniform positioning error within ``+-setup.positioning_error``.
-    Success: the tip crosses the chamfer and the tilt is below ``theta_m`` (and, if asked,
-    below the wedging tilt).
+    Three outcomes of a sensed grasp: it **crosses the chamfer** (the tip within the
+    allowance); of those, it **jams or wedges** when its tilt is at or above ``theta_m`` (it
+    cannot enter) or above Whitney's wedging tilt ``theta_w`` (:func:`wedging_tilt`: two-point
+    contact shallower than ``mu D``, where the insertion force can wedge it); otherwise it is
+    **inserted**. The wedging rule is conservative: the stiffness-controlled peg's compliance
+    may let a wedged peg recover, which this chain does not model, so every grasp that can
+    wedge counts as jammed. ``probability`` is P(inserted) (``require_no_wedging=False``
+    counts crossing and entering alone, the looser criterion used before).
 
     Tilts beyond the array's edge (``|tilt|`` above :func:`array_half_range_deg`, 34.46 deg:
     friction above 1.76 at the paper's ``d/r_f``) put the contact off the sensing rows. The
@@ -886,7 +911,7 @@ def success_rate(
     initial_tilt_deg : float, optional
         A fixed initial tilt instead of the uniform draw (the persistent no-tactile tilt).
     require_no_wedging : bool
-        Count a grasp whose tilt could wedge as a failure.
+        Count a grasp whose tilt could wedge as jammed (default: P(inserted)).
 
     Returns
     -------
@@ -913,6 +938,7 @@ def success_rate(
     theta_m = np.radians(max_entry_tilt(peg.diameter, peg.clearance))
     theta_w = np.radians(wedging_tilt(peg.diameter, peg.clearance, setup.slot_friction))
     successes = np.empty(mu.size, dtype=np.int64)
+    crossed = np.empty(mu.size, dtype=np.int64)
     not_sensed = np.zeros(mu.size, dtype=np.int64)
     points = zip(mu.ravel(), ratio.ravel(), xi_max.ravel(), strict=True)
     for i, (m, q, limit) in enumerate(points):
@@ -930,15 +956,24 @@ def success_rate(
             tilt = np.where(sensed, bias - e + jitter * rng.standard_normal(trials), tilt)
             not_sensed[i] = trials - np.count_nonzero(sensed)
         tip = setup.lever_arm * np.sin(tilt) + shift
-        ok = sensed & (np.abs(tip) <= allowance) & (np.abs(tilt) < theta_m)
+        crosses = sensed & (np.abs(tip) <= allowance)
+        ok = crosses & (np.abs(tilt) < theta_m)
         if require_no_wedging:
             ok &= np.abs(tilt) <= theta_w
         successes[i] = np.count_nonzero(ok)
+        crossed[i] = np.count_nonzero(crosses)
     successes = successes.reshape(mu.shape)
+    crossed = crossed.reshape(mu.shape)
     not_sensed = not_sensed.reshape(mu.shape)
     low, high = wilson_interval(successes, trials)
     return SuccessRate(
-        successes / trials, np.asarray(low), np.asarray(high), successes, trials, not_sensed
+        successes / trials,
+        np.asarray(low),
+        np.asarray(high),
+        successes,
+        trials,
+        not_sensed,
+        crossed,
     )
 
 
@@ -948,12 +983,15 @@ def no_tactile_success_exact(
     d_over_rf: ArrayLike | None = None,
     peg: Peg = PEG,
     setup: Insertion = INSERTION,
+    require_no_wedging: bool = True,
 ) -> np.ndarray:
     """Closed-form success probability without tactile sensing and without positioning error.
 
     With the tilt uniform in ``+-xi_max`` the tip crosses the chamfer when
-    ``|theta| <= asin(A / L)``; the peg enters when ``|theta| < theta_m``; so
-    ``P = min(1, min(asin(A / L), theta_m) / xi_max)``. Checks :func:`success_rate`.
+    ``|theta| <= asin(A / L)``; the peg enters when ``|theta| < theta_m`` and cannot wedge
+    when ``|theta| <= theta_w`` (with ``require_no_wedging``, the default, as
+    :func:`success_rate`); so ``P = min(1, min(asin(A / L), theta_m, theta_w) / xi_max)``.
+    Checks :func:`success_rate`.
     """
     r_f = FINGERTIP.contact_radius
     ratio = peg.handle_width / r_f if d_over_rf is None else d_over_rf
@@ -964,6 +1002,10 @@ def no_tactile_success_exact(
         np.arcsin(min(allowance / setup.lever_arm, 1.0)),
         np.radians(max_entry_tilt(peg.diameter, peg.clearance)),
     )
+    if v.flag("require_no_wedging", require_no_wedging):
+        tilt_ok = min(
+            tilt_ok, np.radians(wedging_tilt(peg.diameter, peg.clearance, setup.slot_friction))
+        )
     with np.errstate(divide="ignore"):
         return np.minimum(1.0, np.where(xi_max > 0, tilt_ok / xi_max, np.inf))
 
@@ -1070,9 +1112,11 @@ def failure_causes(
     n_boot: int = 1000,
     seed: int = 0,
 ) -> FailureCauses:
-    """Why a tactile grasp fails: ``1 - P(success)`` split into its causes (Sec. 5.2).
+    """Why a tactile grasp misses the chamfer: ``1 - P(crosses)`` split into its causes (Sec. 5.2).
 
-    The same chain as :func:`success_rate`, computed exactly instead of sampled: the
+    The chamfer-crossing part of :func:`success_rate` (``require_no_wedging=False``: the
+    jammed grasps, which crossed, are not decomposed here), computed exactly instead of
+    sampled: the
     positioning error is integrated in closed form, the jitter by quadrature, the touch error
     averaged over its measured samples. The causes are added one at a time, each share the
     increase of ``1 - P(success)`` it brings:

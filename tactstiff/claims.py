@@ -571,6 +571,36 @@ def _rate_order(rate: float) -> Value:
     return Value(ordered, f"{text} N m/rad (5 % brackets)")
 
 
+@cache
+def _usable():
+    from .studies.stability import stiffness_vs_rate
+
+    return stiffness_vs_rate()
+
+
+def _usable_order(rate: float) -> Value:
+    r = _usable()
+    j = int(np.flatnonzero(r.rates_hz == rate)[0])
+    lo, hi = r.usable_low[:, j], r.usable_high[:, j]
+    whole_lo = r.usable_whole_low[:, j]
+    parts = []
+    for name, a, b, why in zip(("(a)", "(b)", "(c)"), lo, hi, r.usable_failure[:, j], strict=True):
+        if np.isfinite(a):
+            parts.append(f"{name} {a:.3g}–{b:.3g}")
+        else:
+            parts.append(f"{name} none ({why})")
+    whole = ", ".join(
+        f"{n} {w:.3g}" if np.isfinite(w) else f"{n} none"
+        for n, w in zip("abc", whole_lo, strict=True)
+    )
+    ordered = bool(np.all(np.isfinite(lo)) and hi[0] <= lo[1] and hi[1] <= lo[2])
+    return Value(
+        ordered,
+        f"{'; '.join(parts)} N m/rad (3 sigma within half the 0.64 deg allowance, 32 noisy "
+        f"trials, none dropped or slid); with the whole allowance {whole}",
+    )
+
+
 def _model_rate_free() -> Value:
     lim = _stiffness_limits()
     k = lim.schemes.index("model")
@@ -665,12 +695,15 @@ def _tip_error_study():
 
 
 def _tactile_succeeds() -> Value:
-    p, low, high = _tip_error_study().monte_carlo["tactile 25 Hz"]
+    study = _tip_error_study()
+    p, low, high = study.monte_carlo["tactile 25 Hz"]
+    out = study.parameters["outcomes"]["tactile 25 Hz"]
     rss = _budget().totals("rss")["tactile 25 Hz"]
     return Value(
         float(low),
-        f"P(success) = {float(p):.5f} [{float(low):.5f}, {float(high):.5f}]; "
-        f"RSS tip {rss['tip_error_mm']:.3g} mm",
+        f"P(inserted) = {float(p):.5f} [{float(low):.5f}, {float(high):.5f}] counting "
+        f"jamming; P(crosses the chamfer) = {out['p_crosses']:.5f}, P(jams or can wedge) = "
+        f"{out['p_jams']:.5f}; RSS tip {rss['tip_error_mm']:.3g} mm",
     )
 
 
@@ -990,6 +1023,20 @@ CLAIMS: tuple[Claim, ...] = (
         box=_over_box("order_25", "(a) < (b) < (c) by more than a bracket"),
     ),
     Claim(
+        "sec5.2-usable-order-25hz",
+        "5.2",
+        "usable stiffness for the task at 25 Hz: (a) < (b) < (c)",
+        "(a) < (b) < (c)",
+        holds("the usable brackets are ordered, every scheme usable at some gain"),
+        lambda: _usable_order(25.0),
+        "`simulation.usable.paper_usable_stiffness()` (32 noisy full lift-rotate-hold trials "
+        "per gain)",
+        departure="(a) < (b) holds, far apart as the paper says, but (c) is usable at no "
+        "gain: it reads one frame, scanned before the squeeze slides the peg from 14 to 7 deg, "
+        "so its estimate is off by the slide at every gain (it cannot detect slips); the "
+        "noise-free ceiling, 4.96-5.17 for (b) and (c), is 2 to 30 times the usable stiffness",
+    ),
+    Claim(
         "sec5.2-rate-order-100hz",
         "5.2",
         "same at 100 Hz",
@@ -1076,9 +1123,15 @@ CLAIMS: tuple[Claim, ...] = (
         "5.2, Fig. 7",
         "tactile at 25 Hz brings the peg in",
         "succeeded",
-        above(0.99, "", "lower 95 % bound of P(success)"),
+        above(0.99, "", "lower 95 % bound of P(inserted)"),
         _tactile_succeeds,
         "`budget.success_rate(mu, tactile=True)`, 10^5 grasps",
+        departure="the tip crosses the chamfer in 99.9 % of grasps, but the touch error "
+        "(3 sigma 0.47 deg) often leaves the peg tilted above Whitney's wedging tilt "
+        "(0.23 deg at mu = 0.2), where two-point contact is shallow enough to wedge: about a "
+        "quarter of first attempts count as jammed. The rule is conservative (the stiffness "
+        "controller's compliance, which can free a wedged peg, is not modelled); the paper's "
+        "peg went in, so its hand either had a smaller tilt error or did not wedge",
         box=_over_box("inserts_25", "P(insertion) >= 0.99 at 25 Hz", "p_insert_25"),
     ),
     Claim(
@@ -1103,6 +1156,9 @@ CLAIMS: tuple[Claim, ...] = (
         _paper_array,
         "`design.insertion_success(8, 8)`, `design.touch_success_exact`; "
         "`python -m tactstiff design`",
+        departure="P is P(inserted), jamming counted: the 8 x 8 array's touch error crosses "
+        "the chamfer almost always but leaves the peg above Whitney's wedging tilt (0.23 deg) "
+        "in about one grasp in seven, below the 0.95 target; crossing alone gave 0.9998",
     ),
     Claim(
         "design-smallest-array",

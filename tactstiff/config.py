@@ -535,6 +535,17 @@ def _check_consistent(values: Mapping[str, Mapping[str, object]], where: str) ->
             f"{where}: [hand] tip_radius_mm must exceed the cover and array thickness plus a "
             f"1 mm core radius ({layers + 1.0:g} mm; got {tip:g})"
         )
+    mass = float(values["object"]["mass_kg"])
+    force = float(values["hand"]["grasp_force_n"])
+    mu = float(values["contact"]["friction_coefficient"])
+    gravity = params._PAPER_SIMULATION.gravity
+    if mass * gravity >= 2 * mu * force:
+        raise ValueError(
+            f"{where}: the grasp cannot lift the object: its weight [object] mass_kg x g = "
+            f"{mass * gravity:.3g} N is not below 2 x [contact] friction_coefficient x [hand] "
+            f"grasp_force_n = {2 * mu * force:.3g} N (both fingertips' friction at the grasp "
+            "force); lower the mass or raise the grasp force or the friction"
+        )
 
 
 def load(path: str | Path) -> Config:

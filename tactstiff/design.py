@@ -517,7 +517,9 @@ def touch_success_exact(
     array's half range ``h``: a fraction ``min(1, h / xi_max)``) and compensated, the tilt
     left is a normal touch error ``t`` of RMS ``s``; the tip error ``L sin t + u`` adds a
     positioning error ``u`` uniform in ``+-e``. The peg crosses the chamfer allowance ``A``
-    and enters below ``theta_m``, so
+    and is inserted below ``theta_m`` and below Whitney's wedging tilt ``theta_w`` (above it
+    the peg can wedge and counts as jammed, as in :func:`tactstiff.budget.success_rate`);
+    with ``theta_m`` standing for ``min(theta_m, theta_w)``,
 
     .. math::
 
@@ -552,6 +554,13 @@ def touch_success_exact(
     lever = v.scalar_in("lever_arm_mm", lever_arm_mm, 1.0, 1000.0) * MM
     allowance = float(insertion.chamfer_allowance(chamfer, PEG.diameter, PEG.clearance))
     theta_m = math.radians(float(insertion.max_entry_tilt(PEG.diameter, PEG.clearance)))
+    # a tilt above Whitney's wedging tilt can wedge: jammed (budget.success_rate's P(inserted))
+    theta_m = min(
+        theta_m,
+        math.radians(
+            float(insertion.wedging_tilt(PEG.diameter, PEG.clearance, INSERTION.slot_friction))
+        ),
+    )
     mu = friction.configured_friction()
     xi_max = float(friction.limiting_orientation(mu, PEG.handle_width, FINGERTIP.contact_radius))
     sensed = min(1.0, budget.array_half_range_deg() / xi_max) if xi_max > 0 else 1.0

@@ -643,7 +643,12 @@ def _grasp_numbers(
         "tracking_rms_deg": float(s.tracking_rms_deg),
         "min_friction_margin": float(result.min_friction_margin),
         "diverged_s": float(result.diverged_s),
+        "outcome": result.outcome,
+        "outcome_detail": result.outcome_detail,
     }
+    if result.outcome != "held":  # no hold numbers for a peg that was not held
+        for key in ("persistent_error_deg", "hold_bias_deg", "hold_jitter_deg", "tracking_rms_deg"):
+            numbers[key] = math.nan
     return numbers, result
 
 
@@ -657,11 +662,12 @@ def _grasp_readout(n: dict) -> str:
         ["actual − desired over the final hold: RMS jitter", f"{n['hold_jitter_deg']:.3f}"],
         ["RMS tracking error over the rotation", f"{n['tracking_rms_deg']:.3f}"],
     ]
-    state = (
-        f"least friction-cone margin while carried {n['min_friction_margin']:.3f}"
-        if math.isinf(n["diverged_s"])
-        else f"<b>unstable</b>: the motion diverged at {n['diverged_s']:.2f} s (Sec. 5.2)"
-    )
+    if n.get("outcome", "held") == "held":
+        state = f"held; least friction-cone margin while carried {n['min_friction_margin']:.3f}"
+    elif n["outcome"] == "diverged":
+        state = f"<b>unstable</b>: the motion diverged at {n['diverged_s']:.2f} s (Sec. 5.2)"
+    else:
+        state = f"<b>{n['outcome']}</b>: {n['outcome_detail']} (no hold numbers)"
     return (
         f"<b>{n['sensing']}</b>, k_theta {n['k_theta']:g} N m/rad, "
         f"{n['tactile_rate_hz']:g} Hz, seed {n['seed']}; {state}"

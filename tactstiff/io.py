@@ -233,3 +233,16 @@ def read_sensitivity(data_dir: str | os.PathLike = DATA_DIR) -> dict | None:
         "fractions": sidecar["parameters"].get("box_fractions", {}),
         "box": sorted({str(x) for x in cols["parameter"]}),
     }
+
+
+def write_npz(path: str | os.PathLike, **arrays: np.ndarray) -> Path:
+    """Write numpy ``arrays`` as an ``.npz`` file atomically (read back without pickle)."""
+    buf = io.BytesIO()
+    np.savez(buf, **arrays)
+    return atomic_write_bytes(path, buf.getvalue())
+
+
+def read_npz(path: str | os.PathLike) -> dict[str, np.ndarray]:
+    """Read an ``.npz`` file written by :func:`write_npz` (``allow_pickle=False``)."""
+    with np.load(path, allow_pickle=False) as z:
+        return {k: np.array(z[k]) for k in z.files}

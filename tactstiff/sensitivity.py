@@ -107,8 +107,9 @@ ANALYSIS_SEED = identity_seed("sensitivity", "bootstrap")
 CONF_LEVEL = 0.95
 """Level of the bootstrap intervals of the indices."""
 
-SWEEP_KEY = "tactstiff.sensitivity headlines 2"
-"""Version of :func:`headlines` in the sweep cache's key (with the parameters in force)."""
+SWEEP_KEY = "tactstiff.sensitivity headlines 3"
+"""Version of :func:`headlines` in the sweep cache's key (with the parameters in force); 3:
+Fig. 6 latched after the squeeze, P(insertion) counts jamming."""
 
 MIN_LATENCY_FRAMES = 1
 """The smallest tactile latency the simulation accepts, frames: the rows are read over the

@@ -278,12 +278,35 @@ def test_monte_carlo_tactile_normal_errors_match_the_normal_cdf(bias, jitter):
         touch_error_deg=sigma,
         hold_bias_deg=bias,
         hold_jitter_deg=jitter,
+        require_no_wedging=False,
     )
     sd = np.hypot(sigma, jitter)
     p = norm.cdf((A_TILT - bias) / sd) - norm.cdf((-A_TILT - bias) / sd)
     if bias == 0.0 and jitter == 0.0:
         assert p == pytest.approx(erf(A_TILT / (sigma * np.sqrt(2))), rel=1e-12)
-    assert r.low <= p <= r.high
+    # within 3.29 standard errors (99.9 %: six such checks would fail one seed in four at 95 %)
+    assert abs(float(r.probability) - p) <= 3.29 * np.sqrt(p * (1 - p) / r.trials)
+    # P(crosses the chamfer) is the same number; P(inserted), jamming counted, caps the tilt
+    # at Whitney's wedging tilt
+    assert int(r.crossed) == int(r.successes)
+    jam = budget.success_rate(
+        0.453,
+        tactile=True,
+        trials=200_000,
+        seed=5,
+        setup=setup,
+        touch_error_deg=sigma,
+        hold_bias_deg=bias,
+        hold_jitter_deg=jitter,
+    )
+    w = min(
+        A_TILT, float(insertion.wedging_tilt(PEG.diameter, PEG.clearance, INSERTION.slot_friction))
+    )
+    q = norm.cdf((w - bias) / sd) - norm.cdf((-w - bias) / sd)
+    assert abs(float(jam.probability) - q) <= 3.29 * np.sqrt(q * (1 - q) / jam.trials)
+    assert int(jam.crossed) == int(r.crossed) and int(jam.jammed) == int(
+        r.successes - jam.successes
+    )
 
 
 @pytest.mark.parametrize(("bias", "expected"), [(0.2, 1.0), (-0.2, 0.0)])
@@ -301,6 +324,7 @@ def test_monte_carlo_residual_is_minus_the_touch_error_plus_the_bias(bias, expec
         touch=touch,
         hold_bias_deg=bias,
         hold_jitter_deg=0.0,
+        require_no_wedging=False,
     )
     np.testing.assert_array_equal(r.probability, expected)
     measured = OrientationError(0.5, 0.5, 0.5, 2 / 3, np.array([0.5, np.nan, 0.5]))
@@ -312,13 +336,22 @@ def test_monte_carlo_residual_is_minus_the_touch_error_plus_the_bias(bias, expec
         setup=setup,
         touch=measured,
         hold=hold(25.0, bias, 0.0),
+        require_no_wedging=False,
     )
     np.testing.assert_array_equal(r2.successes, r.successes)
 
 
 def test_tilts_beyond_the_array_are_not_sensed():
     mu = np.array([1.0, 1.9, 2.5])
-    r = budget.success_rate(mu, tactile=True, trials=50_000, seed=2, touch=TOUCH, hold=HOLD[25.0])
+    r = budget.success_rate(
+        mu,
+        tactile=True,
+        trials=50_000,
+        seed=2,
+        touch=TOUCH,
+        hold=HOLD[25.0],
+        require_no_wedging=False,
+    )
     exact = budget.not_sensed_exact(mu)
     xi_max = friction.limiting_orientation(mu, PEG.handle_width, FINGERTIP.contact_radius)
     np.testing.assert_allclose(exact, 1 - np.minimum(1, budget.array_half_range_deg() / xi_max))
@@ -380,7 +413,15 @@ def test_failure_causes_agree_with_the_monte_carlo():
     h = hold(25.0, -0.1, 0.05, ci=0.03)
     for mu in (0.453, 1.9):
         fc = budget.failure_causes(mu, touch=touch, hold=h, n_boot=200)
-        r = budget.success_rate(mu, tactile=True, trials=400_000, seed=3, touch=touch, hold=h)
+        r = budget.success_rate(
+            mu,
+            tactile=True,
+            trials=400_000,
+            seed=3,
+            touch=touch,
+            hold=h,
+            require_no_wedging=False,
+        )  # the causes decompose 1 - P(crosses the chamfer)
         low, high = budget.wilson_interval(r.successes, r.trials, confidence=0.999)
         assert 1 - high <= fc.failure <= 1 - low
         assert fc.probability.sum() == pytest.approx(fc.failure, rel=1e-12)

@@ -138,7 +138,7 @@ def test_another_array_is_read_row_by_row_with_its_own_sensor():
     fine = simulation.ArraySensor(
         replace(TACTILE_ARRAY, rows=16, cols=16, pitch=1e-3), design.sensor_model(16, 16)
     )
-    trials = simulation.make_trials("tactile_filtered", seed=5)
+    trials = simulation.make_trials("tactile_filtered", k_theta=0.06, seed=5)  # a held grasp
     paper = simulation.simulate(trials)
     own = simulation.simulate(trials, sensor=fine)
     assert np.isfinite(own.calculated_deg).all()

@@ -278,7 +278,7 @@ def test_plot(result):
         assert ax.get_xlabel() == "tactile update rate (Hz)" and ax.get_ylabel()
         assert ax.get_xscale() == "log"
     assert left.get_yscale() == "log"
-    assert len(left.get_legend().get_texts()) == 6
+    assert len(left.get_legend().get_texts()) == 8  # 3 ceilings, 2 usable, 3 one-axis models
     assert len(right.get_legend().get_texts()) == 3
     assert len(right.collections) == 3  # the 95 % bands
     plt.close(fig)

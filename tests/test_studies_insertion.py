@@ -144,8 +144,12 @@ def test_tip_error_verdicts_from_the_monte_carlo(tip, table):
         )
     for case, (_, low, _) in tip.monte_carlo.items():
         assert tip.verdicts[case] == ("inserts" if low >= studies.SUCCESS_LEVEL else "fails")
-    assert tip.verdicts["tactile 25 Hz"] == "inserts"
     assert tip.verdicts["no tactile, friction limit"] == "fails"
+    # touch crosses the chamfer; jamming (the wedging rule) is what fails the tactile cases
+    out = tip.parameters["outcomes"]["tactile 25 Hz"]
+    assert out["p_crosses"] > 0.99 and out["p_crosses"] == pytest.approx(
+        out["p_inserted"] + out["p_jams"], abs=1e-12
+    )
 
 
 @pytest.fixture(scope="module")
@@ -172,7 +176,12 @@ def test_success_tactile_cases_and_the_array_edge(success):
     # tactile beats no tactile at the paper's friction (index of mu nearest mu_paper)
     i = np.argmin(np.abs(success.mu - success.mu_paper))
     no, t25, t200 = (r.probability[i] for r in success.by_mu)
-    assert t25 > 0.99 and t200 > 0.99 and no < 0.2
+    # P(inserted) counts jamming: touch crosses the chamfer almost always, then about a
+    # quarter of the grasps are tilted above the wedging tilt
+    assert t25 > 10 * no and t200 > 10 * no and no < 0.2
+    assert success.by_mu[1].p_crosses[i] > 0.99 and success.by_mu[2].p_crosses[i] > 0.99
+    for r in success.by_mu:
+        np.testing.assert_array_equal(r.successes + r.jammed, r.crossed)
     # beyond the edge friction the tactile grasps not sensed follow the closed form
     beyond = success.mu > success.mu_edge
     assert beyond.sum() >= 3 and np.all(success.not_sensed_exact_by_mu[~beyond] == 0)
@@ -216,6 +225,8 @@ def test_success_columns_and_parameters(success):
         "probability",
         "low",
         "high",
+        "p_crosses",
+        "p_jams",
         "failed",
         "not_sensed",
     ]

@@ -171,7 +171,7 @@ def _stiffness_contours(ax: Axes, result: DesignTradeoff) -> list:
     right.set_yticks(rates, [f"{value:.2f}" for value in k])
     right.minorticks_off()
     right.tick_params(colors=K_COLOUR)
-    right.set_ylabel("K_max of scheme (a) from this rate up (N m/rad)")
+    right.set_ylabel("stability ceiling K_max of (a) from this rate up (N m/rad)")
     right.yaxis.label.set_color(K_COLOUR)
     return [
         Line2D(
@@ -179,7 +179,7 @@ def _stiffness_contours(ax: Axes, result: DesignTradeoff) -> list:
             [],
             color=K_COLOUR,
             lw=1.0,
-            label=f"K_max of scheme (a), {smap['scheme'].replace('_', ' ')}: contours (right axis)",
+            label="stability ceiling K_max of (a), noise-free (not the usable stiffness)",
         )
     ]
 

@@ -130,7 +130,7 @@ def plot_tip_error(result: TipError, ax: Axes | None = None) -> Figure:
             verdict = result.verdicts.get(case)
             if case in result.monte_carlo:
                 p, low, high = result.monte_carlo[case]
-                lines.append(f"Monte Carlo P(success) = {_prob(p)} [{_prob(low)}, {_prob(high)}]")
+                lines.append(f"Monte Carlo P(inserted) = {_prob(p)} [{_prob(low)}, {_prob(high)}]")
             head = f"{case}: {verdict.upper()}" if verdict else case
             case_handles.append(
                 Line2D(
@@ -285,7 +285,7 @@ def plot_insertion_success(result: InsertionSuccess, ax: Sequence[Axes] | None =
         axes[1].set_xscale("log")
         axes[1].axvline(ratio, color="0.4", lw=1, ls=":")
         axes[1].set_xlabel(rf"object width / tip radius $d/r_f$ ($\mu$ = {_num(mu_paper)})")
-        axes[0].set_ylabel("1 − P(success): grasps that do not insert")
+        axes[0].set_ylabel("1 − P(inserted): grasps that do not insert")
         axes[0].set_ylim(0.3 / trials, 1.5)
         axes[1].tick_params(labelleft=False)
         style_handles = [
@@ -362,7 +362,7 @@ def _plot_causes(ax: Axes, result: InsertionSuccess) -> None:
     ax.set_xlim(-0.45, spacing * (len(cases) - 1) + 1.05)
     top = max(result.causes[c].failure_ci[1] for c in cases) * scale
     ax.set_ylim(0, 1.7 * top)
-    ax.set_ylabel("1 − P(success) at the paper's friction (×10⁻³)")
+    ax.set_ylabel("1 − P(crosses the chamfer) at the paper's friction (×10⁻³)")
     ax.set_title(f"tactile failures by cause, μ = {_num(result.mu_paper)}")
     handles, _ = ax.get_legend_handles_labels()
     handles += [

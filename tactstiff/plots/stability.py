@@ -73,6 +73,22 @@ def plot_stiffness_vs_rate(result: StiffnessVsRate, ax: Sequence[Axes] | None = 
                 zorder=3,
                 label=f"{label}: full model, bracket",
             )
+        for i, label in enumerate(result.labels):
+            u = result.usable_low[i]
+            if np.isfinite(u).any():
+                left.plot(
+                    rates,
+                    u,
+                    _MARKERS[i],
+                    color=f"C{i}",
+                    ms=7,
+                    mec="black",
+                    mew=0.6,
+                    ls=":",
+                    lw=1.0,
+                    zorder=4,
+                    label=f"{label.split()[0]} usable for the task (32 noisy trials)",
+                )
         left.plot(
             result.curve_rates_hz,
             result.curve_sampled_data,
@@ -116,9 +132,10 @@ def plot_stiffness_vs_rate(result: StiffnessVsRate, ax: Sequence[Axes] | None = 
         if "tactile_interpolated" in result.schemes:
             left.text(
                 0.98,
-                0.84,
-                "(b) falls with the rate: each frame feeds back\n"
-                "the peg's rotation on the compliant stick\nsprings, one frame late",
+                0.25,
+                "(b)'s ceiling falls with the rate: set by the\n"
+                "tip-handle stick spring, not the frame latency\n"
+                "(c) usable at no gain: its one frame\nprecedes the squeeze slide",
                 transform=left.transAxes,
                 va="top",
                 ha="right",
@@ -128,8 +145,12 @@ def plot_stiffness_vs_rate(result: StiffnessVsRate, ax: Sequence[Axes] | None = 
         _rate_axis(left, np.union1d(rates, result.curve_rates_hz[[0, -1]]))
         left.set_yscale("log")
         left.set_ylim(top=10 * float(np.nanmax(result.k_max_high)))
-        left.set_ylabel("largest stable rotational stiffness (N m/rad)")
-        left.set_title("Sec. 5.2: stiffness limit (noise-free: no growth of the held grasp)")
+        left.set_ylabel("rotational stiffness (N m/rad)")
+        left.set_title(
+            "Sec. 5.2: stability ceiling (open: no growth, noise-free)\n"
+            "and usable stiffness (filled: the task still succeeds)",
+            fontsize=10,
+        )
         handles, labels = left.get_legend_handles_labels()
         n = len(result.labels)
         order = [*range(len(handles) - n, len(handles)), *range(len(handles) - n)]

@@ -62,6 +62,20 @@ TIP_SPEED_LIMIT = 1e3
 WIDTH_RANGE_M = (1e-4, 1.0)
 """Handle widths :func:`rolling_rate` accepts, m: 0.1 mm to 1 m."""
 
+SQUEEZE_SETTLE_S = 0.1
+"""Time after the grasp closes by which the squeeze slide has settled, s: the peg slides from
+14 to 7 deg within 0.05 s of the switch at the 4 ms force rise (Figure 5's run); 0.1 s leaves
+a margin. A tactile scheme takes its desired orientation from the first frame scanned wholly
+after it (:func:`latch_delay`), so the desired is an orientation the peg can hold."""
+
+
+def latch_delay(tactile_rate: float | np.ndarray, latency_frames: float) -> float | np.ndarray:
+    """Time after the grasp closes at which the delivered frame was scanned wholly after the
+    squeeze settled: ``SQUEEZE_SETTLE_S + (latency + 1) / rate`` (a frame is scanned over
+    one period and delivered ``latency`` periods later), s."""
+    return SQUEEZE_SETTLE_S + (latency_frames + 1) / tactile_rate
+
+
 FINAL_HOLD = 0.5
 """Hold after the rotation to the end of the Sec. 5.1 scenario, s (the window over which
 :func:`~.scenario.tracking_error_deg` measures the error left for the insertion)."""
@@ -769,11 +783,13 @@ def controller_tick(
     c.t_switch = np.where(both, t, c.t_switch)
     c.des[:, both] = np.vstack([cc[:, both], theta_est[both][None]])
     c.mode = np.where(both, int(Mode.GRASP), c.mode)
-    # tactile schemes hold the first sensed grasp orientation (Sec. 5.1, Fig. 6)
-    c.des_pending |= both & is_tactile(code) & ~c.have_frame & m.hold_grasp_orientation
-    late = c.des_pending & c.have_frame
-    c.des[2, late] = theta_est[late]
-    c.des_pending &= ~late
+    # tactile schemes hold the first grasp orientation sensed after the squeeze (Sec. 5.1,
+    # Fig. 6): the first frame scanned wholly after the squeeze slide settled
+    c.des_pending |= both & is_tactile(code) & m.hold_grasp_orientation
+    settled = t - c.t_switch >= latch_delay(trials.tactile_rate, m.tactile_latency_frames)
+    # until then the desired follows the estimate: no orientation torque during the squeeze
+    c.des[2, c.des_pending] = theta_est[c.des_pending]
+    c.des_pending &= ~(c.have_frame & settled)
 
     grasping = c.mode == Mode.GRASP
     since = np.where(grasping, t - c.t_switch, 0.0)

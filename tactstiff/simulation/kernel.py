@@ -33,7 +33,7 @@ from .. import tactile
 from ..params import FINGERTIP, HAND, MM, SimulationModel
 from ..tactile import sensor as _sensor
 from ._closed_forms import kernel, kernel_cdf, tip_forces
-from .controller import FRAME_FIELDS, ControllerState, Mode
+from .controller import FRAME_FIELDS, SQUEEZE_SETTLE_S, ControllerState, Mode
 from .physics import (
     OUT_NORMAL,
     OUT_POINT,
@@ -91,6 +91,7 @@ CONTROLLER_FIELDS = (
     "mm",
     "substeps",
     "latency",
+    "squeeze_settle",
 )
 """The controller and sensor parameters of the kernel's vector (:func:`controller_vector`),
 SI unless the name says otherwise (``element_width``, ``cover_depth``, ``pitch`` and the
@@ -108,7 +109,7 @@ Q_CPN, Q_NOISE, Q_ADC, Q_DETECT, Q_THR = (_Q[k] for k in CONTROLLER_FIELDS[27:32
 Q_LEN, Q_RC, Q_EMOD, Q_EW, Q_Z, Q_PITCH, Q_ELO, Q_EHI, Q_MM = (
     _Q[k] for k in CONTROLLER_FIELDS[32:41]
 )
-Q_SUB, Q_LAT = _Q["substeps"], _Q["latency"]
+Q_SUB, Q_LAT, Q_SQUEEZE = _Q["substeps"], _Q["latency"], _Q["squeeze_settle"]
 
 _NONE, _FILTERED, _INTERP = (
     int(Sensing.NONE),
@@ -186,6 +187,7 @@ def controller_vector(
         "mm": MM,
         "substeps": float(substeps),
         "latency": float(m.tactile_latency_frames),
+        "squeeze_settle": SQUEEZE_SETTLE_S,
     }
     return np.array([values[k] for k in CONTROLLER_FIELDS], dtype=float)
 
@@ -609,11 +611,14 @@ def _tick(i, tick, t, st, cs, settings, q, normal, array, z, zrow, zused, frame)
         t_switch[i] = t
         des[0, i], des[1, i], des[2, i] = ccx, ccy, est
         mode[i] = _GRASP
-    if closing and tactile and not hf and q[Q_HOLD] != 0:
+    if closing and tactile and q[Q_HOLD] != 0:
         des_pending[i] = True
-    if des_pending[i] and hf:
+    if des_pending[i]:
+        # the desired follows the estimate until the first frame scanned wholly after the
+        # squeeze settled (controller.latch_delay), then holds it
         des[2, i] = est
-        des_pending[i] = False
+        if hf and t - t_switch[i] >= q[Q_SQUEEZE] + (q[Q_LAT] + 1) / settings[3][i]:
+            des_pending[i] = False
 
     grasping = mode[i] == _GRASP
     since = t - t_switch[i] if grasping else 0.0
@@ -815,3 +820,32 @@ def hold_ticks(
                 cs[17][1, 0, i], cs[17][1, 1, i] = 0.0, 0.0
             if trace.shape[0] > 0:
                 trace[j - base - 1, i] = theta[i]
+
+
+_ANNOUNCED = [False]
+
+
+def announce_compile(stream=None) -> bool:
+    """Print one line before numba compiles the loop for the first time on this machine.
+
+    The compiled loop is cached in ``__pycache__`` (``kernel.*.nbi`` index files, valid while
+    they are newer than this source file); without a valid cache the first call compiles for
+    about a minute. Returns whether it printed.
+    """
+    import sys
+    from pathlib import Path
+
+    if _ANNOUNCED[0]:
+        return False
+    _ANNOUNCED[0] = True
+    here = Path(__file__)
+    index = list((here.parent / "__pycache__").glob("kernel.*.nbi"))
+    fresh = [p for p in index if p.stat().st_mtime >= here.stat().st_mtime]
+    if fresh:
+        return False
+    print(
+        "compiling the simulation once (about a minute; cached for later runs)",
+        file=sys.stderr if stream is None else stream,
+        flush=True,
+    )
+    return True

@@ -704,6 +704,8 @@ def _simulate_compiled(
     """:func:`simulate`'s servo loop in the compiled kernel, in chunks of ticks (the noise
     each chunk may use is drawn ahead; the progress bar moves per chunk)."""
     n = trials.n
+    if bar is not None:
+        kernel.announce_compile()
     p, q, settings, array = kernel.inputs(trials, model, ctl, sub, sensor)
     noise = kernel.NoiseFrames(gens, trials.tactile_rate, sensor)
     rows = -(-ticks // record_every)

@@ -294,7 +294,7 @@ def design_tradeoff(
         points,
         chunk_size=6,
         cache_dir=cache_dir,
-        key="design-v6",
+        key="design-v7",  # v7: P(inserted) counts jamming
         scheduler=scheduler,
         workers=workers,
         progress=progress,

@@ -329,12 +329,17 @@ def tip_error(budget: InsertionBudget | None = None, trials: int = 100_000) -> T
     theta_m = insertion.max_entry_tilt(PEG.diameter, PEG.clearance)
     theta_w = insertion.wedging_tilt(PEG.diameter, PEG.clearance, INSERTION.slot_friction)
     mu = friction.configured_friction()
-    monte_carlo, verdicts = {}, {}
+    monte_carlo, verdicts, outcomes = {}, {}, {}
     for case in budget.cases:
         sr = _case_success(case, budget, mu, trials)
         if sr is not None:
             monte_carlo[case] = (float(sr.probability), float(sr.low), float(sr.high))
             verdicts[case] = "inserts" if float(sr.low) >= SUCCESS_LEVEL else "fails"
+            outcomes[case] = {
+                "p_crosses": float(sr.p_crosses),
+                "p_jams": float(sr.p_jams),
+                "p_inserted": float(sr.probability),
+            }
     parameters = {
         "lever_arm_m": INSERTION.lever_arm,
         "allowance_m": allowance,
@@ -345,6 +350,10 @@ def tip_error(budget: InsertionBudget | None = None, trials: int = 100_000) -> T
         "seeds": MC_SEEDS,
         "success_level": SUCCESS_LEVEL,
         "monte_carlo": {c: list(p) for c, p in monte_carlo.items()},
+        "outcomes": outcomes,
+        "wedging_rule": "a grasp that crosses the chamfer tilted above Whitney's wedging tilt "
+        "(or at theta_m) counts as jammed: conservative, the controller's compliance is not "
+        "modelled",
         "equation": "Sec. 5.2",
     }
     return TipError(
@@ -443,8 +452,9 @@ class InsertionSuccess:
     parameters: dict
 
     def columns(self) -> dict[str, Sequence]:
-        """One row per (sweep, case, point): P(success) with its Wilson band, and the
-        fractions of failed insertions and of grasps not sensed."""
+        """One row per (sweep, case, point): P(inserted) (jamming counted) with its Wilson
+        band, P(crosses the chamfer), P(jams or can wedge), and the fractions of failed
+        insertions and of grasps not sensed."""
         columns = {
             "sweep": [],
             "x": [],
@@ -452,6 +462,8 @@ class InsertionSuccess:
             "probability": [],
             "low": [],
             "high": [],
+            "p_crosses": [],
+            "p_jams": [],
             "failed": [],
             "not_sensed": [],
         }
@@ -465,6 +477,8 @@ class InsertionSuccess:
                     ("probability", r.probability),
                     ("low", r.low),
                     ("high", r.high),
+                    ("p_crosses", r.p_crosses),
+                    ("p_jams", r.p_jams),
                     ("failed", r.failed / r.trials),
                     ("not_sensed", r.not_sensed / r.trials),
                 ):

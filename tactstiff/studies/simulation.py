@@ -124,6 +124,10 @@ class LiveGrasp(GraspTrial):
     """``(T,)`` bool: the final hold (:func:`tactstiff.simulation.final_hold`)."""
     diverged_s: float = math.inf
     """When the trial went unstable (a gain beyond the scheme's limit), s; inf if never."""
+    outcome: str = "held"
+    """What happened to the peg (:mod:`tactstiff.simulation.outcomes`)."""
+    outcome_detail: str = ""
+    """One line saying what happened and when."""
 
     @property
     def hold_error_deg(self) -> tuple[float, float]:
@@ -312,9 +316,14 @@ class GraspTactile(GraspTrial):
 
 
 def _simulation_parameters(run: Run, model: SimulationModel, trials) -> dict:
+    from ..simulation.outcomes import trial_outcome
+
     tr = run.trials
     idx = np.atleast_1d(trials)
+    outcomes = [trial_outcome(run, int(k), model) for k in idx]
     return {
+        "outcome": [o.outcome for o in outcomes],
+        "outcome_detail": [o.detail for o in outcomes],
         "model": asdict(model),
         "trials": idx.tolist(),
         "sensing": tr.sensing[idx].tolist(),
@@ -589,6 +598,8 @@ def grasp_trial(
         offset=simulation.offset_for_initial_tilt(tilt, model),
         model=model,
     )
+    from ..simulation.outcomes import trial_outcome
+
     run = simulation.simulate(trials, model=model)
     diverged = float(run.diverged_s[0])
     if math.isfinite(diverged):  # an unstable gain: traces NaN from then on, no margin
@@ -597,6 +608,7 @@ def grasp_trial(
     else:
         margin = simulation.friction_margin(run, model=model)
     fields = _trial_fields(run, 0, model, 6 if tactile else 5, margin)
+    fields_outcome = trial_outcome(run, 0, model)
     return LiveGrasp(
         **fields,
         parameters=_simulation_parameters(run, model, 0),
@@ -606,4 +618,6 @@ def grasp_trial(
         seed=seed,
         final_hold=simulation.final_hold(run, 0, model),
         diverged_s=diverged,
+        outcome=fields_outcome.outcome,
+        outcome_detail=fields_outcome.detail,
     )

@@ -78,6 +78,17 @@ class StiffnessVsRate:
         The static orientation error of the same runs: mean and spread over seeds, degrees.
     seeds : int
         Seeds per scheme and rate.
+    usable_low, usable_high : numpy.ndarray
+        The usable stiffness (:mod:`tactstiff.simulation.usable`): the largest gain at which
+        32 noisy trials of the whole lift-rotate-hold all held the peg and 3 sigma of the
+        orientation error stayed within half the chamfer's tilt allowance, and the next gain
+        tried above it (NaN where no gain was usable), N m/rad.
+    usable_error_3sigma_deg, usable_error_3sigma_high_deg : numpy.ndarray
+        The 3-sigma error at ``usable_low`` and the upper end of its 95 % interval.
+    usable_failure : numpy.ndarray of str
+        What went wrong at ``usable_high``.
+    usable_whole_low, usable_whole_high : numpy.ndarray
+        The same bracket with the whole allowance as the threshold.
     parameters : dict
         The JSON sidecar.
     """
@@ -105,6 +116,13 @@ class StiffnessVsRate:
     offset_mean_deg: np.ndarray
     offset_sd_deg: np.ndarray
     seeds: int
+    usable_low: np.ndarray
+    usable_high: np.ndarray
+    usable_error_3sigma_deg: np.ndarray
+    usable_error_3sigma_high_deg: np.ndarray
+    usable_failure: np.ndarray
+    usable_whole_low: np.ndarray
+    usable_whole_high: np.ndarray
     parameters: dict
 
     def columns(self) -> dict[str, Sequence]:
@@ -122,14 +140,22 @@ class StiffnessVsRate:
             "radius_low": self.radius_low,
             "radius_high": self.radius_high,
             "unstable_mode_hz": self.unstable_mode_hz,
+            "usable_low": self.usable_low,
+            "usable_high": self.usable_high,
+            "usable_error_3sigma_deg": self.usable_error_3sigma_deg,
+            "usable_error_3sigma_high_deg": self.usable_error_3sigma_high_deg,
+            "usable_whole_allowance_low": self.usable_whole_low,
+            "usable_whole_allowance_high": self.usable_whole_high,
         }
         columns: dict[str, list] = {"scheme": [], "rate_hz": [], **{k: [] for k in fields}}
+        columns["usable_failure"] = []
         for i, scheme in enumerate(self.schemes):
             for j, rate in enumerate(self.rates_hz):
                 columns["scheme"].append(scheme)
                 columns["rate_hz"].append(float(rate))
                 for k, v in fields.items():
                     columns[k].append(float(v[i, j]))
+                columns["usable_failure"].append(str(self.usable_failure[i, j]))
         return columns
 
     def plot(self, ax=None) -> Figure:
@@ -147,16 +173,19 @@ def stiffness_vs_rate() -> StiffnessVsRate:
     sampled-data model at the same points and along :data:`CURVE_RATES_HZ`
     (:func:`tactstiff.simulation.sampled_data_limit`), the damper-dominated bound, the
     servo-rate limit of schemes (b) and (c), and the jitter at the Figure 6 gain
-    (:func:`tactstiff.simulation.stability.paper_jitter`, cached). About 3 s.
+    (:func:`tactstiff.simulation.stability.paper_jitter`, cached), and the usable stiffness
+    of the task (:func:`tactstiff.simulation.usable.paper_usable_stiffness`, cached).
+    About 3 s plus 25 s for the usable stiffness.
 
     Returns
     -------
     StiffnessVsRate
     """
-    from ..simulation import sensing, stability
+    from ..simulation import sensing, stability, usable
 
     limits = stability.paper_stiffness_limits()
     jit = stability.paper_jitter()
+    use = usable.paper_usable_stiffness()
     scan = sensing.SCAN
     curve_rates = np.array(CURVE_RATES_HZ)
     inertia, damping = stability.axis_parameters()
@@ -193,7 +222,22 @@ def stiffness_vs_rate() -> StiffnessVsRate:
         offset_mean_deg=jit.offset_deg[..., 0, :].mean(axis=-1),
         offset_sd_deg=jit.offset_deg[..., 0, :].std(axis=-1, ddof=1),
         seeds=int(jit.rms_deg.shape[-1]),
+        usable_low=use.low[0],
+        usable_high=use.high[0],
+        usable_error_3sigma_deg=use.error_3sigma_deg[0],
+        usable_error_3sigma_high_deg=use.error_3sigma_high_deg[0],
+        usable_failure=use.failure[0],
+        usable_whole_low=use.low[1],
+        usable_whole_high=use.high[1],
         parameters={
+            "usable": {
+                "seeds": use.seeds,
+                "error_shares_of_allowance": list(use.shares),
+                "tilt_allowance_deg": use.allowance_deg,
+                "criterion": "every trial held (no drop, slide, limit cycle or divergence) "
+                "and 3 x RMS(actual - desired) over the final holds <= share x allowance",
+                "failure_whole_allowance": [[str(x) for x in row] for row in use.failure[1]],
+            },
             "inertia_kg_m2": inertia,
             "damping_n_m_s": damping,
             "criterion": stability.STABILITY_CRITERION,
