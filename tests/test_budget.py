@@ -269,8 +269,7 @@ def test_monte_carlo_tactile_normal_errors_match_the_normal_cdf(bias, jitter):
     normal with mean b and sd sqrt(sigma^2 + s^2), P = Phi((a - b)/sd) - Phi((-a - b)/sd)."""
     setup = budget.without_positioning_error()
     sigma = 0.3
-    r = budget.success_rate(
-        0.453,
+    kw = dict(
         tactile=True,
         trials=200_000,
         seed=5,
@@ -278,8 +277,8 @@ def test_monte_carlo_tactile_normal_errors_match_the_normal_cdf(bias, jitter):
         touch_error_deg=sigma,
         hold_bias_deg=bias,
         hold_jitter_deg=jitter,
-        require_no_wedging=False,
     )
+    r = budget.success_rate(0.453, **kw, require_no_wedging=False)
     sd = np.hypot(sigma, jitter)
     p = norm.cdf((A_TILT - bias) / sd) - norm.cdf((-A_TILT - bias) / sd)
     if bias == 0.0 and jitter == 0.0:
@@ -289,16 +288,7 @@ def test_monte_carlo_tactile_normal_errors_match_the_normal_cdf(bias, jitter):
     # P(crosses the chamfer) is the same number; P(inserted), jamming counted, caps the tilt
     # at Whitney's wedging tilt
     assert int(r.crossed) == int(r.successes)
-    jam = budget.success_rate(
-        0.453,
-        tactile=True,
-        trials=200_000,
-        seed=5,
-        setup=setup,
-        touch_error_deg=sigma,
-        hold_bias_deg=bias,
-        hold_jitter_deg=jitter,
-    )
+    jam = budget.success_rate(0.453, **kw)
     w = min(
         A_TILT, float(insertion.wedging_tilt(PEG.diameter, PEG.clearance, INSERTION.slot_friction))
     )
