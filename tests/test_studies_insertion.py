@@ -71,8 +71,15 @@ def test_budget_uses_the_given_touch_and_hold(table):
 
 def test_budget_table_files(table):
     cols = table.columns()
-    assert tuple(cols) == budget.BUDGET_COLUMNS
+    assert tuple(cols) == (*budget.BUDGET_COLUMNS, "p_crosses", "p_jams", "p_inserted")
     assert len(cols["case"]) == 4 * 7  # four cases: five contributions and two totals each
+    # the three outcomes on each case's RSS total: inserted + jammed = crossed
+    for i, row in enumerate(table.rows):
+        if row["contribution"] == "total (rss)":
+            crosses, jams, inserted = (cols[k][i] for k in ("p_crosses", "p_jams", "p_inserted"))
+            assert inserted + jams == pytest.approx(crosses, abs=1e-12)
+        else:
+            assert cols["p_inserted"][i] == ""
     assert table.markdown() == budget.budget_markdown(table.rows)
     assert table.markdown().count("\n") == len(table.rows) + 2
     assert {k: table.parameters[k] for k in ("peg", "setup", "units", "conditions")} == {

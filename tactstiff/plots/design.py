@@ -144,7 +144,7 @@ def _success_map(fig: Figure, ax: Axes, result: DesignTradeoff, designs: list[di
     mesh = ax.pcolormesh(
         edges, np.array(RATE_RANGE_HZ), p_low[None, :], cmap=cmap, norm=norm, alpha=0.4, zorder=0
     )
-    bar = fig.colorbar(mesh, ax=ax, pad=0.1, fraction=0.03, ticks=levels)
+    bar = fig.colorbar(mesh, ax=ax, pad=0.16, fraction=0.03, ticks=levels)
     bar.ax.set_yticklabels([f"{x:g}" for x in levels])
     bar.set_label("P(first-attempt insertion): lower end of its 95 % interval")
     bar.ax.axhline(result.target, color="k", lw=1.2)
@@ -165,13 +165,20 @@ def _stiffness_contours(ax: Axes, result: DesignTradeoff) -> list:
         return []
     rates = np.asarray(smap["rates_hz"], dtype=float)
     k = np.asarray(smap["k_max"], dtype=float)
+    usable = np.asarray(smap.get("k_usable", np.full(k.shape, np.nan)), dtype=float)
     for r in rates:
         ax.axhline(r, color=K_COLOUR, lw=1.0, zorder=2)
     right = ax.secondary_yaxis("right")
-    right.set_yticks(rates, [f"{value:.2f}" for value in k])
+    right.set_yticks(
+        rates,
+        [
+            f"{u:.2f} ({c:.2f})" if np.isfinite(u) else f"none ({c:.2f})"
+            for u, c in zip(usable, k, strict=True)
+        ],
+    )
     right.minorticks_off()
     right.tick_params(colors=K_COLOUR)
-    right.set_ylabel("stability ceiling K_max of (a) from this rate up (N m/rad)")
+    right.set_ylabel("usable (ceiling) K of (a) from this rate up (N m/rad)")
     right.yaxis.label.set_color(K_COLOUR)
     return [
         Line2D(
@@ -179,7 +186,7 @@ def _stiffness_contours(ax: Axes, result: DesignTradeoff) -> list:
             [],
             color=K_COLOUR,
             lw=1.0,
-            label="stability ceiling K_max of (a), noise-free (not the usable stiffness)",
+            label="usable stiffness of (a) for the task (in brackets its noise-free ceiling)",
         )
     ]
 
@@ -232,7 +239,12 @@ def _reference(ax: Axes, result: DesignTradeoff) -> list:
             continue
         marked = True
         k = d["k_max"].get("tactile_filtered", np.nan)
-        k_text = f"K_max(a) {k:.2f} N m/rad" if np.isfinite(k) else "K_max not analysed"
+        k_text = f"ceiling K_max(a) {k:.2f} N m/rad" if np.isfinite(k) else "K_max not analysed"
+        smap = result.stiffness_map
+        if smap is not None and "k_usable" in smap:
+            at = np.flatnonzero(np.isclose(np.asarray(smap["rates_hz"]), d["analysis_rate_hz"]))
+            if at.size and np.isfinite(smap["k_usable"][at[0]]):
+                k_text = f"usable (a) {smap['k_usable'][at[0]]:.2f}, {k_text}"
         what = "the paper's" if electronics == "paper" else "its improved version:"
         verdict = "meets" if d["meets"] else "fails"
         ax.annotate(

@@ -190,6 +190,19 @@ def paper_usable_stiffness() -> UsableStiffness:
     return result
 
 
+@cache
+def usable_at(scheme: str, rate_hz: float) -> tuple[float, float]:
+    """The usable bracket ``(low, high)`` of one scheme at one rate at the stated threshold
+    (:data:`ERROR_SHARE`), N m/rad: from :func:`paper_usable_stiffness` at its rates, else
+    computed for this pair (a few seconds; cached per process)."""
+    u = paper_usable_stiffness()
+    if scheme in u.schemes and rate_hz in u.rates:
+        i, j = u.schemes.index(scheme), int(np.flatnonzero(u.rates == rate_hz)[0])
+        return float(u.low[0, i, j]), float(u.high[0, i, j])
+    one = usable_stiffness((scheme,), (rate_hz,), shares=(ERROR_SHARE,))
+    return float(one.low[0, 0, 0]), float(one.high[0, 0, 0])
+
+
 def _cache_path():
     import hashlib
 

@@ -313,8 +313,16 @@ def design_tradeoff(
     stiffness_map = None
     if points[0]["stiffness_rates"] == "study" and FIGURE_SCHEME in used_schemes:
         rates = np.array(design.study_rates())
+        from ..simulation.usable import usable_at
+
         k = [design.limit_at(FIGURE_SCHEME, float(r), known)[0] for r in rates]
-        stiffness_map = {"scheme": FIGURE_SCHEME, "rates_hz": rates, "k_max": np.array(k)}
+        usable = [usable_at(FIGURE_SCHEME, float(r))[0] for r in rates]
+        stiffness_map = {
+            "scheme": FIGURE_SCHEME,
+            "rates_hz": rates,
+            "k_max": np.array(k),
+            "k_usable": np.array(usable),
+        }
     parameters = {
         "sizes": [int(n) for n in sizes],
         "square": square,
@@ -341,6 +349,9 @@ def design_tradeoff(
             "scheme": FIGURE_SCHEME,
             "rates_hz": stiffness_map["rates_hz"].tolist(),
             "k_max": stiffness_map["k_max"].tolist(),
+            "k_usable": stiffness_map["k_usable"].tolist(),
+            "k_usable_rule": "tactstiff.simulation.usable: 32 noisy full trials per gain, none "
+            "dropped or slid, 3 sigma within half the chamfer's tilt allowance",
         }
     return DesignTradeoff(table, goal, chamfer, lever, parameters, curves, stiffness_map)
 

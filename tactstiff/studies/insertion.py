@@ -15,7 +15,7 @@ Each is computed here through the same domain function when it is not given.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field, replace
 from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
@@ -117,6 +117,11 @@ class InsertionBudget:
         Scan rate (Hz) -> hold error of the tactile controller (bias and jitter, deg).
     parameters : dict
         Peg and setup parameters, the touch bound and the hold errors (the JSON sidecar).
+    outcomes : dict of str to dict
+        Case -> the Monte Carlo's three outcomes at the paper's friction, ``p_crosses`` (the
+        tip crosses the chamfer), ``p_jams`` (crosses, then cannot enter or can wedge) and
+        ``p_inserted`` (:func:`tactstiff.budget.success_rate`, :data:`BUDGET_TRIALS` grasps,
+        the seeds of :func:`tip_error`).
     """
 
     stem: ClassVar[str] = "insertion_budget"
@@ -127,10 +132,20 @@ class InsertionBudget:
     touch: bud.TouchError
     hold: dict[float, HoldError]
     parameters: dict
+    outcomes: dict = field(default_factory=dict)
 
     def columns(self) -> dict[str, Sequence]:
-        """The budget table, :data:`tactstiff.budget.BUDGET_COLUMNS`."""
-        return {k: [r[k] for r in self.rows] for k in bud.BUDGET_COLUMNS}
+        """The budget table, :data:`tactstiff.budget.BUDGET_COLUMNS`, and on each case's
+        ``total (rss)`` row the Monte Carlo's P(crosses), P(jams) and P(inserted)."""
+        cols = {k: [r[k] for r in self.rows] for k in bud.BUDGET_COLUMNS}
+        for key in ("p_crosses", "p_jams", "p_inserted"):
+            cols[key] = [
+                self.outcomes.get(r["case"], {}).get(key, "")
+                if r["contribution"] == "total (rss)"
+                else ""
+                for r in self.rows
+            ]
+        return cols
 
     def markdown(self) -> str:
         """The budget as a Markdown table (:func:`tactstiff.budget.budget_markdown`)."""
@@ -182,7 +197,7 @@ def insertion_budget(
         "hold": _hold_parameters(hold),
         "settled": {"tilt_deg": settled.value, "source": settled.source},
     }
-    return InsertionBudget(
+    table = InsertionBudget(
         rows=tuple(bud.insertion_budget(cases)),
         cases=cases,
         settled=settled,
@@ -190,6 +205,21 @@ def insertion_budget(
         hold=hold,
         parameters=parameters,
     )
+    mu = friction.configured_friction()
+    outcomes = {}
+    for case in cases:
+        sr = _case_success(case, table, mu, BUDGET_TRIALS)
+        if sr is not None:
+            outcomes[case] = {
+                "p_crosses": float(sr.p_crosses),
+                "p_jams": float(sr.p_jams),
+                "p_inserted": float(sr.probability),
+            }
+    return replace(table, outcomes=outcomes)
+
+
+BUDGET_TRIALS = 100_000
+"""Monte Carlo grasps per case of the budget's outcome columns (as :func:`tip_error`)."""
 
 
 # --- tip error vs tilt ---
