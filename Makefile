@@ -25,7 +25,8 @@ figures: $(STAMP)
 test: $(STAMP)
 	$(PY) -m ruff check .
 	$(PY) -m ruff format --check .
-	$(PY) -m pytest --nbval --nbval-current-env --nbval-sanitize-with tests/nbval.cfg --mpl
+	$(PY) -m pytest -n 2 --dist loadfile --nbval --nbval-current-env \
+		--nbval-sanitize-with tests/nbval.cfg --mpl
 	$(PY) -m tactstiff check-data --quiet
 
 # Regenerate the data into a temporary folder and compare with data/ (numbers within their
