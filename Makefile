@@ -54,7 +54,7 @@ fuzz: $(STAMP)
 # The design study's full grid (every rows x cols of 4..32 elements, both electronics and
 # read-outs, the three Sec. 5.2 schemes) on a Dask LocalCluster; chunks cached in .sweep/.
 sweep: $(STAMP)
-	$(PY) -m tactstiff design --all-shapes --sizes 4 6 8 12 16 20 24 32 --cache .sweep
+	$(PY) -m tactstiff design --all-shapes --sizes 4 5 6 8 12 16 20 24 32 --cache .sweep
 
 lint: $(STAMP)
 	$(PY) -m ruff check .

@@ -237,6 +237,15 @@ def _cmd_design(args) -> str:
         + "), fewest elements first:"
     )
     body = [line(d) for d in ranked] or ["  none in this grid"]
+    failing = [d for d in r.designs() if not d["meets"]]
+    if failing:
+        body += [
+            f"arrays that do not meet it (P's lower end below {args.target:g}; P counts the "
+            "jammed grasps and the contacts the array lost):"
+        ] + [
+            line(d) + f"  found {d['found_fraction']:.3f}"
+            for d in sorted(failing, key=lambda d: (d["elements"], -d["rate_hz"]))
+        ]
     if paper is None:
         return "\n".join([head, *body, "the paper's 8 x 8 array is not in this grid (--sizes 8)"])
     verdict = "meets" if paper["meets"] else "does not meet"

@@ -743,7 +743,8 @@ def _exact_meets(n: int) -> tuple[float, float]:
     from . import design
     from .simulation import mean_ci
 
-    exact = [design.touch_success_exact(t) for t in _array_success(n).touch_deg]
+    s = _array_success(n)
+    exact = [design.touch_success_exact(t) * f for t, f in zip(s.touch_deg, s.found, strict=True)]
     mean, (low, _) = mean_ci(exact, design.CONFIDENCE)
     return float(mean), float(low)
 

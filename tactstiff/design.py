@@ -48,6 +48,7 @@ from .params import (
     TACTILE_MODEL,
     TactileModel,
 )
+from .seeds import identity_seed
 from .sweep import point_seed
 from .tactile import readout
 
@@ -401,6 +402,11 @@ class InsertionSuccess:
         Each seed's touch error RMS, degrees (:func:`touch_tilt_deg` of its arc RMS).
     trials : int
         Grasps per seed.
+    found : tuple of float
+        Each seed's fraction of contacts the array found. A grasp whose contact is lost
+        gives no tilt reading: it is not inserted on the first attempt (the hand regrasps),
+        so each seed's successes are thinned by its found fraction (a seeded binomial draw;
+        nothing changes where every contact is found).
     """
 
     probability: float
@@ -409,6 +415,7 @@ class InsertionSuccess:
     per_seed: tuple[float, ...]
     touch_deg: tuple[float, ...]
     trials: int
+    found: tuple[float, ...] = ()
 
     @property
     def low(self) -> float:
@@ -477,9 +484,11 @@ def _insertion_success(
     setup = replace(INSERTION, lever_arm=lever * MM)
     task = {"rows": n_rows, "cols": n_cols, "chamfer_mm": chamfer, "lever_arm_mm": lever}
     mu = budget.friction.configured_friction()
-    successes, touch = [], []
+    successes, touch, found = [], [], []
     for r, seed in enumerate(_seeds(n_rows, n_cols)):
-        touch.append(touch_tilt_deg(_seed_errors(n_rows, n_cols, seed)[0]))
+        rms, _, found_fraction = _seed_errors(n_rows, n_cols, seed)
+        touch.append(touch_tilt_deg(rms))
+        found.append(found_fraction)
         sr = budget.success_rate(
             mu,
             tactile=True,
@@ -491,7 +500,8 @@ def _insertion_success(
             hold_bias_deg=bias,
             hold_jitter_deg=jitter,
         )
-        successes.append(int(sr.successes))
+        lost = np.random.default_rng(identity_seed("lost contacts", task, r))
+        successes.append(int(lost.binomial(int(sr.successes), min(1.0, found_fraction))))
     k = np.array(successes)
     fractions = k / SUCCESS_TRIALS
     mean, (t_low, t_high) = mean_ci(fractions, CONFIDENCE)
@@ -503,6 +513,7 @@ def _insertion_success(
         per_seed=tuple(float(f) for f in fractions),
         touch_deg=tuple(touch),
         trials=SUCCESS_TRIALS,
+        found=tuple(found),
     )
 
 

@@ -94,6 +94,7 @@ def test_ranking_and_the_papers_entry():
                 "pitch_mm": 16 / p["rows"],
                 "rate_hz": 25.0 if p["electronics"] == "paper" else 200.0,
                 "touch_tilt_deg": 0.3,
+                "found_fraction": 1.0,
                 "analysis_rate_hz": 25.0 if p["electronics"] == "paper" else 200.0,
                 "p_success": 0.97 if meets else 0.5,
                 "p_with_hold": float("nan"),
@@ -115,9 +116,10 @@ def test_ranking_and_the_papers_entry():
         "model",
     }
     assert not result.design(4, 4, "paper")["meets"]
-    # the 4 x 4 arrays have fewer elements, the 8 x 8 improved the rate and P: both fronts
+    # the front is over the designs that meet the task only: the failing 4 x 4 arrays have
+    # fewer elements but are not on it; among the meeting 8 x 8 the improved dominates
     front = {(d["rows"], d["electronics"]) for d in result.pareto()}
-    assert (8, "improved") in front and (4, "improved") in front
+    assert front == {(8, "improved")}
     assert (8, "paper") not in front  # the improved 8 x 8 beats it on rate, ties on the rest
 
 

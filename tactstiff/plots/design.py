@@ -97,7 +97,7 @@ def plot_design_tradeoff(result: DesignTradeoff, ax: Axes | None = None) -> Figu
                 ms=13,
                 mfc="none",
                 mec="crimson",
-                label="Pareto front: no design has fewer elements, a higher rate and a higher P",
+                label="Pareto front of the designs that meet: none has fewer elements, rate and P",
             )
         )
         handles += _reference(ax, result)
@@ -299,7 +299,8 @@ def _caption(result: DesignTradeoff) -> str:
             f"the array's rate (rounded down; none below {rates[0]} Hz)."
         )
     text = (
-        f"{stiffness} P(success): the mean over {p.get('seeds')} sensor seeds (pattern, "
+        f"{stiffness} P(inserted; jammed grasps and lost contacts fail): the mean over "
+        f"{p.get('seeds')} sensor seeds (pattern, "
         f"contacts, noise) x {p.get('success_trials_per_seed')} sampled grasps; its 95 % "
         "interval is the hull of the t-interval over the seeds and the Wilson interval of "
         "the pooled grasps; a design meets the task when the interval's lower end reaches "

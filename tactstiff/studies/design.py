@@ -23,7 +23,7 @@ if TYPE_CHECKING:
     from ..plots.style import Figure
     from ..simulation.stability import StiffnessLimits
 
-SIZES = (4, 6, 8, 12, 16, 24, 32)
+SIZES = (4, 5, 6, 8, 12, 16, 24, 32)
 """Elements per side of the square arrays of the default grid."""
 
 FIGURE_SIZES = (4, 5, 6, 7, 8, 10, 12, 16, 24, 32)
@@ -107,6 +107,7 @@ class DesignTradeoff:
                     "rate_hz": float(t["rate_hz"][i]),
                     "analysis_rate_hz": float(t["analysis_rate_hz"][i]),
                     "touch_tilt_deg": float(t["touch_tilt_deg"][i]),
+                    "found_fraction": float(t["found_fraction"][i]),
                     "p": float(t["p_success"][i]),
                     "with_hold": bool(np.isfinite(t["p_with_hold"][i])),
                     "p_low": float(t["p_hull_low"][i]),
@@ -122,9 +123,9 @@ class DesignTradeoff:
         return sorted(designs.values(), key=lambda d: (d["elements"], -d["rate_hz"]))
 
     def pareto(self) -> list[dict]:
-        """The designs no other design beats on all of: fewer elements, a higher update rate
-        and a higher P(success) (ties do not dominate)."""
-        ds = self.designs()
+        """The designs that meet the task and that no other meeting design beats on all of:
+        fewer elements, a higher update rate and a higher P (ties do not dominate)."""
+        ds = [d for d in self.designs() if d["meets"]]
 
         def beats(a, b) -> bool:
             no_worse = (
@@ -294,7 +295,7 @@ def design_tradeoff(
         points,
         chunk_size=6,
         cache_dir=cache_dir,
-        key="design-v7",  # v7: P(inserted) counts jamming
+        key="design-v8",  # v8: P(inserted) counts jamming and lost contacts
         scheduler=scheduler,
         workers=workers,
         progress=progress,
