@@ -226,7 +226,8 @@ def _cmd_design(args) -> str:
     in_grid = any(d["rows"] == d["cols"] == 8 for d in r.designs())
     paper = r.design(8, 8, "paper") if in_grid else None
     head = (
-        f"arrays over 16 mm that insert a peg with a {args.chamfer:g} mm chamfer at a "
+        f"arrays over 16 mm (the longer side; one pitch) that insert a peg with a "
+        f"{args.chamfer:g} mm chamfer at a "
         f"{args.lever_arm:g} mm lever arm with P >= {args.target:g} (lower end of the 95 % "
         "interval: the hull of the t-interval over the sensor seeds and the Wilson interval, "
         + (
@@ -925,7 +926,10 @@ def build_parser() -> argparse.ArgumentParser:
         f"(default {' '.join(map(str, SIZES))})",
     )
     p.add_argument(
-        "--all-shapes", action="store_true", help="every rows x cols pair of --sizes, not squares"
+        "--all-shapes",
+        action="store_true",
+        help="every rows x cols pair of --sizes, not squares (one pitch, the longer side over "
+        "16 mm: an 8 x 4 array covers 16 x 8 mm)",
     )
     p.add_argument(
         "--hold",

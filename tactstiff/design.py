@@ -94,7 +94,8 @@ def hold_terms(rate_hz: float, n_rows: int = 8, n_cols: int = 8) -> tuple[float,
     rate_hz : float
         The array's update rate, Hz, > 0.
     n_rows, n_cols : int
-        Elements of the array over :data:`COVERAGE_MM`, 2..64.
+        Elements of the array; its longer side spans :data:`COVERAGE_MM` (one pitch for both
+        directions: a non-square array covers less along its shorter side), 2..64.
 
     Returns
     -------
@@ -216,6 +217,9 @@ def known_limits(limits) -> dict[tuple[str, float], tuple[float, float]]:
 
 
 def _array(n_rows: int, n_cols: int):
+    """The array of ``n_rows x n_cols`` square elements whose longer side spans
+    :data:`COVERAGE_MM`: one pitch ``COVERAGE_MM / max(rows, cols)``, so a non-square array
+    covers ``rows x pitch`` by ``cols x pitch`` (an 8 x 4 array 16 x 8 mm)."""
     pitch = COVERAGE_MM / max(n_rows, n_cols) * MM
     return replace(TACTILE_ARRAY, rows=n_rows, cols=n_cols, pitch=pitch)
 
@@ -450,7 +454,8 @@ def insertion_success(
     Parameters
     ----------
     n_rows, n_cols : int
-        Elements, 2..64 each (the array covers :data:`COVERAGE_MM` square).
+        Elements, 2..64 each (the longer side spans :data:`COVERAGE_MM`; one pitch for both
+        directions, so a non-square array covers ``rows x pitch`` by ``cols x pitch``).
     chamfer_mm : float
         Chamfer, mm, in [0, 20].
     lever_arm_mm : float

@@ -186,6 +186,7 @@ def run_sweep(
     threads_per_worker: int = 1,
     progress: bool = True,
     stream: TextIO | None = None,
+    validate: Callable[[Mapping[str, Value]], bool] | None = None,
 ) -> SweepResult:
     """Evaluate ``function`` at every point on a Dask cluster, in chunks, with a cache.
 
@@ -224,6 +225,11 @@ def run_sweep(
     progress : bool, optional
         Write one line per finished chunk, ``[done/total] elapsed s, about N s left
         (R reused)``, and a final summary line to ``stream``.
+    validate : callable, optional
+        ``validate(row) -> bool`` for each cached row (point and result keys): a chunk with
+        a row that fails it, or with a value that is not a plain bool, int, float or str, is
+        computed again and its file replaced (an edited or corrupted cache is never
+        trusted).
     stream : text file, optional
         Where progress goes; default ``sys.stderr``.
 
@@ -278,7 +284,7 @@ def run_sweep(
     if cache is not None:
         for i, chunk in enumerate(chunks):
             files[i] = cache / f"{_chunk_id(key, name, chunk)}.json"
-            rows[i] = _load_chunk(files[i], key, name, chunk)
+            rows[i] = _load_chunk(files[i], key, name, chunk, validate)
     todo = [i for i, r in enumerate(rows) if r is None]
     reused = len(chunks) - len(todo)
     label = "none (all cached)"
@@ -471,9 +477,12 @@ def _encode_chunk(key: str, name: str | None, chunk, rows) -> bytes:
     return ("{\n" + "\n".join(lines) + "\n}\n").encode("ascii")
 
 
-def _load_chunk(path: Path, key: str, name: str | None, chunk) -> list[dict[str, Value]] | None:
-    """The cached rows of ``chunk``, or None when the file is missing, unreadable or not the
-    chunk's (then the chunk is computed again and the file replaced)."""
+def _load_chunk(
+    path: Path, key: str, name: str | None, chunk, validate=None
+) -> list[dict[str, Value]] | None:
+    """The cached rows of ``chunk``, or None when the file is missing, unreadable, not the
+    chunk's or holds a row that ``validate`` refuses (then the chunk is computed again and
+    the file replaced)."""
     try:
         document = json.loads(path.read_bytes())
     except (OSError, ValueError):
@@ -489,6 +498,13 @@ def _load_chunk(path: Path, key: str, name: str | None, chunk) -> list[dict[str,
         and all(isinstance(r, dict) for r in document["rows"])
     ):
         return None
+    for row in document["rows"]:
+        try:
+            _plain_point("a cached row", row, allow_nonfinite=True)
+            if validate is not None and not validate(row):
+                return None
+        except (ValueError, TypeError, KeyError):
+            return None
     return document["rows"]
 
 

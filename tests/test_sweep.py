@@ -302,3 +302,23 @@ def test_columns_are_the_point_keys_then_the_result_keys():
         scheduler="LocalCluster(1 worker)",
     )
     assert result.columns() == {"a": [1, 2], "x": [0.5, 1.5], "y": [None, "z"]}
+
+
+def test_an_edited_cached_row_that_fails_validation_is_recomputed(tmp_path):
+    import json
+
+    def plausible(row):
+        return row["peak"] >= abs(row["mean"])  # the largest |x| bounds the mean's size
+
+    kw = {"chunk_size": CHUNK, "cache_dir": tmp_path, "scheduler": "inline", "progress": False}
+    first = run_sweep(toy, POINTS, **kw, validate=plausible)
+    path = sorted(tmp_path.glob("*.json"))[0]
+    doc = json.loads(path.read_text())
+    doc["rows"][0]["peak"] = -1.0  # impossible: fails the check
+    path.write_text(json.dumps(doc))
+    again = run_sweep(toy, POINTS, **kw, validate=plausible)
+    assert again.computed == 1 and again.reused == len(POINTS) // CHUNK - 1
+    assert again.rows == first.rows
+    doc["rows"][0]["peak"] = "text"  # a string where a number was: not plausible either
+    path.write_text(json.dumps(doc))
+    assert run_sweep(toy, POINTS, **kw, validate=plausible).computed == 1

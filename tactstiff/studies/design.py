@@ -299,6 +299,7 @@ def design_tradeoff(
         scheduler=scheduler,
         workers=workers,
         progress=progress,
+        validate=valid_row,
     )
     table = {k: np.asarray(col) for k, col in result.columns().items()}
     used_schemes = tuple(dict.fromkeys(p["scheme"] for p in points))
@@ -355,6 +356,20 @@ def design_tradeoff(
             "dropped or slid, 3 sigma within half the chamfer's tilt allowance",
         }
     return DesignTradeoff(table, goal, chamfer, lever, parameters, curves, stiffness_map)
+
+
+def valid_row(row) -> bool:
+    """Whether a (cached) design row is plausible: probabilities in [0, 1] with
+    ``p_hull_low <= p_success <= p_hull_high``, a found fraction in [0, 1], a positive rate
+    and pitch (an edited or corrupted cache row fails and is recomputed)."""
+    p, low, high = (float(row[k]) for k in ("p_success", "p_hull_low", "p_hull_high"))
+    found = float(row["found_fraction"])
+    return bool(
+        0.0 <= low <= p <= high <= 1.0
+        and 0.0 <= found <= 1.0
+        and float(row["rate_hz"]) > 0
+        and float(row["pitch_mm"]) > 0
+    )
 
 
 def design_tradeoff_figure(limits: StiffnessLimits | None = None) -> DesignTradeoff:
