@@ -635,6 +635,7 @@ _BOUND_FREE = {
     "tactstiff.report",
     "tactstiff.sweep",
     "tactstiff.seeds",
+    "tactstiff.tasks",
     "tactstiff.validation",
 }
 """Modules that read no parameters when imported (the entry points and the writers)."""

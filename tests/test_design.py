@@ -306,3 +306,28 @@ def test_elements_fill_the_pitch_and_the_electronics_assumption_matters_only_for
     assert s["arc_rms_pressure_mm"][1] < s["arc_rms_pressure_mm"][0] / 2
     with pytest.raises(ValueError, match="electronics_scale"):
         design.sensor_model(8, 8, "current")
+
+
+def test_a_configured_design_sweep_gives_the_same_rows_inline_and_on_workers(tmp_path):
+    """The configuration travels with each point (tactstiff.tasks): a worker process
+    computes for the caller's hand, not the paper's."""
+    import subprocess
+    import sys
+
+    cfg = tmp_path / "noise2.toml"
+    cfg.write_text("[sensor]\nnoise_counts = 2.0\n")
+
+    def rows(*args):
+        out = subprocess.run(
+            [sys.executable, "-m", "tactstiff", "design", "--sizes", "5", *args],
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout
+        return sorted(line for line in out.splitlines() if " x " in line and " P " in line)
+
+    inline = rows("--config", str(cfg), "--scheduler", "inline")
+    workers = rows("--config", str(cfg), "--workers", "1")
+    paper = rows("--scheduler", "inline")
+    assert inline and inline == workers
+    assert inline != paper  # the louder read-out localises worse: another P

@@ -289,7 +289,13 @@ def design_tradeoff(
                 "limits and cache_dir: give one (the cache identifies the function by name)"
             )
         known = design.known_limits(limits)
-    function = design.evaluate if known is None else partial(design.evaluate, limits=known)
+    from .. import config, tasks
+
+    if known is None:  # the configuration travels with every point (and keys the cache)
+        points = tasks.with_config(points, config.active())
+        function = tasks.design_point
+    else:
+        function = partial(design.evaluate, limits=known)
     result = run_sweep(
         function,
         points,
