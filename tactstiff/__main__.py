@@ -1012,6 +1012,14 @@ def main(argv: list[str] | None = None) -> int:
     except DataMismatch as exc:
         print(exc)
         return 1
+    except KeyboardInterrupt:
+        command = getattr(args, "command", "") or "tactstiff"
+        print(
+            f"interrupted: tactstiff {command} stopped (a cached sweep resumes where it "
+            "stopped when run again)",
+            file=sys.stderr,
+        )
+        return 130
     except ValueError as exc:
         message = _as_flags(str(exc), getattr(args, "api_flags", {}))
         print(f"error: tactstiff {args.command}: {message}", file=sys.stderr)

@@ -201,3 +201,17 @@ def test_design_defaults_are_the_configured_task(tmp_path):
     assert proc.returncode == 0, proc.stderr
     text = " ".join(proc.stdout.split())
     assert "peg chamfer, mm (default 1.25)" in text and "grasp-to-tip, mm (default 60)" in text
+
+
+def test_ctrl_c_is_one_line_and_exit_130(monkeypatch, capsys):
+    import tactstiff.__main__ as cli
+
+    def interrupted(args):
+        raise KeyboardInterrupt
+
+    parser = cli.build_parser()
+    monkeypatch.setattr(cli, "build_parser", lambda: parser)
+    parser._subparsers._group_actions[0].choices["limit"].set_defaults(func=interrupted)
+    assert cli.main(["limit", "--mu", "1", "--width", "20", "--tip-radius", "20"]) == 130
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("interrupted: tactstiff limit")
