@@ -183,11 +183,45 @@ def stiffness_limit(scheme: str, rate_hz: float) -> tuple[float, float]:
 
     ``(k_max, k_unstable)``: the largest gain found stable and the smallest found unstable
     (``inf`` when none in the searched range is: ``k_max`` is then a lower bound).
+
+    Cached per process and on disk beside the derivations (a plain ``.npz`` keyed by the
+    package's sources, the parameters in force, the scheme and the rate), so the workers of
+    a sweep share each analysis instead of each redoing all of them.
     """
     from .simulation import max_stable_stiffness
 
+    path = _limit_cache_path(scheme, rate_hz)
+    if path is not None and path.is_file():
+        try:
+            from .io import read_npz
+
+            k = read_npz(path)["limit"]
+            return float(k[0]), float(k[1])
+        except (OSError, ValueError, KeyError, IndexError):
+            pass
     limits = max_stable_stiffness((scheme,), (rate_hz,))
-    return float(limits.k_max[0, 0]), float(limits.k_unstable[0, 0])
+    out = float(limits.k_max[0, 0]), float(limits.k_unstable[0, 0])
+    if path is not None:
+        try:
+            from .io import write_npz
+
+            write_npz(path, limit=np.array(out))
+        except OSError:  # a read-only cache: compute each time
+            pass
+    return out
+
+
+def _limit_cache_path(scheme: str, rate_hz: float):
+    import hashlib
+
+    from . import codegen, params
+
+    folder = codegen.cache_dir()
+    if folder is None:
+        return None
+    state = repr([getattr(params, n) for n in params._CONFIGURABLE])
+    identity = f"{codegen.source_key()} {state} {scheme} {float(rate_hz)!r}"
+    return folder / f"stiffness-limit-{hashlib.sha256(identity.encode()).hexdigest()[:20]}.npz"
 
 
 def known_limits(limits) -> dict[tuple[str, float], tuple[float, float]]:
