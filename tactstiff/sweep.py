@@ -403,6 +403,7 @@ def _collect(
     """Fill ``rows`` and the cache as the chunks finish; the first failure (chunk index,
     exception) once all have finished, or None."""
     submitted = time.perf_counter()
+    first_done = submitted
     failures: list[tuple[int, BaseException]] = []
     done = 0
     for i, result, exc in finished:
@@ -423,7 +424,17 @@ def _collect(
         done += 1
         if stream is not None:
             now = time.perf_counter()
-            left = (now - submitted) / done * (len(todo) - done - len(failures))
+            remaining = len(todo) - done - len(failures)
+            if done == 1:
+                first_done = now
+            # from the second chunk on, the pace since the first finished: the first chunk
+            # carries the workers' start-up and compile, which the rest do not repeat
+            pace = (
+                (now - submitted) / done
+                if done < 2 or now <= first_done
+                else ((now - first_done) / (done - 1))
+            )
+            left = pace * remaining
             print(
                 f"[{reused + done}/{len(chunks)}] {now - start:.1f} s, about {left:.0f} s left "
                 f"({reused} reused)",
