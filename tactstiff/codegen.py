@@ -209,6 +209,25 @@ def source_key() -> str:
     return digest.hexdigest()[:20]
 
 
+def result_cache_path(stem: str, *identity: object) -> Path | None:
+    """Where a costly numeric result is kept beside the derivations (``<stem>-<key>.npz``),
+    or None when :data:`CACHE_ENV` is ``off``.
+
+    The key is the sha256 of :func:`source_key`, every parameter object in force
+    (``tactstiff.params``, so another hand never reads the paper's result) and ``identity``
+    (the result's own arguments, by ``repr``). The files are plain ``.npz``, read without
+    pickle (:func:`tactstiff.io.read_npz`).
+    """
+    from . import params
+
+    folder = cache_dir()
+    if folder is None:
+        return None
+    state = repr([getattr(params, n) for n in params._CONFIGURABLE])
+    text = f"{source_key()} {state} {' '.join(repr(x) for x in identity)}"
+    return folder / f"{stem}-{hashlib.sha256(text.encode()).hexdigest()[:20]}.npz"
+
+
 def cached_derivation(func: Callable[[], T]) -> Callable[[], T]:
     """Cache a zero-argument symbolic derivation in memory and on disk.
 

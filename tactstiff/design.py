@@ -188,9 +188,10 @@ def stiffness_limit(scheme: str, rate_hz: float) -> tuple[float, float]:
     package's sources, the parameters in force, the scheme and the rate), so the workers of
     a sweep share each analysis instead of each redoing all of them.
     """
+    from .codegen import result_cache_path
     from .simulation import max_stable_stiffness
 
-    path = _limit_cache_path(scheme, rate_hz)
+    path = result_cache_path("stiffness-limit", scheme, float(rate_hz))
     if path is not None and path.is_file():
         try:
             from .io import read_npz
@@ -209,19 +210,6 @@ def stiffness_limit(scheme: str, rate_hz: float) -> tuple[float, float]:
         except OSError:  # a read-only cache: compute each time
             pass
     return out
-
-
-def _limit_cache_path(scheme: str, rate_hz: float):
-    import hashlib
-
-    from . import codegen, params
-
-    folder = codegen.cache_dir()
-    if folder is None:
-        return None
-    state = repr([getattr(params, n) for n in params._CONFIGURABLE])
-    identity = f"{codegen.source_key()} {state} {scheme} {float(rate_hz)!r}"
-    return folder / f"stiffness-limit-{hashlib.sha256(identity.encode()).hexdigest()[:20]}.npz"
 
 
 def known_limits(limits) -> dict[tuple[str, float], tuple[float, float]]:

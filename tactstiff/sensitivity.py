@@ -387,6 +387,39 @@ def _evaluate(
     return y, float(result.elapsed_s)
 
 
+def _designed(
+    parameters: Sequence[str] | None, draw, sweep: dict
+) -> tuple[dict, np.ndarray, np.ndarray, float]:
+    """A design over ``parameters`` and its headlines: ``(problem, x, y, elapsed_s)``, with
+    ``x = draw(problem)`` and ``y`` from :func:`_evaluate` (``sweep``: its options)."""
+    prob = problem(parameters)
+    x = draw(prob)
+    y, elapsed = _evaluate(tuple(prob["names"]), x, **sweep)
+    return prob, x, y, elapsed
+
+
+def _per_headline(
+    y: np.ndarray, block: int, p: int, analyse, keys: tuple[str, ...]
+) -> tuple[dict[str, np.ndarray], np.ndarray]:
+    """Indices ``keys`` per headline: ``y``'s column cut into blocks of ``block`` points
+    (a Morris trajectory, a Saltelli base sample), the blocks with a NaN dropped for that
+    headline only, ``analyse(keep, values)`` on the rest (None: left NaN). Returns the
+    ``(H, p)`` arrays and the blocks used per headline."""
+    out = {k: np.full((len(HEADLINES), p), np.nan) for k in keys}
+    used = np.zeros(len(HEADLINES), dtype=int)
+    for h in range(len(HEADLINES)):
+        blocks = y[:, h].reshape(-1, block)
+        keep = np.isfinite(blocks).all(axis=1)
+        used[h] = int(keep.sum())
+        if used[h] < 2:
+            continue
+        res = analyse(keep, blocks[keep].ravel())
+        if res is not None:
+            for k in keys:
+                out[k][h] = res[k]
+    return out, used
+
+
 @dataclass(frozen=True)
 class MorrisResult:
     """Morris screening of the headlines over the box (:func:`morris`).
@@ -492,46 +525,28 @@ def morris(
     r = int(r)
     if r < 2:
         raise ValueError(f"r must be at least 2 trajectories (got {r})")
-    prob = problem(parameters)
-    names = tuple(prob["names"])
-    x = sample.sample(prob, N=r, num_levels=num_levels, seed=int(seed))
-    y, elapsed = _evaluate(
-        names,
-        x,
-        cache_dir=cache_dir,
-        scheduler=scheduler,
-        workers=workers,
-        progress=progress,
-        stream=stream,
+    sweep = dict(
+        cache_dir=cache_dir, scheduler=scheduler, workers=workers, progress=progress, stream=stream
     )
+    prob, x, y, elapsed = _designed(
+        parameters,
+        lambda prob: sample.sample(prob, N=r, num_levels=num_levels, seed=int(seed)),
+        sweep,
+    )
+    names = tuple(prob["names"])
     p = len(names)
-    shape = (len(HEADLINES), p)
-    mu_star, mu_star_conf, mu, sigma = (np.full(shape, np.nan) for _ in range(4))
-    used = np.zeros(len(HEADLINES), dtype=int)
-    for h in range(len(HEADLINES)):
-        rows = y[:, h].reshape(r, p + 1)
-        keep = np.isfinite(rows).all(axis=1)
-        used[h] = int(keep.sum())
-        if used[h] < 2:
-            continue
+
+    def analyse(keep: np.ndarray, values: np.ndarray) -> dict | None:
         xs = x.reshape(r, p + 1, p)[keep].reshape(-1, p)
-        res = analyze.analyze(
-            prob,
-            xs,
-            rows[keep].ravel(),
-            conf_level=CONF_LEVEL,
-            num_levels=num_levels,
-            seed=ANALYSIS_SEED,
+        return analyze.analyze(
+            prob, xs, values, conf_level=CONF_LEVEL, num_levels=num_levels, seed=ANALYSIS_SEED
         )
-        mu_star[h], mu_star_conf[h] = res["mu_star"], res["mu_star_conf"]
-        mu[h], sigma[h] = res["mu"], res["sigma"]
+
+    idx, used = _per_headline(y, p + 1, p, analyse, ("mu_star", "mu_star_conf", "mu", "sigma"))
     return MorrisResult(
         parameters=names,
         headlines=tuple(HEADLINES),
-        mu_star=mu_star,
-        mu_star_conf=mu_star_conf,
-        mu=mu,
-        sigma=sigma,
+        **idx,
         x=x,
         y=y,
         r=r,
@@ -696,56 +711,40 @@ def sobol(
     n = int(n)
     if n < 2 or n & (n - 1):
         raise ValueError(f"n must be a power of 2, at least 2 (got {n})")
+    sweep = dict(
+        cache_dir=cache_dir, scheduler=scheduler, workers=workers, progress=progress, stream=stream
+    )
     if parameters is None:
         if screening is None:
-            screening = morris(
-                cache_dir=cache_dir,
-                scheduler=scheduler,
-                workers=workers,
-                progress=progress,
-                stream=stream,
-            )
+            screening = morris(**sweep)
         parameters = important_parameters(screening, top, max_parameters)
-    prob = problem(parameters)
-    names = tuple(prob["names"])
-    x = sample.sample(prob, n, calc_second_order=False, seed=int(seed))
-    y, elapsed = _evaluate(
-        names,
-        x,
-        cache_dir=cache_dir,
-        scheduler=scheduler,
-        workers=workers,
-        progress=progress,
-        stream=stream,
+    prob, x, y, elapsed = _designed(
+        parameters,
+        lambda prob: sample.sample(prob, n, calc_second_order=False, seed=int(seed)),
+        sweep,
     )
+    names = tuple(prob["names"])
     q = len(names)
-    shape = (len(HEADLINES), q)
-    s1, s1_conf, st, st_conf = (np.full(shape, np.nan) for _ in range(4))
-    used = np.zeros(len(HEADLINES), dtype=int)
-    for h in range(len(HEADLINES)):
-        blocks = y[:, h].reshape(n, q + 2)
-        keep = np.isfinite(blocks).all(axis=1)
-        used[h] = int(keep.sum())
-        values = blocks[keep].ravel()
-        if used[h] < 2 or np.ptp(values) <= 1e-12 * max(1.0, float(np.abs(values).max())):
-            continue
+
+    def analyse(keep: np.ndarray, values: np.ndarray) -> dict | None:
+        if np.ptp(values) <= 1e-12 * max(1.0, float(np.abs(values).max())):
+            return None  # a constant headline: the indices are undefined
         with np.errstate(divide="ignore", invalid="ignore"):
             res = analyze.analyze(
-                prob,
-                values,
-                calc_second_order=False,
-                conf_level=CONF_LEVEL,
-                seed=ANALYSIS_SEED,
+                prob, values, calc_second_order=False, conf_level=CONF_LEVEL, seed=ANALYSIS_SEED
             )
-        s1[h], s1_conf[h] = res["S1"], res["S1_conf"]
-        st[h], st_conf[h] = res["ST"], res["ST_conf"]
+        return {
+            "s1": res["S1"],
+            "s1_conf": res["S1_conf"],
+            "st": res["ST"],
+            "st_conf": res["ST_conf"],
+        }
+
+    idx, used = _per_headline(y, q + 2, q, analyse, ("s1", "s1_conf", "st", "st_conf"))
     return SobolResult(
         parameters=names,
         headlines=tuple(HEADLINES),
-        s1=s1,
-        s1_conf=s1_conf,
-        st=st,
-        st_conf=st_conf,
+        **idx,
         x=x,
         y=y,
         n=n,

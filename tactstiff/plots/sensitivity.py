@@ -114,22 +114,18 @@ def plot_sensitivity(result: SensitivityResult, ax: Sequence[Axes] | None = None
                 continue
             order = np.argsort(-np.where(np.isfinite(st), st, -np.inf), kind="stable")
             y = np.arange(order.size)[::-1].astype(float)
-            a.barh(
-                y + 0.19,
-                st[order],
-                height=0.38,
-                xerr=sobol.st_conf[h, order],
-                color=_ST_COLOR,
-                error_kw={"elinewidth": 1.0, "capsize": 2.5},
-            )
-            a.barh(
-                y - 0.19,
-                s1[order],
-                height=0.38,
-                xerr=sobol.s1_conf[h, order],
-                color=_S1_COLOR,
-                error_kw={"elinewidth": 1.0, "capsize": 2.5},
-            )
+            for shift, index, conf, colour in (
+                (0.19, st, sobol.st_conf, _ST_COLOR),
+                (-0.19, s1, sobol.s1_conf, _S1_COLOR),
+            ):
+                a.barh(
+                    y + shift,
+                    index[order],
+                    height=0.38,
+                    xerr=conf[h, order],
+                    color=colour,
+                    error_kw={"elinewidth": 1.0, "capsize": 2.5},
+                )
             a.set_yticks(
                 y, [_label(sobol.parameters[q], units[sobol.parameters[q]]) for q in order]
             )

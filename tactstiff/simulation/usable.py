@@ -173,9 +173,10 @@ def paper_usable_stiffness() -> UsableStiffness:
     package's sources and every parameter object in force, so ``make test``'s processes (the
     tests, the notebooks, the data check) compute it once per machine and code.
     """
+    from ..codegen import result_cache_path
     from .stability import paper_stiffness_limits
 
-    path = _cache_path()
+    path = result_cache_path("usable-stiffness")
     if path is not None and path.is_file():
         try:
             return _load(path)
@@ -201,19 +202,6 @@ def usable_at(scheme: str, rate_hz: float) -> tuple[float, float]:
         return float(u.low[0, i, j]), float(u.high[0, i, j])
     one = usable_stiffness((scheme,), (rate_hz,), shares=(ERROR_SHARE,))
     return float(one.low[0, 0, 0]), float(one.high[0, 0, 0])
-
-
-def _cache_path():
-    import hashlib
-
-    from .. import codegen, params
-
-    folder = codegen.cache_dir()
-    if folder is None:
-        return None
-    state = repr([getattr(params, n) for n in params._CONFIGURABLE])
-    key = hashlib.sha256(f"{codegen.source_key()} {state}".encode()).hexdigest()[:20]
-    return folder / f"usable-stiffness-{key}.npz"
 
 
 _ARRAYS = ("low", "high", "error_3sigma_deg", "error_3sigma_high_deg", "rates")
