@@ -43,8 +43,11 @@ test-portable: $(STAMP)
 # The Sec. 5 sensitivity study (Morris over every assumed parameter of the Sec. 5 box, then
 # Sobol over those that matter; about 6 minutes, cached and resumable in .sweep/sensitivity):
 # writes figures/ and data/sec5_sensitivity.*, whose nominal column the data check verifies.
+# Then the design study's answer against its knobs (about 20 s): data/design_robustness.*,
+# whose nominal row the data check verifies.
 sensitivity: $(STAMP)
 	$(PY) -m tactstiff sensitivity --write
+	$(PY) -m tactstiff design-robustness --write
 
 # The property-based fuzz suites with the long random profile (make test runs the short,
 # derandomised one); prints how many generated inputs ran.

@@ -153,6 +153,29 @@ def _cmd_sensitivity(args) -> str:
     return "\n".join(lines)
 
 
+def _cmd_design_robustness(args) -> str:
+    from . import config, pipeline
+    from .studies.design_robustness import design_robustness
+
+    if args.write and not config.active().is_paper:
+        raise UsageError("--write writes the paper's figures/ and data/: drop --config")
+    result = design_robustness(workers=args.workers, progress=not args.quiet)
+    nominal, low, high = result.answer_range()
+    lines = [
+        f"smallest square array over 16 mm meeting P(inserted) >= {result.target:g} from touch "
+        "alone (lower 95 % bound), per setting:"
+    ]
+    for (knob, setting), n in zip(result.settings, result.smallest(), strict=True):
+        answer = "none of " + ", ".join(map(str, result.sizes)) if n is None else f"{n} x {n}"
+        lines.append(f"  {knob:22s} {setting:40s} {answer}")
+    span = "beyond " + str(max(result.sizes)) if high is None else f"{high} x {high}"
+    lines.append(f"nominal {nominal} x {nominal}; over the knobs {low} x {low} to {span}")
+    if args.write:
+        paths = pipeline.write_result(result)
+        lines.append("wrote " + ", ".join(str(p.relative_to(pipeline.ROOT)) for p in paths))
+    return "\n".join(lines)
+
+
 class DataMismatch(Exception):
     """The regenerated data lie outside the reproducibility tolerances (exit status 1)."""
 
@@ -181,13 +204,20 @@ def _cmd_check_data(args) -> str:
                 jobs=args.jobs,
             )
             report = reproducibility.compare_data(io.DATA_DIR, out / "data", skip=on_demand)
-    extra = reproducibility.check_sensitivity(io.DATA_DIR)
-    if extra is not None:
-        report = reproducibility.DataCheck((*report.files, extra))
+    extra = [
+        check(io.DATA_DIR)
+        for check in (reproducibility.check_sensitivity, reproducibility.check_design_robustness)
+    ]
+    report = reproducibility.DataCheck((*report.files, *(e for e in extra if e is not None)))
     text = "\n".join(report.lines())
     if not report.ok:
         raise DataMismatch(text)
     return text
+
+
+def _hz(rate: float) -> str:
+    """A rate for a table: one decimal from 10 Hz, three significant digits below."""
+    return f"{rate:.1f}" if rate >= 10 else f"{rate:.3g}"
 
 
 def _cmd_design(args) -> str:
@@ -198,6 +228,7 @@ def _cmd_design(args) -> str:
         args.sizes,
         square=not args.all_shapes,
         hold=args.hold,
+        readout_model=args.readout_model,
         chamfer_mm=args.chamfer,
         lever_arm_mm=args.lever_arm,
         target=args.target,
@@ -218,7 +249,8 @@ def _cmd_design(args) -> str:
         ks = ", ".join(stiffness(s, k, d["k_bounded"][s]) for s, k in d["k_max"].items())
         return (
             f"  {d['rows']:>2} x {d['cols']:<2} {d['pitch_mm']:.2f} mm  {d['electronics']:<8} "
-            f"{d['readout']:<12} {d['rate_hz']:7.1f} Hz  touch {d['touch_tilt_deg']:.2f} deg  "
+            f"{d['readout']:<12} {_hz(d['rate_hz']):>7} Hz  threshold {d['threshold']:.2f}  "
+            f"touch RMS {d['touch_tilt_deg']:.2f} deg  "
             f"P {d['p']:.4f} [{d['p_low']:.4f}, {d['p_high']:.4f}]  K_max (N m/rad): {ks}"
         )
 
@@ -230,6 +262,8 @@ def _cmd_design(args) -> str:
         f"{args.chamfer:g} mm chamfer at a "
         f"{args.lever_arm:g} mm lever arm with P >= {args.target:g} (lower end of the 95 % "
         "interval: the hull of the t-interval over the sensor seeds and the Wilson interval, "
+        f"P(inserted): jammed grasps and lost contacts fail) at {r.min_rate_hz:g} Hz or faster "
+        f"({r.parameters['readout_model']} read-out model; threshold per design; "
         + (
             "with the controller's hold error at each rate"
             if args.hold
@@ -240,11 +274,8 @@ def _cmd_design(args) -> str:
     body = [line(d) for d in ranked] or ["  none in this grid"]
     failing = [d for d in r.designs() if not d["meets"]]
     if failing:
-        body += [
-            f"arrays that do not meet it (P's lower end below {args.target:g}; P counts the "
-            "jammed grasps and the contacts the array lost):"
-        ] + [
-            line(d) + f"  found {d['found_fraction']:.3f}"
+        body += ["arrays that do not meet it, with the reason:"] + [
+            line(d) + f"  found {d['found_fraction']:.3f}: {r.reason(d)}"
             for d in sorted(failing, key=lambda d: (d["elements"], -d["rate_hz"]))
         ]
     if paper is None:
@@ -866,6 +897,26 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_sensitivity)
 
     p = sub.add_parser(
+        "design-robustness",
+        help="the design study's smallest array against the threshold rule, noise, "
+        "positioning error, cover and slot friction",
+        description=(
+            "For each knob at the ends of its plausible range (one at a time), P(inserted) "
+            "from touch alone of square arrays of 4-16 elements per side over 16 mm, and the "
+            "smallest that meets the design target. About 20 s (configured knobs run in "
+            "fresh processes, two at a time)."
+        ),
+    )
+    p.add_argument(
+        "--workers", type=int, choices=(1, 2), default=2, help="configured processes at once"
+    )
+    p.add_argument(
+        "--write", action="store_true", help="write figures/ and data/design_robustness.*"
+    )
+    p.add_argument("--quiet", action="store_true", help="no progress lines")
+    p.set_defaults(func=_cmd_design_robustness)
+
+    p = sub.add_parser(
         "check-data",
         help="regenerate the data into a temporary folder and compare with data/",
         description=(
@@ -935,6 +986,13 @@ def build_parser() -> argparse.ArgumentParser:
         "--hold",
         action="store_true",
         help="include the controller's hold error in P(success) (a grasp simulation per rate)",
+    )
+    p.add_argument(
+        "--readout-model",
+        choices=("coupled", "decoupled"),
+        default="coupled",
+        help="coupled (default): a smaller element integrates longer to keep the paper's "
+        "signal to noise; decoupled: the same element time at every size",
     )
     p.add_argument("--workers", type=_integer(1, 64), default=2, help="Dask workers (default 2)")
     p.add_argument(

@@ -771,6 +771,7 @@ def _paper_array() -> Value:
 
 
 def _smallest_array() -> Value:
+    from . import design
     from .design import COVERAGE_MM
     from .studies.design import FIGURE_SIZES, TARGET
     from .tactile import readout
@@ -782,9 +783,15 @@ def _smallest_array() -> Value:
     n = meets[0]
     smaller = [m for m in FIGURE_SIZES if m < n]
     fails = [m for m in FIGURE_SIZES if m > n and m not in meets]
+    rates = ", ".join(
+        f"{design.readout_of(n, n, e, m).rate_hz:.3g} Hz {e} {m.replace('_', '-')}"
+        for e in ("paper", "improved")
+        for m in readout.READOUTS
+    )
     parts = [
-        f"{n} x {n} ({COVERAGE_MM / n:.2f} mm pitch, {readout.update_rate(n, n):.1f} Hz with the "
-        f"paper's electronics): {_success_text(_array_success(n))}"
+        f"{n} x {n} ({COVERAGE_MM / n:.2f} mm pitch, threshold "
+        f"{design.calibrated_threshold(n, n):.2f}; coupled read-out {rates}): "
+        f"{_success_text(_array_success(n))}"
     ]
     if smaller:
         m = smaller[-1]
@@ -792,6 +799,43 @@ def _smallest_array() -> Value:
     parts += [f"{m} x {m} does not: {_success_text(_array_success(m))}" for m in fails]
     parts.append(f"closed form: {exact[0]} x {exact[0]}" if exact else "closed form: none")
     return Value(bool(exact) and exact[0] == n, "; ".join(parts))
+
+
+def _smallest_over_knobs() -> str:
+    """The committed design-robustness study: the smallest array's range over the knobs."""
+    from . import config, io
+
+    study = io.read_design_robustness() if config.active().is_paper else None
+    if study is None:
+        return "not studied (run `make sensitivity`)"
+    rows = study["smallest"]
+    nominal = rows[0][2]
+    known = [n for _, _, n in rows if n is not None]
+
+    from .studies.design_robustness import KNOB_LABELS
+
+    def where(n):
+        return "; ".join(
+            f"{KNOB_LABELS.get(k, k)} {s.split(' (')[0]}" for k, s, m in rows[1:] if m == n
+        )
+
+    low = min(known)
+    if any(n is None for _, _, n in rows):
+        high_text = f"none of {study['sizes'][0]}-{study['sizes'][-1]} ({where(None)})"
+    else:
+        high = max(known)
+        high_text = f"{high} x {high} ({where(high)})"
+    survives = sum(1 for _, _, n in rows[1:] if n == nominal)
+    beyond = max(study["sizes"]) * 2  # a setting where none meets, for the spread
+    spread: dict[str, list[int]] = {}
+    for k, _, n in rows[1:]:
+        spread.setdefault(k, []).append(beyond if n is None else n)
+    widest = max(spread, key=lambda k: max(spread[k]) - min(spread[k]))
+    return (
+        f"nominal {nominal} x {nominal}; over {len(rows) - 1} one-at-a-time settings from "
+        f"{low} x {low} ({where(low)}) to {high_text}; {survives} settings keep {nominal} x "
+        f"{nominal}; moved most by the {KNOB_LABELS.get(widest, widest)}"
+    )
 
 
 CLAIMS: tuple[Claim, ...] = (
@@ -1158,8 +1202,10 @@ CLAIMS: tuple[Claim, ...] = (
         "`design.insertion_success(8, 8)`, `design.touch_success_exact`; "
         "`python -m tactstiff design`",
         departure="P is P(inserted), jamming counted: the 8 x 8 array's touch error crosses "
-        "the chamfer almost always but leaves the peg above Whitney's wedging tilt (0.23 deg) "
-        "in about one grasp in seven, below the 0.95 target; crossing alone gave 0.9998",
+        "the chamfer almost always, but the grasps P misses leave the peg above Whitney's "
+        "wedging tilt (0.23 deg), so P falls below the 0.95 target (crossing alone gave "
+        "0.9998); at its own calibrated threshold (0.25) it comes closer than at the 0.3 "
+        "chosen in chapter 03 for 0.5-5 N",
     ),
     Claim(
         "design-smallest-array",
@@ -1168,7 +1214,9 @@ CLAIMS: tuple[Claim, ...] = (
         "not stated (the trade-off the paper leaves open)",
         holds("the Monte Carlo and the closed form over the seeds pick the same array"),
         _smallest_array,
-        "`studies.design.design_tradeoff_figure()` (`make figures`: design_tradeoff)",
+        "`studies.design.design_tradeoff_figure()` (`make figures`: design_tradeoff); "
+        "the range: `python -m tactstiff design-robustness`",
+        box=_smallest_over_knobs,
     ),
 )
 """Every claim, in paper order."""

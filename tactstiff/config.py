@@ -166,9 +166,10 @@ KEYS: tuple[Key, ...] = (
         0.3,
         50.0,
         "N",
-        "internal grasp force; assumed (the tactile array's nominal 2 N, Sec. 4.2)",
+        "internal grasp force; assumed (the tactile array's nominal 2 N, Sec. 4.2): the "
+        "simulated grasp and the force the tactile sensor model reads",
         _p("SIMULATION", "grasp_force"),
-        (("SIMULATION", "grasp_force", 1.0),),
+        (("SIMULATION", "grasp_force", 1.0), ("TACTILE_MODEL", "nominal_force", 1.0)),
     ),
     Key(
         "hand",

@@ -4,25 +4,32 @@ The paper closes on "a fundamental tradeoff between increasing spatial resolutio
 number of array elements) and increasing update rates". This module answers it for one
 design point at a time, so a sweep (:func:`tactstiff.sweep.run_sweep`) can cover a grid:
 
-* the update rate of the array (:func:`tactstiff.tactile.readout.update_rate`) and the
+* the update rate of the array (:func:`tactstiff.tactile.readout.design_readout`: by default
+  the coupled model, where a smaller element integrates longer to keep the paper's signal to
+  noise and the per-element correction grows with the elements) and the
   rate the stability analysis uses: the largest rate of a set at most that one
   (:func:`analysis_rate`, a rounding down; the 500 Hz controller takes the newest frame at
   every servo tick, so frames need not arrive on whole ticks). The set is every analysable
   rate (:func:`analysable_rates`, the full sweep) or, cheaper, the Sec. 5.2 study's rates
   and the servo rate (:func:`study_rates`, what ``make figures`` draws);
 * the localisation error of the array (RMS and 95th percentile of ``|arc error|``, each the
-  mean over :data:`SEEDS` seeds with a 95 % interval) over random contacts, and the tilt
-  error it gives from touch (two fingers averaged, Sec. 3.3);
+  mean over :data:`SEEDS` seeds with a 95 % interval) over random contacts at the design's
+  own threshold (:func:`calibrated_threshold`, chosen on calibration seeds of its own), and
+  the tilt error it gives from touch (two fingers averaged, Sec. 3.3);
 * the largest stable rotational stiffness of the control scheme at that rate
   (:func:`tactstiff.simulation.max_stable_stiffness`, noise-free linearised analysis of the
   paper's hand: it depends on the rate and the scheme, not on the array's geometry);
 * the probability that the peg crosses the chamfer and enters on the first attempt with
-  that touch error (:func:`insertion_success`, over the same seeds): *from touch alone*,
-  and, with the point's ``hold`` set, with the controller's hold bias and jitter
-  (:func:`hold_terms`: the grasp simulated reading the design's own array at its own rate;
-  both numbers are kept, so the hold's effect is visible).
+  that touch error (:func:`insertion_success`, over the same seeds; a lost contact is a
+  failed first attempt, jamming counted): *from touch alone*, and, with the point's
+  ``hold`` set, with the controller's hold deflection and jitter per replicate
+  (:func:`hold_terms`: the grasp simulated reading the design's own array at its own rate,
+  its own tactile estimate error left out so the touch error counts once; both numbers are
+  kept, so the hold's effect is visible).
 
-Every array covers the paper's 16 mm x 16 mm (8 x 8 elements at 2 mm): ``pitch = 16 mm / n``.
+A square array covers the paper's 16 mm x 16 mm (8 x 8 elements at 2 mm): ``pitch = 16 mm /
+n``; a non-square array has one pitch, ``16 mm / max(rows, cols)``, so its shorter side covers
+less (an 8 x 4 array covers 16 x 8 mm).
 Seeds come from each point's identity (:func:`tactstiff.sweep.point_seed`), and the
 localisation draws depend only on the geometry, so the electronics and schemes of one array
 share their contacts (common random numbers).
@@ -80,14 +87,22 @@ STIFFNESS_RATES = ("analysable", "study")
 
 
 @cache
-def hold_terms(rate_hz: float, n_rows: int = 8, n_cols: int = 8) -> tuple[float, float]:
-    """Hold bias and jitter of scheme (a) with an ``n_rows x n_cols`` array, degrees.
+def hold_terms(rate_hz: float, n_rows: int = 8, n_cols: int = 8) -> tuple[tuple[float, float], ...]:
+    """Per-replicate hold deflection and jitter of scheme (a) with an ``n_rows x n_cols``
+    array, degrees: ``((deflection, jitter), ...)``.
 
     :func:`tactstiff.simulation.hold_error` over :data:`HOLD_REPLICATES` seeded grasps of
     the paper's hand (Sec. 5.1-5.2) reading the design's own array and read-out
     (:func:`sensor_model`) at ``rate_hz`` (at most the servo rate: the controller cannot use
     frames faster than it runs). The paper's 8 x 8 array at 25 or 200 Hz reuses the
     replicates of :func:`tactstiff.simulation.paper_runs`.
+
+    The bias kept is each replicate's *deflection*, calculated - desired: the stiffness
+    controller's static offset. The rest of the simulated bias, actual - calculated, is that
+    grasp's tactile estimate error, one draw of what the design's touch error
+    (:func:`localisation`) already describes; leaving it out counts the touch error once.
+    The jitter (RMS about the replicate's mean over the hold) is where the rate enters: a
+    slower array holds a staler estimate.
 
     Parameters
     ----------
@@ -99,8 +114,8 @@ def hold_terms(rate_hz: float, n_rows: int = 8, n_cols: int = 8) -> tuple[float,
 
     Returns
     -------
-    tuple of float
-        ``(bias_deg, jitter_deg)``.
+    tuple of (float, float)
+        One ``(deflection_deg, jitter_deg)`` per replicate.
     """
     from .simulation import ArraySensor, hold_error
 
@@ -108,7 +123,10 @@ def hold_terms(rate_hz: float, n_rows: int = 8, n_cols: int = 8) -> tuple[float,
     n_rows, n_cols = v.integer("n_rows", n_rows, 2, 64), v.integer("n_cols", n_cols, 2, 64)
     sensor = ArraySensor(_array(n_rows, n_cols), sensor_model(n_rows, n_cols))
     h = hold_error(rate, replicates=HOLD_REPLICATES, sensor=sensor)
-    return float(h.bias_deg), float(h.jitter_deg)
+    return tuple(
+        (float(b), float(j))
+        for b, j in zip(h.per_trial_deflection_deg, h.per_trial_jitter_deg, strict=True)
+    )
 
 
 MAX_HYPERPERIOD_TICKS = 20
@@ -298,14 +316,64 @@ def _seeds(n_rows: int, n_cols: int) -> tuple[int, ...]:
     return tuple(point_seed(geometry, salt=r) for r in range(SEEDS))
 
 
+THRESHOLDS = tuple(round(0.05 * k, 2) for k in range(1, 13))
+"""Thresholds (fractions of the peak element) a design's calibration chooses from: 0.05-0.6."""
+
+CALIBRATION_SEEDS = 16
+"""Seeds of a design's threshold calibration (contacts, pattern and noise of their own)."""
+
+
+def _calibration_seeds(n_rows: int, n_cols: int) -> tuple[int, ...]:
+    """Seeds of the threshold calibration: disjoint from the evaluation seeds (:func:`_seeds`)."""
+    geometry = {"rows": n_rows, "cols": n_cols, "use": "threshold calibration"}
+    return tuple(point_seed(geometry, salt=r) for r in range(CALIBRATION_SEEDS))
+
+
+@cache
+def calibrated_threshold(n_rows: int, n_cols: int) -> float:
+    """The thresholded centroid's threshold of an ``n_rows x n_cols`` design (Sec. 4.2).
+
+    The rule, the same for every design: of :data:`THRESHOLDS`, the one with the smallest
+    arc RMS error (mean over :data:`CALIBRATION_SEEDS` calibration seeds of
+    :func:`localisation`'s contacts, sensor patterns and noise, drawn apart from the
+    evaluation seeds) at the design's pitch. The paper's 0.3 was chosen for its 2 mm array
+    (chapter 03); a coarser array keeps more of its few elements with a lower threshold, so
+    each design is judged at its own best rather than at the 2 mm array's.
+
+    Parameters
+    ----------
+    n_rows, n_cols : int
+        Elements of the array, 2..64.
+
+    Returns
+    -------
+    float
+        The threshold, a fraction of the frame's peak element.
+    """
+    n_rows, n_cols = v.integer("n_rows", n_rows, 2, 64), v.integer("n_cols", n_cols, 2, 64)
+    seeds = _calibration_seeds(n_rows, n_cols)
+    rms = []
+    for t in THRESHOLDS:
+        errors = [_seed_errors(n_rows, n_cols, q, threshold=t)[0] for q in seeds]
+        rms.append(np.nanmean(errors) if np.isfinite(errors).any() else math.inf)
+    return float(THRESHOLDS[int(np.argmin(rms))])
+
+
 @cache
 def _seed_errors(
-    n_rows: int, n_cols: int, seed: int, electronics_scale: str = "pressure"
+    n_rows: int,
+    n_cols: int,
+    seed: int,
+    electronics_scale: str = "pressure",
+    threshold: float | None = None,
 ) -> tuple[float, float, float]:
-    """(RMS, 95th percentile of ``|arc error|`` in mm, found fraction) of one seed."""
+    """(RMS, 95th percentile of ``|arc error|`` in mm, found fraction) of one seed, at the
+    given threshold (default the configured sensor's)."""
     from .tactile import locate, make_sensor, render_frame
 
     array, model = _array(n_rows, n_cols), sensor_model(n_rows, n_cols, electronics_scale)
+    if threshold is not None:
+        model = replace(model, threshold=threshold)
     rng = np.random.default_rng(seed)
     half = CONTACT_HALF_RANGE_MM
     arc = rng.uniform(-half, half, CONTACTS)
@@ -360,7 +428,9 @@ def electronics_sensitivity(
 
 
 @cache
-def localisation(n_rows: int, n_cols: int, seeds: tuple[int, ...]) -> dict[str, float]:
+def localisation(
+    n_rows: int, n_cols: int, seeds: tuple[int, ...], threshold: float | None = None
+) -> dict[str, float]:
     """Arc error of the thresholded centroid on an ``n_rows x n_cols`` array, mm (Sec. 4.2).
 
     Per seed: :data:`CONTACTS` contacts uniform within :data:`CONTACT_HALF_RANGE_MM` of the
@@ -369,12 +439,14 @@ def localisation(n_rows: int, n_cols: int, seeds: tuple[int, ...]) -> dict[str, 
     :func:`tactstiff.tactile.make_sensor` for that array with read-out noise. The RMS and
     the 95th percentile of ``|arc error|`` of each seed are averaged over the seeds, with a
     95 % t-interval (:func:`tactstiff.simulation.mean_ci`): it covers the sensor pattern and
-    the contacts.
+    the contacts. The threshold is the design's own (:func:`calibrated_threshold`) unless
+    one is given; it is returned as ``threshold``.
     """
     from .simulation import mean_ci
 
-    per_seed = np.array([_seed_errors(n_rows, n_cols, s) for s in seeds])
-    out = {"found_fraction": float(per_seed[:, 2].mean()), "seeds": len(seeds)}
+    t = calibrated_threshold(n_rows, n_cols) if threshold is None else float(threshold)
+    per_seed = np.array([_seed_errors(n_rows, n_cols, s, threshold=t) for s in seeds])
+    out = {"threshold": t, "found_fraction": float(per_seed[:, 2].mean()), "seeds": len(seeds)}
     for name, values in (("arc_rms", per_seed[:, 0]), ("arc_p95", per_seed[:, 1])):
         if len(values) > 1:
             mean, (low, high) = mean_ci(values, CONFIDENCE)
@@ -461,6 +533,8 @@ def insertion_success(
     lever_arm_mm: float = INSERTION.lever_arm / MM,
     hold_bias_deg: float = 0.0,
     hold_jitter_deg: float = 0.0,
+    threshold: float | None = None,
+    hold_replicates: tuple[tuple[float, float], ...] | None = None,
 ) -> InsertionSuccess:
     """P(first-attempt insertion) with an ``n_rows x n_cols`` array's touch error (Sec. 5.2).
 
@@ -470,8 +544,9 @@ def insertion_success(
     :func:`localisation`) and the given hold terms; each seed's grasps have their own
     stream, from the geometry, the task and the seed's index. The probability is the mean
     over the seeds, reported with the hull of the t-interval over the seeds and the pooled
-    Wilson interval (:class:`InsertionSuccess`). The hold terms' own uncertainty is not
-    included.
+    Wilson interval (:class:`InsertionSuccess`). Given as scalars the hold terms' own
+    uncertainty is not included; given per replicate (``hold_replicates``) it is, through
+    the interval over the seeds.
 
     Parameters
     ----------
@@ -485,24 +560,58 @@ def insertion_success(
     hold_bias_deg, hold_jitter_deg : float
         The controller's hold bias (signed, in [-10, 10]) and jitter RMS (in [0, 10]),
         degrees; 0: from touch alone.
+    threshold : float, optional
+        The thresholded centroid's threshold, in [0, 0.95] of the peak (default the design's
+        own, :func:`calibrated_threshold`).
+    hold_replicates : tuple of (float, float), optional
+        Per-replicate ``(bias, jitter)`` in degrees (:func:`hold_terms`) instead of the two
+        scalars: seed ``r`` uses replicate ``r mod len``, so the interval over the seeds
+        covers the hold's replicate-to-replicate spread.
 
     Returns
     -------
     InsertionSuccess
     """
+    if threshold is not None:
+        threshold = v.scalar_in("threshold", threshold, 0.0, 0.95)
+    if hold_replicates is None:
+        hold = (
+            (
+                v.scalar_in("hold_bias_deg", hold_bias_deg, -10.0, 10.0),
+                v.scalar_in("hold_jitter_deg", hold_jitter_deg, 0.0, 10.0),
+            ),
+        )
+    else:
+        if not isinstance(hold_replicates, tuple) or not hold_replicates:
+            raise ValueError(
+                "hold_replicates must be a non-empty tuple of (bias, jitter) pairs, degrees"
+            )
+        hold = tuple(
+            (
+                v.scalar_in("hold_replicates bias", b, -10.0, 10.0),
+                v.scalar_in("hold_replicates jitter", j, 0.0, 10.0),
+            )
+            for b, j in hold_replicates
+        )
+    n_rows, n_cols = v.integer("n_rows", n_rows, 2, 64), v.integer("n_cols", n_cols, 2, 64)
     return _insertion_success(
-        v.integer("n_rows", n_rows, 2, 64),
-        v.integer("n_cols", n_cols, 2, 64),
+        n_rows,
+        n_cols,
         v.scalar_in("chamfer_mm", chamfer_mm, 0.0, 20.0),
         v.scalar_in("lever_arm_mm", lever_arm_mm, 1.0, 1000.0),
-        v.scalar_in("hold_bias_deg", hold_bias_deg, -10.0, 10.0),
-        v.scalar_in("hold_jitter_deg", hold_jitter_deg, 0.0, 10.0),
+        hold,
+        calibrated_threshold(n_rows, n_cols) if threshold is None else threshold,
     )
 
 
 @cache
 def _insertion_success(
-    n_rows: int, n_cols: int, chamfer: float, lever: float, bias: float, jitter: float
+    n_rows: int,
+    n_cols: int,
+    chamfer: float,
+    lever: float,
+    hold: tuple[tuple[float, float], ...],
+    threshold: float,
 ) -> InsertionSuccess:
     from . import budget
     from .simulation import mean_ci
@@ -513,7 +622,7 @@ def _insertion_success(
     mu = budget.friction.configured_friction()
     successes, touch, found = [], [], []
     for r, seed in enumerate(_seeds(n_rows, n_cols)):
-        rms, _, found_fraction = _seed_errors(n_rows, n_cols, seed)
+        rms, _, found_fraction = _seed_errors(n_rows, n_cols, seed, threshold=threshold)
         touch.append(touch_tilt_deg(rms))
         found.append(found_fraction)
         sr = budget.success_rate(
@@ -524,8 +633,8 @@ def _insertion_success(
             peg=peg,
             setup=setup,
             touch_error_deg=touch[-1],
-            hold_bias_deg=bias,
-            hold_jitter_deg=jitter,
+            hold_bias_deg=hold[r % len(hold)][0],
+            hold_jitter_deg=hold[r % len(hold)][1],
         )
         lost = np.random.default_rng(identity_seed("lost contacts", task, r))
         successes.append(int(lost.binomial(int(sr.successes), min(1.0, found_fraction))))
@@ -640,6 +749,19 @@ def limit_at(
     return stiffness_limit(scheme, rate_hz)
 
 
+def readout_of(
+    n_rows: int,
+    n_cols: int,
+    electronics: str = "paper",
+    mode: str = "serial",
+    model: str = "coupled",
+) -> readout.ReadoutDesign:
+    """The read-out of a design over :data:`COVERAGE_MM` (its pitch from its longer side):
+    :func:`tactstiff.tactile.readout.design_readout` with the configured read-out noise."""
+    pitch = COVERAGE_MM / max(n_rows, n_cols)
+    return readout.design_readout(n_rows, n_cols, pitch, electronics, mode, model)
+
+
 def _success_columns(prefix: str, s: InsertionSuccess | None) -> dict[str, float]:
     nan = float("nan")
     values = (nan,) * 5 if s is None else (s.probability, *s.seeds_t, *s.wilson)
@@ -660,7 +782,9 @@ def evaluate(
         ``rows``, ``cols`` (int, 2..64; the array covers 16 mm x 16 mm), ``electronics``
         (``"paper"`` or ``"improved"``), ``readout`` (``"serial"`` or ``"row_parallel"``),
         ``scheme`` (a Sec. 5.2 control scheme), and the task: ``chamfer_mm`` and
-        ``lever_arm_mm``; optional ``hold`` (bool): include the controller's hold error;
+        ``lever_arm_mm``; optional ``readout_model`` (``"coupled"``, default, or
+        ``"decoupled"``: :data:`tactstiff.tactile.readout.READOUT_MODELS`); optional ``hold``
+        (bool): include the controller's hold error;
         optional ``stiffness_rates`` (``"analysable"``, default, or ``"study"``): the rate
         set of :func:`analysis_rate`.
     limits : mapping, optional
@@ -671,15 +795,18 @@ def evaluate(
     Returns
     -------
     dict
-        ``pitch_mm``, ``elements``, ``rate_hz``, ``analysis_rate_hz`` (NaN below the rate
-        set); the localisation error (``arc_rms_mm``, ``arc_p95_mm`` and their
+        ``pitch_mm``, ``elements``, ``rate_hz``, ``noise_counts`` and ``element_time_us``
+        (the read-out model's), ``analysis_rate_hz`` (NaN below the rate set); the
+        ``threshold`` (:func:`calibrated_threshold`); the localisation error (``arc_rms_mm``,
+        ``arc_p95_mm`` and their
         ``_low``/``_high`` 95 % bounds over ``seeds`` seeds, ``found_fraction``);
         ``touch_tilt_deg``; ``k_max`` and ``k_unstable`` (N m/rad, NaN where not analysed;
         ``k_unstable`` inf: ``k_max`` is a lower bound); the insertion probability from
         touch alone, ``p_touch_only``, with its 95 % intervals ``p_touch_only_seeds_t_low``
         / ``_high`` (Student-t over the seeds) and ``p_touch_only_wilson_low`` / ``_high``
         (pooled grasps), see :func:`insertion_success`; with ``hold`` true,
-        ``hold_bias_deg``, ``hold_jitter_deg`` (:func:`hold_terms`) and the same five
+        ``hold_deflection_deg``, ``hold_jitter_deg`` (means over the replicates of
+        :func:`hold_terms`; P uses each replicate's own) and the same five
         ``p_with_hold`` columns (NaN without); ``p_success`` (with the hold where computed,
         else from touch alone) and its reported interval ``p_hull_low`` / ``p_hull_high``,
         the hull of its t and Wilson intervals.
@@ -702,28 +829,33 @@ def evaluate(
     if limits is not None and not isinstance(limits, Mapping):
         raise ValueError(f"limits must be a mapping or None (got {v.show(limits)})")
 
-    rate = readout.update_rate(n_rows, n_cols, electronics, mode)
+    model = v.one_of("readout_model", point.get("readout_model", "coupled"), readout.READOUT_MODELS)
+    read = readout_of(n_rows, n_cols, electronics, mode, model)
+    rate = read.rate_hz
     analysed = analysis_rate(rate, rate_set)
     loc = localisation(n_rows, n_cols, _seeds(n_rows, n_cols))
     touch_only = insertion_success(n_rows, n_cols, chamfer, lever)
     nan = float("nan")
-    bias, jitter = hold_terms(rate, n_rows, n_cols) if with_hold else (nan, nan)
-    full = None
-    if math.isfinite(bias):
-        full = insertion_success(n_rows, n_cols, chamfer, lever, bias, jitter)
+    full, bias, jitter = None, nan, nan
+    if with_hold:
+        replicates = hold_terms(rate, n_rows, n_cols)
+        bias, jitter = (float(np.mean(x)) for x in zip(*replicates, strict=True))
+        full = insertion_success(n_rows, n_cols, chamfer, lever, hold_replicates=replicates)
     k_max, k_unstable = limit_at(scheme, analysed, limits)
     reported = touch_only if full is None else full
     return {
         "pitch_mm": COVERAGE_MM / max(n_rows, n_cols),
         "elements": n_rows * n_cols,
         "rate_hz": rate,
+        "noise_counts": read.noise_counts,
+        "element_time_us": read.element_time_s * 1e6,
         "analysis_rate_hz": analysed,
         **loc,
         "touch_tilt_deg": touch_tilt_deg(loc["arc_rms_mm"]),
         "k_max": k_max,
         "k_unstable": k_unstable,
         **_success_columns("p_touch_only", touch_only),
-        "hold_bias_deg": bias,
+        "hold_deflection_deg": bias,
         "hold_jitter_deg": jitter,
         **_success_columns("p_with_hold", full),
         "p_success": reported.probability,

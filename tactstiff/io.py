@@ -203,6 +203,28 @@ def save_figure(fig, stem: str, figures_dir: str | os.PathLike = FIGURES_DIR) ->
 _METADATA = {"png": {"Software": "tactstiff"}, "svg": {"Date": None, "Creator": "tactstiff"}}
 
 
+def read_design_robustness(data_dir: str | os.PathLike = DATA_DIR) -> dict | None:
+    """The committed design-robustness study (``make sensitivity``), or None when absent.
+
+    Returns
+    -------
+    dict or None
+        ``{"sizes": [n, ...], "smallest": [(knob, setting, n or None), ...]}`` in the
+        study's order, the nominal first (None: no size meets at that setting).
+    """
+    path = Path(data_dir) / "design_robustness.csv"
+    if not path.is_file():
+        return None
+    cols = read_csv(path)
+    smallest: dict[tuple[str, str], int | None] = {}
+    for knob, setting, n in zip(
+        cols["knob"], cols["setting"], cols["smallest_meeting_n"], strict=True
+    ):
+        smallest[(str(knob), str(setting))] = None if int(n) < 0 else int(n)
+    sizes = sorted({int(n) for n in cols["n"]})
+    return {"sizes": sizes, "smallest": [(k, s, n) for (k, s), n in smallest.items()]}
+
+
 def read_sensitivity(data_dir: str | os.PathLike = DATA_DIR) -> dict | None:
     """The committed sensitivity study (``make sensitivity``), or None when it is absent.
 

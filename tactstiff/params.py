@@ -74,6 +74,14 @@ class TactileArray:
         rates. With them the scan-time model of :mod:`tactstiff.tactile.readout`,
         ``1 / rate = n_elements t_element + t_processing``, is calibrated so this array gives
         ``scan_rate`` and ``improved_scan_rate``.
+    correction_time, improved_correction_time : float
+        Per-element gain and offset correction time of the paper's and the improved
+        electronics, s, part of the processing time. *Assumed* 10 us and 4 us: two
+        multiply-adds and a table look-up per element on a 1990s DSP (the paper applies "gain
+        and offset correction" to every element but gives no timing); the 8 x 8 spends 0.64 ms
+        of its 2 ms (0.256 ms of its 1 ms) on it. The coupled read-out model of
+        :mod:`tactstiff.tactile.readout` scales this part with the number of elements and
+        keeps the rest of the processing time fixed.
     """
 
     rows: int = 8
@@ -84,6 +92,8 @@ class TactileArray:
     centroid_filter_cutoff: float = 100.0
     processing_time: float = 2.0e-3
     improved_processing_time: float = 1.0e-3
+    correction_time: float = 10.0e-6
+    improved_correction_time: float = 4.0e-6
 
 
 @dataclass(frozen=True)
@@ -702,6 +712,24 @@ ASSUMED: tuple[Assumption, ...] = (
         2e-3,
         "s",
         "the improved electronics at half the paper's per-frame time, within a factor 2",
+    ),
+    _A(
+        "TACTILE_ARRAY",
+        "correction_time",
+        0.0,
+        31.25e-6,
+        "s",
+        "gain and offset correction of one element (two multiply-adds and a table look-up on a "
+        "1990s DSP: 10 us); at most all of the 2 ms processing spent per element (2 ms / 64)",
+    ),
+    _A(
+        "TACTILE_ARRAY",
+        "improved_correction_time",
+        0.0,
+        15.625e-6,
+        "s",
+        "the improved electronics' correction of one element (4 us); at most all of its 1 ms "
+        "processing spent per element (1 ms / 64)",
     ),
     # Sec. 3: finger links
     _A(

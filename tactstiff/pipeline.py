@@ -132,6 +132,13 @@ _NODES = (
         section="Sec. 5.1-5.2",
         on_demand=True,
     ),
+    Output("readout_model", "studies.readout:readout_model", section="Sec. 5.2, 6"),
+    Output(
+        "design_robustness",
+        "studies.design_robustness:design_robustness",
+        section="Sec. 5.2, 6",
+        on_demand=True,
+    ),
     Output(
         "stiffness_limits",
         "simulation.stability:paper_stiffness_limits",

@@ -339,3 +339,31 @@ def check_sensitivity(committed_dir: str | Path) -> FileCheck | None:
     if box != committed_box:
         c.mismatches.append(f"the box differs from params.ASSUMED: {sorted(box ^ committed_box)}")
     return FileCheck(f"{path.name} (nominal headlines)", c.cells, tuple(c.mismatches), c.worst)
+
+
+def check_design_robustness(committed_dir: str | Path) -> FileCheck | None:
+    """The committed design-robustness study's nominal row against a fresh computation.
+
+    The full study runs configured processes (``make sensitivity``, about 20 s); its nominal
+    row, P(inserted) of every size with the parameters in force, is recomputed here in about
+    4 s (:func:`tactstiff.studies.design_robustness.success_by_size`) and compared as Monte
+    Carlo numbers; the thresholds must be equal. None when the study is not committed.
+    """
+    from . import io
+    from .studies.design_robustness import NOMINAL, success_by_size
+
+    path = Path(committed_dir) / "design_robustness.csv"
+    if not path.is_file():
+        return None
+    cols = io.read_csv(path)
+    rows = [i for i, k in enumerate(cols["knob"]) if str(k) == NOMINAL]
+    sizes = [int(cols["n"][i]) for i in rows]
+    fresh = success_by_size(sizes)
+    c = _Comparison()
+    for i, n, (p, low, high, threshold) in zip(rows, sizes, fresh, strict=True):
+        for name, value in (("p", p), ("p_low", low), ("p_high", high)):
+            c.numbers(f"nominal {n} x {n} {name}", float(cols[name][i]), value, 0.0, "monte_carlo")
+        c.numbers(
+            f"nominal {n} x {n} threshold", float(cols["threshold"][i]), threshold, 0.0, "number"
+        )
+    return FileCheck(f"{path.name} (nominal row)", c.cells, tuple(c.mismatches), c.worst)

@@ -187,6 +187,7 @@ def run_sweep(
     progress: bool = True,
     stream: TextIO | None = None,
     validate: Callable[[Mapping[str, Value]], bool] | None = None,
+    prepare: Callable[[], str] | None = None,
 ) -> SweepResult:
     """Evaluate ``function`` at every point on a Dask cluster, in chunks, with a cache.
 
@@ -232,6 +233,12 @@ def run_sweep(
         trusted).
     stream : text file, optional
         Where progress goes; default ``sys.stderr``.
+    prepare : callable, optional
+        ``prepare() -> str``, run once before the chunks when any is to be computed: on one
+        worker of a cluster (e.g. compiling a numba loop into its on-disk cache, so the other
+        workers load it instead of all compiling at once), or in this process inline. Its
+        return value says what it did; with ``progress`` one line announces it and one
+        reports its time, and the time estimates start after it. A top-level function.
 
     Returns
     -------
@@ -291,12 +298,16 @@ def run_sweep(
     failure: tuple[int, BaseException] | None = None
     if todo:
         with ExitStack() as stack:
+            out = stream if progress else None
             if scheduler == INLINE:
+                if prepare is not None:
+                    _prepare(prepare, None, out)
                 finished, label = _inline(function, chunks, todo), INLINE_LABEL
             else:
                 client, label = _connect(stack, scheduler, workers, threads_per_worker)
+                if prepare is not None:
+                    _prepare(prepare, client, out)
                 finished = _distributed(client, function, chunks, todo)
-            out = stream if progress else None
             failure = _collect(finished, chunks, todo, rows, files, key, name, start, reused, out)
     elapsed = time.perf_counter() - start
     computed = sum(r is not None for r in rows) - reused
@@ -442,6 +453,25 @@ def _collect(
                 flush=True,
             )
     return min(failures, key=lambda f: f[0]) if failures else None
+
+
+def _prepare(prepare: Callable[[], str], client: Client | None, stream: TextIO | None) -> None:
+    """Run ``prepare`` once, on one worker of ``client`` (or here), announcing it."""
+    if stream is not None:
+        where = "one worker" if client is not None else "this process"
+        print(f"preparing on {where} before the chunks ...", file=stream, flush=True)
+    begin = time.perf_counter()
+    if client is None:
+        what = prepare()
+    else:
+        what = client.submit(_run_prepare, prepare, pure=False).result()
+    if stream is not None:
+        print(f"prepared in {time.perf_counter() - begin:.1f} s: {what}", file=stream, flush=True)
+
+
+def _run_prepare(prepare: Callable[[], str]) -> str:
+    _limit_numba_threads()
+    return str(prepare())
 
 
 def _compute_chunk(function, points: list[dict[str, Value]]) -> list[dict[str, Value]]:

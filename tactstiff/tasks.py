@@ -50,3 +50,25 @@ def design_point(point: Mapping) -> dict:
     from .design import evaluate
 
     return evaluate({k: v for k, v in point.items() if k != CONFIG_KEY})
+
+
+def prepare_design(point: Mapping) -> str:
+    """Load the compiled simulation loop once (compiling it into numba's on-disk cache on a
+    new machine, about a minute), so that the design sweep's workers load it rather than
+    all compiling at once: the first step of a sweep with ``hold``
+    (:func:`tactstiff.sweep.run_sweep`'s ``prepare``). The worker is configured as for
+    ``point`` first, as :func:`design_point` would."""
+    import time
+
+    from . import config
+
+    cfg = _configure(point)
+    if not config.same(cfg, config.active()) and not config.modules_bound():
+        config.use(cfg)
+    begin = time.perf_counter()
+    from .simulation import make_trials, simulate
+
+    simulate(make_trials("tactile_filtered", noise=False), duration=0.01)
+    took = time.perf_counter() - begin
+    state = "compiled (now cached on disk)" if took > 5 else "loaded from the on-disk cache"
+    return f"the simulation loop {state} in {took:.1f} s; the other workers load it"

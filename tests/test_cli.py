@@ -185,8 +185,15 @@ def test_design_without_the_papers_array_and_below_the_analysable_rates(capfd):
     assert main([*argv, "--chamfer", "0.5", "--lever-arm", "45"]) == 0
     out = capfd.readouterr().out
     assert out.strip().endswith("the paper's 8 x 8 array is not in this grid (--sizes 8)")
-    slow = next(x for x in out.splitlines() if "paper    serial" in x)  # 32 x 32 at 1.6 Hz
-    assert "1.6 Hz" in slow and "not analysed (below 2.5 Hz)" in slow and "nan" not in slow
+    # 32 x 32 in the coupled read-out: 0.5 mm elements integrate 256 x longer than the
+    # paper's, 0.00642 Hz serially; it fails for its rate and says so
+    slow = next(x for x in out.splitlines() if "paper    serial" in x)
+    from tactstiff import design
+
+    rate = design.readout_of(32, 32).rate_hz
+    assert f"{rate:.3g} Hz" in slow and rate < 0.01
+    assert "not analysed (below 2.5 Hz)" in slow and "nan" not in slow
+    assert slow.endswith(f"{rate:.3g} Hz < 25 Hz")
 
 
 def test_design_defaults_are_the_configured_task(tmp_path):

@@ -1,5 +1,6 @@
 """The design study's point evaluation: rates, localisation, stiffness limit, success."""
 
+import itertools
 import math
 
 import numpy as np
@@ -61,7 +62,9 @@ def test_the_papers_array_at_25_hz(paper_point):
     assert r["p_success"] == p  # no hold asked: the reported P is the touch-only one
     assert r["p_hull_low"] == min(r["p_touch_only_seeds_t_low"], r["p_touch_only_wilson_low"])
     assert r["p_hull_high"] == max(r["p_touch_only_seeds_t_high"], r["p_touch_only_wilson_high"])
-    assert math.isnan(r["p_with_hold"]) and math.isnan(r["hold_bias_deg"])
+    assert math.isnan(r["p_with_hold"]) and math.isnan(r["hold_deflection_deg"])
+    assert r["threshold"] == design.calibrated_threshold(8, 8)
+    assert r["noise_counts"] == 1.0  # the coupled read-out holds the paper's noise
     # the paper's 8 x 8 over +-6 mm: near Sec. 4.2's 0.05 mm central value, far below the pitch
     assert 0.02 < r["arc_rms_mm"] < 0.2
 
@@ -95,6 +98,8 @@ def test_ranking_and_the_papers_entry():
                 "rate_hz": 25.0 if p["electronics"] == "paper" else 200.0,
                 "touch_tilt_deg": 0.3,
                 "found_fraction": 1.0,
+                "threshold": 0.25,
+                "noise_counts": 1.0,
                 "analysis_rate_hz": 25.0 if p["electronics"] == "paper" else 200.0,
                 "p_success": 0.97 if meets else 0.5,
                 "p_with_hold": float("nan"),
@@ -127,9 +132,21 @@ def test_the_hold_error_lowers_or_keeps_the_success():
     # at 25 Hz the hold replicates are the paper runs' (computed once per session)
     r = design.evaluate({**PAPER_ARRAY, "hold": True})
     assert r["analysis_rate_hz"] == 25.0
-    bias, jitter = design.hold_terms(25.0)
-    assert (r["hold_bias_deg"], r["hold_jitter_deg"]) == (bias, jitter)
-    assert abs(bias) < 0.5 and 0 < jitter < 0.1  # small beside the 0.35 deg touch error
+    replicates = design.hold_terms(25.0)
+    assert len(replicates) == design.HOLD_REPLICATES
+    deflection, jitter = (np.mean(x) for x in zip(*replicates, strict=True))
+    assert r["hold_deflection_deg"] == pytest.approx(deflection, abs=1e-12)
+    assert r["hold_jitter_deg"] == pytest.approx(jitter, abs=1e-12)
+    # the deflection (calculated - desired) is the squeeze couple's closed form at the held
+    # state (margins.calculated_offset_deg), within 0.02 deg; the tactile estimate's own
+    # error is left out, so the touch error is counted once
+    from tactstiff.simulation import ArraySensor, hold_error
+
+    sensor = ArraySensor(design._array(8, 8), design.sensor_model(8, 8))
+    h = hold_error(25.0, replicates=design.HOLD_REPLICATES, sensor=sensor)
+    assert deflection == pytest.approx(h.deflection_predicted_deg, abs=0.02)
+    assert deflection == pytest.approx(h.bias_deg - h.estimate_error_deg, abs=1e-9)
+    assert abs(deflection) < 0.5 and 0 < jitter < 0.1
     assert r["p_hull_low"] <= r["p_with_hold"] <= r["p_hull_high"]
     assert r["p_success"] == r["p_with_hold"]
     # the same grasps (common random numbers): adding an error cannot help much
@@ -224,7 +241,14 @@ def test_inline_rows_are_bit_identical_to_a_one_worker_cluster():
     cluster = run_sweep(design.evaluate, points, workers=1, **kw)
     assert cluster.scheduler == "LocalCluster(1 worker)" and inline.scheduler.startswith("inline")
     assert canonical_json(inline.rows) == canonical_json(cluster.rows)
-    assert [r["analysis_rate_hz"] for r in inline.rows] == [25.0, 200.0, 25.0, 200.0]
+    # the coupled read-out: the 6 x 6's larger elements integrate shorter (118 and 625 Hz,
+    # analysed at 100 and 500 Hz); the 8 x 8 is the calibration (25 and 200 Hz)
+    expected = [
+        design.analysis_rate(design.readout_of(n, n, e).rate_hz, "study")
+        for n in (6, 8)
+        for e in ("paper", "improved")
+    ]
+    assert [r["analysis_rate_hz"] for r in inline.rows] == expected == [100.0, 500.0, 25.0, 200.0]
 
 
 @pytest.fixture(scope="module")
@@ -331,3 +355,58 @@ def test_a_configured_design_sweep_gives_the_same_rows_inline_and_on_workers(tmp
     paper = rows("--scheduler", "inline")
     assert inline and inline == workers
     assert inline != paper  # the louder read-out localises worse: another P
+
+
+def test_each_design_is_localised_at_its_own_calibrated_threshold():
+    # the rule, recomputed: the threshold of THRESHOLDS with the smallest mean arc RMS over
+    # the calibration seeds, which are apart from the evaluation seeds
+    for n in (4, 8):
+        seeds = design._calibration_seeds(n, n)
+        assert not set(seeds) & set(design._seeds(n, n))
+        rms = {
+            t: np.mean([design._seed_errors(n, n, q, threshold=t)[0] for q in seeds])
+            for t in design.THRESHOLDS
+        }
+        best = design.calibrated_threshold(n, n)
+        assert rms[best] == min(rms.values())
+    # a 4 mm array keeps more of its few elements than the paper's 0.3 allows
+    assert design.calibrated_threshold(4, 4) < 0.3
+
+
+def test_with_each_designs_threshold_a_finer_array_is_never_significantly_worse():
+    # with one fixed threshold P was not monotone in the pitch (7 x 7 below 6 x 6); at each
+    # design's own threshold the finer array's upper bound reaches the coarser's lower one
+    sizes = (4, 5, 6, 7, 8, 10, 12)
+    s = [design.insertion_success(n, n) for n in sizes]
+    for coarse, fine in itertools.pairwise(s):
+        assert fine.high >= coarse.low
+    assert s[-1].probability - s[0].probability > 0.3
+
+
+def test_a_design_row_reports_the_read_out_model():
+    row = design.evaluate({**PAPER_ARRAY, "rows": 16, "cols": 16, "readout": "row_parallel"})
+    coupled = design.readout_of(16, 16, "paper", "row_parallel")
+    assert row["rate_hz"] == coupled.rate_hz and row["noise_counts"] == coupled.noise_counts
+    assert row["element_time_us"] == pytest.approx(coupled.element_time_s * 1e6, rel=1e-12)
+    old = design.evaluate(
+        {
+            **PAPER_ARRAY,
+            "rows": 16,
+            "cols": 16,
+            "readout": "row_parallel",
+            "readout_model": "decoupled",
+        }
+    )
+    # a 1 mm element integrates 16 x longer in the coupled model: slower than the decoupled
+    assert old["rate_hz"] > row["rate_hz"]
+    assert old["arc_rms_mm"] == row["arc_rms_mm"]  # both hold the noise: same localisation
+
+
+def test_a_design_slower_than_the_floor_does_not_meet_and_says_why(figure_result):
+    r = figure_result
+    slow = r.design(32, 32, "paper")
+    assert slow["p_low"] >= r.target and slow["rate_hz"] < r.min_rate_hz
+    assert not slow["meets"] and "Hz <" in r.reason(slow)
+    fast = r.design(10, 10, "paper", "row_parallel")
+    assert fast["meets"] == (fast["p_low"] >= r.target) and r.reason(fast) == ""
+    assert all(d["rate_hz"] >= r.min_rate_hz for d in r.pareto())

@@ -322,3 +322,22 @@ def test_an_edited_cached_row_that_fails_validation_is_recomputed(tmp_path):
     doc["rows"][0]["peak"] = "text"  # a string where a number was: not plausible either
     path.write_text(json.dumps(doc))
     assert run_sweep(toy, POINTS, **kw, validate=plausible).computed == 1
+
+
+def prepared() -> str:
+    return "ready"
+
+
+@pytest.mark.parametrize("on", ["inline", "cluster"])
+def test_prepare_runs_once_before_the_chunks_and_says_so(on, address):
+    import io as _io
+
+    out = _io.StringIO()
+    scheduler = "inline" if on == "inline" else address
+    r = run_sweep(toy, POINTS, scheduler=scheduler, chunk_size=CHUNK, stream=out, prepare=prepared)
+    lines = out.getvalue().splitlines()
+    where = "this process" if on == "inline" else "one worker"
+    assert lines[0] == f"preparing on {where} before the chunks ..."
+    assert lines[1].startswith("prepared in") and lines[1].endswith(": ready")
+    assert sum(line.startswith("prepared") for line in lines) == 1
+    assert _plain(r.rows) == _plain(run_sweep(toy, POINTS, scheduler="inline", progress=False).rows)

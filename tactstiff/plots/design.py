@@ -18,6 +18,7 @@ from .style import style
 
 if TYPE_CHECKING:
     from ..studies.design import DesignTradeoff
+    from ..studies.design_robustness import DesignRobustness
 
 COLOURS = {"paper": "#1a1a1a", "improved": "#6a3d9a"}
 """Line colour of each electronics."""
@@ -31,7 +32,7 @@ MARKERS = {"serial": "o", "row_parallel": "s"}
 P_LEVELS = (0.5, 0.9, 0.99, 0.999)
 """Boundaries of the P(success) map besides 0, 1 and the target."""
 
-RATE_RANGE_HZ = (1.0, 4000.0)
+RATE_RANGE_HZ = (3e-3, 4000.0)
 """The rate axis, Hz."""
 
 REFERENCE_LABELS = {"paper": (4.25, 5.0), "improved": (5.3, 2200.0)}
@@ -65,8 +66,8 @@ def plot_design_tradeoff(result: DesignTradeoff, ax: Axes | None = None) -> Figu
     sides = sorted({d["rows"] for d in designs if d["rows"] == d["cols"]})
     with style():
         if ax is None:
-            fig, ax = plt.subplots(figsize=(10.0, 8.0))
-            fig.subplots_adjust(left=0.08, right=0.97, top=0.87, bottom=0.31)
+            fig, ax = plt.subplots(figsize=(10.0, 8.8))
+            fig.subplots_adjust(left=0.08, right=0.97, top=0.87, bottom=0.36)
         else:
             fig = ax.figure
         x_range = (min(sides) / 1.08, max(sides) * 1.08)
@@ -106,7 +107,19 @@ def plot_design_tradeoff(result: DesignTradeoff, ax: Axes | None = None) -> Figu
         coverage = float(result.parameters.get("coverage_mm", 16.0))
         side = f"{coverage:g} mm"
         ax.set_xlabel(f"elements per side n (an n x n array over {side} x {side})")
-        ax.set_ylabel("array update rate (Hz), scan-time model")
+        model = result.parameters.get("readout_model", "coupled")
+        ax.set_ylabel(f"array update rate (Hz), {model} read-out model")
+        ax.axhline(result.min_rate_hz, color="0.2", lw=1.0, ls=":", zorder=2)
+        handles.append(
+            Line2D(
+                [],
+                [],
+                color="0.2",
+                lw=1.0,
+                ls=":",
+                label=f"slowest rate a design may have: {result.min_rate_hz:g} Hz",
+            )
+        )
         pitch = partial(_inverse, coverage)
         top = ax.secondary_xaxis("top", functions=(pitch, pitch))
         top.set_xticks([coverage / n for n in sides], [f"{coverage / n:.2g}" for n in sides])
@@ -120,7 +133,7 @@ def plot_design_tradeoff(result: DesignTradeoff, ax: Axes | None = None) -> Figu
             pad=34,
         )
         ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(-0.07, -0.09), ncol=2)
-        fig.text(0.02, 0.025, _caption(result), fontsize=7.5, va="bottom")
+        fig.text(0.02, 0.01, _caption(result), fontsize=7.5, va="bottom")
     return fig
 
 
@@ -304,9 +317,104 @@ def _caption(result: DesignTradeoff) -> str:
         f"contacts, noise) x {p.get('success_trials_per_seed')} sampled grasps; its 95 % "
         "interval is the hull of the t-interval over the seeds and the Wilson interval of "
         "the pooled grasps; a design meets the task when the interval's lower end reaches "
-        f"{result.target:g}. Rates: 1 / (n_read t_element + t_processing), calibrated to "
-        "25 Hz (the paper's electronics) and 200 Hz (the improved) on the 8 x 8 array; "
-        "row-parallel reads a row at a time. Assumed: elements fill the pitch and keep the "
-        "paper's full-scale pressure (design.sensor_model)."
+        f"{result.target:g} at {result.min_rate_hz:g} Hz or faster. Threshold: each design's "
+        "own (the smallest arc RMS on calibration seeds). Rates: 1 / (n_read t_element + "
+        "t_processing), calibrated to 25 Hz (the paper's electronics) and 200 Hz (the "
+        "improved) on the 8 x 8 array; row-parallel reads a row at a time; "
+        + (
+            "coupled model: an element of area a (relative to 2 mm x 2 mm) integrates "
+            "t_element = t_ref / a^2 to keep the paper's signal to noise (signal ~ area, noise "
+            "~ 1 / sqrt(time)), and t_processing has a per-element correction term "
+            "(tactile.readout.design_readout)."
+            if p.get("readout_model", "coupled") == "coupled"
+            else "decoupled model: the same element time and noise at every size."
+        )
     )
     return "\n".join(textwrap.wrap(text, 175))
+
+
+ROBUSTNESS_COLOURS = ("#1b9e77", "#d95f02", "#7570b3")
+"""Line colours of a knob's settings in the robustness panels."""
+
+KNOB_TITLES = {
+    "threshold": "threshold rule (nominal: each pitch's own)",
+    "noise_counts": "read-out noise, ADC counts rms",
+    "positioning_error_mm": "finger positioning error",
+    "cover_thickness_mm": "cover thickness (paper 2.4 mm)",
+    "slot_friction": "slot friction (Whitney's wedging tilt)",
+}
+"""Panel title of each knob."""
+
+
+def plot_design_robustness(result: DesignRobustness, ax: Axes | None = None) -> Figure:
+    """One panel per knob: P(inserted) (lower 95 % bound) against elements per side for each
+    setting, the nominal in grey and the target dashed; a last panel summarises the smallest
+    array that meets at every setting.
+
+    Parameters
+    ----------
+    result : DesignRobustness
+        From :func:`tactstiff.studies.design_robustness.design_robustness`.
+    ax : matplotlib.axes.Axes, optional
+        Ignored unless a figure of six axes is wanted elsewhere: a new 13 x 8 in figure of
+        six panels is drawn (a single Axes cannot hold them).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    with style():
+        fig, axes = plt.subplots(2, 3, figsize=(13, 8), sharex=False, layout="constrained")
+        knobs = list(dict.fromkeys(k for k, _ in result.settings[1:]))
+        n = np.asarray(result.sizes)
+        smallest = result.smallest()
+        for panel, knob in zip(axes.flat, knobs, strict=False):
+            panel.axhline(result.target, color="0.3", ls="--", lw=1)
+            panel.plot(n, result.p_low[0], "-o", color="0.6", ms=4, label="nominal")
+            rows = [i for i, (k, _) in enumerate(result.settings) if k == knob]
+            for colour, i in zip(ROBUSTNESS_COLOURS, rows, strict=False):
+                label = result.settings[i][1].split(" (")[0]
+                s = smallest[i]
+                label += f": {s} x {s}" if s is not None else ": none meets"
+                panel.plot(n, result.p_low[i], "-o", color=colour, ms=4, label=label)
+            panel.set_xscale("log", base=2)
+            panel.set_xticks(n, [str(x) for x in n])
+            panel.minorticks_off()
+            panel.set_ylim(0.0, 1.02)
+            panel.set_xlabel("elements per side (16 mm square)")
+            panel.set_ylabel("P(inserted), lower 95 % bound")
+            panel.set_title(KNOB_TITLES.get(knob, knob))
+            panel.legend(loc="lower right", fontsize=8)
+            if np.allclose(result.p_low[rows], result.p_low[0]):
+                panel.text(
+                    0.97,
+                    0.45,
+                    "every setting gives the nominal's P:\nthe wedging tilt, not the\n"
+                    "chamfer, limits the insertion",
+                    transform=panel.transAxes,
+                    ha="right",
+                    fontsize=8,
+                )
+        summary = axes.flat[len(knobs)]
+        labels = [
+            "nominal" if k == "nominal" else f"{result.labels.get(k, k)} {s.split(' (')[0]}"
+            for k, s in result.settings
+        ]
+        values = [np.nan if s is None else s for s in smallest]
+        y = np.arange(len(labels))[::-1]
+        colours = ["0.4" if i == 0 else "#1f78b4" for i in range(len(labels))]
+        summary.barh(y, values, color=colours)
+        for yi, val in zip(y, values, strict=True):
+            text = "none" if np.isnan(val) else f"{int(val)} x {int(val)}"
+            summary.text(0.3 if np.isnan(val) else val + 0.3, yi, text, va="center", fontsize=8)
+        summary.set_yticks(y, labels, fontsize=8)
+        summary.set_xlim(0, max(result.sizes) + 4)
+        summary.set_xlabel("smallest array that meets, per side")
+        summary.set_title("the answer at each setting")
+        for extra in list(axes.flat)[len(knobs) + 1 :]:
+            extra.set_visible(False)
+        fig.suptitle(
+            "Design study robustness (Sec. 5.2, 6): the smallest array that inserts the peg "
+            f"with P >= {result.target:g} from touch alone, one knob at a time"
+        )
+    return fig

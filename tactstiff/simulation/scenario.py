@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from functools import cache
 
 import numpy as np
@@ -1287,6 +1287,9 @@ class HoldError:
         the tip line's tilt, the weight).
     estimate_error_deg : float
         Mean actual - calculated over the hold: the tactile estimate's error.
+    per_trial_deflection_deg : numpy.ndarray
+        Each replicate's calculated - desired over the hold (the bias without the tactile
+        estimate's error: the part of the hold error a touch error does not already describe).
     """
 
     rate_hz: float
@@ -1301,6 +1304,7 @@ class HoldError:
     deflection_deg: float = float("nan")
     deflection_predicted_deg: float = float("nan")
     estimate_error_deg: float = float("nan")
+    per_trial_deflection_deg: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
 
 def _replicate_run(
@@ -1440,6 +1444,7 @@ def _hold_error(
         deflection_deg=float(np.mean(deflection)),
         deflection_predicted_deg=float(np.mean(predicted)),
         estimate_error_deg=float(np.mean(estimate)),
+        per_trial_deflection_deg=deflection,
     )
 
 

@@ -36,8 +36,10 @@ whose limit depends most on the rate ((b) and (c) reach the servo loop's limit).
 TARGET = 0.95
 """First-attempt insertion probability a design must reach (by its lower 95 % bound)."""
 
-CURVE_POINTS = 97
-"""Points of each electronics' rate-against-size curve of the figure."""
+MIN_RATE_HZ = 25.0
+"""Slowest update rate a design may have, Hz: the paper's 25 Hz, the slowest rate the Sec. 5.2
+controller ran with touch and its stability analysis covers (a slower array has no analysed
+stable stiffness, and the coupled read-out model makes fine arrays that slow)."""
 
 
 @dataclass(frozen=True)
@@ -58,7 +60,7 @@ class DesignTradeoff:
         The inputs, as written to the JSON sidecar.
     curves : dict of str to (numpy.ndarray, numpy.ndarray)
         ``"<electronics> <readout>"`` -> (elements per side, update rate in Hz): the
-        scan-time model over the grid's sizes, continuous in the size.
+        read-out model over every whole size of the grid's span.
     stiffness_map : dict or None
         ``scheme``, ``rates_hz`` (the rate set of :func:`tactstiff.design.study_rates`)
         and ``k_max`` (N m/rad at each): the limit of every rate from one of them to the
@@ -66,6 +68,8 @@ class DesignTradeoff:
         use every analysable rate (the map would need them all).
     reference : (int, int)
         Rows and cols of the configured array (the paper's 8 x 8), marked in the figure.
+    min_rate_hz : float
+        The slowest rate a design that meets may have (:data:`MIN_RATE_HZ`).
     """
 
     stem: ClassVar[str] = "design_tradeoff"
@@ -77,21 +81,36 @@ class DesignTradeoff:
     curves: dict
     stiffness_map: dict | None = None
     reference: tuple[int, int] = (TACTILE_ARRAY.rows, TACTILE_ARRAY.cols)
+    min_rate_hz: float = MIN_RATE_HZ
 
     def columns(self) -> dict[str, Sequence]:
         """CSV table: one row per design point."""
         return dict(self.table)
 
     def meets(self) -> np.ndarray:
-        """Which points reach :attr:`target` by the lower end of their interval."""
-        return np.asarray(self.table["p_hull_low"]) >= self.target
+        """Which points reach :attr:`target` by the lower end of their interval at a rate of
+        at least :attr:`min_rate_hz`."""
+        t = self.table
+        return (np.asarray(t["p_hull_low"]) >= self.target) & (
+            np.asarray(t["rate_hz"]) >= self.min_rate_hz
+        )
+
+    def reason(self, design: dict) -> str:
+        """Why a design of :meth:`designs` does not meet (empty when it does)."""
+        why = []
+        if design["p_low"] < self.target:
+            why.append(f"P's lower end {design['p_low']:.4f} < {self.target:g}")
+        if design["rate_hz"] < self.min_rate_hz:
+            why.append(f"{design['rate_hz']:.3g} Hz < {self.min_rate_hz:g} Hz")
+        return "; ".join(why)
 
     def designs(self) -> list[dict]:
         """One entry per array (rows, cols, electronics, readout), fewest elements first.
 
-        Its pitch, rate, touch error, P(success) (``p``) with its interval (``p_low``,
-        ``p_high``: the hull of the t-interval over seeds and the Wilson interval), whether
-        it meets the target, and ``k_max`` of every scheme.
+        Its pitch, rate, read-out noise, threshold, touch error, found fraction, P(success)
+        (``p``) with its interval (``p_low``, ``p_high``: the hull of the t-interval over
+        seeds and the Wilson interval), whether it meets the task (P and the rate floor), and
+        ``k_max`` of every scheme.
         """
         t = self.table
         keys = ("rows", "cols", "electronics", "readout")
@@ -108,11 +127,15 @@ class DesignTradeoff:
                     "analysis_rate_hz": float(t["analysis_rate_hz"][i]),
                     "touch_tilt_deg": float(t["touch_tilt_deg"][i]),
                     "found_fraction": float(t["found_fraction"][i]),
+                    "threshold": float(t["threshold"][i]),
+                    "noise_counts": float(t["noise_counts"][i]),
                     "p": float(t["p_success"][i]),
                     "with_hold": bool(np.isfinite(t["p_with_hold"][i])),
                     "p_low": float(t["p_hull_low"][i]),
                     "p_high": float(t["p_hull_high"][i]),
-                    "meets": bool(t["p_hull_low"][i] >= self.target),
+                    "meets": bool(
+                        t["p_hull_low"][i] >= self.target and t["rate_hz"][i] >= self.min_rate_hz
+                    ),
                     "k_max": {},
                     "k_bounded": {},
                 },
@@ -169,22 +192,26 @@ def design_points(
     schemes: Sequence[str] | None = None,
     readouts: Sequence[str] | None = None,
     stiffness_rates: str = "analysable",
+    readout_model: str = "coupled",
 ) -> list[dict]:
     """The grid: arrays (square, or every rows x cols) x electronics x read-out x scheme.
 
     ``schemes`` and ``readouts`` default to all (:data:`~tactstiff.simulation.stability.
     SCHEMES`, :data:`~tactstiff.tactile.readout.READOUTS`); ``stiffness_rates`` is the rate
-    set of :func:`tactstiff.design.analysis_rate` (``"analysable"`` or ``"study"``).
+    set of :func:`tactstiff.design.analysis_rate` (``"analysable"`` or ``"study"``);
+    ``readout_model`` the read-out model of every point
+    (:data:`~tactstiff.tactile.readout.READOUT_MODELS`).
     """
     from ..design import STIFFNESS_RATES
     from ..simulation.stability import SCHEMES
-    from ..tactile.readout import READOUTS
+    from ..tactile.readout import READOUT_MODELS, READOUTS
 
     sizes = [v.integer("sizes", n, 2, 64) for n in v.real_sequence("sizes", sizes, 2, 64)]
     arrays = [(n, n) for n in sizes] if square else [(r, c) for r in sizes for c in sizes]
     schemes = _names("schemes", SCHEMES if schemes is None else schemes, SCHEMES)
     readouts = _names("readouts", READOUTS if readouts is None else readouts, READOUTS)
     rate_set = v.one_of("stiffness_rates", stiffness_rates, STIFFNESS_RATES)
+    model = v.one_of("readout_model", readout_model, READOUT_MODELS)
     return [
         {
             "rows": r,
@@ -196,6 +223,7 @@ def design_points(
             "lever_arm_mm": float(lever_arm_mm),
             "hold": bool(hold),
             "stiffness_rates": rate_set,
+            "readout_model": model,
         }
         for r, c in arrays
         for e in ("paper", "improved")
@@ -226,6 +254,7 @@ def design_tradeoff(
     schemes: Sequence[str] | None = None,
     readouts: Sequence[str] | None = None,
     stiffness_rates: str = "analysable",
+    readout_model: str = "coupled",
     limits: StiffnessLimits | None = None,
     scheduler: str | None = None,
     workers: int = 2,
@@ -253,6 +282,10 @@ def design_tradeoff(
         The rate set of :func:`tactstiff.design.analysis_rate`; with ``"study"`` the result
         has a stiffness map of scheme (a) over the rates (:attr:`DesignTradeoff.
         stiffness_map`), if (a) is in ``schemes``.
+    readout_model : {"coupled", "decoupled"}
+        How each design's rate follows from its size
+        (:func:`tactstiff.tactile.readout.design_readout`; default the coupled model, where a
+        smaller element integrates longer to keep the paper's signal to noise).
     limits : tactstiff.simulation.stability.StiffnessLimits, optional
         Stiffness brackets already computed (e.g. the pipeline's
         :func:`~tactstiff.simulation.stability.paper_stiffness_limits`): their (scheme,
@@ -267,7 +300,6 @@ def design_tradeoff(
     """
     from .. import design
     from ..sweep import run_sweep
-    from ..tactile import readout
 
     chamfer = v.scalar_in("chamfer_mm", chamfer_mm, 0.0, 20.0)
     lever = v.scalar_in("lever_arm_mm", lever_arm_mm, 1.0, 1000.0)
@@ -281,6 +313,7 @@ def design_tradeoff(
         schemes=schemes,
         readouts=readouts,
         stiffness_rates=stiffness_rates,
+        readout_model=readout_model,
     )
     known = None
     if limits is not None:
@@ -301,23 +334,24 @@ def design_tradeoff(
         points,
         chunk_size=6,
         cache_dir=cache_dir,
-        key="design-v8",  # v8: P(inserted) counts jamming and lost contacts
+        key="design-v9",  # v9: per-design threshold, coupled read-out, hold per replicate
         scheduler=scheduler,
         workers=workers,
         progress=progress,
         validate=valid_row,
+        prepare=partial(tasks.prepare_design, points[0]) if points[0]["hold"] else None,
     )
     table = {k: np.asarray(col) for k, col in result.columns().items()}
     used_schemes = tuple(dict.fromkeys(p["scheme"] for p in points))
     used_readouts = tuple(dict.fromkeys(p["readout"] for p in points))
     side = np.sqrt(table["elements"].astype(float))
-    n = np.geomspace(side.min(), side.max(), CURVE_POINTS)
+    n = np.arange(int(np.floor(side.min())), int(np.ceil(side.max())) + 1)
+    model = points[0]["readout_model"]
     curves = {}
     for e in ("paper", "improved"):
-        timing = readout.calibrated(e)
         for m in used_readouts:
-            n_read = n**2 if m == "serial" else n
-            curves[f"{e} {m}"] = (n, 1.0 / (n_read * timing.element_time + timing.processing_time))
+            rates = [design.readout_of(int(k), int(k), e, m, model).rate_hz for k in n]
+            curves[f"{e} {m}"] = (n.astype(float), np.array(rates))
     stiffness_map = None
     if points[0]["stiffness_rates"] == "study" and FIGURE_SCHEME in used_schemes:
         rates = np.array(design.study_rates())
@@ -340,17 +374,23 @@ def design_tradeoff(
         "schemes": list(used_schemes),
         "readouts": list(used_readouts),
         "stiffness_rates": points[0]["stiffness_rates"],
+        "readout_model": model,
+        "threshold": "per design: tactstiff.design.calibrated_threshold (the smallest arc RMS "
+        "of 0.05-0.6 on calibration seeds apart from the evaluation seeds)",
         "coverage_mm": design.COVERAGE_MM,
         "contacts": design.CONTACTS,
         "seeds": design.SEEDS,
         "success_trials_per_seed": design.SUCCESS_TRIALS,
-        "p_success": "with the hold error (paper's sensor at each rate)"
+        "p_success": "with the hold error: each replicate's deflection (calculated - "
+        "desired) and jitter of the grasp simulated with the design's own array at its own "
+        "rate, the touch error counted once (from the localisation)"
         if hold
         else "from touch alone: the controller's hold error is not included",
         "p_interval": "p_hull_low/high: the hull of the 95 % Student-t interval of the "
         "per-seed success fractions over the seeds (touch error's seed-to-seed variation "
         "and grasp sampling) and the 95 % Wilson interval of the pooled grasps",
-        "meets": "p_hull_low >= target",
+        "min_rate_hz": MIN_RATE_HZ,
+        "meets": "p_hull_low >= target and rate_hz >= min_rate_hz",
     }
     if stiffness_map is not None:
         parameters["stiffness_map"] = {
