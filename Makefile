@@ -7,7 +7,7 @@ STAMP  := $(VENV)/.installed
 export MPLBACKEND := Agg
 export PYTHONHASHSEED := 0
 
-.PHONY: figures test test-portable check-data sensitivity fuzz sweep lint format readme bench notebooks report \
+.PHONY: figures test test-hand test-portable check-data sensitivity fuzz sweep lint format readme bench notebooks report \
 	mpl-baseline clean venv
 
 venv: $(STAMP)
@@ -26,8 +26,14 @@ test: $(STAMP)
 	$(PY) -m ruff check .
 	$(PY) -m ruff format --check .
 	$(PY) -m pytest -n 2 --dist loadfile --nbval --nbval-current-env \
-		--nbval-sanitize-with tests/nbval.cfg --mpl
+		--nbval-sanitize-with tests/nbval.cfg --mpl -m "not hand_flow"
 	$(PY) -m tactstiff check-data --quiet
+
+# The whole flow for a hand unlike the paper's in every configuration key (make report CONFIG=:
+# the pipeline, the claims and every chapter executed for it), checked for paper labels and
+# grouped claims. About 2 minutes of Sec. 5 studies for a new hand: not part of `make test`.
+test-hand: $(STAMP)
+	$(PY) -m pytest tests/test_your_hand.py -m hand_flow -q
 
 # Regenerate the data into a temporary folder and compare with data/ (numbers within their
 # stated tolerances, text equal, Monte Carlo cells identical: tactstiff/reproducibility.py).

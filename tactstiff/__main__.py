@@ -89,14 +89,46 @@ def _add_units(p: argparse.ArgumentParser) -> None:
     )
 
 
+def _configured_geometry(args, names: tuple[str, ...]) -> dict[str, tuple[float, str]]:
+    """Each of ``names`` ("mu", "width", "tip_radius") as given on the command line, or the
+    configured hand's (in ``args.units``): ``{name: (value, "given" | "configured")}``."""
+    from . import friction
+    from .params import FINGERTIP, PEG
+
+    unit = UNITS[args.units]
+    configured = {
+        "mu": lambda: float(friction.configured_friction()),
+        "width": lambda: PEG.handle_width / unit,
+        "tip_radius": lambda: FINGERTIP.contact_radius / unit,
+    }
+    out = {}
+    for name in names:
+        given = getattr(args, name)
+        out[name] = (given, "given") if given is not None else (configured[name](), "configured")
+    return out
+
+
+def _source_text(values: dict[str, tuple[float, str]]) -> str:
+    from . import config
+
+    configured = [n for n, (_, how) in values.items() if how == "configured"]
+    if not configured:
+        return ""
+    where = "the paper's hand" if config.active().is_paper else config.active().name
+    flags = ", ".join("--" + n.replace("_", "-") for n in configured)
+    return f"; {flags} from {where}"
+
+
 def _cmd_limit(args) -> str:
     from .friction import limiting_orientation
 
-    xi = limiting_orientation(args.mu, args.width, args.tip_radius)
+    g = _configured_geometry(args, ("mu", "width", "tip_radius"))
+    (mu, _), (width, _), (tip, _) = g["mu"], g["width"], g["tip_radius"]
+    xi = limiting_orientation(mu, width, tip)
     return (
         f"limiting orientation xi_max = {xi:.2f} deg  "
-        f"(mu = {args.mu:g}, d = {args.width:g} {args.units}, "
-        f"r_f = {args.tip_radius:g} {args.units}; eqs 1-2)"
+        f"(mu = {mu:.4g}, d = {width:.4g} {args.units}, "
+        f"r_f = {tip:.4g} {args.units}; eqs 1-2{_source_text(g)})"
     )
 
 
@@ -250,15 +282,21 @@ def _cmd_design(args) -> str:
         return (
             f"  {d['rows']:>2} x {d['cols']:<2} {d['pitch_mm']:.2f} mm  {d['electronics']:<8} "
             f"{d['readout']:<12} {_hz(d['rate_hz']):>7} Hz  threshold {d['threshold']:.2f}  "
-            f"touch RMS {d['touch_tilt_deg']:.2f} deg  "
+            f"touch error RMS {d['touch_tilt_deg']:.2f} deg  "
             f"P {d['p']:.4f} [{d['p_low']:.4f}, {d['p_high']:.4f}]  K_max (N m/rad): {ks}"
         )
 
+    from . import config
+    from .design import COVERAGE_MM
+    from .params import TACTILE_ARRAY
+
     ranked = r.ranked()
-    in_grid = any(d["rows"] == d["cols"] == 8 for d in r.designs())
-    paper = r.design(8, 8, "paper") if in_grid else None
+    rows, cols = TACTILE_ARRAY.rows, TACTILE_ARRAY.cols
+    in_grid = any((d["rows"], d["cols"]) == (rows, cols) for d in r.designs())
+    paper = r.design(rows, cols, "paper") if in_grid else None
+    name = config.reference_name()
     head = (
-        f"arrays over 16 mm (the longer side; one pitch) that insert a peg with a "
+        f"arrays over {COVERAGE_MM:g} mm (the longer side; one pitch) that insert a peg with a "
         f"{args.chamfer:g} mm chamfer at a "
         f"{args.lever_arm:g} mm lever arm with P >= {args.target:g} (lower end of the 95 % "
         "interval: the hull of the t-interval over the sensor seeds and the Wilson interval, "
@@ -279,11 +317,14 @@ def _cmd_design(args) -> str:
             for d in sorted(failing, key=lambda d: (d["elements"], -d["rate_hz"]))
         ]
     if paper is None:
-        return "\n".join([head, *body, "the paper's 8 x 8 array is not in this grid (--sizes 8)"])
+        missing = f"{name} {rows} x {cols} array is not in this grid (--sizes {rows})"
+        return "\n".join([head, *body, missing])
     verdict = "meets" if paper["meets"] else "does not meet"
-    return "\n".join(
-        [head, *body, f"the paper's 8 x 8 / 2 mm array at 25 Hz {verdict} the task:", line(paper)]
+    array = (
+        f"{name} {rows} x {cols} / {TACTILE_ARRAY.pitch * 1e3:g} mm array at "
+        f"{TACTILE_ARRAY.scan_rate:g} Hz"
     )
+    return "\n".join([head, *body, f"{array} {verdict} the task:", line(paper)])
 
 
 def _cmd_config(args) -> str:
@@ -309,13 +350,7 @@ def _cmd_claims(args) -> str:
     evaluations = claims.evaluate()
     if args.markdown:
         return claims.markdown(evaluations).rstrip("\n")
-    agree = sum(e.verdict == "agrees" for e in evaluations)
-    depart = sum(e.verdict == "departs" for e in evaluations)
-    summary = (
-        f"{len(evaluations)} claims: {agree} agree, {depart} depart (recorded), "
-        f"{len(evaluations) - agree - depart} unexpected"
-    )
-    return claims.text_table(evaluations) + "\n" + summary
+    return claims.text_table(evaluations) + "\n" + claims.summary(evaluations)
 
 
 # Sec. 3 commands
@@ -329,10 +364,12 @@ def _cmd_stiffness_error(args) -> str:
 
     unit = UNITS[args.units]
     finger = HAND.finger_type if args.finger is None else args.finger
+    g = _configured_geometry(args, ("tip_radius", "width"))
+    tip, d = g["tip_radius"][0], g["width"][0]
     E = stiffness_error(
         args.tilt,
-        args.tip_radius * unit,
-        args.width * unit,
+        tip * unit,
+        d * unit,
         xi_calc_deg=args.assumed_tilt,
         finger=finger,
         convention=args.convention,
@@ -351,11 +388,13 @@ def _cmd_stiffness_error(args) -> str:
             f"stiffness error matrix E, K_act = E K_obj (Sec. 3.2, eq 11): {finger} finger, "
             f"{args.convention} convention",
             f"actual tilt {args.tilt:g} deg, assumed {args.assumed_tilt:g} deg; r_f = "
-            f"{args.tip_radius:g} {u}, d = {args.width:g} {u}; CC midway between the contacts",
+            f"{tip:.4g} {u}, d = {d:.4g} {u}; CC midway between the contacts"
+            f"{_source_text(g)}",
             head,
             *rows,
             f"units: row tau, columns x, y, 1 in {u} (torque per force); "
-            f"column theta, rows x, y, 1 in 1/{u}; the rest dimensionless",
+            f"column theta, rows f_x, f_y, f_z in 1/{u} (force per torque); the rest "
+            "dimensionless",
             *([] if u == "mm" else [_in_mm(E)]),
         ]
     )
@@ -572,7 +611,11 @@ def _cmd_budget(args) -> str:
         clearance=length("clearance", nonnegative, PEG.clearance),
         chamfer=length("chamfer", nonnegative, PEG.chamfer),
     )
-    mu = INSERTION.slot_friction if args.mu is None else float(positive("--mu", args.mu))
+    mu = (
+        INSERTION.slot_friction
+        if args.slot_friction is None
+        else float(positive("--slot-friction", args.slot_friction))
+    )
     setup = replace(
         INSERTION, lever_arm=length("lever-arm", positive, INSERTION.lever_arm), slot_friction=mu
     )
@@ -615,13 +658,19 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("limit", help="friction-limited object orientation (Sec. 2, eqs 1-2)")
     p.add_argument(
-        "--mu", type=_number(0.0, 1e3), required=True, help="friction coefficient (>= 0)"
+        "--mu",
+        type=_number(0.0, 1e3),
+        help="friction coefficient (>= 0; default the configured hand's)",
     )
     p.add_argument(
-        "--width", type=_LENGTH, required=True, help="object width d between the flat faces"
+        "--width",
+        type=_LENGTH,
+        help="object width d between the flat faces (default the configured object's)",
     )
     p.add_argument(
-        "--tip-radius", type=_number(0.0, 1e6), required=True, help="fingertip radius r_f"
+        "--tip-radius",
+        type=_number(0.0, 1e6),
+        help="fingertip radius r_f (default the configured hand's contact radius)",
     )
     _add_units(p)
     p.set_defaults(
@@ -644,8 +693,12 @@ def build_parser() -> argparse.ArgumentParser:
         required=True,
         help="actual tilt xi, degrees",
     )
-    p.add_argument("--tip-radius", type=_LENGTH, required=True, help="fingertip radius r_f")
-    p.add_argument("--width", type=_LENGTH, required=True, help="object width d")
+    p.add_argument(
+        "--tip-radius",
+        type=_LENGTH,
+        help="fingertip radius r_f (default the configured hand's contact radius)",
+    )
+    p.add_argument("--width", type=_LENGTH, help="object width d (default the configured object's)")
     p.add_argument(
         "--assumed-tilt",
         type=_number(-45.0, 45.0, unit="deg"),
@@ -716,12 +769,17 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="FILE",
         help="write an example recording from the package's sensor model (.npy or .csv)",
     )
-    p.add_argument("--scheme", choices=SCHEMES, default="thresholded_centroid")
+    p.add_argument(
+        "--scheme",
+        choices=SCHEMES,
+        default="thresholded_centroid",
+        help="localisation scheme (Sec. 4.2; default the paper's thresholded centroid)",
+    )
     p.add_argument(
         "--threshold",
         type=_number(0.0, 1.0, open_high=True),
         default=None,
-        help="thresholded centroid: fraction of the peak (default 0.3)",
+        help="thresholded centroid: fraction of the peak (default the configured sensor's)",
     )
     p.add_argument("--seed", type=_SEED, default=0, help="read-out noise seed (default 0)")
     p.add_argument("--no-noise", action="store_true", help="ideal frame (no read-out chain)")
@@ -739,7 +797,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
 
     p = sub.add_parser("touch-error", help="tilt error of orientation from touch (Sec. 3.3)")
-    p.add_argument("--scheme", choices=SCHEMES, default="thresholded_centroid")
+    p.add_argument(
+        "--scheme",
+        choices=SCHEMES,
+        default="thresholded_centroid",
+        help="localisation scheme (Sec. 4.2; default the paper's thresholded centroid)",
+    )
     p.add_argument(
         "--n",
         type=_integer(1, 10**6, "memory"),
@@ -817,20 +880,34 @@ def build_parser() -> argparse.ArgumentParser:
         required=True,
         help="orientation error, degrees",
     )
-    p.add_argument("--diameter", type=_LENGTH, help="peg diameter (default 12.70 mm)")
+    from .params import INSERTION, PEG
+
     p.add_argument(
-        "--clearance", type=_number(0.0, 1e6), help="diametral slot clearance (default 0.01 mm)"
+        "--diameter",
+        type=_LENGTH,
+        help=f"peg diameter (default the configured {PEG.diameter * 1e3:.4g} mm)",
     )
-    p.add_argument("--chamfer", type=_number(0.0, 1e6), help="chamfer width (default 0.5 mm)")
+    p.add_argument(
+        "--clearance",
+        type=_number(0.0, 1e6),
+        help=f"diametral slot clearance (default the configured {PEG.clearance * 1e3:.4g} mm)",
+    )
+    p.add_argument(
+        "--chamfer",
+        type=_number(0.0, 1e6),
+        help=f"chamfer width (default the configured {PEG.chamfer * 1e3:.4g} mm)",
+    )
     p.add_argument(
         "--lever-arm",
         type=_LENGTH,
-        help="grasp-to-tip distance (default 44.96 mm = 4.7 mm / sin 6 deg)",
+        help=f"grasp-to-tip distance (default the configured {INSERTION.lever_arm * 1e3:.4g} mm; "
+        "the paper's 44.96 mm = 4.7 mm / sin 6 deg)",
     )
     p.add_argument(
-        "--mu",
+        "--slot-friction",
         type=_number(0.0, 10.0, open_low=True),
-        help="peg-slot friction for wedging (default 0.2)",
+        help="peg-slot friction of the wedging check (default the configured "
+        f"{INSERTION.slot_friction:g}; --mu of `limit` is the finger's)",
     )
     p.add_argument(
         "--positioning-error", type=_number(0.0, 1e6), help="lateral finger positioning error"
@@ -844,7 +921,8 @@ def build_parser() -> argparse.ArgumentParser:
             "slot_clearance": "--clearance",
             "chamfer": "--chamfer",
             "lever_arm": "--lever-arm",
-            "mu": "--mu",
+            "mu": "--slot-friction",
+            "slot_friction": "--slot-friction",
             "positioning_error": "--positioning-error",
         },
     )
@@ -1010,12 +1088,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--write", metavar="FILE", required=True, help="the file to write")
     p.set_defaults(func=_cmd_config)
 
-    for command in sub.choices.values():
+    summaries = {action.dest: action.help for action in sub._choices_actions}
+    for name, command in sub.choices.items():
         command.add_argument(
             "--config",
             metavar="FILE",
             help="a hand/object/sensor/task configuration (TOML; default the paper's)",
         )
+        if command.description is None and summaries.get(name):
+            command.description = summaries[name][0].upper() + summaries[name][1:] + "."
     return parser
 
 

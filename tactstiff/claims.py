@@ -21,6 +21,16 @@ from typing import Any
 
 import numpy as np
 
+from .params import FINGERTIP, INSERTION, MM, PEG, TACTILE_ARRAY, TACTILE_MODEL
+
+_RATE = TACTILE_ARRAY.scan_rate
+_TARGET = INSERTION.success_target
+_ARRAY = (
+    f"{TACTILE_ARRAY.rows} x {TACTILE_ARRAY.cols} / {TACTILE_ARRAY.pitch / MM:g} mm array read "
+    f"at {_RATE:g} Hz"
+)
+_TASK = f"{PEG.chamfer / MM:g} mm chamfer, {INSERTION.lever_arm / MM:.4g} mm lever arm"
+
 # --- criteria -------------------------------------------------------------------------------
 
 
@@ -192,6 +202,10 @@ class Claim:
     box : callable, optional
         ``() -> str``: for a Sec. 5 claim, whether its statement survives the plausible range
         of the assumed parameters (the committed sensitivity study, ``make sensitivity``).
+    kind : {"reproduction", "model", "task"}
+        What the claim answers (:data:`KINDS`): a number the paper states, judged only for
+        the paper's setup; a model check (closed form against simulation or Monte Carlo),
+        valid for any hand; or a verdict on the configured hand's task.
     """
 
     id: str
@@ -203,6 +217,18 @@ class Claim:
     how: str
     departure: str = ""
     box: Callable[[], str] | None = None
+    kind: str = "reproduction"
+
+
+KINDS = {
+    "reproduction": "Reproduction: the paper's numbers, judged for the paper's setup only",
+    "model": "Model checks: closed form against simulation or Monte Carlo, for any hand",
+    "task": "Task verdicts: does the configured hand do the task",
+}
+"""The kinds of claim and the heading of each group of the claims table."""
+
+NOT_JUDGED = "paper's setup only"
+"""The verdict of a reproduction claim under another configuration (not computed)."""
 
 
 @dataclass(frozen=True)
@@ -213,15 +239,25 @@ class Evaluation:
     value: Any
     text: str
     passes: bool
+    judged: bool = True
 
     @property
     def box(self) -> str:
         """Whether the statement survives the plausible box (Sec. 5 claims; else empty)."""
+        if not self.judged:
+            return ""
         return "" if self.claim.box is None else self.claim.box()
 
     @property
     def verdict(self) -> str:
-        """``agrees``, ``departs`` (recorded), or a failure that a test reports."""
+        """``agrees``, ``departs`` (recorded), a failure that a test reports, or
+        :data:`NOT_JUDGED` (a reproduction claim under another configuration). A task
+        verdict under another configuration is ``passes`` or ``FAILS`` (no recorded
+        departure applies: it was recorded for the paper's hand)."""
+        if not self.judged:
+            return NOT_JUDGED
+        if self.claim.kind == "task" and not _is_paper():
+            return "passes" if self.passes else "FAILS"
         if self.claim.departure:
             return "departs" if not self.passes else "DEPARTURE NOW AGREES"
         return "agrees" if self.passes else "FAILS"
@@ -230,6 +266,12 @@ class Evaluation:
     def as_expected(self) -> bool:
         """True when an agreeing claim passes or a recorded departure still departs."""
         return self.passes != bool(self.claim.departure)
+
+
+def _is_paper() -> bool:
+    from . import config
+
+    return config.active().is_paper
 
 
 # --- shared computations (each once per process) ---------------------------------------------
@@ -296,7 +338,6 @@ def _chamfer_tilt_deg() -> float:
 
 
 def _chamfer_arc_mm() -> float:
-    from .params import FINGERTIP
     from .tactile import angle_to_arc_mm
 
     return float(angle_to_arc_mm(_chamfer_tilt_deg(), FINGERTIP))
@@ -352,7 +393,7 @@ def _hand_tilt() -> Value:
 
 def _mu_for_bound() -> Value:
     from . import friction
-    from .params import FINGERTIP, PEG
+    from .params import PEG
 
     mu = _paper_mu()
     back = float(friction.limiting_orientation(mu, PEG.handle_width, FINGERTIP.contact_radius))
@@ -361,7 +402,7 @@ def _mu_for_bound() -> Value:
 
 def _settled_within_bound() -> Value:
     from . import friction
-    from .params import FINGERTIP, PAPER, PEG
+    from .params import PAPER, PEG
 
     need = float(
         friction.friction_for_orientation(
@@ -373,7 +414,7 @@ def _settled_within_bound() -> Value:
 
 def _initial_outside_cone() -> Value:
     from . import friction
-    from .params import FINGERTIP, PAPER, PEG
+    from .params import PAPER, PEG
 
     need = float(
         friction.friction_for_orientation(
@@ -444,20 +485,32 @@ def _top_rows() -> Value:
 
 
 def _contact_radius() -> Value:
-    from .params import FINGERTIP
 
     r = FINGERTIP.contact_radius * 1e3
     return Value(r, f"{r:.1f} mm; the array at R_s = {FINGERTIP.sensor_radius * 1e3:.1f} mm")
 
 
-def _bias(case: str) -> Value:
+BIAS_FLOOR_UM = 0.05
+"""Absolute floor of the centroid-bias model checks, um: 1/1000 of the arc localisation
+error of a good array (about 0.05 mm), where a relative test degenerates (a fine pitch under
+a thick cover leaves a bias amplitude of nanometres)."""
+
+
+def _bias(index: int, relative: float) -> Value:
     res = _tactile_bias()
+    case = res.cases[index]
     sel = np.asarray(res.columns()["case"]) == case
     model = np.asarray(res.columns()["model_bias_um"])[sel]
     closed = np.asarray(res.columns()["closed_form_um"])[sel]
     amplitude = float(np.abs(closed).max())
-    rel = float(np.abs(model - closed).max() / amplitude)
-    return Value(rel, f"amplitude {amplitude / 1e3:.4f} mm; model within {100 * rel:.1f} % of it")
+    worst = float(np.abs(model - closed).max())
+    rel = worst / amplitude
+    ok = rel < relative or worst < BIAS_FLOOR_UM
+    return Value(
+        ok,
+        f"{case}: amplitude {amplitude:.4g} um; model within {worst:.3g} um, {100 * rel:.1f} % "
+        f"of it (z = {res.cover_thickness_mm:g} mm, p = {res.pitch_mm:g} mm)",
+    )
 
 
 def _localisation_rms() -> Value:
@@ -694,11 +747,18 @@ def _tip_error_study():
     return tip_error(_budget())
 
 
+def _tilt_range() -> float:
+    from .tactile.analysis import TILT_HALF_RANGE_DEG
+
+    return TILT_HALF_RANGE_DEG
+
+
 def _tactile_succeeds() -> Value:
     study = _tip_error_study()
-    p, low, high = study.monte_carlo["tactile 25 Hz"]
-    out = study.parameters["outcomes"]["tactile 25 Hz"]
-    rss = _budget().totals("rss")["tactile 25 Hz"]
+    case = f"tactile {_RATE:g} Hz"
+    p, low, high = study.monte_carlo[case]
+    out = study.parameters["outcomes"][case]
+    rss = _budget().totals("rss")[case]
     return Value(
         float(low),
         f"P(inserted) = {float(p):.5f} [{float(low):.5f}, {float(high):.5f}] counting "
@@ -779,7 +839,15 @@ def _smallest_array() -> Value:
     meets = [n for n in FIGURE_SIZES if _array_success(n).low >= TARGET]
     exact = [n for n in FIGURE_SIZES if _exact_meets(n)[1] >= TARGET]
     if not meets:
-        return Value(False, f"none of {FIGURE_SIZES} per side meets the task")
+        return Value(
+            not exact,
+            f"none of {', '.join(map(str, FIGURE_SIZES))} per side meets the task by the Monte "
+            + (
+                "Carlo, nor by the closed form"
+                if not exact
+                else f"Carlo; the closed form: {exact[0]}"
+            ),
+        )
     n = meets[0]
     smaller = [m for m in FIGURE_SIZES if m < n]
     fails = [m for m in FIGURE_SIZES if m > n and m not in meets]
@@ -847,6 +915,7 @@ CLAIMS: tuple[Claim, ...] = (
         below(1e-9, "deg", "largest |xi_max − atan(mu)|"),
         _point_contact,
         "`friction.limiting_orientation(mu, inf, r_f)`",
+        kind="model",
     ),
     Claim(
         "sec2-flat-jaws",
@@ -856,6 +925,7 @@ CLAIMS: tuple[Claim, ...] = (
         below(0.01, "deg"),
         _flat_jaws,
         "closed-form limit of eqs 1-2",
+        kind="model",
     ),
     Claim(
         "sec2-typical-tilt",
@@ -874,6 +944,7 @@ CLAIMS: tuple[Claim, ...] = (
         below(1e-9, "deg", "|marker − atan(mu d / (d + 2 r_f))|"),
         _hand_tilt,
         "`studies.friction.orientation_uncertainty().hand_deg`",
+        kind="model",
     ),
     Claim(
         "sec5.1-friction-for-bound",
@@ -919,9 +990,14 @@ CLAIMS: tuple[Claim, ...] = (
         below(5e-4, "cm", "max |E − printed|"),
         _E_rigid,
         "`stiffness.stiffness_error(5, 0.015, 0.02)`",
-        departure="the printed matrix drops the rigid-geometry couplings E[tau,x], E[tau,f_z] "
-        "= -2 r_f sin xi and rounds E[tau,theta] to 1 (notebook 02, entry by "
-        "entry)",
+        departure="the printed matrix is not the rigid tilted grasp: it moves the assumed "
+        "contact pair rigidly by finger 1's contact-location error r_f (e_x - n), so the pair "
+        "stays level. That shift adds entries the rigid E has as 0 (E[tau,x] 0.131 cm and "
+        "E[tau,y] -0.006 cm, the shifted pair's moment arms; E[f_z,y] 0.044 /cm), and the pair "
+        "not rotating leaves out the tilted contact line's terms (E[tau,theta] 1, rigid 1.015; "
+        "E[tau,f_z] 0, rigid -2 r_f sin xi = -0.261 cm; E[f_z,theta] -0.044, rigid +0.064; "
+        "E[f_z,f_z] cos xi = 0.996, rigid 0.992). The paper convention reproduces every "
+        "printed entry (the claim above; notebook 02 entry by entry)",
     ),
     Claim(
         "sec3.2-E-rigid-closed-form",
@@ -931,6 +1007,7 @@ CLAIMS: tuple[Claim, ...] = (
         below(1e-9, "", "largest difference"),
         _E_rigid_closed_form,
         "(d + 2 r_f sin² xi)/(d cos xi), −2 r_f sin xi",
+        kind="model",
     ),
     Claim(
         "sec3.2-top-rows",
@@ -940,6 +1017,7 @@ CLAIMS: tuple[Claim, ...] = (
         holds("parallel exactly identity, serial not"),
         _top_rows,
         "`stiffness_error(..., finger='serial')` (assumed 70 + 70 mm links)",
+        kind="model",
     ),
     Claim(
         "sec4.2-contact-radius",
@@ -953,34 +1031,46 @@ CLAIMS: tuple[Claim, ...] = (
     Claim(
         "sec4.2-centroid-bias-point",
         "4.2",
-        "plain-centroid periodic bias, point sampling of a line load (z = 2.4, p = 2 mm)",
+        "plain-centroid periodic bias, point sampling of a line load (the configured cover "
+        "z and pitch p)",
         "-(4π z²/p) e^(-2π z/p) sin(2π x0/p)",
-        below(0.02, "", "max |model − closed form| / amplitude"),
-        lambda: _bias("point sampling, line load"),
+        holds(
+            "max |model − closed form| / amplitude < 0.02, or below "
+            f"{BIAS_FLOOR_UM:g} um where the amplitude is too small for a relative test"
+        ),
+        lambda: _bias(0, 0.02),
         "`tactile.centroid_bias_closed_form(x0, 0, point_sampling=True)`, 201-row array",
+        kind="model",
     ),
     Claim(
         "sec4.2-centroid-bias-elements",
         "4.2",
-        "same bias with 2 mm elements integrating over the pitch",
+        "same bias with elements integrating over the pitch",
         "not stated",
-        below(0.05, "", "max |model − closed form| / amplitude"),
-        lambda: _bias("2 mm elements, line load"),
+        holds(
+            "max |model − closed form| / amplitude < 0.05, or below "
+            f"{BIAS_FLOOR_UM:g} um where the amplitude is too small for a relative test"
+        ),
+        lambda: _bias(1, 0.05),
         "`tactile.centroid_bias_closed_form(x0, 0)`",
+        kind="model",
     ),
     Claim(
         "sec4.2-localisation",
         "4.2",
-        "contact localisation, thresholded centroid, 2 N, with read-out noise",
+        f"contact localisation, thresholded centroid, {TACTILE_MODEL.nominal_force:g} N, "
+        "with read-out noise",
         "not stated",
         below(_chamfer_arc_mm, "mm", "RMS arc error", "the chamfer's tilt as arc"),
         _localisation_rms,
         "`studies.tactile.tactile_schemes()` (assumed noise)",
+        kind="task",
     ),
     Claim(
         "sec3.3-tilt-from-touch",
         "3.3, 4.2",
-        "tilt error from touch, both fingers, |xi| ≤ 10 deg",
+        "tilt error from touch, both fingers, |xi| within the hand's friction bound "
+        f"({_tilt_range():.3g} deg)",
         "'can effectively determine the initial orientation'",
         below(
             _chamfer_tilt_deg,
@@ -990,6 +1080,7 @@ CLAIMS: tuple[Claim, ...] = (
         ),
         _touch_tilt,
         "`tactile.orientation_error_from_touch()`, `python -m tactstiff touch-error`",
+        kind="task",
     ),
     Claim(
         "sec5.1-initial-tilt",
@@ -1032,6 +1123,7 @@ CLAIMS: tuple[Claim, ...] = (
         below(0.1, "", "largest |simulated / closed form − 1| at 1x and 4x"),
         _offset_closed_form,
         "`simulation.calculated_offset_deg`",
+        kind="model",
     ),
     Claim(
         "sec5.1-fig5-inside-cone",
@@ -1041,6 +1133,7 @@ CLAIMS: tuple[Claim, ...] = (
         above(0.0, "", "smallest friction margin"),
         _friction_margin,
         "`simulation.friction_margin`",
+        kind="task",
     ),
     Claim(
         "sec5.1-fig6-upright",
@@ -1051,6 +1144,7 @@ CLAIMS: tuple[Claim, ...] = (
         _tactile_upright,
         "`studies.simulation.grasp_tactile()` (filtered 25 Hz centroid, 32 seeds)",
         box=_over_box("fig6_upright", "|residual| < 0.5 deg", "fig6_residual_deg"),
+        kind="task",
     ),
     Claim(
         "sec5.2-rate-order-25hz",
@@ -1162,13 +1256,14 @@ CLAIMS: tuple[Claim, ...] = (
         holds("both fail the chamfer"),
         _no_tactile_fails,
         "`studies.insertion.insertion_budget()`",
+        kind="task",
     ),
     Claim(
         "sec5.2-tactile-succeeds",
         "5.2, Fig. 7",
-        "tactile at 25 Hz brings the peg in",
-        "succeeded",
-        above(0.99, "", "lower 95 % bound of P(inserted)"),
+        f"tactile at {_RATE:g} Hz brings the peg in ({_TASK})",
+        "succeeded (at 25 Hz)",
+        above(_TARGET, "", "lower 95 % bound of P(inserted)"),
         _tactile_succeeds,
         "`budget.success_rate(mu, tactile=True)`, 10^5 grasps",
         departure="the tip crosses the chamfer in 99.9 % of grasps, but the touch error "
@@ -1177,7 +1272,8 @@ CLAIMS: tuple[Claim, ...] = (
         "quarter of first attempts count as jammed. The rule is conservative (the stiffness "
         "controller's compliance, which can free a wedged peg, is not modelled); the paper's "
         "peg went in, so its hand either had a smaller tilt error or did not wedge",
-        box=_over_box("inserts_25", "P(insertion) >= 0.99 at 25 Hz", "p_insert_25"),
+        box=_over_box("inserts_25", f"P(insertion) >= {_TARGET:g} at 25 Hz", "p_insert_25"),
+        kind="task",
     ),
     Claim(
         "sec5.2-no-tactile-rate",
@@ -1187,36 +1283,40 @@ CLAIMS: tuple[Claim, ...] = (
         holds("|Monte Carlo - closed form| within 3.29 standard errors (the 99.9 % band)"),
         _no_tactile_rate,
         "`budget.success_rate`, `budget.no_tactile_success_exact`",
+        kind="model",
     ),
     Claim(
         "design-paper-array",
         "5.2, 6",
-        "the paper's 8 x 8 / 2 mm array read at 25 Hz inserts the peg (0.5 mm chamfer, "
-        "44.96 mm lever arm) on the first attempt, from touch alone",
+        f"the configured {_ARRAY} inserts the peg ({_TASK}) on the first attempt, from touch alone",
         "succeeded at 25 Hz; the resolution-rate trade-off is not quantified",
         holds(
             "the lower end of P's 95 % interval (hull of the t-interval over the seeds and "
-            "Wilson) ≥ 0.95, and the closed form lies inside the interval"
+            f"Wilson) ≥ {_TARGET:g}, and the closed form lies inside the interval"
         ),
         _paper_array,
-        "`design.insertion_success(8, 8)`, `design.touch_success_exact`; "
+        f"`design.insertion_success({TACTILE_ARRAY.rows}, {TACTILE_ARRAY.cols})`, "
+        "`design.touch_success_exact`; "
         "`python -m tactstiff design`",
         departure="P is P(inserted), jamming counted: the 8 x 8 array's touch error crosses "
         "the chamfer almost always, but the grasps P misses leave the peg above Whitney's "
         "wedging tilt (0.23 deg), so P falls below the 0.95 target (crossing alone gave "
         "0.9998); at its own calibrated threshold (0.25) it comes closer than at the 0.3 "
         "chosen in chapter 03 for 0.5-5 N",
+        kind="task",
     ),
     Claim(
         "design-smallest-array",
         "6",
-        "the smallest square array over 16 mm (4 to 32 per side) that meets the same task",
+        f"the smallest square array over {TACTILE_ARRAY.rows * TACTILE_ARRAY.pitch / MM:g} mm "
+        "(4 to 32 per side) that meets the same task",
         "not stated (the trade-off the paper leaves open)",
         holds("the Monte Carlo and the closed form over the seeds pick the same array"),
         _smallest_array,
         "`studies.design.design_tradeoff_figure()` (`make figures`: design_tradeoff); "
         "the range: `python -m tactstiff design-robustness`",
         box=_smallest_over_knobs,
+        kind="model",
     ),
 )
 """Every claim, in paper order."""
@@ -1231,9 +1331,19 @@ def claim(claim_id: str) -> Claim:
 
 
 def evaluate(claims: Iterable[Claim] = CLAIMS) -> list[Evaluation]:
-    """Compute every claim; return the evaluations in order."""
+    """Compute every claim; return the evaluations in order.
+
+    Under a configuration other than the paper's, a reproduction claim is not computed (its
+    criterion is the paper's number for the paper's setup): its verdict is
+    :data:`NOT_JUDGED`.
+    """
+    paper = _is_paper()
     out = []
     for c in claims:
+        if c.kind == "reproduction" and not paper:
+            text = "not judged: the paper's number, for the paper's setup"
+            out.append(Evaluation(c, None, text, False, judged=False))
+            continue
         result = c.compute()
         out.append(Evaluation(c, result.value, result.text, c.criterion.test(result.value)))
     return out
@@ -1245,18 +1355,51 @@ def _cell(text: str) -> str:
 
 def markdown(evaluations: Iterable[Evaluation] | None = None) -> str:
     """The claims table in Markdown, as the README, the overview and the report show it."""
-    evaluations = evaluate() if evaluations is None else evaluations
-    lines = [
+    evaluations = list(evaluate() if evaluations is None else evaluations)
+    header = [
         "| Sec. | quantity | paper | tactstiff | criterion | verdict | over the plausible box "
         "| how |",
         "|---|---|---|---|---|---|---|---|",
     ]
-    for e in evaluations:
-        c = e.claim
-        verdict = e.verdict if not c.departure else f"{e.verdict}: {c.departure}"
-        cells = (c.section, c.quantity, c.paper, e.text, c.criterion.text, verdict, e.box, c.how)
-        lines.append("| " + " | ".join(_cell(x) for x in cells) + " |")
-    return "\n".join(lines) + "\n"
+    if not evaluations:
+        return "\n".join(header) + "\n"
+    lines: list[str] = []
+    for kind, heading in KINDS.items():
+        group = [e for e in evaluations if e.claim.kind == kind]
+        if not group:
+            continue
+        lines += ["", f"**{heading}**", "", *header]
+        for e in group:
+            c = e.claim
+            recorded = c.departure and e.judged and e.verdict in ("departs", "DEPARTURE NOW AGREES")
+            verdict = f"{e.verdict}: {c.departure}" if recorded else e.verdict
+            cells = (
+                c.section,
+                c.quantity,
+                c.paper,
+                e.text,
+                c.criterion.text,
+                verdict,
+                e.box,
+                c.how,
+            )
+            lines.append("| " + " | ".join(_cell(x) for x in cells) + " |")
+    return "\n".join(lines[1:] if lines and lines[0] == "" else lines) + "\n"
+
+
+def summary(evaluations: Iterable[Evaluation]) -> str:
+    """One line: the verdicts counted per kind of claim."""
+    evaluations = list(evaluations)
+    parts = []
+    for kind in KINDS:
+        group = [e.verdict for e in evaluations if e.claim.kind == kind]
+        if not group:
+            continue
+        counts = {v: group.count(v) for v in dict.fromkeys(group)}
+        parts.append(
+            f"{kind} {len(group)} (" + ", ".join(f"{n} {v}" for v, n in counts.items()) + ")"
+        )
+    return f"{len(evaluations)} claims: " + "; ".join(parts)
 
 
 def text_table(evaluations: Iterable[Evaluation] | None = None) -> str:
@@ -1266,7 +1409,7 @@ def text_table(evaluations: Iterable[Evaluation] | None = None) -> str:
     for e in evaluations:
         c = e.claim
         lines.append(
-            f"[{e.verdict}] Sec. {c.section}: {c.quantity}. paper: {c.paper}; "
+            f"[{e.verdict}] {c.kind}, Sec. {c.section}: {c.quantity}. paper: {c.paper}; "
             f"tactstiff: {e.text}; criterion: {c.criterion.text}"
             + (f"; over the plausible box: {e.box}" if e.box else "")
         )

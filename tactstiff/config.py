@@ -319,12 +319,37 @@ KEYS: tuple[Key, ...] = (
     ),
     Key(
         "sensor",
+        "adc_bits",
+        int,
+        6,
+        16,
+        "bits",
+        "resolution of the element converter; assumed (typical of 1990s array scanners)",
+        _p("TACTILE_MODEL", "adc_bits"),
+        (("TACTILE_MODEL", "adc_bits", 1.0),),
+    ),
+    Key(
+        "sensor",
+        "full_scale_force_n",
+        float,
+        0.01,
+        100.0,
+        "N",
+        "element force that reaches the converter's full scale; assumed (1 N per 2 mm "
+        "element: the array's full-scale pressure)",
+        _p("TACTILE_MODEL", "full_scale_force"),
+        (("TACTILE_MODEL", "full_scale_force", 1.0),),
+    ),
+    Key(
+        "sensor",
         "noise_counts",
         float,
         0.0,
         50.0,
         "ADC counts",
-        "RMS read-out noise; assumed (1 count of the 8-bit converter)",
+        "RMS read-out noise per element; assumed (1 count of the 8-bit converter). Or give "
+        "it as a force, noise_mn = ... (mN rms per element; 1 count = full_scale_force_n / "
+        "(2^adc_bits - 1), 3.92 mN for the paper's array), not both",
         _p("TACTILE_MODEL", "noise_counts"),
         (("TACTILE_MODEL", "noise_counts", 1.0),),
     ),
@@ -405,6 +430,18 @@ KEYS: tuple[Key, ...] = (
         "peg-slot friction of the wedging check; assumed (oiled steel)",
         _p("INSERTION", "slot_friction"),
         (("INSERTION", "slot_friction", 1.0),),
+    ),
+    Key(
+        "task",
+        "success_target",
+        float,
+        0.5,
+        0.9999,
+        "",
+        "first-attempt P(inserted) the task needs, by the lower end of its 95 % interval; "
+        "assumed (the paper says the insertion succeeded): one target for every answer",
+        _p("INSERTION", "success_target"),
+        (("INSERTION", "success_target", 1.0),),
     ),
     # [contact]
     Key(
@@ -500,6 +537,7 @@ def from_mapping(data: Mapping, source: str = "<mapping>") -> Config:
             f"{where}: unknown section [{unknown[0]}]; the sections are "
             + ", ".join(f"[{s}]" for s in SECTIONS)
         )
+    data = _noise_as_counts(data, where)
     values: dict[str, dict[str, object]] = {}
     overrides: dict[str, dict[str, object]] = {}
     for section in SECTIONS:
@@ -523,6 +561,45 @@ def from_mapping(data: Mapping, source: str = "<mapping>") -> Config:
                 overrides[section][name] = value
     _check_consistent(values, where)
     return Config(values, overrides, source)
+
+
+NOISE_FORCE_KEY = "noise_mn"
+"""The ``[sensor]`` key that gives the read-out noise as a force per element, mN rms."""
+
+
+def _noise_as_counts(data: Mapping, where: str) -> Mapping:
+    """``data`` with ``[sensor] noise_mn`` (a force per element) turned into ``noise_counts``
+    at the converter's scale, ``full_scale_force_n / (2^adc_bits - 1)`` per count."""
+    sensor = data.get("sensor")
+    if not isinstance(sensor, Mapping) or NOISE_FORCE_KEY not in sensor:
+        return data
+    if "noise_counts" in sensor:
+        raise ValueError(
+            f"{where}: [sensor] gives both noise_counts and {NOISE_FORCE_KEY}: give the "
+            "read-out noise one way"
+        )
+    keys = {k.name: k for k in _keys_of("sensor")}
+    noise = sensor[NOISE_FORCE_KEY]
+    if isinstance(noise, bool) or not isinstance(noise, (int, float)) or not noise >= 0:
+        raise ValueError(
+            f"{where}: [sensor] {NOISE_FORCE_KEY} must be a number >= 0 (mN rms per element; "
+            f"got {noise!r})"
+        )
+    bits = _check(keys["adc_bits"], sensor.get("adc_bits", keys["adc_bits"].paper()), where)
+    full = _check(
+        keys["full_scale_force_n"],
+        sensor.get("full_scale_force_n", keys["full_scale_force_n"].paper()),
+        where,
+    )
+    counts = float(noise) * 1e-3 / (float(full) / (2 ** int(bits) - 1))
+    limit = keys["noise_counts"].high
+    if counts > limit:
+        raise ValueError(
+            f"{where}: [sensor] {NOISE_FORCE_KEY} = {noise:g} mN is {counts:.3g} counts of the "
+            f"{bits}-bit converter at {full:g} N full scale; at most {limit:g} counts"
+        )
+    rest = {k: v for k, v in sensor.items() if k != NOISE_FORCE_KEY}
+    return {**data, "sensor": {**rest, "noise_counts": counts}}
 
 
 def _check_consistent(values: Mapping[str, Mapping[str, object]], where: str) -> None:
@@ -645,6 +722,12 @@ _BOUND_FREE = {
 def modules_bound() -> list[str]:
     """Imported tactstiff modules that may have bound the parameters already."""
     return sorted(m for m in sys.modules if m.startswith("tactstiff.") and m not in _BOUND_FREE)
+
+
+def reference_name() -> str:
+    """How labels name the configured hand and array: "the paper's", or "the configured"
+    under any other configuration (no paper label on another hand's figures)."""
+    return "the paper's" if active().is_paper else "the configured"
 
 
 def active() -> Config:

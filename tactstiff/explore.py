@@ -393,6 +393,8 @@ def _stiffness_numbers(
     tilt_deg: float,
     assumed_tilt_deg: float,
     convention: str,
+    tip_radius_mm: float,
+    width_mm: float,
     *,
     translational_stiffness: float,
     rotational_stiffness: float,
@@ -400,9 +402,12 @@ def _stiffness_numbers(
     from . import stiffness
     from .studies import stiffness as study
 
-    ex = params.STIFFNESS_EXAMPLE
     result = study.stiffness_error_entries(
-        TILT_MAX_DEG, assumed_tilt_deg=assumed_tilt_deg, marker_tilt_deg=tilt_deg
+        TILT_MAX_DEG,
+        assumed_tilt_deg=assumed_tilt_deg,
+        marker_tilt_deg=tilt_deg,
+        tip_radius_m=tip_radius_mm * MM,
+        width_m=width_mm * MM,
     )
     E = result.marker_E_paper if convention == "paper" else result.marker_E_rigid
     C = stiffness.coupling_terms(
@@ -420,8 +425,8 @@ def _stiffness_numbers(
         "tilt_deg": tilt_deg,
         "assumed_tilt_deg": assumed_tilt_deg,
         "convention": convention,
-        "tip_radius_mm": ex.tip_radius / MM,
-        "width_mm": ex.width / MM,
+        "tip_radius_mm": tip_radius_mm,
+        "width_mm": width_mm,
         "E": np.array(E),
         "E_cm": stiffness.in_length_unit(E, 0.01),
         "coupling": C,
@@ -455,11 +460,22 @@ def _stiffness_readout(n: dict) -> str:
     )
 
 
+def _start_geometry_mm() -> tuple[float, float]:
+    """The stiffness explorer's starting (r_f, d), mm: the Sec. 3.2 example's for the paper's
+    setup, else the configured hand's contact radius and object width."""
+    from .studies.stiffness import example_geometry
+
+    ex = example_geometry()
+    return _mm(ex.tip_radius), _mm(ex.width)
+
+
 def stiffness_error(
     tilt_deg: float = 5.0,
     assumed_tilt_deg: float = 0.0,
-    convention: str = "paper",
+    convention: str = "rigid",
     *,
+    tip_radius_mm: float | None = None,
+    width_mm: float | None = None,
     translational_stiffness: float = 1000.0,
     rotational_stiffness: float = 1.0,
 ) -> Explorer:
@@ -470,9 +486,10 @@ def stiffness_error(
     :func:`tactstiff.studies.stiffness.stiffness_error_entries` (a marker at ``xi``) and the
     readout: the 4 x 4 matrix of the chosen convention and its largest coupling term, the entry
     of ``(E - I) K_obj`` (:func:`tactstiff.stiffness.coupling_terms`) largest in magnitude, per mm
-    of ``x``, ``y`` and per degree of ``theta``. The geometry is the Sec. 3.2 example
-    (:data:`tactstiff.params.STIFFNESS_EXAMPLE`: ``r_f`` = 1.5 cm, ``d`` = 2 cm, CC midway,
-    parallel finger).
+    of ``x``, ``y`` and per degree of ``theta``. Sliders also move the geometry; it starts at
+    the Sec. 3.2 example for the paper's setup (:data:`tactstiff.params.STIFFNESS_EXAMPLE`:
+    ``r_f`` = 1.5 cm, ``d`` = 2 cm) and at the configured hand's contact radius and object
+    width otherwise (CC midway, parallel finger).
 
     Parameters
     ----------
@@ -480,9 +497,12 @@ def stiffness_error(
         Actual object tilt ``xi``, degrees, in [0, 30] (the paper's example: 5).
     assumed_tilt_deg : float
         Tilt the controller assumes ``xi_calc``, degrees, in [-30, 30] (0: no tactile sensing).
-    convention : {"paper", "rigid"}
-        Geometry of E (:data:`tactstiff.stiffness.CONVENTIONS`): ``paper`` reproduces the matrix
-        printed in Sec. 3.2, ``rigid`` is the rigid object between level fingertips.
+    convention : {"rigid", "paper"}
+        Geometry of E (:data:`tactstiff.stiffness.CONVENTIONS`): ``rigid`` (default, as the
+        ``stiffness-error`` command's) is the rigid object between level fingertips, ``paper``
+        reproduces the matrix printed in Sec. 3.2.
+    tip_radius_mm, width_mm : float, optional
+        Starting fingertip radius and object width, mm, in [1, 100] (default above).
     translational_stiffness, rotational_stiffness : float
         Diagonal ``K_obj``: ``k_t`` in N/m and ``k_theta`` in N m/rad (fixed for the panel).
 
@@ -508,13 +528,22 @@ def stiffness_error(
             0.1,
             readout_format=".1f",
         ),
-        Control("convention", "convention of E", options=("paper", "rigid")),
+        Control("convention", "convention of E", options=("rigid", "paper")),
+        Control("tip_radius_mm", "fingertip radius r_f (mm)", 1.0, 100.0, 0.1),
+        Control("width_mm", "object width d (mm)", 1.0, 100.0, 0.1),
     )
 
     def compute(**values: Any) -> tuple[dict, Any]:
         return _stiffness_numbers(**values, translational_stiffness=kt, rotational_stiffness=kr)
 
-    values = {"tilt_deg": tilt_deg, "assumed_tilt_deg": assumed_tilt_deg, "convention": convention}
+    r_f, d = _start_geometry_mm()
+    values = {
+        "tilt_deg": tilt_deg,
+        "assumed_tilt_deg": assumed_tilt_deg,
+        "convention": convention,
+        "tip_radius_mm": r_f if tip_radius_mm is None else tip_radius_mm,
+        "width_mm": d if width_mm is None else width_mm,
+    }
     return Explorer("stiffness_error", controls, values, compute, _stiffness_readout)
 
 
@@ -675,10 +704,18 @@ def _grasp_readout(n: dict) -> str:
     )
 
 
+def _tilt_slider_max() -> float:
+    """Top of the grasp explorer's tilt slider, degrees: 20, or the configured hand's friction
+    bound (eqs 1-2) plus 5 when that is larger (25.6 deg: 31 for a 0.8-friction hand)."""
+    from .tactile.analysis import TILT_HALF_RANGE_DEG
+
+    return float(max(20.0, math.ceil(TILT_HALF_RANGE_DEG + 5.0)))
+
+
 def grasp_trial(
     sensing: str = "tactile_filtered",
     k_theta: float = params.SIMULATION.k_theta_tactile,
-    tactile_rate_hz: float = 25.0,
+    tactile_rate_hz: float = params.TACTILE_ARRAY.scan_rate,
     seed: int = 0,
     initial_tilt_deg: float = params.PAPER.initial_tilt_deg,
 ) -> Explorer:
@@ -698,11 +735,12 @@ def grasp_trial(
         Rotational stiffness, N m/rad, in [0.01, 2] (beyond a scheme's limit at its rate the
         grasp goes unstable: Sec. 5.2).
     tactile_rate_hz : float
-        Tactile update rate, Hz, in [5, 500].
+        Tactile update rate, Hz, in [5, 500] (default the configured array's, the paper's 25).
     seed : int
         Read-out noise seed, in [0, 100].
     initial_tilt_deg : float
-        Tilt when the grasp closes, degrees, in [0, 20].
+        Tilt when the grasp closes, degrees, from 0 to the larger of 20 and the configured
+        hand's friction bound plus 5 (:func:`_tilt_slider_max`).
 
     Returns
     -------
@@ -720,7 +758,9 @@ def grasp_trial(
             "tactile_rate_hz", "tactile update rate (Hz)", 5.0, 500.0, 5.0, readout_format=".0f"
         ),
         Control("seed", "noise seed", 0, 100, 1, integer=True),
-        Control("initial_tilt_deg", "tilt when the grasp closes (deg)", 0.0, 20.0, 0.5),
+        Control(
+            "initial_tilt_deg", "tilt when the grasp closes (deg)", 0.0, _tilt_slider_max(), 0.5
+        ),
     )
     values = {
         "sensing": sensing,

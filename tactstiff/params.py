@@ -74,12 +74,13 @@ class TactileArray:
         rates. With them the scan-time model of :mod:`tactstiff.tactile.readout`,
         ``1 / rate = n_elements t_element + t_processing``, is calibrated so this array gives
         ``scan_rate`` and ``improved_scan_rate``.
-    correction_time, improved_correction_time : float
-        Per-element gain and offset correction time of the paper's and the improved
-        electronics, s, part of the processing time. *Assumed* 10 us and 4 us: two
-        multiply-adds and a table look-up per element on a 1990s DSP (the paper applies "gain
-        and offset correction" to every element but gives no timing); the 8 x 8 spends 0.64 ms
-        of its 2 ms (0.256 ms of its 1 ms) on it. The coupled read-out model of
+    correction_share, improved_correction_share : float
+        Share of the processing time the paper's and the improved electronics spend on the
+        per-element gain and offset correction of the calibration array. *Assumed* 0.32 and
+        0.256: 10 us and 4 us per element on the 8 x 8 (two multiply-adds and a table look-up
+        per element on a 1990s DSP; the paper applies "gain and offset correction" to every
+        element but gives no timing), i.e. 0.64 ms of 2 ms and 0.256 ms of 1 ms. A share, not
+        a time, so that it holds for any configured array. The coupled read-out model of
         :mod:`tactstiff.tactile.readout` scales this part with the number of elements and
         keeps the rest of the processing time fixed.
     """
@@ -92,8 +93,8 @@ class TactileArray:
     centroid_filter_cutoff: float = 100.0
     processing_time: float = 2.0e-3
     improved_processing_time: float = 1.0e-3
-    correction_time: float = 10.0e-6
-    improved_correction_time: float = 4.0e-6
+    correction_share: float = 0.32
+    improved_correction_share: float = 0.256
 
 
 @dataclass(frozen=True)
@@ -551,12 +552,18 @@ class Insertion:
     coverage : float
         Number of RMS deviations a budget entry covers for a random error given as an RMS
         (3: 99.7 %; ``budget.touch_tilt_error(localisation_error_rms)``).
+    success_target : float
+        The task's target: a hand, sensor or design inserts the peg when the lower end of the
+        95 % interval of its first-attempt P(inserted) reaches it. *Assumed* 0.95 (the paper
+        says only that the insertion "succeeded"): one target for the budget, the tip-error
+        figure, the design study and the claims.
     """
 
     lever_arm: float = field(default_factory=_paper_lever_arm)
     positioning_error: float = 0.1 * MM
     slot_friction: float = 0.2
     coverage: float = 3.0
+    success_target: float = 0.95
 
 
 @dataclass(frozen=True)
@@ -715,21 +722,21 @@ ASSUMED: tuple[Assumption, ...] = (
     ),
     _A(
         "TACTILE_ARRAY",
-        "correction_time",
+        "correction_share",
         0.0,
-        31.25e-6,
-        "s",
-        "gain and offset correction of one element (two multiply-adds and a table look-up on a "
-        "1990s DSP: 10 us); at most all of the 2 ms processing spent per element (2 ms / 64)",
+        1.0,
+        "1",
+        "gain and offset correction of one element, 10 us on a 1990s DSP (two multiply-adds "
+        "and a table look-up): 0.32 of the 8 x 8's 2 ms; none to all of the processing",
     ),
     _A(
         "TACTILE_ARRAY",
-        "improved_correction_time",
+        "improved_correction_share",
         0.0,
-        15.625e-6,
-        "s",
-        "the improved electronics' correction of one element (4 us); at most all of its 1 ms "
-        "processing spent per element (1 ms / 64)",
+        1.0,
+        "1",
+        "the improved electronics' correction, 4 us per element: 0.256 of its 1 ms; none to "
+        "all of the processing",
     ),
     # Sec. 3: finger links
     _A(
@@ -977,6 +984,14 @@ ASSUMED: tuple[Assumption, ...] = (
         "direct-drive parallel-link fingers with no backlash",
     ),
     _A("INSERTION", "slot_friction", 0.1, 0.3, "1", "hardened steel pin on steel, oiled to dry"),
+    _A(
+        "INSERTION",
+        "success_target",
+        0.9,
+        0.99,
+        "1",
+        "a task's choice: 9 in 10 to 99 in 100 first attempts (the paper: 'succeeded')",
+    ),
     # Sec. 2, 5.1: the fingertip-object friction
     _A(
         "CONTACT",

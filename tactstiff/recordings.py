@@ -369,7 +369,8 @@ def read_calibration(path: PathLike) -> Calibration:
                     if shape != SHAPE:
                         raise ValueError(
                             f"{label}: array {name!r} has shape {shape}, the sensor's array is "
-                            f"{SHAPE} (params.TACTILE_ARRAY)"
+                            f"{SHAPE} (params.TACTILE_ARRAY; "
+                            "another array: --config with its [sensor] rows and cols)"
                         )
                     arrays[name] = _npy_data(fh, f"{label}: array {name!r}", shape, dtype, fortran)
     except ValueError:
@@ -797,7 +798,8 @@ def _check_frame_shape(shape: tuple[int, ...], prefix: str) -> None:
     if tuple(shape[-2:]) != SHAPE:
         raise ValueError(
             f"{prefix}frames are {shape[-2]} x {shape[-1]} elements (shape {tuple(shape)}), the "
-            f"sensor's array is {SHAPE[0]} x {SHAPE[1]} (params.TACTILE_ARRAY)"
+            f"sensor's array is {SHAPE[0]} x {SHAPE[1]} (params.TACTILE_ARRAY; "
+            "another array: --config with its [sensor] rows and cols)"
         )
     n = 1 if len(shape) == 2 else shape[0]
     if n == 0:
@@ -983,7 +985,8 @@ def _frame_header(names: list[str], label: str) -> bool:
     if (rows, cols) != SHAPE:
         raise ValueError(
             f"{label}: line 1: the header names {rows} x {cols} elements, the sensor's array "
-            f"is {SHAPE[0]} x {SHAPE[1]} (params.TACTILE_ARRAY)"
+            f"is {SHAPE[0]} x {SHAPE[1]} (params.TACTILE_ARRAY; "
+            "another array: --config with its [sensor] rows and cols)"
         )
     expected = [f"e_{r}_{c}" for r in range(rows) for c in range(cols)]
     for i, want in enumerate(expected):

@@ -930,7 +930,7 @@ def box_fractions(result: SensitivityResult) -> dict[str, dict[str, float]]:
         pre-lift tilt within 1 deg of the paper's "about 6.5"; ``error_persists``, a kinematic
         error of more than 1 deg over the final hold without touch; ``fig6_upright``,
         ``|Fig. 6 residual| < 0.5 deg``; ``inserts_25`` and ``inserts_200``, P(insertion)
-        at least 0.99.
+        at least the task's target (:attr:`tactstiff.params.Insertion.success_target`).
     """
     y = np.vstack([result.morris.y, result.sobol.y])
     col = {name: y[:, i] for i, name in enumerate(result.headlines)}
@@ -962,8 +962,8 @@ def box_fractions(result: SensitivityResult) -> dict[str, dict[str, float]]:
         "prelift_near_6_5": (np.abs(col["prelift_tilt_deg"] - 6.5) <= 1.0, ("prelift_tilt_deg",)),
         "error_persists": (col["persisting_error_deg"] > 1.0, ("persisting_error_deg",)),
         "fig6_upright": (np.abs(col["fig6_residual_deg"]) < 0.5, ("fig6_residual_deg",)),
-        "inserts_25": (col["p_insert_25"] >= 0.99, ("p_insert_25",)),
-        "inserts_200": (col["p_insert_200"] >= 0.99, ("p_insert_200",)),
+        "inserts_25": (col["p_insert_25"] >= params.INSERTION.success_target, ("p_insert_25",)),
+        "inserts_200": (col["p_insert_200"] >= params.INSERTION.success_target, ("p_insert_200",)),
     }
     out = {}
     for name, (holds, needs) in tests.items():

@@ -1,5 +1,6 @@
 """The CLI: answers on stdout, one-line errors with exit status 2, no traceback."""
 
+import math
 import subprocess
 import sys
 
@@ -24,7 +25,6 @@ def test_limit_units_do_not_change_the_ratio(capsys):
         ["limit", "--mu", "-1", "--width", "20", "--tip-radius", "20"],
         ["limit", "--mu", "1", "--width", "0", "--tip-radius", "20"],
         ["limit", "--mu", "abc", "--width", "20", "--tip-radius", "20"],
-        ["limit", "--mu", "1"],
         ["no-such-command"],
     ],
 )
@@ -87,7 +87,7 @@ def test_help_on_every_command():
         ("stiffness-error --tilt 5 --tip-radius 15 --width 20 --decimals 100000", "--decimals"),
         ("stiffness-error --tilt 89.9 --tip-radius 15 --width 20", "--tilt"),
         ("stiffness-error --tilt 5 --tip-radius 15 --width 20 --assumed-tilt 99", "--assumed-tilt"),
-        ("budget --tilt 6 --mu 1e308", "--mu"),
+        ("budget --tilt 6 --slot-friction 1e308", "--slot-friction"),
         ("locate --arc 1 --axial 0 --force 1e30", "--force"),
         ("locate --arc 1e308 --axial 0 --force 2", "--arc"),
         ("locate --scheme peak --threshold 0.9 --arc 1 --axial 0 --force 2", "--threshold"),
@@ -102,7 +102,7 @@ def test_bad_flag_is_one_line_naming_the_flag(command, flag, capsys):
 
 
 def test_budget_without_wedging_prints_no_infinity(capsys):
-    assert main(["budget", "--tilt", "2", "--mu", "0.03"]) == 0
+    assert main(["budget", "--tilt", "2", "--slot-friction", "0.03"]) == 0
     out = capsys.readouterr().out
     assert "no tilt that fits wedges" in out and "inf" not in out
 
@@ -222,3 +222,29 @@ def test_ctrl_c_is_one_line_and_exit_130(monkeypatch, capsys):
     assert cli.main(["limit", "--mu", "1", "--width", "20", "--tip-radius", "20"]) == 130
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("interrupted: tactstiff limit")
+
+
+def test_limit_and_stiffness_error_take_the_configured_hand(tmp_path, capsys):
+    hand = tmp_path / "hand.toml"
+    hand.write_text(
+        "[hand]\ntip_radius_mm = 10.0\n[object]\nwidth_mm = 30.0\n"
+        "[contact]\nfriction_coefficient = 0.8\n"
+    )
+    proc = subprocess.run(
+        [sys.executable, "-m", "tactstiff", "limit", "--config", str(hand)],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert proc.returncode == 0, proc.stderr
+    # eqs 1-2 with the contact radius of the 10 mm tip: atan(0.8 * 30 / (30 + 2 * 10))
+    assert f"xi_max = {math.degrees(math.atan(0.8 * 30 / 50)):.2f} deg" in proc.stdout
+    assert "xi_max = 25.64 deg" in proc.stdout
+    assert "--mu, --width, --tip-radius from hand" in proc.stdout
+    # an explicit flag still wins, and the output says which came from where
+    assert main(["limit", "--mu", "1"]) == 0
+    out = capsys.readouterr().out
+    assert "mu = 1," in out and "--width, --tip-radius from the paper's hand" in out
+    assert main(["stiffness-error", "--tilt", "5"]) == 0
+    out = capsys.readouterr().out
+    assert "r_f = 15.7 mm, d = 20 mm" in out and "rows f_x, f_y, f_z in 1/mm" in out

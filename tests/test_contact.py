@@ -56,9 +56,10 @@ def test_servo_bounds_against_the_period_map():
     lim = max_stable_stiffness(schemes=("model",), rates=(25.0,), model=m)
     ceiling = contact.derived_parameters(model=m).stiffness_ceiling
     assert ceiling == pytest.approx(np.sqrt(lim.k_max * lim.k_unstable)[0, 0], rel=0.05)
-    # past the finger-level velocity-loop bound (0.01) no gain holds the grasp
-    with pytest.raises(ValueError, match="lowest gain"):
-        max_stable_stiffness(schemes=("model",), rates=(25.0,), model=replace(m, b_theta=0.011))
+    # past the finger-level velocity-loop bound (0.01) no gain holds the grasp: the limit is
+    # below the searched range, bracketed from 0
+    lim = max_stable_stiffness(schemes=("model",), rates=(25.0,), model=replace(m, b_theta=0.011))
+    assert lim.k_max[0, 0] == 0.0 and lim.k_unstable[0, 0] == lim.grid[0]
 
 
 @pytest.mark.parametrize(

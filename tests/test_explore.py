@@ -153,7 +153,14 @@ def test_stiffness_error_sliders(error_panel):
     assert _slider(error_panel, "tilt_deg") == (0.0, 30.0, 10.0)
     assert _slider(error_panel, "assumed_tilt_deg") == (-30.0, 30.0, 2.0)
     assert error_panel.controls["convention"].value == "rigid"
-    assert tuple(error_panel.controls["convention"].options) == ("paper", "rigid")
+    assert tuple(error_panel.controls["convention"].options) == ("rigid", "paper")
+    # the geometry starts at the Sec. 3.2 example (the paper's setup) and moves E
+    assert _slider(error_panel, "tip_radius_mm")[2] == 15.0
+    assert _slider(error_panel, "width_mm")[2] == 20.0
+    n = error_panel.update(tip_radius_mm=10.0, width_mm=30.0)
+    E = stiffness.stiffness_error(10.0, 10e-3, 30e-3, xi_calc_deg=2.0, convention="rigid")
+    np.testing.assert_allclose(n["E"], E, atol=1e-15)
+    error_panel.update(tip_radius_mm=15.0, width_mm=20.0)
     assert "(deg)" in error_panel.controls["tilt_deg"].description
     error_panel.controls["tilt_deg"].value = 14.0  # the slider runs the callback
     np.testing.assert_allclose(error_panel.numbers["E"], _E(14.0, 2.0, "rigid"), atol=1e-15)

@@ -81,7 +81,7 @@ COMMANDS = [
             "--clearance": number_text(0, 0.1),
             "--chamfer": number_text(0, 1),
             "--lever-arm": number_text(10, 100),
-            "--mu": number_text(0.05, 1),
+            "--slot-friction": number_text(0.05, 1),
             "--positioning-error": number_text(0, 1),
             "--units": UNITS,
         },

@@ -65,11 +65,14 @@ def test_stability_arguments_are_checked(call, name):
     _raises(call, name)
 
 
-def test_the_lowest_unstable_gain_names_k_range():
-    call = lambda: stability.max_stable_stiffness(  # noqa: E731
+def test_a_limit_below_the_range_is_bracketed_from_zero():
+    # (c) at 100 Hz holds up to about 5 N m/rad: a range from 20 is unstable throughout, so
+    # the limit lies below it, [0, 20] (another hand's grasp can be unstable at every gain)
+    lim = stability.max_stable_stiffness(
         ("model",), (100.0,), k_range=(20.0, 30.0), grid=2, ratio=2.0
     )
-    _raises(call, "k_range")
+    assert lim.k_max[0, 0] == 0.0 and lim.k_unstable[0, 0] == 20.0
+    assert np.isnan(lim.radius_low[0, 0]) and lim.radius_high[0, 0] >= 1.0
 
 
 def test_spectral_radius_numbers_are_unchanged():

@@ -191,7 +191,7 @@ def test_cli_budget_own_peg_in_inches(capsys):
     [
         ["budget", "--tilt", "95"],
         ["budget", "--tilt", "6", "--diameter", "-1"],
-        ["budget", "--tilt", "6", "--mu", "0"],
+        ["budget", "--tilt", "6", "--slot-friction", "0"],
         ["budget", "--tilt", "6", "--lever-arm", "abc"],
         ["budget"],
     ],

@@ -145,15 +145,20 @@ def test_bad_design_input_names_the_argument(call, name):
         call()
 
 
-def test_a_correction_time_beyond_the_processing_time_is_refused():
+def test_a_correction_share_outside_0_1_is_refused_and_any_array_calibrates():
     from dataclasses import replace
 
-    slow = replace(TACTILE_ARRAY, correction_time=40e-6)  # 64 x 40 us > 2 ms
-    with pytest.raises(ValueError, match="array"):
+    slow = replace(TACTILE_ARRAY, correction_share=1.5)
+    with pytest.raises(ValueError, match="array: the paper correction share"):
         readout.design_readout(8, 8, 2.0, array=slow)
     # the decoupled model does not use it
     assert readout.design_readout(8, 8, 2.0, model="decoupled", array=slow).rate_hz == (
         pytest.approx(25.0, rel=1e-9)
     )
+    # a configured 16 x 16 at 100 Hz calibrates: its own rate at its own pitch
+    hand = replace(TACTILE_ARRAY, rows=16, cols=16, pitch=1e-3, scan_rate=100.0)
+    assert readout.design_readout(16, 16, 1.0, array=hand).rate_hz == pytest.approx(100.0)
+    t_corr, t_fixed = readout.correction_times("paper", hand)
+    assert t_corr == pytest.approx(0.32 * 2e-3 / 256) and t_fixed == pytest.approx(0.68 * 2e-3)
     with pytest.raises(TypeError, match="array"):
         readout.design_readout(8, 8, 2.0, array="paper")

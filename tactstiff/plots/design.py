@@ -258,7 +258,7 @@ def _reference(ax: Axes, result: DesignTradeoff) -> list:
             at = np.flatnonzero(np.isclose(np.asarray(smap["rates_hz"]), d["analysis_rate_hz"]))
             if at.size and np.isfinite(smap["k_usable"][at[0]]):
                 k_text = f"usable (a) {smap['k_usable'][at[0]]:.2f}, {k_text}"
-        what = "the paper's" if electronics == "paper" else "its improved version:"
+        what = result.reference_name if electronics == "paper" else "its improved version:"
         verdict = "meets" if d["meets"] else "fails"
         ax.annotate(
             f"{what} {rows} x {cols}, {d['pitch_mm']:g} mm, {d['rate_hz']:.0f} Hz: {verdict}\n"
@@ -294,13 +294,16 @@ def _reference(ax: Axes, result: DesignTradeoff) -> list:
             ms=12,
             mfc="gold",
             mec="k",
-            label=f"the paper's {rows} x {cols} array, with its and the improved electronics",
+            label=f"{result.reference_name} {rows} x {cols} array, with its and the improved "
+            "electronics",
         )
     ]
 
 
 def _caption(result: DesignTradeoff) -> str:
     p = result.parameters
+    ref = p.get("reference_array", {})
+    name, pitch = result.reference_name, float(ref.get("pitch_mm", 2.0))
     smap = result.stiffness_map
     if smap is None:
         stiffness = "K_max of every design: the CSV."
@@ -319,11 +322,14 @@ def _caption(result: DesignTradeoff) -> str:
         "the pooled grasps; a design meets the task when the interval's lower end reaches "
         f"{result.target:g} at {result.min_rate_hz:g} Hz or faster. Threshold: each design's "
         "own (the smallest arc RMS on calibration seeds). Rates: 1 / (n_read t_element + "
-        "t_processing), calibrated to 25 Hz (the paper's electronics) and 200 Hz (the "
-        "improved) on the 8 x 8 array; row-parallel reads a row at a time; "
+        f"t_processing), calibrated to {ref.get('scan_rate_hz', 25.0):g} Hz ({name} "
+        f"electronics) and {ref.get('improved_scan_rate_hz', 200.0):g} Hz (the improved) on "
+        f"{name} {ref.get('rows', 8)} x {ref.get('cols', 8)} array; row-parallel reads a row "
+        "at a time; "
         + (
-            "coupled model: an element of area a (relative to 2 mm x 2 mm) integrates "
-            "t_element = t_ref / a^2 to keep the paper's signal to noise (signal ~ area, noise "
+            f"coupled model: an element of area a (relative to {pitch:g} mm x {pitch:g} mm) "
+            f"integrates t_element = t_ref / a^2 to keep {name} signal to noise (signal ~ area, "
+            "noise "
             "~ 1 / sqrt(time)), and t_processing has a per-element correction term "
             "(tactile.readout.design_readout)."
             if p.get("readout_model", "coupled") == "coupled"

@@ -362,7 +362,7 @@ def _plot_causes(ax: Axes, result: InsertionSuccess) -> None:
     ax.set_xlim(-0.45, spacing * (len(cases) - 1) + 1.05)
     top = max(result.causes[c].failure_ci[1] for c in cases) * scale
     ax.set_ylim(0, 1.7 * top)
-    ax.set_ylabel("1 − P(crosses the chamfer) at the paper's friction (×10⁻³)")
+    ax.set_ylabel("1 − P(crosses the chamfer) at the hand's friction (×10⁻³)")
     ax.set_title(f"tactile failures by cause, μ = {_num(result.mu_paper)}")
     handles, _ = ax.get_legend_handles_labels()
     handles += [

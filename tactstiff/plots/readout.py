@@ -95,6 +95,7 @@ def plot_readout_model(result: ReadoutModel, ax: Sequence[Axes] | None = None) -
     t = result.table
     sizes = np.unique(t["n"])
     rows, cols = result.reference
+    name = result.reference_name
     coverage = float(result.parameters.get("coverage_mm", 16.0))
     area = f"a = (pitch / {float(result.parameters.get('reference_pitch_mm', 2.0)):g} mm)²"
     with style():
@@ -178,9 +179,9 @@ def plot_readout_model(result: ReadoutModel, ax: Sequence[Axes] | None = None) -
         rate_labels += [
             "coupled: t_int = t_ref / a², correction per element",
             "decoupled: t_ref and processing at every size",
-            f"the paper's rate, {result.paper_rate_hz:g} Hz",
+            f"{name} rate, {result.paper_rate_hz:g} Hz",
             f"servo rate, {result.servo_rate_hz:g} Hz",
-            f"the paper's {rows} x {cols}: {result.paper_rate_hz:g} Hz, improved "
+            f"{name} {rows} x {cols}: {result.paper_rate_hz:g} Hz, improved "
             f"{result.improved_rate_hz:g} Hz",
         ]
         _legend_below(left, rate_handles, rate_labels, ncol=2)
@@ -192,11 +193,11 @@ def plot_readout_model(result: ReadoutModel, ax: Sequence[Axes] | None = None) -
         noise_labels = [
             "coupled: held at the reference (t_int = t_ref / a²)",
             "decoupled's element time t_ref: noise_ref / a",
-            f"the paper's {rows} x {cols}: {result.noise_ref_counts:g} count rms",
+            f"{name} {rows} x {cols}: {result.noise_ref_counts:g} count rms",
         ]
         _legend_below(right, noise_handles, noise_labels)
         fig.suptitle(
             f"{TITLE}\ncoupled: signal ~ element area {area}, noise ~ 1 / sqrt(t_int); "
-            "decoupled: the paper's t_ref at every size"
+            f"decoupled: {name} t_ref at every size"
         )
     return fig

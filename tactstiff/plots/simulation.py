@@ -251,7 +251,8 @@ def plot_grasp_no_tactile(result: GraspNoTactile, ax: Sequence[Axes] | None = No
 
 
 def plot_grasp_tactile(result: GraspTactile, ax: Sequence[Axes] | None = None) -> Figure:
-    """Figure 6 (Sec. 5.1): the same task with tactile sensing, scheme (a) at 25 Hz.
+    """Figure 6 (Sec. 5.1): the same task with tactile sensing, scheme (a) at the run's
+    tactile rate (the paper's 25 Hz).
 
     Panels, top to bottom: the paper's traces of one seeded replicate; actual - desired once
     the peg is carried, that replicate and the 2.5-97.5 % band over all replicates, with the
@@ -271,8 +272,10 @@ def plot_grasp_tactile(result: GraspTactile, ax: Sequence[Axes] | None = None) -
         _draw_phases(result, (ax, axe, axf))
         _draw_orientation(result, ax)
         _draw_events(result, ax, {"(1,2)": (-26, 8), "(3)": (34, 12)})
+        rate = float(result.parameters["tactile_rate"][0])
         ax.set_title(
-            "Figure 6: grasp-lift-rotate with tactile sensing (simulated, scheme (a) at 25 Hz)\n"
+            "Figure 6: grasp-lift-rotate with tactile sensing (simulated, scheme (a) at "
+            f"{rate:g} Hz)\n"
             f"{result.k_theta:g} N m/rad, grasp force {result.grasp_force_n[-1]:.1f} N; "
             f"replicate 0 of {n} seeded replicates"
         )

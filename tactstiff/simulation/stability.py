@@ -77,9 +77,25 @@ RATES_HZ = (25.0, 50.0, 100.0, 200.0)
 STEP_DEG = 2.0
 """Initial tilt of :func:`step_response`, degrees."""
 
-WARMUP_TICKS = 200
-"""Servo ticks (0.4 s) the held grasp settles, noise-free at :data:`WARMUP_GAIN`, before the
-equilibrium is refined by Newton iterations on the period map (:func:`loop_growth`)."""
+WARMUP_S = 0.4
+"""Time the held grasp settles, noise-free at :data:`WARMUP_GAIN`, before the equilibrium is
+refined by Newton iterations on the period map (:func:`loop_growth`), s."""
+
+
+def _warmup_ticks(servo_rate_hz: float) -> int:
+    """:data:`WARMUP_S` in servo ticks, rounded up to a whole number of every
+    :data:`RATES_HZ` schedule period (200 at the paper's 500 Hz, 160 at 400 Hz)."""
+    from math import lcm
+
+    servo = round(servo_rate_hz * 1000)
+    periods = [servo // gcd(round(r * 1000), servo) for r in RATES_HZ if r <= servo_rate_hz]
+    step = lcm(*periods) if periods else 1
+    ticks = round(WARMUP_S * servo_rate_hz)
+    return -(-ticks // step) * step
+
+
+WARMUP_TICKS = _warmup_ticks(HAND.servo_rate)
+"""Servo ticks of the warm-up (:func:`_warmup_ticks`: 200 at the paper's 500 Hz servo)."""
 
 WARMUP_GAIN = 0.03
 """Rotational stiffness of the warm-up, N m/rad: stable for every scheme and rate studied."""
@@ -833,7 +849,8 @@ def max_stable_stiffness(
         :data:`MAX_PAIRS` (scheme, rate) pairs.
     k_range : (float, float)
         Gains searched ``(low, high)``, N m/rad, ``low < high`` inside
-        :data:`GAIN_LIMITS`; the lowest must be stable.
+        :data:`GAIN_LIMITS`. A pair unstable already at the lowest gain gets the bracket
+        ``[0, low]`` (its limit is below the range: another hand's grasp can be).
     grid : int
         Gains of the initial grid, 2 to :data:`MAX_GRID`.
     ratio : float
@@ -921,21 +938,21 @@ def _bracket(schemes, rates, pairs, gains, ratio, model, scan) -> StiffnessLimit
     radius = np.array([[o[0] for o in row] for row in res])
     freq = np.array([[o[2] for o in row] for row in res])
     unstable = ~(radius < 1.0)  # unstable, or no equilibrium found
-    if unstable[:, 0].any():
-        raise ValueError(
-            f"k_range: the lowest gain {gains[0]:g} N m/rad is not stable for every pair"
-        )
+    # a pair unstable already at the lowest gain (another hand's grasp can be): its limit is
+    # below the range, bracketed as [0, lowest gain], not refined
+    below = unstable[:, 0]
     n = len(pairs)
     first = np.where(unstable.any(axis=1), np.argmax(unstable, axis=1), grid)
     last = np.minimum(first, grid - 1)
-    lo = gains[first - 1].copy()
+    lo = np.where(below, 0.0, gains[np.maximum(first - 1, 0)])
     hi = np.where(first < grid, gains[last], np.inf)
-    r_lo = radius[np.arange(n), first - 1]
+    r_lo = np.where(below, np.nan, radius[np.arange(n), np.maximum(first - 1, 0)])
     r_hi = np.where(first < grid, radius[np.arange(n), last], np.nan)
     f_hi = np.where(first < grid, freq[np.arange(n), last], np.nan)
     restab = np.array([(radius[i, first[i] :] < 1.0).any() for i in range(n)])
     while True:
-        open_ = np.isfinite(hi) & (hi / lo > ratio)
+        with np.errstate(divide="ignore"):
+            open_ = ~below & np.isfinite(hi) & (hi / lo > ratio)
         if not open_.any():
             break
         # interior points: one round reaches the ratio, or narrows the bracket 5x
@@ -1009,8 +1026,58 @@ def paper_stiffness_limits(model: SimulationModel = SIMULATION) -> StiffnessLimi
 
 @cache
 def _paper_stiffness_limits(model: SimulationModel) -> StiffnessLimits:
-    """:func:`paper_stiffness_limits`, cached on the model."""
-    return max_stable_stiffness(model=model)
+    """:func:`paper_stiffness_limits`, cached on the model in this process and, for the
+    configured model, on disk beside the derivations as a plain ``.npz`` keyed by the sources
+    and every parameter in force (:func:`tactstiff.codegen.result_cache_path`), so the
+    processes of ``make test`` and of a configured report (pipeline, notebooks, claims)
+    compute it once per machine and code."""
+    from ..codegen import result_cache_path
+
+    path = result_cache_path("stiffness-limits") if model == SIMULATION else None
+    if path is not None and path.is_file():
+        try:
+            return _load_limits(path)
+        except (OSError, ValueError, KeyError):
+            pass
+    limits = max_stable_stiffness(model=model)
+    if path is not None:
+        try:
+            _save_limits(path, limits)
+        except OSError:  # a read-only cache: compute each time
+            pass
+    return limits
+
+
+_LIMIT_ARRAYS = (
+    "rates",
+    "k_max",
+    "k_unstable",
+    "radius_low",
+    "radius_high",
+    "frequency_hz",
+    "restabilises",
+    "grid",
+    "grid_radius",
+)
+
+
+def _save_limits(path, limits: StiffnessLimits) -> None:
+    from ..io import write_npz
+
+    write_npz(
+        path,
+        schemes=np.asarray(limits.schemes, dtype=str),
+        **{k: np.asarray(getattr(limits, k)) for k in _LIMIT_ARRAYS},
+    )
+
+
+def _load_limits(path) -> StiffnessLimits:
+    from ..io import read_npz
+
+    z = read_npz(path)
+    return StiffnessLimits(
+        schemes=tuple(str(x) for x in z["schemes"]), **{k: z[k] for k in _LIMIT_ARRAYS}
+    )
 
 
 # --- evidence: the decay or growth in a run, and the sensitivities --------------------------

@@ -33,8 +33,9 @@ FIGURE_SCHEME = "tactile_filtered"
 """The control scheme of the figure's stiffness map: (a), the filtered centroid of Fig. 6,
 whose limit depends most on the rate ((b) and (c) reach the servo loop's limit)."""
 
-TARGET = 0.95
-"""First-attempt insertion probability a design must reach (by its lower 95 % bound)."""
+TARGET = INSERTION.success_target
+"""First-attempt insertion probability a design must reach (by its lower 95 % bound): the
+task's one target (:attr:`tactstiff.params.Insertion.success_target`, 0.95)."""
 
 MIN_RATE_HZ = 25.0
 """Slowest update rate a design may have, Hz: the paper's 25 Hz, the slowest rate the Sec. 5.2
@@ -70,6 +71,8 @@ class DesignTradeoff:
         Rows and cols of the configured array (the paper's 8 x 8), marked in the figure.
     min_rate_hz : float
         The slowest rate a design that meets may have (:data:`MIN_RATE_HZ`).
+    reference_name : str
+        How labels name the configured array (:func:`tactstiff.config.reference_name`).
     """
 
     stem: ClassVar[str] = "design_tradeoff"
@@ -82,6 +85,7 @@ class DesignTradeoff:
     stiffness_map: dict | None = None
     reference: tuple[int, int] = (TACTILE_ARRAY.rows, TACTILE_ARRAY.cols)
     min_rate_hz: float = MIN_RATE_HZ
+    reference_name: str = "the paper's"
 
     def columns(self) -> dict[str, Sequence]:
         """CSV table: one row per design point."""
@@ -401,7 +405,24 @@ def design_tradeoff(
             "k_usable_rule": "tactstiff.simulation.usable: 32 noisy full trials per gain, none "
             "dropped or slid, 3 sigma within half the chamfer's tilt allowance",
         }
-    return DesignTradeoff(table, goal, chamfer, lever, parameters, curves, stiffness_map)
+    parameters["reference_array"] = {
+        "name": config.reference_name(),
+        "rows": TACTILE_ARRAY.rows,
+        "cols": TACTILE_ARRAY.cols,
+        "pitch_mm": TACTILE_ARRAY.pitch / MM,
+        "scan_rate_hz": TACTILE_ARRAY.scan_rate,
+        "improved_scan_rate_hz": TACTILE_ARRAY.improved_scan_rate,
+    }
+    return DesignTradeoff(
+        table,
+        goal,
+        chamfer,
+        lever,
+        parameters,
+        curves,
+        stiffness_map,
+        reference_name=config.reference_name(),
+    )
 
 
 def valid_row(row) -> bool:

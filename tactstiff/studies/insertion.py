@@ -224,9 +224,10 @@ BUDGET_TRIALS = 100_000
 
 # --- tip error vs tilt ---
 
-SUCCESS_LEVEL = 0.99
-"""A case "inserts" when the lower 95 % bound of its Monte Carlo P(success) is at least this
-(the Sec. 5.2 "succeeded" read as 99 of 100 grasps)."""
+SUCCESS_LEVEL = INSERTION.success_target
+"""A case "inserts" when the lower 95 % bound of its Monte Carlo P(inserted) is at least this:
+the task's one target (:attr:`tactstiff.params.Insertion.success_target`, 0.95), as in the
+design study and the claims."""
 
 MC_SEEDS = {"no tactile": 0, "tactile": 1}
 """Monte Carlo seed of the no-tactile and of the tactile cases; the tactile cases share one

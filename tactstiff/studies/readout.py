@@ -64,6 +64,8 @@ class ReadoutModel:
         Rows and cols of the reference array (the paper's 8 x 8), marked in the figure.
     parameters : dict
         The inputs and the rule, as written to the JSON sidecar.
+    reference_name : str
+        How labels name the reference array (:func:`tactstiff.config.reference_name`).
     """
 
     stem: ClassVar[str] = "readout_model"
@@ -74,6 +76,7 @@ class ReadoutModel:
     servo_rate_hz: float
     reference: tuple[int, int]
     parameters: dict
+    reference_name: str = "the paper's"
 
     def columns(self) -> dict[str, Sequence]:
         """CSV table: one row per (size, electronics, read-out)."""
@@ -115,6 +118,7 @@ def readout_model(sizes: Sequence[int] = SIZES) -> ReadoutModel:
     -------
     ReadoutModel
     """
+    from .. import config
     from ..tactile import readout as ro
 
     values = v.real_sequence("sizes", sizes, 2, 64)
@@ -183,4 +187,5 @@ def readout_model(sizes: Sequence[int] = SIZES) -> ReadoutModel:
         servo_rate_hz=float(HAND.servo_rate),
         reference=(TACTILE_ARRAY.rows, TACTILE_ARRAY.cols),
         parameters=parameters,
+        reference_name=config.reference_name(),
     )

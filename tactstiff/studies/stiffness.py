@@ -3,14 +3,14 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
 from .. import stiffness
 from .. import validation as v
-from ..params import FINGER_LINKAGE, STIFFNESS_EXAMPLE, FingerLinkage
+from ..params import FINGER_LINKAGE, STIFFNESS_EXAMPLE, FingerLinkage, StiffnessExample
 
 if TYPE_CHECKING:
     from ..plots.style import Figure
@@ -105,13 +105,28 @@ def _tilt_max(tilt_max_deg: float) -> float:
     return tilt
 
 
+def example_geometry() -> StiffnessExample:
+    """The Sec. 3 studies' grasp: the Sec. 3.2 example (``r_f`` = 1.5 cm, ``d`` = 2 cm,
+    :data:`tactstiff.params.STIFFNESS_EXAMPLE`) for the paper's setup, else the configured
+    hand's contact radius and object width (the example's tilt and printed matrix kept)."""
+    from .. import config
+    from ..params import FINGERTIP, PEG
+
+    if config.active().is_paper:
+        return STIFFNESS_EXAMPLE
+    return replace(STIFFNESS_EXAMPLE, tip_radius=FINGERTIP.contact_radius, width=PEG.handle_width)
+
+
 def stiffness_error_entries(
     tilt_max_deg: float = 20.0,
     *,
     assumed_tilt_deg: float = 0.0,
     marker_tilt_deg: float | None = None,
+    tip_radius_m: float | None = None,
+    width_m: float | None = None,
 ) -> StiffnessErrorEntries:
-    """Sec. 3.2: entries of E vs actual tilt, paper geometry, both conventions (eq 11).
+    """Sec. 3.2: entries of E vs actual tilt, both conventions (eq 11), for the Sec. 3.2
+    example's geometry (``r_f`` = 1.5 cm, ``d`` = 2 cm) or a given one.
 
     Parameters
     ----------
@@ -123,12 +138,23 @@ def stiffness_error_entries(
     marker_tilt_deg : float, optional
         One actual tilt, in (-90, 90) deg, whose E (both conventions) the result carries and the
         figure marks (the explorer's slider, :func:`tactstiff.explore.stiffness_error`).
+    tip_radius_m, width_m : float, optional
+        Fingertip radius and object width, m, in (0, 1] (default :func:`example_geometry`:
+        the Sec. 3.2 example's for the paper's setup, else the configured hand's).
 
     Returns
     -------
     StiffnessErrorEntries
     """
-    ex = STIFFNESS_EXAMPLE
+    ex = example_geometry()
+    if tip_radius_m is not None or width_m is not None:
+        ex = replace(
+            ex,
+            tip_radius=ex.tip_radius
+            if tip_radius_m is None
+            else v.scalar_in("tip_radius_m", tip_radius_m, 1e-6, 1.0),
+            width=ex.width if width_m is None else v.scalar_in("width_m", width_m, 1e-6, 1.0),
+        )
     tilt_max_deg = _tilt_max(tilt_max_deg)
     assumed = float(
         v.in_open_interval(
@@ -254,7 +280,7 @@ class StiffnessCoupling:
 
 def stiffness_coupling(
     ratios: Sequence[float] = COUPLING_RATIOS,
-    width: float = 0.02,
+    width: float | None = None,
     tilt_max_deg: float = 20.0,
     translational_stiffness: float = 1000.0,
     rotational_stiffness: float = 1.0,
@@ -269,8 +295,9 @@ def stiffness_coupling(
     ----------
     ratios : sequence of float
         ``d / r_f``, each in [0.01, 100].
-    width : float
-        Object width ``d``, m, in [1e-12, 1e6].
+    width : float, optional
+        Object width ``d``, m, in [1e-12, 1e6] (default :func:`example_geometry`'s: the
+        paper's 20 mm, or the configured object's).
     tilt_max_deg : float
         Largest actual tilt, in (0, 45] deg (161 points from 0; the controller assumes 0).
     translational_stiffness, rotational_stiffness : float
@@ -281,6 +308,7 @@ def stiffness_coupling(
     StiffnessCoupling
     """
     ratios = v.real_sequence("ratios", ratios, 0.01, 100.0)
+    width = example_geometry().width if width is None else width
     width = float(v.length("width", v.scalar("width", width)))
     if width / max(ratios) < v.MIN_LENGTH or width / min(ratios) > v.MAX_LENGTH:
         raise ValueError("ratios and width give a tip radius width / ratio outside [1e-12, 1e6] m")
@@ -396,7 +424,7 @@ def serial_finger_coupling(tilt_max_deg: float = 20.0) -> SerialFingerCoupling:
     -------
     SerialFingerCoupling
     """
-    ex, link = STIFFNESS_EXAMPLE, FINGER_LINKAGE
+    ex, link = example_geometry(), FINGER_LINKAGE
     tilt_max_deg = _tilt_max(tilt_max_deg)
     xi = np.linspace(0.0, tilt_max_deg, 161)
     E = stiffness.stiffness_error(xi, ex.tip_radius, ex.width, finger="serial", linkage=link)

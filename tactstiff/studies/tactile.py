@@ -342,14 +342,16 @@ def tactile_bias() -> TactileBias:
 
     ``-(4 pi z^2/p) exp(-2 pi z/p) sin(2 pi x0/p)`` holds for point sampling of a line load;
     elements integrating over the full pitch null the kernel's first harmonic and leave
-    ``-(p/pi)(1 + 2 pi z/p) exp(-2 pi z/p) sin``; the 2 N Hertz width shrinks (and flips) it
+    ``-(p/pi)(1 + 2 pi z/p) exp(-2 pi z/p) sin``; the nominal force's Hertz width (2 N:
+    the paper's) shrinks (and flips) it
     further. Model: a 201-row array (no edge effect), noiseless
     (:func:`~tactstiff.tactile.analysis.centroid_bias_model`).
     """
+    pitch, force = TACTILE_ARRAY.pitch / MM, TACTILE_MODEL.nominal_force
     cases = (
         ("point sampling, line load", 1e-6, True),
-        ("2 mm elements, line load", 1e-6, False),
-        ("2 mm elements, 2 N Hertz contact", 2.0, False),
+        (f"{pitch:g} mm elements, line load", 1e-6, False),
+        (f"{pitch:g} mm elements, {force:g} N Hertz contact", force, False),
     )
     x0 = np.linspace(-1.0, 1.0, 41)
     xs = np.linspace(-1.0, 1.0, 401)
@@ -371,7 +373,12 @@ def tactile_bias() -> TactileBias:
         amplitude_mm=np.abs(dense_closed).max(axis=1),
         cover_thickness_mm=FINGERTIP.cover_thickness / MM,
         pitch_mm=TACTILE_ARRAY.pitch / MM,
-        parameters={"rows": BIAS_ROWS, "z_mm": 2.4, "pitch_mm": 2.0, "noise": False},
+        parameters={
+            "rows": BIAS_ROWS,
+            "z_mm": FINGERTIP.cover_thickness / MM,
+            "pitch_mm": pitch,
+            "noise": False,
+        },
     )
 
 

@@ -64,9 +64,20 @@ ARC_HALF_RANGE_MM = 6.0
 AXIAL_HALF_RANGE_MM = 2.0
 """Default axial half-range of :func:`random_contacts`, mm (the 10 mm strip stays on the array)."""
 
-TILT_HALF_RANGE_DEG = 10.0
-"""Default tilt half-range of :func:`orientation_error_from_touch`, degrees (the Sec. 5.1
-friction bound)."""
+
+def _friction_bound_deg() -> float:
+    """The configured hand's friction-limited tilt, eqs 1-2, degrees (9 decimals)."""
+    from .. import friction
+    from ..params import PEG
+
+    mu = friction.configured_friction()
+    bound = friction.limiting_orientation(mu, PEG.handle_width, FINGERTIP.contact_radius)
+    return round(float(bound), 9)
+
+
+TILT_HALF_RANGE_DEG = _friction_bound_deg()
+"""Default tilt half-range of :func:`orientation_error_from_touch`, degrees: the configured
+hand's friction bound (eqs 1-2; the paper's 10 deg of Sec. 5.1)."""
 
 MAX_CONTACTS = 10**6
 """Most simulated contacts (or grasps) per call: 10^6 frames of the 8 x 8 array are 512 MB."""
@@ -271,10 +282,11 @@ def orientation_error_from_touch(
 ) -> OrientationError:
     """Error of the tilt ``xi`` estimated from touch by both fingers (Sec. 3.3, 4.2).
 
-    Each grasp has a tilt uniform in +-``tilt_half_range_deg`` (default 10 deg, the
-    friction bound of Sec. 5.1), so both tips touch at angle ``xi`` (arc ``R_s xi``), at one
-    random axial position. Each finger has its own sensor (:func:`default_sensor` 1 and 2)
-    and independent read-out noise; :func:`orientation_from_touch` combines them.
+    Each grasp has a tilt uniform in +-``tilt_half_range_deg`` (default the configured
+    hand's friction bound, :data:`TILT_HALF_RANGE_DEG`: the paper's 10 deg), so both tips
+    touch at angle ``xi`` (arc ``R_s xi``), at one random axial position. Each finger has its
+    own sensor (:func:`default_sensor` 1 and 2) and independent read-out noise;
+    :func:`orientation_from_touch` combines them.
 
     Parameters
     ----------
@@ -287,7 +299,7 @@ def orientation_error_from_touch(
     rng : numpy.random.Generator or int
         Source of the grasps and the noise (default seed 0: reproducible numbers).
     tilt_half_range_deg : float
-        Tilt half-range, degrees, in (0, 30).
+        Tilt half-range, degrees, in (0, 45).
     axial_half_range_mm : float
         Axial half-range, mm, in [0, 1000].
     force_n : float, optional
@@ -305,7 +317,7 @@ def orientation_error_from_touch(
     gen = as_generator(rng)
     n = _count("n", n)
     check_scalar("tilt_half_range_deg", tilt_half_range_deg)
-    half = float(v.in_open_interval("tilt_half_range_deg", tilt_half_range_deg, 0.0, 30.0))
+    half = float(v.in_open_interval("tilt_half_range_deg", tilt_half_range_deg, 0.0, 45.0))
     axial_half_range_mm = _half_range("axial_half_range_mm", axial_half_range_mm)
     force = _optional_force("force_n", force_n, model.nominal_force)
     xi = gen.uniform(-half, half, n)

@@ -33,7 +33,8 @@ TactileModel.noise_counts`, 1 count, *assumed*). The design keeps the paper's si
     t_fixed = t_processing_ref - 64 * t_corr
 
 ``t_corr`` is the per-element gain and offset correction (*assumed* 10 us for the paper's
-electronics, 4 us for the improved: :attr:`~tactstiff.params.TactileArray.correction_time`);
+electronics, 4 us for the improved on the 8 x 8, set as a share of the processing time,
+:attr:`~tactstiff.params.TactileArray.correction_share`);
 ``t_fixed`` keeps the 8 x 8's total processing, so the 8 x 8 gives exactly 25 Hz and 200 Hz.
 A finer array pays twice: more elements, each integrated longer (a serial scan grows as
 ``n**6`` for ``n x n`` over the same square).
@@ -224,9 +225,10 @@ def correction_times(
 ) -> tuple[float, float]:
     """The coupled model's split of the processing time: ``(t_corr, t_fixed)``, s.
 
-    ``t_corr`` is the per-element gain and offset correction
-    (:attr:`~tactstiff.params.TactileArray.correction_time` or ``improved_correction_time``)
-    and ``t_fixed = t_processing - rows cols t_corr`` the rest, on ``array``.
+    ``t_corr = share t_processing / (rows cols)`` is the per-element gain and offset
+    correction (the share :attr:`~tactstiff.params.TactileArray.correction_share` or
+    ``improved_correction_share``) and ``t_fixed = t_processing - rows cols t_corr`` the rest,
+    on ``array``.
 
     Parameters
     ----------
@@ -246,15 +248,13 @@ def correction_times(
     [10.0, 1360.0]
     """
     e = calibrated(v.one_of("electronics", electronics, ELECTRONICS), array)
-    t_corr = float(array.correction_time if e.name == "paper" else array.improved_correction_time)
-    t_fixed = e.processing_time - array.rows * array.cols * t_corr
-    if not (t_corr >= 0 and t_fixed >= 0):
+    share = array.correction_share if e.name == "paper" else array.improved_correction_share
+    if not 0.0 <= share <= 1.0:
         raise ValueError(
-            f"array: the {e.name} correction time must lie in [0, processing time / elements] "
-            f"= [0, {e.processing_time / (array.rows * array.cols) * 1e6:g}] us "
-            f"(got {t_corr * 1e6:g} us)"
+            f"array: the {e.name} correction share must lie in [0, 1] (got {v.show(share)})"
         )
-    return t_corr, t_fixed
+    t_corr = float(share) * e.processing_time / (array.rows * array.cols)
+    return t_corr, e.processing_time - array.rows * array.cols * t_corr
 
 
 def design_readout(

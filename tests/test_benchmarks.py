@@ -1,0 +1,39 @@
+"""`make bench`'s report: a pass or miss per target and a summary (timing is not a test)."""
+
+import importlib.util
+from pathlib import Path
+
+import pytest
+
+_SPEC = importlib.util.spec_from_file_location(
+    "bench_run", Path(__file__).resolve().parents[1] / "benchmarks" / "run.py"
+)
+run = importlib.util.module_from_spec(_SPEC)
+_SPEC.loader.exec_module(run)
+
+
+@pytest.mark.parametrize(
+    ("value", "unit", "target", "met"),
+    [
+        (59.0, "ms", "(target < 20 ms)", False),
+        (0.15, "s", "(target < 200 ms)", True),  # converted: 150 ms
+        (41.8, "s", "(target < 15 s)", False),
+        (1.11, "x", "target > 1", True),
+        (2.8e6, "trial-steps/s", "(target >= 5e6 at N = 10,000)", False),
+        (1e-10, "deg", "(target <= 1e-9)", True),
+        (3.0, "x", "", None),
+    ],
+)
+def test_a_target_is_judged_in_its_unit(value, unit, target, met):
+    assert run.verdict(value, unit, target) is met
+
+
+def test_each_line_says_pass_or_miss_and_the_summary_counts(capsys, monkeypatch):
+    monkeypatch.setattr(run, "VERDICTS", [])
+    run.report("fast enough", 10.0, "ms", "(target < 20 ms)")
+    run.report("too slow", 30.0, "ms", "(target < 20 ms)")
+    run.report("untargeted", 1.0, "x")
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0].split()[0] == "pass" and lines[1].split()[0] == "MISS"
+    assert lines[2].split()[0] == "untargeted"
+    assert run.summary().startswith("2 targets: 1 met, 1 missed (too slow).")
