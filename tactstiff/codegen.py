@@ -228,6 +228,31 @@ def result_cache_path(stem: str, *identity: object) -> Path | None:
     return folder / f"{stem}-{hashlib.sha256(text.encode()).hexdigest()[:20]}.npz"
 
 
+def disk_cached(
+    stem: str,
+    compute: Callable[[], T],
+    save: Callable[[Path, T], None],
+    load: Callable[[Path], T],
+    *identity: object,
+) -> T:
+    """``compute()``, kept on disk at :func:`result_cache_path` (``stem``, ``identity``):
+    ``load(path)`` when a readable file is there, else computed and ``save(path, result)``
+    (a read-only or disabled cache computes every time; a damaged file is recomputed)."""
+    path = result_cache_path(stem, *identity)
+    if path is not None and path.is_file():
+        try:
+            return load(path)
+        except (OSError, ValueError, KeyError, IndexError):
+            pass
+    result = compute()
+    if path is not None:
+        try:
+            save(path, result)
+        except OSError:
+            pass
+    return result
+
+
 def cached_derivation(func: Callable[[], T]) -> Callable[[], T]:
     """Cache a zero-argument symbolic derivation in memory and on disk.
 

@@ -206,28 +206,26 @@ def stiffness_limit(scheme: str, rate_hz: float) -> tuple[float, float]:
     package's sources, the parameters in force, the scheme and the rate), so the workers of
     a sweep share each analysis instead of each redoing all of them.
     """
-    from .codegen import result_cache_path
+    from .codegen import disk_cached
+    from .io import read_npz, write_npz
     from .simulation import max_stable_stiffness
 
-    path = result_cache_path("stiffness-limit", scheme, float(rate_hz))
-    if path is not None and path.is_file():
-        try:
-            from .io import read_npz
+    def compute() -> tuple[float, float]:
+        limits = max_stable_stiffness((scheme,), (rate_hz,))
+        return float(limits.k_max[0, 0]), float(limits.k_unstable[0, 0])
 
-            k = read_npz(path)["limit"]
-            return float(k[0]), float(k[1])
-        except (OSError, ValueError, KeyError, IndexError):
-            pass
-    limits = max_stable_stiffness((scheme,), (rate_hz,))
-    out = float(limits.k_max[0, 0]), float(limits.k_unstable[0, 0])
-    if path is not None:
-        try:
-            from .io import write_npz
+    def load(path) -> tuple[float, float]:
+        k = read_npz(path)["limit"]
+        return float(k[0]), float(k[1])
 
-            write_npz(path, limit=np.array(out))
-        except OSError:  # a read-only cache: compute each time
-            pass
-    return out
+    return disk_cached(
+        "stiffness-limit",
+        compute,
+        lambda path, out: write_npz(path, limit=np.array(out)),
+        load,
+        scheme,
+        float(rate_hz),
+    )
 
 
 def known_limits(limits) -> dict[tuple[str, float], tuple[float, float]]:

@@ -1031,21 +1031,13 @@ def _paper_stiffness_limits(model: SimulationModel) -> StiffnessLimits:
     and every parameter in force (:func:`tactstiff.codegen.result_cache_path`), so the
     processes of ``make test`` and of a configured report (pipeline, notebooks, claims)
     compute it once per machine and code."""
-    from ..codegen import result_cache_path
+    from ..codegen import disk_cached
 
-    path = result_cache_path("stiffness-limits") if model == SIMULATION else None
-    if path is not None and path.is_file():
-        try:
-            return _load_limits(path)
-        except (OSError, ValueError, KeyError):
-            pass
-    limits = max_stable_stiffness(model=model)
-    if path is not None:
-        try:
-            _save_limits(path, limits)
-        except OSError:  # a read-only cache: compute each time
-            pass
-    return limits
+    if model != SIMULATION:  # the disk key holds the parameters in force, not this model
+        return max_stable_stiffness(model=model)
+    return disk_cached(
+        "stiffness-limits", lambda: max_stable_stiffness(model=model), _save_limits, _load_limits
+    )
 
 
 _LIMIT_ARRAYS = (

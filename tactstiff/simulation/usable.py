@@ -173,22 +173,15 @@ def paper_usable_stiffness() -> UsableStiffness:
     package's sources and every parameter object in force, so ``make test``'s processes (the
     tests, the notebooks, the data check) compute it once per machine and code.
     """
-    from ..codegen import result_cache_path
+    from ..codegen import disk_cached
     from .stability import paper_stiffness_limits
 
-    path = result_cache_path("usable-stiffness")
-    if path is not None and path.is_file():
-        try:
-            return _load(path)
-        except (OSError, ValueError, KeyError):
-            pass
-    result = usable_stiffness(ceilings=paper_stiffness_limits().k_unstable)
-    if path is not None:
-        try:
-            _save(path, result)
-        except OSError:  # a read-only cache: compute each time
-            pass
-    return result
+    return disk_cached(
+        "usable-stiffness",
+        lambda: usable_stiffness(ceilings=paper_stiffness_limits().k_unstable),
+        _save,
+        _load,
+    )
 
 
 @cache
