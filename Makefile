@@ -85,7 +85,8 @@ notebooks: $(STAMP)
 
 # The HTML report of every chapter; with CONFIG=FILE the chapters run for that hand
 # (papermill parameters) into report/<config name>/.
-report: figures
+report: $(STAMP)
+	$(if $(CONFIG),,$(PY) -m tactstiff figures)
 	$(PY) -m tactstiff.report $(if $(CONFIG),--config $(CONFIG))
 
 # After an intended figure change: rewrite the pytest-mpl baseline images, look at them, then
