@@ -76,6 +76,13 @@ class UsageError(Exception):
 
 
 class _Parser(argparse.ArgumentParser):
+    """Errors as one line (exit 2), and no abbreviated flags: ``--conf`` is refused, never
+    read as ``--config`` by argparse while the configuration step did not see it."""
+
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("allow_abbrev", False)
+        super().__init__(*args, **kwargs)
+
     def error(self, message):
         raise UsageError(f"{self.prog}: {message}")
 
@@ -139,8 +146,14 @@ def _cmd_figures(args) -> str:
 
     dirs = {}
     if args.out is not None:
+        if args.out.strip() == "":
+            raise UsageError("--out '': an empty path (give the folder to write into)")
         out = Path(args.out)
         dirs = {"figures_dir": out / "figures", "data_dir": out / "data"}
+        try:  # before any computing: a bad folder is refused in a second, not after minutes
+            pipeline.check_destinations(**dirs, paper=config.active().is_paper)
+        except ValueError as exc:
+            raise UsageError(f"--out {args.out}: {exc}") from None
     elif not config.active().is_paper:
         raise UsageError(
             f"--config {args.config} needs --out DIR: figures/ and data/ hold the paper's set"
@@ -1088,6 +1101,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--write", metavar="FILE", required=True, help="the file to write")
     p.set_defaults(func=_cmd_config)
 
+    parser.add_argument(
+        "--config",
+        metavar="FILE",
+        help="a hand/object/sensor/task configuration (TOML; default the paper's); also "
+        "accepted after the command",
+    )
     summaries = {action.dest: action.help for action in sub._choices_actions}
     for name, command in sub.choices.items():
         command.add_argument(
@@ -1110,19 +1129,37 @@ def _as_flags(message: str, api_flags: dict[str, str]) -> str:
 
 
 def _config_argument(argv: list[str]) -> str | None:
-    """The value of ``--config`` in ``argv`` (before parsing: it must act before imports)."""
+    """The value of ``--config`` in ``argv`` (before parsing: it must act before imports).
+
+    Raises
+    ------
+    UsageError
+        ``--config`` given twice (which file would hold is not what a user expects), or
+        without a value.
+    """
+    found = []
     for i, arg in enumerate(argv):
-        if arg == "--config" and i + 1 < len(argv):
-            return argv[i + 1]
-        if arg.startswith("--config="):
-            return arg.split("=", 1)[1]
-    return None
+        if arg == "--":
+            break
+        if arg == "--config":
+            if i + 1 >= len(argv) or argv[i + 1].startswith("-"):
+                raise UsageError("tactstiff: --config needs a FILE")
+            found.append(argv[i + 1])
+        elif arg.startswith("--config="):
+            found.append(arg.split("=", 1)[1])
+    if len(found) > 1:
+        raise UsageError(f"tactstiff: --config given {len(found)} times: give one file")
+    return found[0] if found else None
 
 
 def main(argv: list[str] | None = None) -> int:
     """Run the CLI; return the exit status (0 ok, 2 bad input)."""
     argv = sys.argv[1:] if argv is None else list(argv)
-    path = _config_argument(argv)
+    try:
+        path = _config_argument(argv)
+    except UsageError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
     if path is not None:
         from . import config
 

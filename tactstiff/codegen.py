@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import functools
 import hashlib
+import hmac
 import os
 import pickle
 import sys
@@ -253,33 +254,109 @@ def disk_cached(
     return result
 
 
+KEY_FILE = ".tactstiff-cache-key"
+"""This user's secret in :func:`cache_dir` (32 random bytes, mode 0600) that signs every
+cached derivation."""
+
+PRUNE_AFTER_S = 30 * 86400
+"""Cached derivations of other code (another checkout, an older version) older than this are
+removed; younger ones are kept, so two checkouts sharing the cache do not evict each other."""
+
+
+def _private(path: Path) -> bool:
+    """Owned by this user and writable by nobody else (always True where there are no uids)."""
+    if not hasattr(os, "getuid"):
+        return True
+    st = path.lstat()
+    return st.st_uid == os.getuid() and not (st.st_mode & 0o022)
+
+
+def _cache_key(folder: Path) -> bytes | None:
+    """This user's signing secret in ``folder`` (created, private, on first use), or None
+    when the folder or the key is not private to this user (the cache is then not used, as
+    pip refuses a cache it does not own)."""
+    try:
+        folder.mkdir(mode=0o700, parents=True, exist_ok=True)
+        if not _private(folder):
+            return None
+        path = folder / KEY_FILE
+        if not path.exists():
+            try:
+                fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
+            except FileExistsError:
+                pass
+            else:
+                with os.fdopen(fd, "wb") as fh:
+                    fh.write(os.urandom(32))
+        if path.is_symlink() or not _private(path) or (path.lstat().st_mode & 0o044):
+            return None
+        key = path.read_bytes()
+        return key if len(key) == 32 else None
+    except OSError:
+        return None
+
+
+def _signed_payload(path: Path, key: bytes) -> bytes | None:
+    """The payload of a cached file whose signature is this user's, else None (a planted,
+    edited or foreign file is never unpickled: the derivation runs again and rewrites it)."""
+    try:
+        if path.is_symlink() or not _private(path):
+            return None
+        content = path.read_bytes()
+    except OSError:
+        return None
+    tag, data = content[:32], content[32:]
+    if len(tag) < 32 or not hmac.compare_digest(tag, hmac.new(key, data, hashlib.sha256).digest()):
+        return None
+    return data
+
+
+def _prune(folder: Path, pattern: str) -> None:
+    """Remove the files of ``pattern`` not used for :data:`PRUNE_AFTER_S`."""
+    import time
+
+    now = time.time()
+    for old in folder.glob(pattern):
+        try:
+            if now - old.stat().st_mtime > PRUNE_AFTER_S:
+                old.unlink(missing_ok=True)
+        except OSError:
+            pass
+
+
 def cached_derivation(func: Callable[[], T]) -> Callable[[], T]:
     """Cache a zero-argument symbolic derivation in memory and on disk.
 
     A derivation (sympy ``simplify``, ``solve``, ``integrate``) takes seconds and gives the
     same expressions every time, so every process of ``make figures``, the tests and the
     notebooks would repeat it. The result is pickled into :func:`cache_dir` under the
-    function's name and :func:`source_key`; a missing, unreadable or foreign file is simply
-    derived again (and rewritten atomically). ``.derive()`` derives afresh, bypassing both.
+    function's name and :func:`source_key` (the sources, sympy's and Python's versions), signed
+    with this user's secret (:data:`KEY_FILE`, HMAC-SHA256). A file is unpickled only when its
+    signature is valid and it and the folder are this user's and writable by nobody else, so a
+    file the user did not write through tactstiff never runs; a missing, unreadable, unsigned
+    or foreign file is derived again (and rewritten atomically). Other code's files are kept
+    for :data:`PRUNE_AFTER_S`. ``.derive()`` derives afresh, bypassing both.
     """
 
     @functools.wraps(func)
     def cached() -> T:
         folder = cache_dir()
+        key = _cache_key(folder) if folder is not None else None
         path = None
-        if folder is not None:
+        if key is not None:
             path = folder / f"{func.__module__}.{func.__qualname__}-{source_key()}.pickle"
-            try:
-                return pickle.loads(path.read_bytes())
-            except Exception:
-                pass
+            data = _signed_payload(path, key)
+            if data is not None:
+                try:
+                    return pickle.loads(data)  # signed by this user's key: written by tactstiff
+                except Exception:
+                    pass
         result = func()
         if path is not None:
             try:
-                atomic_write_bytes(path, pickle.dumps(result, protocol=pickle.HIGHEST_PROTOCOL))
-                for old in folder.glob(f"{func.__module__}.{func.__qualname__}-*.pickle"):
-                    if old != path:  # derived by other code: never read again
-                        old.unlink(missing_ok=True)
+                data = pickle.dumps(result, protocol=pickle.HIGHEST_PROTOCOL)
+                atomic_write_bytes(path, hmac.new(key, data, hashlib.sha256).digest() + data)
+                _prune(folder, f"{func.__module__}.{func.__qualname__}-*.pickle")
             except OSError:  # a read-only home: derive each time
                 pass
         return result

@@ -520,17 +520,31 @@ def _check(key: Key, value, where: str) -> object:
         if isinstance(value, bool) or not isinstance(value, int):
             raise ValueError(f"{label} must be {key.range_text()} (got {value!r})")
     elif isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ValueError(f"{label} must be {key.range_text()} (got {value!r})")
-    x = float(value)
+        raise ValueError(f"{label} must be {key.range_text()} (got {_shown(value)})")
+    try:
+        x = float(value)
+    except OverflowError:  # an integer of hundreds of digits
+        raise ValueError(f"{label} must be {key.range_text()} (got {_shown(value)})") from None
     bad = not math.isfinite(x) or x > key.high or (x <= key.low if key.open_low else x < key.low)
     if bad:
-        raise ValueError(f"{label} must be {key.range_text()} (got {value!r})")
+        raise ValueError(f"{label} must be {key.range_text()} (got {_shown(value)})")
     return int(value) if key.kind is int else x
+
+
+def _shown(value: object, limit: int = 60) -> str:
+    """``repr(value)``, cut to ``limit`` characters (a 400-digit number or a deep list)."""
+    try:
+        text = repr(value)
+    except (RecursionError, ValueError):  # too deep, or an int too long for str()
+        text = f"a {type(value).__name__}"
+    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 def from_mapping(data: Mapping, source: str = "<mapping>") -> Config:
     """Validate a parsed configuration (``{section: {key: value}}``)."""
     where = source
+    if not isinstance(data, Mapping):
+        raise ValueError(f"{where}: a configuration is a table of sections (got {_shown(data)})")
     unknown = [s for s in data if s not in SECTIONS]
     if unknown:
         raise ValueError(
@@ -626,10 +640,20 @@ def _check_consistent(values: Mapping[str, Mapping[str, object]], where: str) ->
         )
 
 
+MAX_CONFIG_BYTES = 64 * 1024
+"""Largest configuration file read, bytes (the paper's file is about 5 kB; a larger one is
+refused at once instead of parsed for a minute)."""
+
+
 def load(path: str | Path) -> Config:
     """Read and validate a configuration file; one ``ValueError`` line on any problem."""
     path = Path(path)
     try:
+        if path.is_file() and path.stat().st_size > MAX_CONFIG_BYTES:
+            raise ValueError(
+                f"{path}: {path.stat().st_size} bytes, more than a configuration's "
+                f"{MAX_CONFIG_BYTES // 1024} kB"
+            )
         text = path.read_bytes()
     except OSError as exc:
         raise ValueError(f"{path}: cannot read the configuration ({exc.strerror})") from None
@@ -639,6 +663,8 @@ def load(path: str | Path) -> Config:
         raise ValueError(f"{path}: not UTF-8 text") from None
     except tomllib.TOMLDecodeError as exc:
         raise ValueError(f"{path}: not valid TOML: {exc}") from None
+    except RecursionError:
+        raise ValueError(f"{path}: not a configuration (values nested too deep)") from None
     return from_mapping(data, str(path))
 
 

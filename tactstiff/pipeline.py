@@ -255,11 +255,62 @@ def _write(
 
 
 def _write_in_child(names, index, total, figures_dir, data_dir, progress) -> None:
+    _end_with_parent()
     _write(names, index, total, figures_dir, data_dir, progress, sys.stderr)
 
 
 def _run_in_child(only, figures_dir, data_dir, progress, jobs) -> list[str]:
+    _end_with_parent()
     return run(only, figures_dir=figures_dir, data_dir=data_dir, progress=progress, jobs=jobs)
+
+
+def _end_with_parent(poll_s: float = 0.5) -> None:
+    """In a child process: exit as soon as the parent is gone (killed, even by SIGKILL), so no
+    orphan goes on writing files after the command has ended."""
+    import threading
+    import time
+
+    parent = os.getppid()
+
+    def watch() -> None:
+        while True:
+            time.sleep(poll_s)
+            if os.getppid() != parent:
+                os._exit(1)
+
+    threading.Thread(target=watch, daemon=True, name="end-with-parent").start()
+
+
+def check_destinations(figures_dir, data_dir, paper: bool) -> tuple[Path, Path]:
+    """The output folders, checked before any computing: each an existing folder or
+    creatable, never an empty path, and never the committed ``figures/`` or ``data/`` for a
+    configuration other than the paper's.
+
+    Raises
+    ------
+    ValueError
+        One line naming the folder and the reason.
+    """
+    out = []
+    for name, folder in (("figures_dir", figures_dir), ("data_dir", data_dir)):
+        if str(folder).strip() == "":
+            raise ValueError(f"{name}: an empty path (would write into the current folder)")
+        path = Path(folder)
+        if not paper and path.resolve() in (FIGURES_DIR.resolve(), DATA_DIR.resolve()):
+            raise ValueError(
+                f"{name} {str(folder)!r} is the committed {path.resolve().name}/, which holds "
+                "the paper's set: write another configuration's outputs elsewhere"
+            )
+        try:
+            path.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise ValueError(
+                f"{name} {str(folder)!r}: cannot create the folder ({exc.strerror or exc})"
+            ) from None
+        if not os.access(path, os.W_OK):
+            raise ValueError(f"{name} {str(folder)!r}: not writable")
+        out.append(path)
+    return out[0], out[1]
 
 
 def run(
@@ -291,8 +342,12 @@ def run(
     stream = sys.stderr if stream is None else stream
     if jobs not in (1, 2):
         raise ValueError(f"jobs must be 1 or 2 (got {jobs!r})")
+    cfg = None
     if config is not None:
         cfg = config if isinstance(config, configuration.Config) else configuration.load(config)
+    paper = (cfg if cfg is not None else configuration.active()).is_paper
+    check_destinations(figures_dir, data_dir, paper)
+    if cfg is not None:
         if not configuration.same(cfg, configuration.active()):
             args = (only, str(figures_dir), str(data_dir), progress, jobs)
             return configuration.run_configured(cfg, "tactstiff.pipeline", "_run_in_child", args)

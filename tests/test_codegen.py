@@ -78,3 +78,73 @@ def test_unreadable_cache_file_is_derived_again(tmp_path, monkeypatch):
     assert file.read_bytes() != b"not a pickle"
     monkeypatch.setenv(codegen.CACHE_ENV, "off")
     assert codegen.cached_derivation(derive)() == sp.Symbol("x") ** 2 and len(calls) == 3
+
+
+class _Payload:
+    """A pickle that runs code when loaded: it writes a marker file."""
+
+    def __init__(self, marker):
+        self.marker = str(marker)
+
+    def __reduce__(self):
+        return (open, (self.marker, "w"))
+
+
+def _toy(calls):
+    def derive():
+        calls.append(1)
+        return sp.Symbol("y") + 1
+
+    derive.__module__, derive.__qualname__ = "tactstiff.tests", "toy"
+    return derive
+
+
+def test_a_planted_pickle_never_runs_and_is_derived_again(tmp_path, monkeypatch):
+    import pickle
+
+    from tactstiff import codegen
+
+    cache = tmp_path / "cache"
+    monkeypatch.setenv(codegen.CACHE_ENV, str(cache))
+    calls = []
+    assert codegen.cached_derivation(_toy(calls))() == sp.Symbol("y") + 1
+    (file,) = cache.glob("tactstiff.tests.toy-*.pickle")
+    # an attacker (or another program) replaces the file under the predictable key
+    marker = tmp_path / "payload-ran"
+    file.write_bytes(pickle.dumps(_Payload(marker)))
+    file.chmod(0o600)
+    assert codegen.cached_derivation(_toy(calls))() == sp.Symbol("y") + 1
+    assert not marker.exists() and len(calls) == 2  # refused unsigned, derived, rewritten
+    assert codegen._signed_payload(file, codegen._cache_key(cache)) is not None
+    # signed with the right key but a flipped byte: refused too
+    data = bytearray(file.read_bytes())
+    data[-1] ^= 1
+    file.write_bytes(bytes(data))
+    assert codegen.cached_derivation(_toy(calls))() == sp.Symbol("y") + 1 and len(calls) == 3
+
+
+def test_a_cache_folder_others_can_write_is_not_used(tmp_path, monkeypatch):
+    from tactstiff import codegen
+
+    cache = tmp_path / "shared"
+    cache.mkdir()
+    cache.chmod(0o777)
+    monkeypatch.setenv(codegen.CACHE_ENV, str(cache))
+    calls = []
+    assert codegen.cached_derivation(_toy(calls))() == sp.Symbol("y") + 1
+    assert codegen.cached_derivation(_toy(calls))() == sp.Symbol("y") + 1
+    assert len(calls) == 2 and not list(cache.glob("*.pickle"))  # derived each time
+
+
+def test_two_checkouts_sharing_the_cache_keep_each_others_files(tmp_path, monkeypatch):
+    from tactstiff import codegen
+
+    monkeypatch.setenv(codegen.CACHE_ENV, str(tmp_path))
+    calls = []
+    codegen.cached_derivation(_toy(calls))()
+    (mine,) = tmp_path.glob("tactstiff.tests.toy-*.pickle")
+    other = mine.with_name("tactstiff.tests.toy-0123456789abcdef0123.pickle")
+    other.write_bytes(mine.read_bytes())  # another checkout's key
+    mine.unlink()
+    codegen.cached_derivation(_toy(calls))()  # derives and writes its own
+    assert other.exists() and mine.exists() and len(calls) == 2

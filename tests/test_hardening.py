@@ -1,5 +1,9 @@
 """Bad input to the public API: one ValueError naming the argument and its valid range."""
 
+import argparse
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
@@ -127,3 +131,103 @@ def test_wilson_interval_holds_the_proportion_at_the_ends():
     low, high = budget.wilson_interval([0, 50], [50, 50])
     assert low[0] == 0.0 and high[1] == 1.0
     assert np.all(low <= [0.0, 1.0]) and np.all(high >= [0.0, 1.0])
+
+
+# --- flags as a user types them: no abbreviation read as another flag ---------------------------
+
+
+def test_no_parser_accepts_an_abbreviated_flag():
+    # the class rule: argparse's prefix matching is off in every parser, so a shortened flag
+    # is refused rather than read as another (``--conf`` as ``--config`` after the
+    # configuration step had not seen it)
+    from tactstiff.__main__ import build_parser
+
+    parser = build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    assert parser.allow_abbrev is False
+    assert all(p.allow_abbrev is False for p in sub.choices.values())
+
+
+def test_a_shortened_or_repeated_config_is_refused_and_one_before_the_command_is_read(
+    tmp_path, capsys
+):
+    from tactstiff.__main__ import main
+
+    hand = tmp_path / "hand.toml"
+    hand.write_text("[task]\nchamfer_mm = 2.0\n")
+    for argv in (["--conf", str(hand)], ["--co", str(hand)]):
+        assert main(["budget", "--tilt", "6", *argv]) == 2
+        assert "unrecognized arguments: " + argv[0] in capsys.readouterr().err
+    assert main(["budget", "--tilt", "6", "--config", str(hand), "--config", str(hand)]) == 2
+    assert "--config given 2 times" in capsys.readouterr().err
+    proc = subprocess.run(
+        [sys.executable, "-m", "tactstiff", "--config", str(hand), "budget", "--tilt", "6"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert proc.returncode == 0 and "allowance w + (D - d)/2 = 2.005 mm" in proc.stdout
+
+
+# --- output locations: checked before computing; the committed set never overwritten -------------
+
+
+@pytest.mark.parametrize(
+    ("out", "message"),
+    [
+        ("", "an empty path"),
+        ("FILE", "cannot create the folder (Not a directory)"),
+        ("/proc/tactstiff", "cannot create the folder"),
+        ("ROOT", "is the committed figures/"),
+    ],
+)
+def test_a_bad_out_folder_is_refused_before_any_work(tmp_path, out, message):
+    from tactstiff.io import ROOT
+
+    hand = tmp_path / "hand.toml"
+    hand.write_text("[task]\nchamfer_mm = 2.0\n")
+    (tmp_path / "FILE").write_text("x")
+    out = {"FILE": str(tmp_path / "FILE"), "ROOT": str(ROOT)}.get(out, out)
+    before = {p: p.stat().st_mtime_ns for p in (ROOT / "figures").glob("*.png")}
+    proc = subprocess.run(
+        [sys.executable, "-m", "tactstiff", "figures", "--config", str(hand), "--out", out],
+        capture_output=True,
+        text=True,
+        check=False,
+        timeout=60,
+    )
+    assert proc.returncode == 2 and message in proc.stderr, proc.stderr
+    assert proc.stderr.count("\n") == 1 and "[1/" not in proc.stderr  # nothing computed
+    assert before == {p: p.stat().st_mtime_ns for p in (ROOT / "figures").glob("*.png")}
+
+
+def test_the_pipeline_refuses_the_committed_folders_for_another_hand(tmp_path):
+    from tactstiff import pipeline
+
+    with pytest.raises(ValueError, match="holds the paper's set"):
+        pipeline.check_destinations(pipeline.FIGURES_DIR, tmp_path, paper=False)
+    with pytest.raises(ValueError, match="data_dir: an empty path"):
+        pipeline.check_destinations(tmp_path, "", paper=True)
+
+
+# --- the configuration loader's limits -----------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("[task]\nchamfer_mm = 1" + "0" * 400 + "\n", r"chamfer_mm must be a number in \[0, 20\]"),
+        ("a = " + "[" * 3000 + "]" * 3000 + "\n", "nested too deep"),
+        ("[task]\n" + "".join(f"k{i} = {i}\n" for i in range(20000)), "more than a configuration"),
+    ],
+)
+def test_the_config_loader_refuses_huge_or_deep_input_in_one_line(tmp_path, text, message):
+    from tactstiff import config
+
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    with pytest.raises(ValueError, match=message) as err:
+        config.load(path)
+    assert len(str(err.value)) < 300
+    with pytest.raises(ValueError, match="a table of sections"):
+        config.from_mapping([], "api")
