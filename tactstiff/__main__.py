@@ -427,6 +427,9 @@ def _in_mm(E) -> str:
 def _cmd_locate(args) -> str:
     from .tactile import locate, render_frame
 
+    scheme_given, seed_given = args.scheme is not None, args.seed is not None
+    args.scheme = "thresholded_centroid" if args.scheme is None else args.scheme
+    args.seed = 0 if args.seed is None else args.seed
     single = ("--arc", "--axial", "--force")
     values = (args.arc, args.axial, args.force)
     given = [f for f, x in zip(single, values, strict=True) if x is not None]
@@ -442,6 +445,20 @@ def _cmd_locate(args) -> str:
     if args.write_example is not None:
         if given or recording or args.frames is not None:
             raise UsageError("--write-example takes no other input flags")
+        unused = [
+            f
+            for f, used in (
+                ("--no-noise", args.no_noise),
+                ("--threshold", args.threshold is not None),
+                ("--scheme", scheme_given),
+            )
+            if used
+        ]
+        if unused:
+            raise UsageError(
+                f"{unused[0]} does not apply to --write-example (the example is rendered with "
+                "the sensor's read-out noise; only --seed sets it)"
+            )
         from .recordings import write_example
 
         return (
@@ -450,6 +467,11 @@ def _cmd_locate(args) -> str:
     if args.frames is not None:
         if given:
             raise UsageError(f"{given[0]} describes one rendered frame; not with --frames")
+        for flag, used in (("--no-noise", args.no_noise), ("--seed", seed_given)):
+            if used:
+                raise UsageError(
+                    f"{flag} sets the rendered frame's noise; a recording (--frames) has its own"
+                )
         return _locate_recording(args)
     if recording:
         raise UsageError(f"{recording[0]} applies to --frames FILE")
@@ -489,11 +511,12 @@ def _locate_recording(args) -> str:
 
 
 def _cmd_touch_error(args) -> str:
-    from .tactile import orientation_error_from_touch
+    from .tactile import TILT_HALF_RANGE_DEG, orientation_error_from_touch
 
     err = orientation_error_from_touch(args.scheme, not args.no_noise, args.n, args.seed)
     return (
-        f"tilt error from touch ({args.scheme}, {args.n} grasps, tilt +-10 deg): "
+        f"tilt error from touch ({args.scheme}, {args.n} grasps, tilt +-{TILT_HALF_RANGE_DEG:.3g}"
+        " deg, the hand's friction bound): "
         f"RMS {err.rms_deg:.3f} deg, worst {err.worst_deg:.3f} deg, mean {err.mean_deg:+.3f} deg"
         f" (Sec. 3.3, 4.2)"
     )
@@ -785,7 +808,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--scheme",
         choices=SCHEMES,
-        default="thresholded_centroid",
+        default=None,
         help="localisation scheme (Sec. 4.2; default the paper's thresholded centroid)",
     )
     p.add_argument(
@@ -794,7 +817,12 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="thresholded centroid: fraction of the peak (default the configured sensor's)",
     )
-    p.add_argument("--seed", type=_SEED, default=0, help="read-out noise seed (default 0)")
+    p.add_argument(
+        "--seed",
+        type=_SEED,
+        default=None,
+        help="read-out noise seed of the rendered frame or the example (default 0)",
+    )
     p.add_argument("--no-noise", action="store_true", help="ideal frame (no read-out chain)")
     p.set_defaults(
         func=_cmd_locate,

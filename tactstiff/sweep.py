@@ -284,6 +284,14 @@ def run_sweep(
                 f"qualified name identifies the cache files; got {v.show(function)})"
             )
         cache = Path(cache_dir)
+        try:  # before any computing: a cache under a file fails now, not after the sweep
+            cache.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise ValueError(
+                f"cache_dir {str(cache_dir)!r}: cannot create the folder ({exc.strerror or exc})"
+            ) from None
+        if not os.access(cache, os.W_OK):
+            raise ValueError(f"cache_dir {str(cache_dir)!r}: not writable")
 
     chunks = [points[i : i + chunk_size] for i in range(0, len(points), chunk_size)]
     rows: list[list[dict[str, Value]] | None] = [None] * len(chunks)
@@ -430,7 +438,16 @@ def _collect(
             continue
         data = _encode_chunk(key, name, chunks[i], result)
         if files[i] is not None:
-            atomic_write_bytes(files[i], data)
+            try:
+                atomic_write_bytes(files[i], data)
+            except OSError as exc:  # e.g. a folder where the chunk's file should be
+                if stream is not None:
+                    print(
+                        f"chunk {i + 1}/{len(chunks)}: not cached, {files[i]}: "
+                        f"{exc.strerror or exc}",
+                        file=stream,
+                        flush=True,
+                    )
         rows[i] = json.loads(data)["rows"]
         done += 1
         if stream is not None:

@@ -231,3 +231,26 @@ def test_the_config_loader_refuses_huge_or_deep_input_in_one_line(tmp_path, text
     assert len(str(err.value)) < 300
     with pytest.raises(ValueError, match="a table of sections"):
         config.from_mapping([], "api")
+
+
+@pytest.mark.parametrize(
+    ("argv", "flag"),
+    [
+        (["--write-example", "EX", "--no-noise"], "--no-noise"),
+        (["--write-example", "EX", "--threshold", "0.2"], "--threshold"),
+        (["--write-example", "EX", "--scheme", "peak"], "--scheme"),
+        (["--frames", "REC", "--no-noise"], "--no-noise"),
+        (["--frames", "REC", "--seed", "3"], "--seed"),
+    ],
+)
+def test_locate_refuses_options_it_would_ignore(tmp_path, capsys, argv, flag):
+    from tactstiff.__main__ import main
+
+    rec = tmp_path / "rec.npy"
+    assert main(["locate", "--write-example", str(rec)]) == 0
+    capsys.readouterr()
+    argv = [{"EX": str(tmp_path / "ex.npy"), "REC": str(rec)}.get(a, a) for a in argv]
+    assert main(["locate", *argv]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"error: {flag} ") and err.count("\n") == 1
+    assert not (tmp_path / "ex.npy").exists()

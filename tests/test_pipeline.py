@@ -1,6 +1,7 @@
 """The pipeline: the registry of outputs, in-memory inputs, byte-identical files, atomic writes."""
 
 import json
+import os
 
 import numpy as np
 import pytest
@@ -165,3 +166,44 @@ def test_two_processes_write_the_same_files(tmp_path):
         assert a.read_bytes() == b.read_bytes(), a.name
     with pytest.raises(ValueError, match="jobs must be 1 or 2"):
         pipeline.run(names, figures_dir=tmp_path, data_dir=tmp_path, jobs=3)
+
+
+_ORPHAN = """
+import multiprocessing, os, sys, time
+
+def child(path):
+    from tactstiff import pipeline
+    pipeline._end_with_parent(poll_s=0.1)
+    with open(path, "w") as fh:
+        fh.write(str(os.getpid()))
+    time.sleep(20)
+    open(path + ".late", "w").close()  # an orphan would write this
+
+if __name__ == "__main__":
+    p = multiprocessing.get_context("spawn").Process(target=child, args=(sys.argv[1],))
+    p.start()
+    while not os.path.exists(sys.argv[1]):
+        time.sleep(0.05)
+    os._exit(0)  # the parent dies without joining (as when killed)
+"""
+
+
+def test_a_pipeline_child_ends_with_its_parent(tmp_path):
+    import subprocess
+    import sys
+    import time
+
+    script = tmp_path / "orphan.py"
+    script.write_text(_ORPHAN)
+    marker = tmp_path / "child.pid"
+    subprocess.run([sys.executable, str(script), str(marker)], check=True, timeout=60)
+    pid = int(marker.read_text())
+    for _ in range(50):  # the watcher polls every 0.1 s
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            break
+        time.sleep(0.1)
+    else:
+        raise AssertionError("the child outlived its parent")
+    assert not (tmp_path / "child.pid.late").exists()

@@ -341,3 +341,25 @@ def test_prepare_runs_once_before_the_chunks_and_says_so(on, address):
     assert lines[1].startswith("prepared in") and lines[1].endswith(": ready")
     assert sum(line.startswith("prepared") for line in lines) == 1
     assert _plain(r.rows) == _plain(run_sweep(toy, POINTS, scheduler="inline", progress=False).rows)
+
+
+def test_a_cache_under_a_file_is_refused_before_computing(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    with pytest.raises(ValueError, match=r"cache_dir .*cannot create the folder"):
+        run_sweep(toy, POINTS, scheduler="inline", cache_dir=blocker / "sub", progress=False)
+
+
+def test_a_folder_in_place_of_a_chunk_is_recomputed_and_reported(tmp_path):
+    import io as _io
+
+    first = run_sweep(toy, POINTS, scheduler="inline", chunk_size=CHUNK, cache_dir=tmp_path)
+    victim = sorted(tmp_path.glob("*.json"))[0]
+    victim.unlink()
+    victim.mkdir()
+    out = _io.StringIO()
+    again = run_sweep(
+        toy, POINTS, scheduler="inline", chunk_size=CHUNK, cache_dir=tmp_path, stream=out
+    )
+    assert _plain(again.rows) == _plain(first.rows) and again.computed == 1
+    assert "not cached" in out.getvalue() and str(victim) in out.getvalue()
