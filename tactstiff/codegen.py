@@ -281,13 +281,9 @@ def _cache_key(folder: Path) -> bytes | None:
             return None
         path = folder / KEY_FILE
         if not path.exists():
-            try:
-                fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
-            except FileExistsError:
-                pass
-            else:
-                with os.fdopen(fd, "wb") as fh:
-                    fh.write(os.urandom(32))
+            from .io import create_private_file
+
+            create_private_file(path, os.urandom(32))
         if path.is_symlink() or not _private(path) or (path.lstat().st_mode & 0o044):
             return None
         key = path.read_bytes()

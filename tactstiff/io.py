@@ -86,6 +86,38 @@ def _format(value) -> str:
     return str(value)
 
 
+def create_private_file(path: str | os.PathLike, data: bytes) -> bool:
+    """Create ``path`` readable and writable by this user only (mode 0600) holding ``data``;
+    False when it exists already (never overwritten, so two processes agree on one file)."""
+    try:
+        fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
+    except FileExistsError:
+        return False
+    with os.fdopen(fd, "wb") as fh:
+        fh.write(data)
+    return True
+
+
+def writable_folder(name: str, folder: str | os.PathLike) -> Path:
+    """``folder``, created if missing and checked writable before any work is done.
+
+    Raises
+    ------
+    ValueError
+        One line naming ``name`` (the parameter or flag) and the folder as given.
+    """
+    path = Path(folder)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ValueError(
+            f"{name} {str(folder)!r}: cannot create the folder ({exc.strerror or exc})"
+        ) from None
+    if not os.access(path, os.W_OK):
+        raise ValueError(f"{name} {str(folder)!r}: not writable")
+    return path
+
+
 def write_csv(
     path: str | os.PathLike,
     columns: Mapping[str, np.ndarray],

@@ -20,7 +20,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .io import DATA_DIR, FIGURES_DIR, ROOT, atomic_write_text, save_figure, write_csv
+from .io import (
+    DATA_DIR,
+    FIGURES_DIR,
+    ROOT,
+    atomic_write_text,
+    save_figure,
+    writable_folder,
+    write_csv,
+)
 
 
 @dataclass(frozen=True)
@@ -301,15 +309,7 @@ def check_destinations(figures_dir, data_dir, paper: bool) -> tuple[Path, Path]:
                 f"{name} {str(folder)!r} is the committed {path.resolve().name}/, which holds "
                 "the paper's set: write another configuration's outputs elsewhere"
             )
-        try:
-            path.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            raise ValueError(
-                f"{name} {str(folder)!r}: cannot create the folder ({exc.strerror or exc})"
-            ) from None
-        if not os.access(path, os.W_OK):
-            raise ValueError(f"{name} {str(folder)!r}: not writable")
-        out.append(path)
+        out.append(writable_folder(name, folder))
     return out[0], out[1]
 
 

@@ -56,7 +56,7 @@ from typing import TYPE_CHECKING, Any, TextIO
 import numpy as np
 
 from . import validation as v
-from .io import atomic_write_bytes
+from .io import atomic_write_bytes, writable_folder
 from .seeds import identity_seed
 
 if TYPE_CHECKING:
@@ -283,15 +283,8 @@ def run_sweep(
                 "function must be a top-level function when cache_dir is given (its "
                 f"qualified name identifies the cache files; got {v.show(function)})"
             )
-        cache = Path(cache_dir)
-        try:  # before any computing: a cache under a file fails now, not after the sweep
-            cache.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            raise ValueError(
-                f"cache_dir {str(cache_dir)!r}: cannot create the folder ({exc.strerror or exc})"
-            ) from None
-        if not os.access(cache, os.W_OK):
-            raise ValueError(f"cache_dir {str(cache_dir)!r}: not writable")
+        # before any computing: a cache under a file fails now, not after the sweep
+        cache = writable_folder("cache_dir", cache_dir)
 
     chunks = [points[i : i + chunk_size] for i in range(0, len(points), chunk_size)]
     rows: list[list[dict[str, Value]] | None] = [None] * len(chunks)
