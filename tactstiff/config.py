@@ -627,6 +627,7 @@ def _check_consistent(values: Mapping[str, Mapping[str, object]], where: str) ->
             f"{where}: [hand] tip_radius_mm must exceed the cover and array thickness plus a "
             f"1 mm core radius ({layers + 1.0:g} mm; got {tip:g})"
         )
+    _check_sensor_fits(values, where)
     mass = float(values["object"]["mass_kg"])
     force = float(values["hand"]["grasp_force_n"])
     mu = float(values["contact"]["friction_coefficient"])
@@ -638,6 +639,52 @@ def _check_consistent(values: Mapping[str, Mapping[str, object]], where: str) ->
             f"grasp_force_n = {2 * mu * force:.3g} N (both fingertips' friction at the grasp "
             "force); lower the mass or raise the grasp force or the friction"
         )
+
+
+def _check_sensor_fits(values: Mapping[str, Mapping[str, object]], where: str) -> None:
+    """The sensor's cross-key rules: the array fits on the tip, a contact shows through the
+    cover, frames come no faster than the servo uses them, and a frame leaves time to scan."""
+    from . import params
+
+    hand, sensor = values["hand"], values["sensor"]
+    sensing = float(hand["tip_radius_mm"]) - float(sensor["cover_thickness_mm"])
+    arc = int(sensor["rows"]) * float(sensor["pitch_mm"])
+    if arc > math.pi * sensing:
+        raise ValueError(
+            f"{where}: the array does not fit on the tip: [sensor] rows x pitch_mm = {arc:g} mm "
+            f"of arc, more than half the sensing circumference, pi x ([hand] tip_radius_mm - "
+            f"[sensor] cover_thickness_mm) = {math.pi * sensing:.3g} mm"
+        )
+    model = params._PAPER_TACTILE_MODEL
+    force, z = float(hand["grasp_force_n"]), float(sensor["cover_thickness_mm"]) * MM
+    pitch, length = float(sensor["pitch_mm"]) * MM, model.contact_length
+    # a line contact's largest element force through the cover: its whole width on one
+    # element (F p / L), or the Flamant spread 2 F / (pi z L) over the element (p^2) when the
+    # cover is thick beside the pitch
+    peak = min(force * pitch / length, 2 * force * pitch**2 / (math.pi * z * length))
+    if peak < model.detection_force:
+        raise ValueError(
+            f"{where}: no contact shows through the cover: at [hand] grasp_force_n = {force:g} N "
+            f"the largest element force under [sensor] cover_thickness_mm = {z / MM:g} at "
+            f"pitch_mm = {pitch / MM:g} is {peak:.3g} N, below the {model.detection_force:g} N "
+            "detection force (a thinner cover, a coarser pitch or more force)"
+        )
+    servo = float(hand["servo_rate_hz"])
+    for key, time_key in (
+        ("scan_rate_hz", "processing_time_ms"),
+        ("improved_scan_rate_hz", "improved_processing_time_ms"),
+    ):
+        rate, processing = float(sensor[key]), float(sensor[time_key])
+        if rate > servo:
+            raise ValueError(
+                f"{where}: [sensor] {key} = {rate:g} Hz is above [hand] servo_rate_hz = "
+                f"{servo:g} Hz: the controller cannot use frames faster than it runs"
+            )
+        if processing >= 1000.0 / rate:
+            raise ValueError(
+                f"{where}: [sensor] {time_key} = {processing:g} ms leaves no time to scan at "
+                f"{key} = {rate:g} Hz (a frame every {1000.0 / rate:.3g} ms)"
+            )
 
 
 MAX_CONFIG_BYTES = 64 * 1024

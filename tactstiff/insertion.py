@@ -484,6 +484,15 @@ def check_insertion(
             "positioning_error", v.scalar("positioning_error", positioning_error), allow_zero=True
         )
     )
+    if not isinstance(peg, Peg):
+        raise TypeError(f"peg must be a tactstiff.params.Peg (got {type(peg).__name__})")
+    if not isinstance(setup, Insertion):
+        raise TypeError(f"setup must be a tactstiff.params.Insertion (got {type(setup).__name__})")
+    if peg.chamfer >= peg.diameter / 2:
+        raise ValueError(
+            f"chamfer {peg.chamfer * 1e3:g} mm must be less than the peg's radius "
+            f"{peg.diameter / 2 * 1e3:g} mm (a chamfer is cut into the peg's rim)"
+        )
     tip = abs(tip_lateral_error(tilt, setup.lever_arm)) + pos
     allowance = chamfer_allowance(peg.chamfer, peg.diameter, peg.clearance)
     theta_m = max_entry_tilt(peg.diameter, peg.clearance)

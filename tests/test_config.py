@@ -157,3 +157,46 @@ def test_the_noise_can_be_given_as_a_force_per_element():
         config.from_mapping({"sensor": {"noise_mn": 1.0, "noise_counts": 1.0}}, "t")
     with pytest.raises(ValueError, match=r"noise_mn = 1000 mN is 255 counts .* at most 50"):
         config.from_mapping({"sensor": {"noise_mn": 1000}}, "t")
+
+
+@pytest.mark.parametrize(
+    ("data", "message"),
+    [
+        # 64 x 64 at 10 mm on a 10 mm tip: 640 mm of array on a 23 mm half circumference
+        (
+            {"hand": {"tip_radius_mm": 10.0}, "sensor": {"rows": 64, "pitch_mm": 10.0}},
+            "the array does not fit on the tip",
+        ),
+        # a 14 mm cover on the 15.7 mm tip: 1.7 mm of sensing radius, 5.3 mm of half circumference
+        (
+            {"hand": {"tip_radius_mm": 15.7}, "sensor": {"cover_thickness_mm": 14.0}},
+            "the array does not fit on the tip",
+        ),
+        # a 14 mm cover on a 40 mm tip: 2 F p^2 / (pi z L) = 0.036 N per element, below 0.04 N
+        (
+            {"hand": {"tip_radius_mm": 40.0}, "sensor": {"cover_thickness_mm": 14.0}},
+            "no contact shows through the cover",
+        ),
+        ({"sensor": {"scan_rate_hz": 500.0}, "hand": {"servo_rate_hz": 100.0}}, "servo_rate_hz"),
+        (
+            {"sensor": {"improved_scan_rate_hz": 500.0, "improved_processing_time_ms": 2.0}},
+            "leaves no time to scan",
+        ),
+    ],
+)
+def test_physically_impossible_sensors_are_refused_at_load(data, message):
+    with pytest.raises(ValueError, match=message) as err:
+        config.from_mapping(data, "hand.toml")
+    assert str(err.value).startswith("hand.toml: ") and "\n" not in str(err.value)
+
+
+def test_the_paper_and_the_test_hand_pass_the_cross_key_rules():
+    # the paper: 16 mm of arc on a 41.8 mm half circumference; 0.21 N per element >= 0.04 N
+    config.paper()
+    config.from_mapping(
+        {
+            "hand": {"tip_radius_mm": 10.0, "grasp_force_n": 3.0},
+            "sensor": {"rows": 16, "cols": 16, "pitch_mm": 1.0, "scan_rate_hz": 100.0},
+        },
+        "hand.toml",
+    )

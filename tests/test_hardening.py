@@ -254,3 +254,14 @@ def test_locate_refuses_options_it_would_ignore(tmp_path, capsys, argv, flag):
     err = capsys.readouterr().err
     assert err.startswith(f"error: {flag} ") and err.count("\n") == 1
     assert not (tmp_path / "ex.npy").exists()
+
+
+def test_a_chamfer_wider_than_the_peg_and_a_missing_peg_are_named(capsys):
+    from tactstiff.__main__ import main
+
+    assert main(["budget", "--tilt", "6", "--diameter", "1", "--chamfer", "5"]) == 2
+    err = capsys.readouterr().err
+    assert "--chamfer 5 mm must be less than the peg's radius 0.5 mm" in err
+    assert err.count("\n") == 1
+    with pytest.raises(TypeError, match=r"peg must be a tactstiff\.params\.Peg"):
+        insertion.check_insertion(6, peg=None)
