@@ -23,8 +23,21 @@ def as_real(name: str, value, *, allow_inf: bool = False) -> np.ndarray:
     """Return ``value`` as a float array; reject NaN (and infinity unless allowed)."""
     if isinstance(value, (str, bytes)) or value is None:
         raise ValueError(f"{name} must be a real number (got {show(value)})")
+    if isinstance(value, np.ma.MaskedArray):
+        raise ValueError(
+            f"{name} must be a plain array, not a masked array (its mask would be lost)"
+        )
     try:
-        arr = np.asarray(value, dtype=float)
+        raw = np.asarray(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a real number (got {show(value)})") from None
+    if raw.dtype.kind not in "biuf":  # complex, datetime, timedelta, object, text
+        kinds = {"c": "a complex number", "M": "a date", "m": "a time span"}
+        got = kinds.get(raw.dtype.kind)
+        if got is not None or raw.dtype.kind in "US":
+            raise ValueError(f"{name} must be a real number (got {got or 'text'}: {show(value)})")
+    try:
+        arr = np.asarray(raw, dtype=float)
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be a real number (got {show(value)})") from None
     if np.isnan(arr).any():

@@ -265,3 +265,27 @@ def test_a_chamfer_wider_than_the_peg_and_a_missing_peg_are_named(capsys):
     assert err.count("\n") == 1
     with pytest.raises(TypeError, match=r"peg must be a tactstiff\.params\.Peg"):
         insertion.check_insertion(6, peg=None)
+
+
+@pytest.mark.parametrize(
+    ("value", "word"),
+    [
+        (0.5 + 1j, "a complex number"),
+        (np.array([0.5 + 0j]), "a complex number"),
+        (np.datetime64("2020-01-01"), "a date"),
+        (np.timedelta64(3, "s"), "a time span"),
+    ],
+)
+def test_numbers_that_are_not_real_are_refused_not_cast(value, word):
+    # the class: every public function reads its numbers through validation.as_real, which
+    # used to drop an imaginary part (with a ComplexWarning) and take a date as a number
+    for call in (
+        lambda x: validation.as_real("mu", x),
+        lambda x: friction.limiting_orientation(x, 0.02, 0.0157),
+        lambda x: insertion.tip_lateral_error(x, 0.045),
+    ):
+        with pytest.raises(ValueError, match=word):
+            call(value)
+    masked = np.ma.masked_array([0.5, 0.7], mask=[False, True])
+    with pytest.raises(ValueError, match="not a masked array"):
+        friction.limiting_orientation(masked, 0.02, 0.0157)
