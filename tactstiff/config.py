@@ -349,7 +349,7 @@ KEYS: tuple[Key, ...] = (
         "ADC counts",
         "RMS read-out noise per element; assumed (1 count of the 8-bit converter). Or give "
         "it as a force, noise_mn = ... (mN rms per element; 1 count = full_scale_force_n / "
-        "(2^adc_bits - 1), 3.92 mN for the paper's array), not both",
+        "(2^adc_bits - 1 - the 25-count offset), 4.35 mN for the paper's array), not both",
         _p("TACTILE_MODEL", "noise_counts"),
         (("TACTILE_MODEL", "noise_counts", 1.0),),
     ),
@@ -583,7 +583,9 @@ NOISE_FORCE_KEY = "noise_mn"
 
 def _noise_as_counts(data: Mapping, where: str) -> Mapping:
     """``data`` with ``[sensor] noise_mn`` (a force per element) turned into ``noise_counts``
-    at the converter's scale, ``full_scale_force_n / (2^adc_bits - 1)`` per count."""
+    at the converter's scale: full scale over the counts above the mean offset,
+    ``full_scale_force_n / (2^adc_bits - 1 - offset_mean_counts)`` per count (the sensor
+    model's :attr:`~tactstiff.params.TactileModel.counts_per_newton`)."""
     sensor = data.get("sensor")
     if not isinstance(sensor, Mapping) or NOISE_FORCE_KEY not in sensor:
         return data
@@ -605,7 +607,10 @@ def _noise_as_counts(data: Mapping, where: str) -> Mapping:
         sensor.get("full_scale_force_n", keys["full_scale_force_n"].paper()),
         where,
     )
-    counts = float(noise) * 1e-3 / (float(full) / (2 ** int(bits) - 1))
+    from . import params
+
+    offset = params._PAPER_TACTILE_MODEL.offset_mean_counts
+    counts = float(noise) * 1e-3 * (2 ** int(bits) - 1 - offset) / float(full)
     limit = keys["noise_counts"].high
     if counts > limit:
         raise ValueError(

@@ -146,16 +146,21 @@ def test_the_configured_finger_type_is_the_stiffness_error_default(tmp_path, cap
 
 
 def test_the_noise_can_be_given_as_a_force_per_element():
-    # 1 count = full scale / (2^bits - 1): 1 N / 255 = 3.92 mN for the paper's converter
-    c = config.from_mapping({"sensor": {"noise_mn": 1000 / 255}}, "t")
+    # 1 count = full scale over the counts above the 25-count offset: 1 N / 230 = 4.35 mN for
+    # the paper's converter, the sensor model's counts_per_newton
+    c = config.from_mapping(
+        {"sensor": {"noise_mn": 1000 / params.TACTILE_MODEL.counts_per_newton}}, "t"
+    )
     assert c.values["sensor"]["noise_counts"] == pytest.approx(1.0, rel=1e-12)
     c = config.from_mapping(
         {"sensor": {"noise_mn": 1.5, "adc_bits": 10, "full_scale_force_n": 0.5}}, "t"
     )
-    assert c.values["sensor"]["noise_counts"] == pytest.approx(1.5e-3 / (0.5 / 1023), rel=1e-12)
+    assert c.values["sensor"]["noise_counts"] == pytest.approx(
+        1.5e-3 * (1023 - 25) / 0.5, rel=1e-12
+    )
     with pytest.raises(ValueError, match="both noise_counts and noise_mn"):
         config.from_mapping({"sensor": {"noise_mn": 1.0, "noise_counts": 1.0}}, "t")
-    with pytest.raises(ValueError, match=r"noise_mn = 1000 mN is 255 counts .* at most 50"):
+    with pytest.raises(ValueError, match=r"noise_mn = 1000 mN is 230 counts .* at most 50"):
         config.from_mapping({"sensor": {"noise_mn": 1000}}, "t")
 
 

@@ -225,3 +225,15 @@ def test_default_sensor_is_one_object_however_it_is_called():
     assert tactile.default_sensor(2) is tactile.default_sensor(np.int64(2), array=TACTILE_ARRAY)
     with pytest.raises(ValueError, match="finger"):
         tactile.default_sensor(True)
+
+
+@pytest.mark.parametrize("scheme", ["centroid", "thresholded_centroid", "peak", "fit"])
+def test_a_uniform_frame_has_no_contact(scheme):
+    # a load spread evenly over the array has no location: the peak must stand above the
+    # frame's median by the detection force (it reported found at the corner element)
+    frame = np.full((8, 8), 0.5)
+    est = tactile.locate(frame, scheme)
+    assert not est.found and np.isnan(est.arc_mm)
+    # the same load plus a contact is found where the contact is
+    contact = tactile.render_frame(1.0, 0.5, 2.0, noise=False) + 0.01
+    assert tactile.locate(contact, scheme).found

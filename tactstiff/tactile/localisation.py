@@ -116,7 +116,11 @@ def _prepare(frame, array, model, fingertip):
     arr = check_frame(frame, array)
     frames = arr[None] if arr.ndim == 2 else arr
     peak = frames.max(axis=(-1, -2))
-    return frames, peak, arr.ndim == 2, peak > model.detection_force
+    # a contact stands out of its frame: a uniform load (or a flat frame) has no location, so
+    # the peak must exceed the frame's median, as well as zero, by the detection force
+    median = np.median(frames.reshape(frames.shape[0], frames.shape[-2] * frames.shape[-1]), axis=1)
+    found = (peak > model.detection_force) & (peak - median > model.detection_force)
+    return frames, peak, arr.ndim == 2, found
 
 
 def locate_centroid(
