@@ -343,6 +343,9 @@ def _cmd_design(args) -> str:
 def _cmd_config(args) -> str:
     from . import config
 
+    if args.write.strip() == "":
+        raise UsageError("--write '': an empty file name")
+
     path = config.write(args.write, config.active())
     name = config.active().name
     return (
@@ -1227,6 +1230,11 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as exc:
         message = _as_flags(str(exc), getattr(args, "api_flags", {}))
         print(f"error: tactstiff {args.command}: {message}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # the file system refused a path: one line naming it
+        where = exc.filename if exc.filename is not None else ""
+        reason = exc.strerror or str(exc)
+        print(f"error: tactstiff {args.command}: {where}: {reason}", file=sys.stderr)
         return 2
     return 0
 

@@ -29,11 +29,18 @@ def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
     The temporary file ``.<name>.<pid>.<random>.tmp`` is removed on any failure; one left
     behind by a killed run (its process no longer alive) is removed by the next write.
     """
+    given = str(path)
+    if given.strip() == "":
+        raise ValueError("an empty file name")
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    remove_stale_temporaries(path)
-    prefix = f".{path.name}.{os.getpid()}."
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=prefix, suffix=".tmp")
+    try:
+        _check_location(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        remove_stale_temporaries(path)
+        prefix = f".{path.name[:100]}.{os.getpid()}."
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=prefix, suffix=".tmp")
+    except OSError as exc:  # name the file the caller asked for, not a temporary
+        raise OSError(exc.errno, exc.strerror or str(exc), given) from None
     try:
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
@@ -41,10 +48,25 @@ def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
             os.fsync(fh.fileno())
         os.chmod(tmp, 0o644)
         os.replace(tmp, path)
+    except OSError as exc:
+        Path(tmp).unlink(missing_ok=True)
+        raise OSError(exc.errno, exc.strerror or str(exc), given) from None
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+def _check_location(path: Path) -> None:
+    """Refuse, naming ``path``, a folder where the file goes or a file where a folder of its
+    path goes (``mkdir`` would only say "File exists")."""
+    if path.is_dir():
+        raise IsADirectoryError(21, "a folder is in the way", str(path))
+    for parent in path.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise NotADirectoryError(20, f"Not a directory ({parent} is a file)", str(path))
+            break
 
 
 def _alive(pid: int) -> bool:
@@ -145,10 +167,54 @@ def write_csv(
     for row in zip(*arrays, strict=True):
         writer.writerow([_format(v) for v in row])
     path = Path(path)
-    atomic_write_text(path, buf.getvalue())
     sidecar = {"columns": names, "parameters": dict(parameters or {})}
-    atomic_write_text(path.with_suffix(".json"), json_text(sidecar))
+    write_together(
+        {
+            path: buf.getvalue().encode("utf-8"),
+            path.with_suffix(".json"): json_text(sidecar).encode(),
+        }
+    )
     return path
+
+
+def write_together(files: Mapping[Path, bytes]) -> list[Path]:
+    """Write several files (a table and its sidecar) all or none: every location is checked
+    and every temporary written first, then each is renamed into place.
+
+    Raises
+    ------
+    OSError
+        Naming the first path that cannot be written (a folder in its place, no permission);
+        nothing is replaced then.
+    """
+    staged: list[tuple[str, Path]] = []
+    current = None
+    try:
+        for path in files:
+            _check_location(Path(path))
+        for path, data in files.items():
+            path = current = Path(path)
+            path.parent.mkdir(parents=True, exist_ok=True)
+            remove_stale_temporaries(path)
+            fd, tmp = tempfile.mkstemp(
+                dir=path.parent, prefix=f".{path.name[:100]}.{os.getpid()}.", suffix=".tmp"
+            )
+            staged.append((tmp, path))
+            with os.fdopen(fd, "wb") as fh:
+                fh.write(data)
+                fh.flush()
+                os.fsync(fh.fileno())
+            os.chmod(tmp, 0o644)
+        for tmp, path in staged:
+            current = path
+            os.replace(tmp, path)
+    except BaseException as exc:
+        for tmp, _ in staged:
+            Path(tmp).unlink(missing_ok=True)
+        if isinstance(exc, OSError) and current is not None and exc.filename != str(current):
+            raise OSError(exc.errno, exc.strerror or str(exc), str(current)) from None
+        raise
+    return [Path(p) for p in files]
 
 
 SIGNIFICANT_DIGITS = 10

@@ -289,3 +289,37 @@ def test_numbers_that_are_not_real_are_refused_not_cast(value, word):
     masked = np.ma.masked_array([0.5, 0.7], mask=[False, True])
     with pytest.raises(ValueError, match="not a masked array"):
         friction.limiting_orientation(masked, 0.02, 0.0157)
+
+
+@pytest.mark.parametrize(
+    ("target", "message"),
+    [
+        ("", "--write '': an empty file name"),
+        ("/proc/tactstiff.toml", "/proc/tactstiff.toml: No such file or directory"),
+        ("LONG", "File name too long"),
+        ("DIR", "a folder is in the way"),
+        ("UNDER_FILE", "Not a directory"),
+    ],
+)
+def test_a_file_system_refusal_is_one_line_naming_the_path(tmp_path, capsys, target, message):
+    from tactstiff.__main__ import main
+
+    (tmp_path / "file").write_text("x")
+    target = {
+        "LONG": str(tmp_path / ("a" * 300 + ".toml")),
+        "DIR": str(tmp_path),
+        "UNDER_FILE": str(tmp_path / "file" / "hand.toml"),
+    }.get(target, target)
+    assert main(["config", "--write", target]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1 and ".tmp" not in err
+
+
+def test_a_table_and_its_sidecar_are_written_together_or_not_at_all(tmp_path):
+    from tactstiff import io
+
+    (tmp_path / "t.json").mkdir()  # a folder where the sidecar should go
+    with pytest.raises(IsADirectoryError, match="a folder is in the way"):
+        io.write_csv(tmp_path / "t.csv", {"x": np.arange(3.0)}, parameters={})
+    assert not (tmp_path / "t.csv").exists()  # no table without its sidecar
+    assert not list(tmp_path.glob(".*.tmp"))
