@@ -665,13 +665,17 @@ def allowable_localisation_error(
 # --- Monte Carlo ----------------------------------------------------------------------------
 
 
+MAX_CONFIDENCE = 1 - 1e-12
+"""Highest confidence level of :func:`wilson_interval` (its normal quantile is 7.1)."""
+
+
 def wilson_interval(
     successes: ArrayLike, trials: ArrayLike, confidence: float = 0.95
 ) -> tuple[np.ndarray, np.ndarray]:
     """Wilson score interval for a binomial proportion; returns ``(low, high)`` arrays.
 
     ``successes`` in ``[0, trials]``, ``trials`` in ``[1, 1e15]`` (broadcast together),
-    ``confidence`` in (0, 1).
+    ``confidence`` in (0, :data:`MAX_CONFIDENCE`].
     """
     k = v.nonnegative("successes", successes)
     n = v.in_closed_interval("trials", trials, 1.0, 1e15)
@@ -679,6 +683,11 @@ def wilson_interval(
     if np.any(k > n):
         raise ValueError("successes must not exceed trials")
     conf = float(v.in_open_interval("confidence", v.scalar("confidence", confidence), 0.0, 1.0))
+    if conf > MAX_CONFIDENCE:  # the normal quantile overflows as the level nears 1
+        raise ValueError(
+            f"confidence must lie in (0, {MAX_CONFIDENCE}] (got {confidence!r}: no finite "
+            "interval that close to 1)"
+        )
     z = ndtri(0.5 + conf / 2)
     p = k / n
     centre = (p + z**2 / (2 * n)) / (1 + z**2 / n)

@@ -323,3 +323,12 @@ def test_a_table_and_its_sidecar_are_written_together_or_not_at_all(tmp_path):
         io.write_csv(tmp_path / "t.csv", {"x": np.arange(3.0)}, parameters={})
     assert not (tmp_path / "t.csv").exists()  # no table without its sidecar
     assert not list(tmp_path.glob(".*.tmp"))
+
+
+def test_a_zero_force_and_a_confidence_next_to_one_are_refused_not_nan():
+    with pytest.raises(ValueError, match="force_n must be positive"):
+        tactile.orientation_error_from_touch(force_n=0, n=10)
+    with pytest.raises(ValueError, match=r"confidence must lie in \(0, 0\.999999999999\]"):
+        budget.wilson_interval(5, 10, 0.9999999999999999)
+    low, high = budget.wilson_interval(5, 10, budget.MAX_CONFIDENCE)
+    assert 0 < low < 0.5 < high < 1

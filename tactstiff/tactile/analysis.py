@@ -303,7 +303,7 @@ def orientation_error_from_touch(
     axial_half_range_mm : float
         Axial half-range, mm, in [0, 1000].
     force_n : float, optional
-        Normal force at each tip, N, in [0, 1e6] (default ``model.nominal_force``).
+        Normal force at each tip, N, in (0, 1e6] (default ``model.nominal_force``).
 
     Returns
     -------
@@ -320,6 +320,11 @@ def orientation_error_from_touch(
     half = float(v.in_open_interval("tilt_half_range_deg", tilt_half_range_deg, 0.0, 45.0))
     axial_half_range_mm = _half_range("axial_half_range_mm", axial_half_range_mm)
     force = _optional_force("force_n", force_n, model.nominal_force)
+    if not force > 0:
+        raise ValueError(
+            "force_n must be positive (got 0 N: the fingertips touch nothing, so there is no "
+            "tilt to estimate)"
+        )
     xi = gen.uniform(-half, half, n)
     axial = gen.uniform(-axial_half_range_mm, axial_half_range_mm, n)
     arc = angle_to_arc_mm(xi)
