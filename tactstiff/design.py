@@ -348,13 +348,27 @@ def calibrated_threshold(n_rows: int, n_cols: int) -> float:
     float
         The threshold, a fraction of the frame's peak element.
     """
+    from .codegen import disk_cached
+    from .io import read_npz, write_npz
+
     n_rows, n_cols = v.integer("n_rows", n_rows, 2, 64), v.integer("n_cols", n_cols, 2, 64)
-    seeds = _calibration_seeds(n_rows, n_cols)
-    rms = []
-    for t in THRESHOLDS:
-        errors = [_seed_errors(n_rows, n_cols, q, threshold=t)[0] for q in seeds]
-        rms.append(np.nanmean(errors) if np.isfinite(errors).any() else math.inf)
-    return float(THRESHOLDS[int(np.argmin(rms))])
+
+    def compute() -> float:
+        seeds = _calibration_seeds(n_rows, n_cols)
+        rms = []
+        for t in THRESHOLDS:
+            errors = [_seed_errors(n_rows, n_cols, q, threshold=t)[0] for q in seeds]
+            rms.append(np.nanmean(errors) if np.isfinite(errors).any() else math.inf)
+        return float(THRESHOLDS[int(np.argmin(rms))])
+
+    return disk_cached(
+        "calibrated-threshold",
+        compute,
+        lambda path, t: write_npz(path, threshold=np.array([t])),
+        lambda path: float(read_npz(path)["threshold"][0]),
+        n_rows,
+        n_cols,
+    )
 
 
 @cache
@@ -604,6 +618,61 @@ def insertion_success(
 
 @cache
 def _insertion_success(
+    n_rows: int,
+    n_cols: int,
+    chamfer: float,
+    lever: float,
+    hold: tuple[tuple[float, float], ...],
+    threshold: float,
+) -> InsertionSuccess:
+    """:func:`insertion_success`, cached in this process and on disk (a plain ``.npz``
+    keyed by the sources, the parameters in force and these arguments), so the processes
+    of ``make test`` (tests, notebooks, the data check) compute each array once."""
+    from .codegen import disk_cached
+
+    return disk_cached(
+        "insertion-success",
+        lambda: _compute_insertion_success(n_rows, n_cols, chamfer, lever, hold, threshold),
+        _save_success,
+        _load_success,
+        n_rows,
+        n_cols,
+        chamfer,
+        lever,
+        hold,
+        threshold,
+    )
+
+
+def _save_success(path, s: InsertionSuccess) -> None:
+    from .io import write_npz
+
+    write_npz(
+        path,
+        scalars=np.array([s.probability, *s.seeds_t, *s.wilson, s.trials], dtype=float),
+        per_seed=np.asarray(s.per_seed, dtype=float),
+        touch_deg=np.asarray(s.touch_deg, dtype=float),
+        found=np.asarray(s.found, dtype=float),
+    )
+
+
+def _load_success(path) -> InsertionSuccess:
+    from .io import read_npz
+
+    z = read_npz(path)
+    p, t_low, t_high, w_low, w_high, trials = (float(x) for x in z["scalars"])
+    return InsertionSuccess(
+        probability=p,
+        seeds_t=(t_low, t_high),
+        wilson=(w_low, w_high),
+        per_seed=tuple(float(x) for x in z["per_seed"]),
+        touch_deg=tuple(float(x) for x in z["touch_deg"]),
+        trials=int(trials),
+        found=tuple(float(x) for x in z["found"]),
+    )
+
+
+def _compute_insertion_success(
     n_rows: int,
     n_cols: int,
     chamfer: float,
