@@ -630,17 +630,13 @@ def _insertion_success(
     of ``make test`` (tests, notebooks, the data check) compute each array once."""
     from .codegen import disk_cached
 
+    task = (n_rows, n_cols, chamfer, lever, hold, threshold)
     return disk_cached(
         "insertion-success",
-        lambda: _compute_insertion_success(n_rows, n_cols, chamfer, lever, hold, threshold),
+        lambda: _compute_insertion_success(task),
         _save_success,
         _load_success,
-        n_rows,
-        n_cols,
-        chamfer,
-        lever,
-        hold,
-        threshold,
+        *task,
     )
 
 
@@ -672,14 +668,9 @@ def _load_success(path) -> InsertionSuccess:
     )
 
 
-def _compute_insertion_success(
-    n_rows: int,
-    n_cols: int,
-    chamfer: float,
-    lever: float,
-    hold: tuple[tuple[float, float], ...],
-    threshold: float,
-) -> InsertionSuccess:
+def _compute_insertion_success(task: tuple) -> InsertionSuccess:
+    """The Monte Carlo of :func:`_insertion_success` for ``task``, its arguments in order."""
+    n_rows, n_cols, chamfer, lever, hold, threshold = task
     from . import budget
     from .simulation import mean_ci
 

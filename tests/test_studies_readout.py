@@ -20,18 +20,9 @@ def result():
 
 def test_the_columns_are_equal_length_one_row_per_size_electronics_readout(result):
     cols = result.columns()
-    assert set(cols) == {
-        "n",
-        "pitch_mm",
-        "electronics",
-        "readout",
-        "rate_coupled_hz",
-        "rate_decoupled_hz",
-        "noise_coupled_counts",
-        "noise_at_reference_time_counts",
-        "element_time_coupled_us",
-        "processing_time_coupled_ms",
-    }
+    assert tuple(cols) == study.COLUMNS
+    # the rate and noise of both models, per size, electronics and read-out
+    assert {"rate_coupled_hz", "rate_decoupled_hz", "noise_coupled_counts"} <= set(cols)
     lengths = {k: np.shape(c) for k, c in cols.items()}
     assert set(lengths.values()) == {(len(study.SIZES) * 2 * 2,)}, lengths
     assert isinstance(result, Result) and result.stem == "readout_model"

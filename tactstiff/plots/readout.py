@@ -61,6 +61,11 @@ def _size_axis(ax: Axes, sizes: np.ndarray, coverage_mm: float) -> None:
     ax.set_xlabel(f"elements per side n (n x n over {c}; pitch {c} / n)")
 
 
+def _mark_reference(ax: Axes, x: list, y: list) -> None:
+    """The reference array's star(s)."""
+    ax.plot(x, y, "*", ms=15, mfc="none", mec=REFERENCE_COLOUR, mew=1.4, zorder=5)
+
+
 def _legend_below(ax: Axes, handles: list, labels: list[str], ncol: int = 1) -> None:
     """A legend under the panel, left-aligned with it."""
     ax.legend(
@@ -119,16 +124,7 @@ def plot_readout_model(result: ReadoutModel, ax: Sequence[Axes] | None = None) -
         left.axhline(result.paper_rate_hz, color=REFERENCE_COLOUR, lw=1.0, ls=":")
         left.axhline(result.servo_rate_hz, color=REFERENCE_COLOUR, lw=1.0, ls="-.")
         if rows == cols:
-            left.plot(
-                [rows, rows],
-                [result.paper_rate_hz, result.improved_rate_hz],
-                "*",
-                ms=15,
-                mfc="none",
-                mec=REFERENCE_COLOUR,
-                mew=1.4,
-                zorder=5,
-            )
+            _mark_reference(left, [rows, rows], [result.paper_rate_hz, result.improved_rate_hz])
         _size_axis(left, sizes, coverage)
         low = min(t["rate_coupled_hz"].min(), t["rate_decoupled_hz"].min())
         high = max(t["rate_coupled_hz"].max(), t["rate_decoupled_hz"].max(), result.servo_rate_hz)
@@ -141,16 +137,7 @@ def plot_readout_model(result: ReadoutModel, ax: Sequence[Axes] | None = None) -
         right.plot(n, held, "-", color="#1a1a1a", marker="o", ms=4.5)
         right.plot(n, raw, "--", color="#1a1a1a", marker="o", ms=3.5, mfc="white")
         if rows == cols:
-            right.plot(
-                rows,
-                result.noise_ref_counts,
-                "*",
-                ms=15,
-                mfc="none",
-                mec=REFERENCE_COLOUR,
-                mew=1.4,
-                zorder=5,
-            )
+            _mark_reference(right, [rows], [result.noise_ref_counts])
         right.set_yscale("log")
         _size_axis(right, sizes, coverage)
         positive = np.concatenate([held[held > 0], raw[raw > 0]])

@@ -41,6 +41,21 @@ RULE = (
 """The rule of the two models, for the JSON sidecar."""
 
 
+COLUMNS = (
+    "n",
+    "pitch_mm",
+    "electronics",
+    "readout",
+    "rate_coupled_hz",
+    "rate_decoupled_hz",
+    "noise_coupled_counts",
+    "noise_at_reference_time_counts",
+    "element_time_coupled_us",
+    "processing_time_coupled_ms",
+)
+"""Columns of :meth:`ReadoutModel.columns`, in order."""
+
+
 @dataclass(frozen=True)
 class ReadoutModel:
     """Update rate and read-out noise against resolution under the two read-out models.
@@ -125,21 +140,7 @@ def readout_model(sizes: Sequence[int] = SIZES) -> ReadoutModel:
     ns = sorted(v.integer("sizes", n, 2, 64) for n in values)
     if len(set(ns)) != len(ns):
         raise ValueError(f"sizes must not repeat a size (got {v.show(sizes)})")
-    rows: dict[str, list] = {
-        k: []
-        for k in (
-            "n",
-            "pitch_mm",
-            "electronics",
-            "readout",
-            "rate_coupled_hz",
-            "rate_decoupled_hz",
-            "noise_coupled_counts",
-            "noise_at_reference_time_counts",
-            "element_time_coupled_us",
-            "processing_time_coupled_ms",
-        )
-    }
+    rows: dict[str, list] = {k: [] for k in COLUMNS}
     for n in ns:
         pitch = COVERAGE_MM / n
         for e in ro.ELECTRONICS:
