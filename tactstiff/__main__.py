@@ -550,20 +550,48 @@ def _cmd_simulate(args) -> str:
         noise=not args.no_noise,
     )
     run = simulate(trials, progress=not args.quiet)
+    tactile = args.sensing in ("tactile_filtered", "tactile_interpolated", "model")
+    at_rate = f", tactile {trials.tactile_rate[0]:g} Hz" if tactile else ""
     head = (
         f"grasp-lift-rotate (Sec. 5.1), sensing {args.sensing}, rotational stiffness "
-        f"{trials.k_theta[0]:g} N m/rad, tactile {trials.tactile_rate[0]:g} Hz:"
+        f"{trials.k_theta[0]:g} N m/rad{at_rate}:"
     )
     from .simulation.outcomes import DIVERGED, trial_outcome
 
     outcome = trial_outcome(run, 0)
+    rate = float(trials.tactile_rate[0])
+    if outcome.outcome == DIVERGED and not tactile:
+        return (
+            f"{head}\n  the grasp went unstable at t = {outcome.when_s:.2f} s and the run was "
+            f"stopped (the peg turned or moved past the simulation's limits): "
+            f"{trials.k_theta[0]:g} N m/rad is outside the range that holds the peg without "
+            "touch (too soft to hold its orientation, or too stiff for the 500 Hz servo); the "
+            f"paper's {SIMULATION.k_theta:g} N m/rad holds"
+        )
     if outcome.outcome == DIVERGED:
+        from .simulation.stability import check_analysable_rate
+
+        try:
+            check_analysable_rate(rate)
+            see = f"see `tactstiff stiffness-limit --rate {rate:g}`"
+        except ValueError:
+            see = (
+                "`tactstiff stiffness-limit` analyses rates whose period divides its warm-up, "
+                "e.g. 25, 50, 100, 200 Hz"
+            )
         return (
             f"{head}\n  the grasp went unstable at t = {outcome.when_s:.2f} s and the run was "
             f"stopped: {trials.k_theta[0]:g} N m/rad is above the stable stiffness at this "
-            f"tactile rate (see `tactstiff stiffness-limit --rate {trials.tactile_rate[0]:g}`; "
-            "Sec. 5.2)"
+            f"tactile rate ({see}; Sec. 5.2)"
         )
+    if tactile:
+        scanned = float(run.time_s[-1] - run.t_grasp_s[0])
+        if scanned * rate < 1:
+            head += (
+                f"\n  no tactile frame arrived: the {scanned:.1f} s after the grasp are "
+                f"shorter than one frame at {rate:g} Hz ({1 / rate:.3g} s), so the controller "
+                "never corrected its grasp estimate"
+            )
     r = summarize(run, 0)
     lines = [
         head,
@@ -861,6 +889,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     # Sec. 5 subparsers
     from .simulation import SCHEMES, SENSING
+    from .simulation.physics import K_THETA_RANGE
 
     p = sub.add_parser("simulate", help="grasp-lift-rotate simulation, Sec. 5.1 numbers")
     p.add_argument(
@@ -871,7 +900,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--gain",
-        type=_number(0.0, 100.0, open_low=True, unit="N m/rad"),
+        type=_number(*K_THETA_RANGE, unit="N m/rad"),
         default=None,
         help="rotational stiffness, N m/rad (default: 0.3 without touch; with touch the Fig. 6 "
         "gain 0.06, inside the usable range of every tactile scheme that has one)",

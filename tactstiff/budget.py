@@ -842,7 +842,7 @@ def success_rate(
     *,
     d_over_rf: ArrayLike | None = None,
     tactile: bool = False,
-    scan_rate: float = TACTILE_ARRAY.scan_rate,
+    scan_rate: float | None = None,
     trials: int = 100_000,
     seed: int = 0,
     peg: Peg = PEG,
@@ -901,8 +901,10 @@ def success_rate(
         15.7 mm. Broadcast against ``mu``.
     tactile : bool
         Whether the tilt is sensed by touch.
-    scan_rate : float
-        Tactile update rate, Hz (25 Hz, or the 200 Hz of an improved sensor, Sec. 5.2).
+    scan_rate : float, optional
+        Tactile update rate, Hz (default the array's 25 Hz; the 200 Hz of an improved sensor,
+        Sec. 5.2). This and ``touch``, ``touch_error_deg``, ``hold``, ``hold_bias_deg`` and
+        ``hold_jitter_deg`` describe the sensing, so they are refused without ``tactile``.
     trials : int
         Grasps per point (10^5).
     seed : int
@@ -930,6 +932,20 @@ def success_rate(
     seed = v.integer("seed", seed, 0, 2**63 - 1, why="a numpy seed")
     v.flag("tactile", tactile)
     v.flag("require_no_wedging", require_no_wedging)
+    sensing = {
+        "scan_rate": scan_rate,
+        "touch": touch,
+        "touch_error_deg": touch_error_deg,
+        "hold": hold,
+        "hold_bias_deg": hold_bias_deg,
+        "hold_jitter_deg": hold_jitter_deg,
+    }
+    given = [name for name, value in sensing.items() if value is not None]
+    if given and not tactile:
+        verb = "is a tactile-sensing option" if len(given) == 1 else "are tactile-sensing options"
+        raise ValueError(f"{', '.join(given)} {verb}: pass tactile=True or leave them out")
+    scan_rate = TACTILE_ARRAY.scan_rate if scan_rate is None else scan_rate
+    scan_rate = float(v.positive("scan_rate", v.scalar("scan_rate", scan_rate)))
     r_f = FINGERTIP.contact_radius
     ratio = peg.handle_width / r_f if d_over_rf is None else d_over_rf
     mu, ratio = _mu_and_ratio(mu, ratio)

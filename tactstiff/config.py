@@ -648,7 +648,8 @@ def _check_consistent(values: Mapping[str, Mapping[str, object]], where: str) ->
 
 def _check_sensor_fits(values: Mapping[str, Mapping[str, object]], where: str) -> None:
     """The sensor's cross-key rules: the array fits on the tip, a contact shows through the
-    cover, frames come no faster than the servo uses them, and a frame leaves time to scan."""
+    cover, the grasp force is in the Hertz model's range on the tip, frames come no faster than
+    the servo uses them, and a frame leaves time to scan."""
     from . import params
 
     hand, sensor = values["hand"], values["sensor"]
@@ -673,6 +674,14 @@ def _check_sensor_fits(values: Mapping[str, Mapping[str, object]], where: str) -
             f"the largest element force under [sensor] cover_thickness_mm = {z / MM:g} at "
             f"pitch_mm = {pitch / MM:g} is {peak:.3g} N, below the {model.detection_force:g} N "
             "detection force (a thinner cover, a coarser pitch or more force)"
+        )
+    radius = float(hand["tip_radius_mm"]) * MM
+    top = model.max_contact_force(radius)
+    if force > top:
+        raise ValueError(
+            f"{where}: [hand] grasp_force_n = {force:g} N spreads the Hertz contact on a "
+            f"[hand] tip_radius_mm = {radius / MM:g} tip wider than half its radius (at most "
+            f"{top:.3g} N for this tip and cover; the line-contact model holds no further)"
         )
     servo = float(hand["servo_rate_hz"])
     for key, time_key in (

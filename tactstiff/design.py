@@ -134,6 +134,11 @@ MAX_HYPERPERIOD_TICKS = 20
 (longer schedules cost seconds per gain; slower rates are one frame per ``k`` ticks)."""
 
 
+MAX_SERVO_RATE_HZ = 1.0e5
+"""Fastest servo rate :func:`analysable_rates` takes, Hz (it takes 1 Hz up: 100 kHz is far
+beyond any hand's servo, and the rates stay well inside float range)."""
+
+
 def analysable_rates(servo_rate_hz: float = HAND.servo_rate) -> tuple[float, ...]:
     """Rates the design study's stability analysis takes, Hz, ascending.
 
@@ -146,6 +151,8 @@ def analysable_rates(servo_rate_hz: float = HAND.servo_rate) -> tuple[float, ...
 
     from .simulation.stability import WARMUP_TICKS
 
+    servo_rate_hz = v.scalar("servo_rate_hz", servo_rate_hz)
+    v.in_closed_interval("servo_rate_hz", servo_rate_hz, 1.0, MAX_SERVO_RATE_HZ)
     rates = set()
     for q in range(1, WARMUP_TICKS + 1):
         if WARMUP_TICKS % q:

@@ -293,8 +293,8 @@ def paper_bound_friction(
 
     d = PEG.handle_width if handle_width is None else v.scalar("handle_width", handle_width)
     r_f = FINGERTIP.contact_radius if tip_radius is None else v.scalar("tip_radius", tip_radius)
-    v.positive("handle_width", d)
-    v.nonnegative("tip_radius", r_f)
+    v.length("handle_width", d)
+    v.length("tip_radius", r_f, allow_zero=True)
     return float(friction_for_orientation(PAPER.predicted_max_tilt_deg, d, r_f))
 
 

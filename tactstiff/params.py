@@ -10,6 +10,7 @@ instance with :func:`dataclasses.replace` to analyse another one.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -247,6 +248,13 @@ class FingerLinkage:
 # Sec. 4.2 parameters
 
 
+HERTZ_MAX_HALF_WIDTH_RATIO = 0.5
+"""Largest Hertz half-width of a tip contact, as a fraction of the tip's contact radius.
+Assumed: Hertz theory takes the contact small against the radius (Johnson, *Contact
+Mechanics*, 1985, sec. 4.1); at ``b = R/2`` the contact already spans 60 deg of the tip, and past
+``b = R`` a flat contact is not even geometrically possible."""
+
+
 @dataclass(frozen=True)
 class TactileModel:
     """Forward model of the covered capacitive array and its read-out (Sec. 4.2).
@@ -322,6 +330,16 @@ class TactileModel:
     def contact_modulus(self) -> float:
         """Plane-strain modulus ``E* = E / (1 - nu^2)`` of cover on a rigid flat, Pa."""
         return self.elastic_modulus / (1.0 - self.poisson_ratio**2)
+
+    def max_contact_force(self, contact_radius: float) -> float:
+        """Largest contact force the Hertz line-contact model holds for on a tip, N.
+
+        The force at which the half-width ``b = sqrt(4 F R / (pi L E*))`` (Sec. 4.2) reaches
+        :data:`HERTZ_MAX_HALF_WIDTH_RATIO` of the contact radius ``R``, m:
+        ``F = pi L E* (ratio R)^2 / (4 R)`` (41.1 N on the paper's 15.7 mm tip).
+        """
+        b = HERTZ_MAX_HALF_WIDTH_RATIO * contact_radius
+        return math.pi * self.contact_length * self.contact_modulus * b**2 / (4 * contact_radius)
 
     @property
     def adc_max(self) -> int:

@@ -885,7 +885,10 @@ def _npy_header(fh: IO[bytes], label: str) -> tuple[tuple[int, ...], np.dtype, b
         raise ValueError(f"{label}: not a readable .npy file ({_one_line(exc)})") from None
     if dtype.kind not in "fiu" or dtype.fields is not None or dtype.subdtype is not None:
         raise ValueError(f"{label}: dtype {dtype} is not a real number type (float or integer)")
-    return tuple(int(s) for s in shape), dtype, bool(fortran)
+    shape = tuple(int(s) for s in shape)
+    if any(s < 0 for s in shape):
+        raise ValueError(f"{label}: not a readable .npy file (negative dimension in shape {shape})")
+    return shape, dtype, bool(fortran)
 
 
 def _npy_data(

@@ -38,6 +38,10 @@ def as_real(name: str, value, *, allow_inf: bool = False) -> np.ndarray:
             raise ValueError(f"{name} must be a real number (got {got or 'text'}: {show(value)})")
     try:
         arr = np.asarray(raw, dtype=float)
+    except OverflowError:  # a Python int beyond float range
+        raise ValueError(
+            f"{name} must be a real number within float range (+-1.8e308; got {show(value)})"
+        ) from None
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be a real number (got {show(value)})") from None
     if np.isnan(arr).any():
@@ -161,12 +165,15 @@ def in_open_interval(name: str, value, low: float, high: float) -> np.ndarray:
     return arr
 
 
-def in_closed_interval(name: str, value, low: float, high: float) -> np.ndarray:
-    """Check ``low <= value <= high``."""
+def in_closed_interval(name: str, value, low: float, high: float, *, why: str = "") -> np.ndarray:
+    """Check ``low <= value <= high`` (``why``: the reason for the range, shown with it)."""
     arr = as_real(name, value)
     bad = (arr < low) | (arr > high)
     if bad.any():
-        raise ValueError(f"{name} must lie in [{low:g}, {high:g}] (got {_describe(arr, bad)})")
+        reason = f", {why}" if why else ""
+        raise ValueError(
+            f"{name} must lie in [{low:g}, {high:g}]{reason} (got {_describe(arr, bad)})"
+        )
     return arr
 
 
@@ -205,6 +212,11 @@ def integer(name: str, value, low: int, high: int, *, why: str = "") -> int:
     return int(value)
 
 
+MAX_BROADCAST_ELEMENTS = 10**7
+"""Most values the arguments of one call may broadcast to (80 MB per float array, and the
+computation holds several: memory)."""
+
+
 def broadcast(**named) -> tuple[np.ndarray, ...]:
     """Broadcast the named arrays together; a mismatch names both arguments and their shapes.
 
@@ -217,9 +229,18 @@ def broadcast(**named) -> tuple[np.ndarray, ...]:
     """
     arrays = {k: np.asarray(a) for k, a in named.items()}
     try:
-        return tuple(np.broadcast_arrays(*arrays.values()))
+        out = tuple(np.broadcast_arrays(*arrays.values()))
     except ValueError:
         pass
+    else:
+        size = out[0].size if out else 0
+        if size > MAX_BROADCAST_ELEMENTS:
+            shapes = " and ".join(f"{k} (shape {a.shape})" for k, a in arrays.items())
+            raise ValueError(
+                f"{shapes} broadcast to {out[0].shape}, {size:.3g} values: at most "
+                f"{MAX_BROADCAST_ELEMENTS:.0e} (memory)"
+            )
+        return out
     names = list(arrays)
     for i, a in enumerate(names):
         for b in names[i + 1 :]:

@@ -122,6 +122,41 @@ def test_an_unstable_simulation_says_so_instead_of_printing_nan(capsys):
     assert "the grasp went unstable at t = " in out and "nan" not in out
 
 
+def test_an_unstable_run_suggests_only_a_command_that_runs(capsys):
+    """At 3 Hz it suggested `stiffness-limit --rate 3`, which is then refused (the period
+    of 3 Hz does not divide the warm-up)."""
+    argv = "simulate --quiet --sensing tactile_filtered --gain 5 --rate 3 --no-noise"
+    assert main(argv.split()) == 0
+    out = capsys.readouterr().out
+    assert "went unstable" in out and "--rate 3" not in out
+    assert "25, 50, 100, 200 Hz" in out
+    assert main(["stiffness-limit", "--rate", "3"]) == 2
+
+
+def test_an_unstable_run_without_touch_blames_no_tactile_rate(capsys):
+    assert main("simulate --quiet --gain 1000".split()) == 0
+    out = capsys.readouterr().out
+    assert "went unstable" in out and "Hz" not in out.split("\n")[0]
+    assert "tactile rate" not in out and "stiffness-limit" not in out
+
+
+def test_a_rate_too_slow_for_one_frame_says_so(capsys):
+    argv = "simulate --quiet --sensing tactile_filtered --rate 0.001 --no-noise"
+    assert main(argv.split()) == 0
+    assert "no tactile frame arrived" in capsys.readouterr().out
+
+
+def test_the_gain_range_is_the_models(capsys):
+    """argparse said (0, 100], then the model refused 1e-300 naming [1e-06, 1000]."""
+    from tactstiff.simulation.physics import K_THETA_RANGE
+
+    for gain in ("1e-300", "2000"):
+        assert main(["simulate", "--gain", gain]) == 2
+        err = capsys.readouterr().err
+        assert f"[{K_THETA_RANGE[0]:g}, {K_THETA_RANGE[1]:g}] N m/rad" in err, err
+        assert err.count("\n") == 1
+
+
 def test_serial_finger_out_of_reach_names_the_flags(capsys):
     argv = "stiffness-error --tilt 0 --tip-radius 1 --width 1 --finger serial --units m"
     assert main(argv.split()) == 2

@@ -183,6 +183,13 @@ def test_the_noise_can_be_given_as_a_force_per_element():
             "no contact shows through the cover",
         ),
         ({"sensor": {"scan_rate_hz": 500.0}, "hand": {"servo_rate_hz": 100.0}}, "servo_rate_hz"),
+        # 45 N on the paper's tip: Hertz half-width 8.2 mm, more than half the 15.7 mm radius
+        ({"hand": {"grasp_force_n": 45.0}}, "spreads the Hertz contact"),
+        # 30 N on a 10 mm tip: the limit scales with the radius, 41.1 x 10 / 15.7 = 26.2 N
+        (
+            {"hand": {"tip_radius_mm": 10.0, "grasp_force_n": 30.0}, "sensor": {"pitch_mm": 1.0}},
+            r"at most 26.2 N",
+        ),
         (
             {"sensor": {"improved_scan_rate_hz": 500.0, "improved_processing_time_ms": 2.0}},
             "leaves no time to scan",

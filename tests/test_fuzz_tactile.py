@@ -120,6 +120,14 @@ def check_ideal(r, kw):
     assert (r.reshape(-1, r.shape[-2] * r.shape[-1]).sum(axis=1) <= force * (1 + 1e-12)).all()
 
 
+def check_hertz_limit(r, kw):
+    """At the limit the Hertz half-width is half the contact radius."""
+    radius_mm = kw.get("fingertip", FINGERTIP).contact_radius / MM
+    assert tactile.hertz_half_width_mm(r, fingertip=kw.get("fingertip", FINGERTIP)) == (
+        pytest.approx(radius_mm / 2, rel=1e-12)
+    )
+
+
 def check_same_shape(arg, expected=None, bound=math.inf):
     """The result has ``kw[arg]``'s shape (a float for a scalar), equals ``expected(kw)`` if
     given and lies within ``+-bound``."""
@@ -356,6 +364,11 @@ SPECS = [
         check=check_position_errors,
         finite=False,  # NaN where a contact is not found (documented), e.g. a tiny force
         weight=0.5,
+    ),
+    Spec(
+        tactile.max_contact_force_n,
+        {"model": st.just(TACTILE_MODEL), "fingertip": FINGERTIPS},
+        check=check_hertz_limit,
     ),
     Spec(
         tactile.hertz_half_width_mm,

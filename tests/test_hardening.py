@@ -332,3 +332,64 @@ def test_a_zero_force_and_a_confidence_next_to_one_are_refused_not_nan():
         budget.wilson_interval(5, 10, 0.9999999999999999)
     low, high = budget.wilson_interval(5, 10, budget.MAX_CONFIDENCE)
     assert 0 < low < 0.5 < high < 1
+
+
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        {"scan_rate": 200.0},
+        {"hold_bias_deg": 0.1},
+        {"touch_error_deg": 0.2, "hold_jitter_deg": 0.0},
+    ],
+)
+def test_success_rate_refuses_sensing_options_without_tactile(kwargs):
+    """They were accepted and ignored: an array of rates gave the no-tactile answer."""
+    with pytest.raises(ValueError, match="tactile-sensing option") as err:
+        budget.success_rate(0.45, trials=10, **kwargs)
+    assert all(name in str(err.value) for name in kwargs)
+
+
+def test_success_rate_checks_the_scan_rate_even_with_given_hold_terms():
+    with pytest.raises(ValueError, match="scan_rate must be a single number"):
+        budget.success_rate(
+            0.45,
+            tactile=True,
+            trials=10,
+            scan_rate=[25.0, 200.0],
+            hold_bias_deg=0.0,
+            hold_jitter_deg=0.0,
+            touch_error_deg=0.1,
+        )
+
+
+def test_a_broadcast_too_large_for_memory_is_refused():
+    """A 1e5 x 1e5 broadcast was a MemoryError from inside numpy."""
+    with pytest.raises(ValueError, match=r"broadcast to \(100000, 100000\).*memory"):
+        friction.limiting_orientation(
+            np.full((100_000, 1), 0.3), np.full((1, 100_000), 0.02), 0.0157
+        )
+
+
+@pytest.mark.parametrize(
+    ("call", "name"),
+    [
+        # a Python int beyond float range was an OverflowError from float()
+        (lambda: insertion.lever_arm_from_paper(tilt_deg=10**400), "tilt_deg"),
+        (lambda: budget.coverage_percentile(10**400), "coverage"),
+        # a ragged list was numpy's "inhomogeneous shape" message, naming nothing
+        (
+            lambda: tactile.orientation_error_from_touch(tilt_half_range_deg=[[1.0], [1.0, 2.0]]),
+            "tilt_half_range_deg",
+        ),
+        (lambda: tactile.analysis.touch_error_bound(percentile=[[1.0], [1.0, 2.0]]), "percentile"),
+        # unchecked: a string was a TypeError from inside the arithmetic
+        (lambda: __import__("tactstiff.design").design.analysable_rates("500"), "servo_rate_hz"),
+        (lambda: __import__("tactstiff.design").design.analysable_rates(0.0), "servo_rate_hz"),
+        # a width of 9.2e18 m passed; every other length stops at 1e6
+        (lambda: budget.paper_finger_friction(handle_width=np.uint64(2**63)), "handle_width"),
+    ],
+)
+def test_a_fresh_list_of_bad_numbers_is_one_named_error(call, name):
+    with pytest.raises(ValueError, match=name) as err:
+        call()
+    assert "\n" not in str(err.value)

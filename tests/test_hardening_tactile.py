@@ -5,6 +5,7 @@ RuntimeWarning, or a plausible-looking NaN/infinite result.
 """
 
 import warnings
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -237,3 +238,56 @@ def test_a_uniform_frame_has_no_contact(scheme):
     # the same load plus a contact is found where the contact is
     contact = tactile.render_frame(1.0, 0.5, 2.0, noise=False) + 0.01
     assert tactile.locate(contact, scheme).found
+
+
+# --- Hertz's range, the frame's sum and the two-load calibration -------------------------------
+
+
+def test_the_hertz_limit_is_half_the_tip_radius():
+    """Closed form: at max_contact_force_n the half-width is R/2 (R = 15.7 mm)."""
+    top = tactile.max_contact_force_n()
+    assert top == pytest.approx(41.10, abs=0.01)
+    assert tactile.hertz_half_width_mm(top) == pytest.approx(15.7 / 2, rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda: tactile.ideal_frame(0.0, 0.0, 100.0),
+        lambda: tactile.ideal_frame([0.0, 1.0], 0.0, [2.0, 1e6]),
+        lambda: tactile.render_frame(0.0, 0.0, 42.0, rng=0),
+        lambda: tactile.hertz_half_width_mm(1e6),
+        lambda: tactile.localisation_errors(0.0, 0.0, 50.0, rng=0),
+        lambda: tactile.orientation_error_from_touch(n=2, force_n=100.0, rng=0),
+    ],
+)
+def test_contact_forces_past_hertz_range_are_refused(call):
+    """They were accepted up to 1e6 N: a 1.2 m half-width, a frame summing to 0.03 N."""
+    message = _one_line_naming(call, "force_n", "41.1", "Hertz")
+    assert "half the tip's radius" in message
+
+
+@pytest.mark.parametrize("force", [0.5, 2.0, 10.0, 41.0])
+def test_a_large_array_reads_the_whole_load(force):
+    """Conservation: the Flamant kernel and the Hertz profile each integrate to one, so an
+    array far wider than the contact and the cover reads the whole force (the 16 mm array
+    reads 96.7 % of 2 N, the rest spreads past its edges; 92 % of 41 N)."""
+    wide = replace(TACTILE_ARRAY, rows=40, cols=40)
+    assert tactile.ideal_frame(0.0, 0.0, force, array=wide).sum() == pytest.approx(force, rel=2e-3)
+    small = tactile.ideal_frame(0.0, 0.0, force).sum()
+    assert 0.85 * force < small < force
+
+
+@pytest.mark.parametrize(
+    ("low", "high"),
+    [(150.0, 30.0), (30.0, 30.0)],  # the loads swapped; a dead element
+)
+def test_two_load_calibration_refuses_readings_that_do_not_rise(low, high):
+    """They gave a sensitivity of -240 or 0 counts/N, which write_calibration then refused."""
+    raw_high = np.full((8, 8), 150.0)
+    raw_low = np.full((8, 8), 30.0)
+    raw_low[2, 3], raw_high[2, 3] = low, high
+    message = _one_line_naming(
+        lambda: tactile.two_load_calibration(raw_low, raw_high, 0.1, 0.6), "raw_high", "raw_low"
+    )
+    assert "1 of 64" in message and "(2, 3)" in message

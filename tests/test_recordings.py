@@ -458,6 +458,13 @@ def _bad_cases():
             lambda tmp: _npy_header_only(tmp / "bad.npy", (10**7, 8, 8)), "(memory)"
         ),
         "empty npy": npy(np.zeros((0, 8, 8)), "no frames"),
+        # the message named no file ("read length must be non-negative or -1")
+        "negative shape": frames_only(
+            lambda tmp: _npy_header_only(tmp / "bad.npy", (-2, 8, 8)), "negative dimension"
+        ),
+        "negative element shape": frames_only(
+            lambda tmp: _npy_header_only(tmp / "bad.npy", (2, -8, 8)), "negative dimension"
+        ),
         # truncated and corrupt .npy
         "cut data": frames_only(lambda tmp: _cut(_good_npy(tmp), -100), "truncated"),
         "cut header": frames_only(lambda tmp: _cut(_good_npy(tmp), 20), "not a readable .npy file"),

@@ -24,6 +24,7 @@ from numpy.typing import ArrayLike
 from .. import grasp, tactile
 from .. import validation as v
 from ..params import FINGERTIP, HAND, SIMULATION, TACTILE_ARRAY, SimulationModel
+from ..tactile.sensor import line_contact_frames
 from .physics import POSITION_LIMIT_M, State, check_model, scalar, theta_from_clockwise_deg
 from .sensing import SCAN, SENSING, ScanTiming, Sensing, filter_gain, frame_due, is_tactile
 
@@ -621,8 +622,9 @@ def _render_rows(c: ControllerState, trials, gens, idx, slot) -> np.ndarray:
         force = np.maximum(c.rows[slot, 1, tip, :, idx], 0.0)
         # row r as it read the contact at its own time: the forward model is invariant along
         # the arc, so it is the one-row array's reading of the contact shifted by -y_r
-        frames = tactile.ideal_frame(
-            (arc - centres).ravel(), 0.0, force.ravel(), array=_ONE_ROW
+        # unchecked: the compiled kernel renders the same model for any force, so must this
+        frames = line_contact_frames(
+            (arc - centres).ravel(), np.zeros(arc.size), force.ravel(), array=_ONE_ROW
         ).reshape(k, rows, cols)
         if noisy.any():
             sensor = tactile.default_sensor(tip + 1)

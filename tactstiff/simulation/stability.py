@@ -753,6 +753,12 @@ def loop_growth(
     return LoopGrowth(scheme, float(rate), gains, *cols)
 
 
+def check_analysable_rate(rate: float) -> None:
+    """Refuse a tactile rate, Hz, that the Floquet analysis cannot use (``ValueError``): not in
+    (0, 500] Hz, below 1 mHz, or with a period that does not divide :data:`WARMUP_TICKS`."""
+    _check_rate(rate)
+
+
 def _check_rate(rate: float, name: str = "rate") -> None:
     r = scalar(name, rate)
     if not 0 < r <= SERVO:

@@ -35,7 +35,6 @@ from .localisation import (
 )
 from .sensor import (
     MAX_ARRAY_SIDE,
-    MAX_FORCE_N,
     MAX_POSITION_MM,
     RNG,
     TactileSensor,
@@ -43,9 +42,9 @@ from .sensor import (
     arc_to_angle_deg,
     as_generator,
     check_array,
+    check_contact_force,
     check_contacts,
     check_fingertip,
-    check_force,
     check_frame_count,
     check_instance,
     check_model,
@@ -55,6 +54,7 @@ from .sensor import (
     derivation,
     element_centres_mm,
     hertz_half_width_mm,
+    max_contact_force_n,
     render_frame,
 )
 
@@ -106,11 +106,11 @@ def _half_range(name: str, value: object) -> float:
     return float(v.in_closed_interval(name, value, 0.0, MAX_POSITION_MM)) + 0.0
 
 
-def _optional_force(name: str, value: object, default: float) -> float:
+def _optional_force(name: str, value: object, default: float, model=TACTILE_MODEL) -> float:
     if value is None:
         return default
     check_scalar(name, value)
-    return float(check_force(name, value))
+    return float(check_contact_force(name, value, model))
 
 
 def _nan_rms(x: np.ndarray) -> float:
@@ -158,7 +158,9 @@ def random_contacts(
     arc_half_range_mm, axial_half_range_mm : float
         Half-ranges, mm, in [0, 1000].
     force_n : float, optional
-        The force of every contact, N, in [0, 1e6] (default ``TACTILE_MODEL.nominal_force``).
+        The force of every contact, N, in [0, the Hertz limit
+        :func:`~tactstiff.tactile.sensor.max_contact_force_n`] (default
+        ``TACTILE_MODEL.nominal_force``).
     """
     gen = as_generator(rng)
     n = _count("n", n)
@@ -188,7 +190,8 @@ def localisation_errors(
     ----------
     arc_mm, axial_mm, force_n : float or array_like
         The contacts, as in :func:`~tactstiff.tactile.sensor.render_frame` (positions within
-        +-1000 mm, forces in [0, 1e6] N, broadcast together; at most :data:`MAX_CONTACTS`).
+        +-1000 mm, forces in [0, the Hertz limit, 41 N], broadcast together; at most
+        :data:`MAX_CONTACTS`).
     scheme : str
         One of :data:`~tactstiff.tactile.localisation.SCHEMES`.
     noise, rng, sensor, model
@@ -200,7 +203,7 @@ def localisation_errors(
         Arrays of shape ``(N,)`` (the broadcast contacts, raveled); NaN where not found.
     """
     v.one_of("scheme", scheme, SCHEMES)
-    arc, axial, _, _ = check_contacts(arc_mm, axial_mm, force_n, TACTILE_ARRAY)
+    arc, axial, _, _ = check_contacts(arc_mm, axial_mm, force_n, TACTILE_ARRAY, model)
     frames = render_frame(
         arc_mm, axial_mm, force_n, noise=noise, rng=rng, sensor=sensor, model=model
     )
@@ -303,7 +306,8 @@ def orientation_error_from_touch(
     axial_half_range_mm : float
         Axial half-range, mm, in [0, 1000].
     force_n : float, optional
-        Normal force at each tip, N, in (0, 1e6] (default ``model.nominal_force``).
+        Normal force at each tip, N, in (0, the Hertz limit
+        :func:`~tactstiff.tactile.sensor.max_contact_force_n`] (default ``model.nominal_force``).
 
     Returns
     -------
@@ -319,7 +323,7 @@ def orientation_error_from_touch(
     check_scalar("tilt_half_range_deg", tilt_half_range_deg)
     half = float(v.in_open_interval("tilt_half_range_deg", tilt_half_range_deg, 0.0, 45.0))
     axial_half_range_mm = _half_range("axial_half_range_mm", axial_half_range_mm)
-    force = _optional_force("force_n", force_n, model.nominal_force)
+    force = _optional_force("force_n", force_n, model.nominal_force, model)
     if not force > 0:
         raise ValueError(
             "force_n must be positive (got 0 N: the fingertips touch nothing, so there is no "
@@ -494,7 +498,8 @@ def scheme_comparison(
     rng : numpy.random.Generator, int or None
         Source of the contacts and the noise seeds (an int seed >= 0).
     force_n : float, optional
-        Contact force, N, in [0, 1e6] (default ``model.nominal_force``).
+        Contact force, N, in [0, the Hertz limit
+        :func:`~tactstiff.tactile.sensor.max_contact_force_n`] (default ``model.nominal_force``).
 
     Returns
     -------
@@ -620,7 +625,8 @@ def error_vs_position(
     fixed_mm : float
         The other coordinate, mm, within +-1000 mm.
     force_n : float, optional
-        Contact force, N, in [0, 1e6] (default ``model.nominal_force``).
+        Contact force, N, in [0, the Hertz limit
+        :func:`~tactstiff.tactile.sensor.max_contact_force_n`] (default ``model.nominal_force``).
 
     Returns
     -------
@@ -631,7 +637,7 @@ def error_vs_position(
     check_model(model)
     gen = as_generator(rng)
     n_noisy = _count("n_noisy", n_noisy)
-    force = _optional_force("force_n", force_n, model.nominal_force)
+    force = _optional_force("force_n", force_n, model.nominal_force, model)
     check_scalar("fixed_mm", fixed_mm)
     check_position("fixed_mm", fixed_mm)
     if position_mm is None:
@@ -837,7 +843,9 @@ def centroid_bias_closed_form(
         Contact offset from an element centre, mm, within +-1000 mm (the result has its
         shape).
     force_n : float
-        Contact force, N, in [0, 1e6]; sets the Hertz half-width (0: line load).
+        Contact force, N, in [0, the Hertz limit
+        :func:`~tactstiff.tactile.sensor.max_contact_force_n`]; sets the Hertz half-width (0:
+        line load).
     point_sampling : bool
         Elements read the stress at their centre (True) or integrate it over
         ``model.element_width`` (False, the model of :func:`render_frame`).
@@ -878,8 +886,8 @@ def centroid_bias_model(
         Contact offset from the centre element's centre, mm, within +-1000 mm (the result has
         its shape).
     force_n : float
-        Contact force, N, in [:data:`MIN_BIAS_FORCE_N`, 1e6] (a tiny force approximates a
-        line load; zero reads nothing).
+        Contact force, N, in [:data:`MIN_BIAS_FORCE_N`, the Hertz limit] (a tiny force
+        approximates a line load; zero reads nothing).
     point_sampling : bool
         Elements read the stress at their centre (``element_width`` 0) or integrate it over
         ``model.element_width`` (False).
@@ -888,7 +896,7 @@ def centroid_bias_model(
         :data:`~tactstiff.tactile.sensor.MAX_ARRAY_SIDE`.
     """
     check_scalar("force_n", force_n)
-    v.in_closed_interval("force_n", force_n, MIN_BIAS_FORCE_N, MAX_FORCE_N)
+    v.in_closed_interval("force_n", force_n, MIN_BIAS_FORCE_N, max_contact_force_n(model))
     point_sampling = v.flag("point_sampling", point_sampling)
     check_model(model)
     check_array(array)

@@ -31,8 +31,9 @@ argument (``numpy.random.Generator`` or seed); there is no global random state.
 
 Argument checks (shared by :mod:`.localisation` and :mod:`.analysis`): every entry point refuses
 bad input with one ``ValueError`` naming the argument and its range (through
-:mod:`tactstiff.validation`): positions within +-:data:`MAX_POSITION_MM`, forces in
-[0, :data:`MAX_FORCE_N`], ``rng`` a Generator, an int seed >= 0 or None, flags True or False,
+:mod:`tactstiff.validation`): positions within +-:data:`MAX_POSITION_MM`, contact forces in
+[0, :func:`max_contact_force_n`] (Hertz's range), element forces in [0, :data:`MAX_FORCE_N`],
+``rng`` a Generator, an int seed >= 0 or None, flags True or False,
 stacks of frames at most :data:`MAX_FRAME_ELEMENTS` elements (memory); a ``model``, ``array``,
 ``fingertip`` or ``sensor`` of the wrong class is a ``TypeError``.
 """
@@ -67,8 +68,15 @@ MAX_POSITION_MM = 1000.0
 (such a contact reads nothing); it keeps the kernel's squares and the angles finite."""
 
 MAX_FORCE_N = 1.0e6
-"""Largest contact force, and largest element force in a frame, accepted, N: far above any grasp
-(the 8-bit ADC saturates near 1 N per element); it keeps every frame sum finite."""
+"""Largest element force in a frame, and largest calibration load, accepted, N: far above any
+grasp (the 8-bit ADC saturates near 1 N per element); it keeps every frame sum finite. A contact
+force is bounded more tightly, by :func:`max_contact_force_n`."""
+
+HERTZ_MAX_HALF_WIDTH_RATIO = 0.5
+"""Largest Hertz half-width accepted, as a fraction of the tip's contact radius. Hertz theory
+takes the contact small against the radius (Johnson, *Contact Mechanics*, 1985, sec. 4.1); at
+``b = R/2`` the contact already spans 60 deg of the tip (41 N on the paper's tip), and past
+``b = R`` a flat contact is not even geometrically possible."""
 
 MAX_FRAME_ELEMENTS = 64 * 10**6
 """Most elements a stack of frames may hold (10^6 frames of the 8 x 8 array, 512 MB: memory)."""
@@ -94,8 +102,12 @@ def check_instance(name: str, value: object, cls: type) -> None:
 
 def check_scalar(name: str, value: object) -> None:
     """ValueError naming ``name`` unless ``value`` is a single number (not an array)."""
-    if np.ndim(value) != 0:
-        raise ValueError(f"{name} must be a single number (got shape {np.shape(value)})")
+    try:
+        shape = np.shape(value)
+    except ValueError:  # a ragged sequence
+        raise ValueError(f"{name} must be a single number (got {v.show(value)})") from None
+    if shape != ():
+        raise ValueError(f"{name} must be a single number (got shape {shape})")
 
 
 def check_rng(rng: object) -> None:
@@ -146,8 +158,26 @@ def check_position(name: str, value: ArrayLike) -> np.ndarray:
 
 
 def check_force(name: str, value: ArrayLike) -> np.ndarray:
-    """A contact force, N, as floats in [0, :data:`MAX_FORCE_N`]."""
+    """An element or calibration force, N, as floats in [0, :data:`MAX_FORCE_N`]."""
     return v.in_closed_interval(name, value, 0.0, MAX_FORCE_N)
+
+
+def max_contact_force_n(model: _Model = TACTILE_MODEL, fingertip: Fingertip = FINGERTIP) -> float:
+    """Largest contact force the Hertz line-contact model holds for, N (41.1 N on the paper's
+    tip; :meth:`~tactstiff.params.TactileModel.max_contact_force`)."""
+    check_model(model)
+    check_fingertip(fingertip)
+    return model.max_contact_force(fingertip.contact_radius)
+
+
+def check_contact_force(
+    name: str, value: ArrayLike, model: _Model = TACTILE_MODEL, fingertip: Fingertip = FINGERTIP
+) -> np.ndarray:
+    """A contact force, N, as floats in [0, :func:`max_contact_force_n`] (Hertz's range)."""
+    top = max_contact_force_n(model, fingertip)
+    return v.in_closed_interval(
+        name, value, 0.0, top, why="the Hertz contact no wider than half the tip's radius"
+    )
 
 
 def check_frame_count(names: str, n: int, array: TactileArray) -> None:
@@ -416,14 +446,16 @@ def hertz_half_width_mm(
 ) -> float | np.ndarray:
     """Hertz line-contact half-width ``b = sqrt(4 F' R / (pi E*))``, mm (``R`` = 15.7 mm).
 
-    ``force_n`` in [0, :data:`MAX_FORCE_N`] N (a float or an array; the result has its shape).
+    ``force_n`` in [0, :func:`max_contact_force_n`] N (a float or an array; the result has
+    its shape).
     """
-    force = check_force("force_n", force_n)
-    check_model(model)
-    check_fingertip(fingertip)
+    force = check_contact_force("force_n", force_n, model, fingertip)
+    return v.scalar_or_array(_half_width_mm(force, model, fingertip))
+
+
+def _half_width_mm(force: np.ndarray, model: _Model, fingertip: Fingertip) -> np.ndarray:
     fp = force / model.contact_length
-    b = np.sqrt(4 * fp * fingertip.contact_radius / (np.pi * model.contact_modulus))
-    return v.scalar_or_array(b / MM)
+    return np.sqrt(4 * fp * fingertip.contact_radius / (np.pi * model.contact_modulus)) / MM
 
 
 MAX_SCAN_DURATION_S = 3600.0
@@ -452,12 +484,17 @@ def scan_times(duration_s: float, rate_hz: float | None = None) -> np.ndarray:
 
 
 def check_contacts(
-    arc_mm: ArrayLike, axial_mm: ArrayLike, force_n: ArrayLike, array: TactileArray
+    arc_mm: ArrayLike,
+    axial_mm: ArrayLike,
+    force_n: ArrayLike,
+    array: TactileArray,
+    model: _Model = TACTILE_MODEL,
+    fingertip: Fingertip = FINGERTIP,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
     """The checked contacts of :func:`ideal_frame`, broadcast and raveled, and whether scalar."""
     arc = check_position("arc_mm", arc_mm)
     axial = check_position("axial_mm", axial_mm)
-    force = check_force("force_n", force_n)
+    force = check_contact_force("force_n", force_n, model, fingertip)
     check_array(array)
     scalar = arc.ndim == axial.ndim == force.ndim == 0
     arc, axial, force = v.broadcast(arc_mm=arc, axial_mm=axial, force_n=force)
@@ -523,7 +560,7 @@ def ideal_frame(
         (1000 mm; far off the array a contact reads nothing); broadcast together with
         ``force_n``.
     force_n : float or array_like
-        Normal contact force, N, in [0, :data:`MAX_FORCE_N`].
+        Normal contact force, N, in [0, :func:`max_contact_force_n`] (41 N on the paper's tip).
 
     Returns
     -------
@@ -531,10 +568,28 @@ def ideal_frame(
         ``(rows, cols)`` for scalar input, else ``(N, rows, cols)`` (inputs raveled; an empty
         input gives ``(0, rows, cols)``). At most :data:`MAX_FRAME_ELEMENTS` elements (memory).
     """
-    arc, axial, force, scalar = check_contacts(arc_mm, axial_mm, force_n, array)
     check_model(model)
     check_fingertip(fingertip)
-    b = np.asarray(hertz_half_width_mm(force, model, fingertip), dtype=float).ravel()
+    arc, axial, force, scalar = check_contacts(arc_mm, axial_mm, force_n, array, model, fingertip)
+    out = line_contact_frames(arc, axial, force, model=model, array=array, fingertip=fingertip)
+    return out[0] if scalar else out
+
+
+def line_contact_frames(
+    arc: np.ndarray,
+    axial: np.ndarray,
+    force: np.ndarray,
+    *,
+    model: _Model = TACTILE_MODEL,
+    array: TactileArray = TACTILE_ARRAY,
+    fingertip: Fingertip = FINGERTIP,
+) -> np.ndarray:
+    """:func:`ideal_frame` of ``(N,)`` float arrays, unchecked, ``(N, rows, cols)``, N.
+
+    For callers that hold checked contacts, such as the simulation's scan, which renders the
+    model for any force the dynamics produce, as its compiled kernel does.
+    """
+    b = _half_width_mm(force, model, fingertip)
     rows_mm, cols_mm = element_centres_mm(array)
     pitch, width = array.pitch / MM, model.element_width / MM
     z, length = fingertip.cover_thickness / MM, model.contact_length / MM
@@ -546,7 +601,7 @@ def ideal_frame(
         axial_u, which = np.unique(axial[sl], return_inverse=True)
         along = _axial_profile(axial_u, length, cols_mm, width, z, pitch)[which]
         np.multiply((force[sl, None] * across)[:, :, None], along[:, None, :], out=out[sl])
-    return out[0] if scalar else out
+    return out
 
 
 class RowModel(NamedTuple):
@@ -688,7 +743,8 @@ def two_load_calibration(
     ----------
     raw_low, raw_high : array_like
         ADC frames at each load, counts in [0, :data:`MAX_COUNTS`], shape ``(rows, cols)`` or
-        ``(M, rows, cols)`` with ``M >= 1`` (averaged); the same frame shape for both.
+        ``(M, rows, cols)`` with ``M >= 1`` (averaged); the same frame shape for both, the
+        mean of ``raw_high`` above that of ``raw_low`` at every element (sensitivity > 0).
     force_low, force_high : float
         The known per-element forces, N, in [0, :data:`MAX_FORCE_N`], ``force_high`` above
         ``force_low`` by at least :data:`MIN_CALIBRATION_STEP_N`.
@@ -716,6 +772,13 @@ def two_load_calibration(
         )
     r_lo = r_lo.mean(axis=0) if r_lo.ndim == 3 else r_lo
     r_hi = r_hi.mean(axis=0) if r_hi.ndim == 3 else r_hi
+    flat = ~(r_hi > r_lo)
+    if flat.any():
+        first = tuple(int(i) for i in np.argwhere(flat)[0])
+        raise ValueError(
+            f"raw_high must read more than raw_low at every element ({int(flat.sum())} of "
+            f"{flat.size} do not, first at {first}: a dead element or the loads swapped)"
+        )
     sens = (r_hi - r_lo) / (hi - lo)
     return sens, r_lo - sens * lo
 
@@ -826,7 +889,7 @@ def render_frame(
         (contact angle ``arc / 13.3 mm``), ``|.|`` <= :data:`MAX_POSITION_MM`; broadcast with
         ``force_n``.
     force_n : float or array_like
-        Normal contact force, N, in [0, :data:`MAX_FORCE_N`].
+        Normal contact force, N, in [0, :func:`max_contact_force_n`] (41 N on the paper's tip).
     noise : bool
         True: the full read-out chain (gain/offset spread, read-out noise, ADC, two-load
         correction). False: the ideal element forces (:func:`ideal_frame`).
