@@ -1236,6 +1236,7 @@ def main(argv: list[str] | None = None) -> int:
     args = argparse.Namespace(command="")
     try:
         args = parser.parse_args(argv)
+        _refuse_committed_outputs(args)
         print(args.func(args))
     except BrokenPipeError:  # the reader (e.g. `head`) closed the pipe: not an error
         import os
@@ -1266,6 +1267,33 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: tactstiff {args.command}: {where}: {reason}", file=sys.stderr)
         return 2
     return 0
+
+
+_WRITE_FLAGS = {
+    "out": "--out",
+    "write_example": "--write-example",
+    "cache": "--cache",
+    "write": "--write",
+}
+"""The flags that name a file or folder to write (by their argparse ``dest``)."""
+
+
+def _refuse_committed_outputs(args) -> None:
+    """With a configuration other than the paper's, no write flag may point into the committed
+    ``figures/`` or ``data/``, whatever it holds (the paper's set lives there)."""
+    from . import config
+
+    if config.active().is_paper:
+        return
+    from .pipeline import refuse_committed
+
+    for dest, flag in _WRITE_FLAGS.items():
+        value = getattr(args, dest, None)
+        if isinstance(value, str) and value.strip():
+            try:
+                refuse_committed(flag, value)
+            except ValueError as exc:
+                raise UsageError(f"tactstiff {args.command}: {exc}") from None
 
 
 if __name__ == "__main__":

@@ -289,6 +289,25 @@ def _end_with_parent(poll_s: float = 0.5) -> None:
     threading.Thread(target=watch, daemon=True, name="end-with-parent").start()
 
 
+def refuse_committed(name: str, path: str | os.PathLike) -> None:
+    """Refuse ``path`` if it is the committed ``figures/`` or ``data/`` or lies inside one:
+    they hold the paper's set, so another configuration's outputs go elsewhere.
+
+    Raises
+    ------
+    ValueError
+        One line naming ``name``, the path as given and the committed folder.
+    """
+    target = Path(path).resolve()
+    for folder in (FIGURES_DIR.resolve(), DATA_DIR.resolve()):
+        if target == folder or target.is_relative_to(folder):
+            where = "is" if target == folder else "is inside"
+            raise ValueError(
+                f"{name} {str(path)!r} {where} the committed {folder.name}/, which holds the "
+                "paper's set: write another configuration's outputs elsewhere"
+            )
+
+
 def check_destinations(figures_dir, data_dir, paper: bool) -> tuple[Path, Path]:
     """The output folders, checked before any computing: each an existing folder or
     creatable, never an empty path, and never the committed ``figures/`` or ``data/`` for a
@@ -303,12 +322,8 @@ def check_destinations(figures_dir, data_dir, paper: bool) -> tuple[Path, Path]:
     for name, folder in (("figures_dir", figures_dir), ("data_dir", data_dir)):
         if str(folder).strip() == "":
             raise ValueError(f"{name}: an empty path (would write into the current folder)")
-        path = Path(folder)
-        if not paper and path.resolve() in (FIGURES_DIR.resolve(), DATA_DIR.resolve()):
-            raise ValueError(
-                f"{name} {str(folder)!r} is the committed {path.resolve().name}/, which holds "
-                "the paper's set: write another configuration's outputs elsewhere"
-            )
+        if not paper:
+            refuse_committed(name, folder)
         out.append(writable_folder(name, folder))
     return out[0], out[1]
 

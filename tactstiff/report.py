@@ -255,12 +255,18 @@ def build_report(
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m tactstiff.report", description=__doc__)
+    parser = argparse.ArgumentParser(
+        prog="python -m tactstiff.report", description=__doc__, allow_abbrev=False
+    )
     parser.add_argument("--out", default=str(REPORT_DIR), help="output folder (default report/)")
     parser.add_argument("--no-execute", action="store_true", help="export stored outputs only")
     parser.add_argument("--config", help="execute the chapters for this configuration (TOML)")
     args = parser.parse_args(argv)
     try:
+        if args.config is not None:
+            from .pipeline import refuse_committed
+
+            refuse_committed("--out", args.out)
         index = build_report(args.out, execute=not args.no_execute, config=args.config)
     except ValueError as exc:
         print(f"error: {exc}", file=sys.stderr)

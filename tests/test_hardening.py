@@ -179,6 +179,9 @@ def test_a_shortened_or_repeated_config_is_refused_and_one_before_the_command_is
         ("FILE", "cannot create the folder (Not a directory)"),
         ("/proc/tactstiff", "cannot create the folder"),
         ("ROOT", "is the committed figures/"),
+        # it wrote figures/figures/, figures/data/ and figures/claims.md
+        ("FIGURES", "is the committed figures/"),
+        ("DATA_SUB", "is inside the committed data/"),
     ],
 )
 def test_a_bad_out_folder_is_refused_before_any_work(tmp_path, out, message):
@@ -187,7 +190,13 @@ def test_a_bad_out_folder_is_refused_before_any_work(tmp_path, out, message):
     hand = tmp_path / "hand.toml"
     hand.write_text("[task]\nchamfer_mm = 2.0\n")
     (tmp_path / "FILE").write_text("x")
-    out = {"FILE": str(tmp_path / "FILE"), "ROOT": str(ROOT)}.get(out, out)
+    named = {
+        "FILE": str(tmp_path / "FILE"),
+        "ROOT": str(ROOT),
+        "FIGURES": str(ROOT / "figures"),
+        "DATA_SUB": str(ROOT / "data" / "mine"),
+    }
+    out = named.get(out, out)
     before = {p: p.stat().st_mtime_ns for p in (ROOT / "figures").glob("*.png")}
     proc = subprocess.run(
         [sys.executable, "-m", "tactstiff", "figures", "--config", str(hand), "--out", out],
@@ -199,6 +208,34 @@ def test_a_bad_out_folder_is_refused_before_any_work(tmp_path, out, message):
     assert proc.returncode == 2 and message in proc.stderr, proc.stderr
     assert proc.stderr.count("\n") == 1 and "[1/" not in proc.stderr  # nothing computed
     assert before == {p: p.stat().st_mtime_ns for p in (ROOT / "figures").glob("*.png")}
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["locate", "--write-example", "data/example.npy"],
+        ["config", "--write", "figures/hand.toml"],
+        ["design", "--cache", "data/cache"],
+        ["locate", "--frames", "X.npy", "--out", "figures/estimates.csv"],
+    ],
+)
+def test_no_write_flag_reaches_the_committed_folders_for_another_hand(tmp_path, argv):
+    """Every flag that names a file or folder to write, whatever the command."""
+    from tactstiff.io import ROOT
+
+    hand = tmp_path / "hand.toml"
+    hand.write_text("[task]\nchamfer_mm = 2.0\n")
+    argv = [str(ROOT / a) if a.startswith(("data/", "figures/")) else a for a in argv]
+    proc = subprocess.run(
+        [sys.executable, "-m", "tactstiff", *argv, "--config", str(hand)],
+        capture_output=True,
+        text=True,
+        check=False,
+        timeout=60,
+        cwd=tmp_path,
+    )
+    assert proc.returncode == 2 and "holds the paper's set" in proc.stderr, proc.stderr
+    assert proc.stderr.count("\n") == 1
 
 
 def test_the_pipeline_refuses_the_committed_folders_for_another_hand(tmp_path):

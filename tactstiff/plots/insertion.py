@@ -361,7 +361,7 @@ def _plot_causes(ax: Axes, result: InsertionSuccess) -> None:
     ax.set_xticklabels(cases)
     ax.set_xlim(-0.45, spacing * (len(cases) - 1) + 1.05)
     top = max(result.causes[c].failure_ci[1] for c in cases) * scale
-    ax.set_ylim(0, 1.7 * top)
+    ax.set_ylim(0, 1.7 * top if top > 0 else 1.0)  # no failure at all: an axis to 1e-3
     ax.set_ylabel("1 − P(crosses the chamfer) at the hand's friction (×10⁻³)")
     ax.set_title(f"tactile failures by cause, μ = {_num(result.mu_paper)}")
     handles, _ = ax.get_legend_handles_labels()
