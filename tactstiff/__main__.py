@@ -10,6 +10,8 @@ import argparse
 import math
 import sys
 
+from .setup import current, reference_name
+
 UNITS = {"m": 1.0, "cm": 1e-2, "mm": 1e-3, "in": 25.4e-3}
 """Length units accepted by ``--units`` (value: metres per unit)."""
 
@@ -100,13 +102,13 @@ def _configured_geometry(args, names: tuple[str, ...]) -> dict[str, tuple[float,
     """Each of ``names`` ("mu", "width", "tip_radius") as given on the command line, or the
     configured hand's (in ``args.units``): ``{name: (value, "given" | "configured")}``."""
     from . import friction
-    from .params import FINGERTIP, PEG
+    from .setup import current
 
     unit = UNITS[args.units]
     configured = {
         "mu": lambda: float(friction.configured_friction()),
-        "width": lambda: PEG.handle_width / unit,
-        "tip_radius": lambda: FINGERTIP.contact_radius / unit,
+        "width": lambda: current().peg.handle_width / unit,
+        "tip_radius": lambda: current().fingertip.contact_radius / unit,
     }
     out = {}
     for name in names:
@@ -116,12 +118,11 @@ def _configured_geometry(args, names: tuple[str, ...]) -> dict[str, tuple[float,
 
 
 def _source_text(values: dict[str, tuple[float, str]]) -> str:
-    from . import config
 
     configured = [n for n, (_, how) in values.items() if how == "configured"]
     if not configured:
         return ""
-    where = "the paper's hand" if config.active().is_paper else config.active().name
+    where = "the paper's hand" if current().configuration.is_paper else current().configuration.name
     flags = ", ".join("--" + n.replace("_", "-") for n in configured)
     return f"; {flags} from {where}"
 
@@ -142,7 +143,7 @@ def _cmd_limit(args) -> str:
 def _cmd_figures(args) -> str:
     from pathlib import Path
 
-    from . import config, pipeline
+    from . import pipeline
 
     dirs = {}
     if args.out is not None:
@@ -151,10 +152,10 @@ def _cmd_figures(args) -> str:
         out = Path(args.out)
         dirs = {"figures_dir": out / "figures", "data_dir": out / "data"}
         try:  # before any computing: a bad folder is refused in a second, not after minutes
-            pipeline.check_destinations(**dirs, paper=config.active().is_paper)
+            pipeline.check_destinations(**dirs, paper=current().configuration.is_paper)
         except ValueError as exc:
             raise UsageError(f"--out {args.out}: {exc}") from None
-    elif not config.active().is_paper:
+    elif not current().configuration.is_paper:
         raise UsageError(
             f"--config {args.config} needs --out DIR: figures/ and data/ hold the paper's set"
         )
@@ -174,9 +175,9 @@ def _cmd_figures(args) -> str:
 
 
 def _cmd_sensitivity(args) -> str:
-    from . import config, pipeline
+    from . import pipeline
 
-    if args.write and not config.active().is_paper:
+    if args.write and not current().configuration.is_paper:
         raise UsageError("--write writes the paper's figures/ and data/: drop --config")
     kwargs = {"r": args.r, "n": args.n, "progress": not args.quiet}
     if args.sobol:
@@ -199,10 +200,10 @@ def _cmd_sensitivity(args) -> str:
 
 
 def _cmd_design_robustness(args) -> str:
-    from . import config, pipeline
+    from . import pipeline
     from .studies.design_robustness import design_robustness
 
-    if args.write and not config.active().is_paper:
+    if args.write and not current().configuration.is_paper:
         raise UsageError("--write writes the paper's figures/ and data/: drop --config")
     result = design_robustness(workers=args.workers, progress=not args.quiet)
     nominal, low, high = result.answer_range()
@@ -229,9 +230,9 @@ def _cmd_check_data(args) -> str:
     import tempfile
     from pathlib import Path
 
-    from . import config, io, pipeline, reproducibility
+    from . import io, pipeline, reproducibility
 
-    if not config.active().is_paper:
+    if not current().configuration.is_paper:
         raise UsageError("check-data compares the paper's committed set: drop --config")
     on_demand = [n for n, o in pipeline.OUTPUTS.items() if o.on_demand]
     if args.regenerated is not None:
@@ -299,17 +300,17 @@ def _cmd_design(args) -> str:
             f"P {d['p']:.4f} [{d['p_low']:.4f}, {d['p_high']:.4f}]  K_max (N m/rad): {ks}"
         )
 
-    from . import config
-    from .design import COVERAGE_MM
-    from .params import TACTILE_ARRAY
+    from .design import coverage_mm
+    from .setup import current
 
+    array = current().tactile_array
     ranked = r.ranked()
-    rows, cols = TACTILE_ARRAY.rows, TACTILE_ARRAY.cols
+    rows, cols = array.rows, array.cols
     in_grid = any((d["rows"], d["cols"]) == (rows, cols) for d in r.designs())
     paper = r.design(rows, cols, "paper") if in_grid else None
-    name = config.reference_name()
+    name = reference_name()
     head = (
-        f"arrays over {COVERAGE_MM:g} mm (the longer side; one pitch) that insert a peg with a "
+        f"arrays over {coverage_mm():g} mm (the longer side; one pitch) that insert a peg with a "
         f"{args.chamfer:g} mm chamfer at a "
         f"{args.lever_arm:g} mm lever arm with P >= {args.target:g} (lower end of the 95 % "
         "interval: the hull of the t-interval over the sensor seeds and the Wilson interval, "
@@ -333,10 +334,7 @@ def _cmd_design(args) -> str:
         missing = f"{name} {rows} x {cols} array is not in this grid (--sizes {rows})"
         return "\n".join([head, *body, missing])
     verdict = "meets" if paper["meets"] else "does not meet"
-    array = (
-        f"{name} {rows} x {cols} / {TACTILE_ARRAY.pitch * 1e3:g} mm array at "
-        f"{TACTILE_ARRAY.scan_rate:g} Hz"
-    )
+    array = f"{name} {rows} x {cols} / {array.pitch * 1e3:g} mm array at {array.scan_rate:g} Hz"
     return "\n".join([head, *body, f"{array} {verdict} the task:", line(paper)])
 
 
@@ -346,8 +344,8 @@ def _cmd_config(args) -> str:
     if args.write.strip() == "":
         raise UsageError("--write '': an empty file name")
 
-    path = config.write(args.write, config.active())
-    name = config.active().name
+    path = config.write(args.write, current().configuration)
+    name = current().configuration.name
     return (
         f"wrote the {name} configuration into {path}; edit it, then run "
         f"`python -m tactstiff figures --config {path} --out DIR`"
@@ -375,11 +373,11 @@ def _cmd_claims(args) -> str:
 def _cmd_stiffness_error(args) -> str:
     import numpy as np
 
-    from .params import HAND
+    from .setup import current
     from .stiffness import in_length_unit, stiffness_error
 
     unit = UNITS[args.units]
-    finger = HAND.finger_type if args.finger is None else args.finger
+    finger = current().hand.finger_type if args.finger is None else args.finger
     g = _configured_geometry(args, ("tip_radius", "width"))
     tip, d = g["tip_radius"][0], g["width"][0]
     E = stiffness_error(
@@ -537,11 +535,13 @@ def _cmd_simulate(args) -> str:
         "model",
     ):
         raise UsageError(f"--rate applies to tactile sensing, not --sensing {args.sensing}")
-    from .params import SIMULATION
+    from .setup import current
+
+    model = current().simulation
 
     gain = args.gain
     if gain is None and args.sensing != "none":
-        gain = SIMULATION.k_theta_tactile
+        gain = model.k_theta_tactile
     trials = make_trials(
         args.sensing,
         k_theta=gain,
@@ -565,8 +565,8 @@ def _cmd_simulate(args) -> str:
             f"{head}\n  the grasp went unstable at t = {outcome.when_s:.2f} s and the run was "
             f"stopped (the peg turned or moved past the simulation's limits): "
             f"{trials.k_theta[0]:g} N m/rad is outside the range that holds the peg without "
-            "touch (too soft to hold its orientation, or too stiff for the 500 Hz servo); the "
-            f"paper's {SIMULATION.k_theta:g} N m/rad holds"
+            "touch (too soft to hold its orientation, or too stiff for the servo); try the "
+            f"setup's {model.k_theta:g} N m/rad"
         )
     if outcome.outcome == DIVERGED:
         from .simulation.stability import check_analysable_rate
@@ -663,8 +663,10 @@ def _cmd_budget(args) -> str:
     from dataclasses import replace
 
     from .insertion import check_insertion
-    from .params import INSERTION, PEG
+    from .setup import current
     from .validation import nonnegative, positive
+
+    PEG, INSERTION = current().peg, current().insertion
 
     unit = UNITS[args.units]
 
@@ -953,8 +955,9 @@ def build_parser() -> argparse.ArgumentParser:
         required=True,
         help="orientation error, degrees",
     )
-    from .params import INSERTION, PEG
+    from .setup import current
 
+    PEG, INSERTION = current().peg, current().insertion
     p.add_argument(
         "--diameter",
         type=_LENGTH,
@@ -1096,10 +1099,13 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser(
         "design", help="which tactile array meets a peg task, and how stiff the grasp can be"
     )
-    from .params import INSERTION, MM, PEG  # after --config: the configured task's defaults
-    from .studies.design import SIZES, TARGET
+    from .params import MM
+    from .setup import current
+    from .studies.design import SIZES
 
-    chamfer, lever = PEG.chamfer / MM, INSERTION.lever_arm / MM
+    TARGET = current().insertion.success_target
+
+    chamfer, lever = current().peg.chamfer / MM, current().insertion.lever_arm / MM
     p.add_argument(
         "--chamfer",
         type=_number(0.0, 20.0, unit="mm"),
@@ -1214,24 +1220,27 @@ def _config_argument(argv: list[str]) -> str | None:
 
 def main(argv: list[str] | None = None) -> int:
     """Run the CLI; return the exit status (0 ok, 2 bad input)."""
+    from .setup import Setup, using
+
     argv = sys.argv[1:] if argv is None else list(argv)
     try:
         path = _config_argument(argv)
     except UsageError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    chosen = None
     if path is not None:
-        from . import config
-
         try:
-            cfg = config.load(path)
-            if not config.same(cfg, config.active()) and config.modules_bound():
-                # this process has bound the paper's parameters: answer from a fresh one
-                return int(config.run_configured(cfg, "tactstiff.__main__", "main", (argv,)))
-            config.use(cfg)
+            chosen = Setup.load(path)
         except ValueError as exc:
             print(f"error: tactstiff: --config: {' '.join(str(exc).split())}", file=sys.stderr)
             return 2
+    with using(chosen):
+        return _run(argv)
+
+
+def _run(argv: list[str]) -> int:
+    """Parse ``argv`` and run its command under the setup in force."""
     parser = build_parser()
     args = argparse.Namespace(command="")
     try:
@@ -1281,9 +1290,8 @@ _WRITE_FLAGS = {
 def _refuse_committed_outputs(args) -> None:
     """With a configuration other than the paper's, no write flag may point into the committed
     ``figures/`` or ``data/``, whatever it holds (the paper's set lives there)."""
-    from . import config
 
-    if config.active().is_paper:
+    if current().configuration.is_paper:
         return
     from .pipeline import refuse_committed
 

@@ -40,7 +40,6 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
-from functools import cache
 from math import erf, sqrt
 from typing import TYPE_CHECKING
 
@@ -58,8 +57,9 @@ from .insertion import (
     tip_lateral_error,
     wedging_tilt,
 )
-from .params import FINGERTIP, INSERTION, MM, PEG, TACTILE_ARRAY, Insertion, Peg
+from .params import MM, Insertion, Peg
 from .seeds import identity_seed
+from .setup import current, per_setup
 
 if TYPE_CHECKING:
     from .simulation import HoldError, Run
@@ -77,14 +77,15 @@ class Sourced:
     source: str
 
 
-def coverage_percentile(coverage: float = INSERTION.coverage) -> float:
+def coverage_percentile(coverage: float | None = None) -> float:
     """Percentile of ``|error|`` a normal error covers at ``coverage`` standard deviations.
 
-    ``100 erf(k / sqrt 2)``: 99.73 at the budget's ``k = 3`` (``Insertion.coverage``). The
-    measured touch error enters the budget at this percentile of its own distribution
-    (:func:`touch_tilt_error`), so it stands on the same footing as the random errors known
-    only as an RMS, which enter at ``k x RMS``.
+    ``100 erf(k / sqrt 2)``: 99.73 at the budget's ``k = 3`` (``Insertion.coverage``; default:
+    the setup in force (:func:`tactstiff.setup.current`)). The measured touch error enters the
+    budget at this percentile of its own distribution (:func:`touch_tilt_error`), so it stands
+    on the same footing as the random errors known only as an RMS, which enter at ``k x RMS``.
     """
+    coverage = current().insertion.coverage if coverage is None else coverage
     k = float(v.positive("coverage", v.scalar("coverage", coverage)))
     return 100.0 * erf(k / sqrt(2.0))
 
@@ -126,7 +127,7 @@ MEASURED_TOUCH_SOURCE = (
 (the percentile and its interval follow it in :attr:`TouchError.source`)."""
 
 
-@cache
+@per_setup
 def _measured_touch_error() -> OrientationError:
     from . import tactile
 
@@ -137,7 +138,7 @@ def touch_tilt_error(
     localisation_error_rms: float | None = None,
     *,
     measured: OrientationError | None = None,
-    setup: Insertion = INSERTION,
+    setup: Insertion | None = None,
 ) -> TouchError:
     """Error of the tilt sensed by touch (Sec. 3.3), degrees.
 
@@ -153,14 +154,16 @@ def touch_tilt_error(
         the paper's thresholded centroid, both fingers, noisy frames): its RMS, the
         :func:`coverage_percentile` of its ``|error|`` with a bootstrap interval
         (:func:`tactstiff.tactile.analysis.touch_error_bound`) and the finite samples. With
-        neither argument it is measured here (once per session).
-    setup : Insertion
-        Supplies ``coverage``.
+        neither argument it is measured here (once per setup and session).
+    setup : Insertion, optional
+        Supplies ``coverage`` (default: the setup in force (:func:`tactstiff.setup.current`)).
 
     Returns
     -------
     TouchError
     """
+    s = current()
+    setup = s.insertion if setup is None else setup
     if localisation_error_rms is None:
         from .tactile.analysis import touch_error_bound
 
@@ -181,7 +184,7 @@ def touch_tilt_error(
 
     sigma_s = v.scalar("localisation_error_rms", localisation_error_rms)
     v.in_closed_interval("localisation_error_rms", sigma_s, 0.0, MAX_LOCALISATION_ERROR)
-    rms = float(arc_to_angle_deg(sigma_s * 1e3) / np.sqrt(2))
+    rms = float(arc_to_angle_deg(sigma_s * 1e3, s.fingertip) / np.sqrt(2))
     return TouchError(
         rms,
         setup.coverage * rms,
@@ -321,19 +324,21 @@ def settled_tilt(
     return Sourced(tilt, source)
 
 
-def friction_limited_tilt(mu: float | None = None, *, peg: Peg = PEG) -> Sourced:
+def friction_limited_tilt(mu: float | None = None, *, peg: Peg | None = None) -> Sourced:
     """Friction-cone limit on the handle's tilt (Sec. 2, eqs 1-2), degrees.
 
-    With ``mu`` None, the friction coefficient is the one that makes the limit the paper's
-    10 deg for the 2 cm handle and 15.7 mm tips (Sec. 5.1), :func:`paper_finger_friction`.
+    With ``mu`` None, the configured fingertip friction of the setup in force
+    (:func:`tactstiff.setup.current`), or, unset, the friction coefficient that makes the
+    limit the paper's 10 deg for the handle and tips (Sec. 5.1; 2 cm and 15.7 mm in the
+    paper), :func:`paper_finger_friction`. ``peg`` defaults to the setup in force.
     """
-    d, r_f = peg.handle_width, FINGERTIP.contact_radius
+    s = current()
+    peg = s.peg if peg is None else peg
+    d, r_f = peg.handle_width, s.fingertip.contact_radius
     if mu is not None:
         mu = float(v.nonnegative("mu", v.scalar("mu", mu)))
     if mu is None:
-        from . import params
-
-        if params.CONTACT.friction is None:
+        if s.contact.friction is None:
             mu, src = paper_finger_friction(handle_width=d), "mu for the paper's 10 deg bound"
         else:
             mu, src = friction.configured_friction(), "the configured fingertip friction"
@@ -344,13 +349,14 @@ def friction_limited_tilt(mu: float | None = None, *, peg: Peg = PEG) -> Sourced
 
 
 def paper_finger_friction(
-    *, handle_width: float = PEG.handle_width, tip_radius: float = FINGERTIP.contact_radius
+    *, handle_width: float | None = None, tip_radius: float | None = None
 ) -> float:
     """Finger-handle friction that makes Figure 2's limit the paper's 10 deg (Sec. 5.1).
 
     The paper states the 10 deg prediction but not ``mu``; inverting eqs 1-2
-    (:func:`tactstiff.friction.friction_for_orientation`) for the 20 mm handle
-    (``PEG.handle_width``) and the 15.7 mm tips (``FINGERTIP.contact_radius``) gives 0.453.
+    (:func:`tactstiff.friction.friction_for_orientation`) for the handle width and the tip
+    radius (default: the setup in force, :func:`tactstiff.setup.current`; the paper's 20 mm
+    handle and 15.7 mm tips give 0.453).
     """
     return friction.paper_bound_friction(handle_width, tip_radius)
 
@@ -391,8 +397,8 @@ CONTRIBUTIONS = {
 def default_cases(
     *,
     mu: float | None = None,
-    peg: Peg = PEG,
-    setup: Insertion = INSERTION,
+    peg: Peg | None = None,
+    setup: Insertion | None = None,
     touch: TouchError | OrientationError | None = None,
     hold: Mapping[float, HoldError] | None = None,
     settled: Sourced | None = None,
@@ -405,14 +411,16 @@ def default_cases(
       systematic entry;
     * ``tactile 25 Hz`` / ``tactile 200 Hz``: the tilt is sensed and compensated, leaving the
       touch error (its :func:`coverage_percentile`), the hold bias and the hold jitter at the
-      paper's and the improved scan rate.
+      array's scan rate and its improved one (25 and 200 Hz in the paper).
 
     Parameters
     ----------
     mu : float, optional
-        Finger-handle friction of the friction-limit case (default :func:`paper_finger_friction`).
-    peg, setup : Peg, Insertion
-        Geometry and error parameters (SI).
+        Finger-handle friction of the friction-limit case (default as
+        :func:`friction_limited_tilt`).
+    peg, setup : Peg, Insertion, optional
+        Geometry and error parameters (SI; default: the setup in force
+        (:func:`tactstiff.setup.current`)).
     touch : TouchError or tactstiff.tactile.OrientationError, optional
         The measured touch error (default measured by :func:`touch_tilt_error`).
     hold : mapping of float to tactstiff.simulation.HoldError, optional
@@ -421,6 +429,9 @@ def default_cases(
     settled : Sourced, optional
         The persistent no-tactile tilt (default :func:`settled_tilt` of the paper's run).
     """
+    s = current()
+    peg = s.peg if peg is None else peg
+    setup = s.insertion if setup is None else setup
     pos = setup.positioning_error
     pos_src = "assumed (Insertion.positioning_error)"
     limit = friction_limited_tilt(mu, peg=peg)
@@ -443,7 +454,7 @@ def default_cases(
             systematic=("initial_tilt_deg",),
         ),
     }
-    for rate in (TACTILE_ARRAY.scan_rate, TACTILE_ARRAY.improved_scan_rate):
+    for rate in (s.tactile_array.scan_rate, s.tactile_array.improved_scan_rate):
         h = hold_tilt_error(rate, hold.get(float(rate)))
         cases[f"tactile {rate:g} Hz"] = ErrorContributions(
             localisation_tilt_deg=touch.bound_deg,
@@ -479,8 +490,8 @@ BUDGET_COLUMNS = (
 def insertion_budget(
     cases: Mapping[str, ErrorContributions] | None = None,
     *,
-    peg: Peg = PEG,
-    setup: Insertion = INSERTION,
+    peg: Peg | None = None,
+    setup: Insertion | None = None,
     combine: str | Sequence[str] = ("worst", "rss"),
     touch: TouchError | OrientationError | None = None,
     hold: Mapping[float, HoldError] | None = None,
@@ -502,8 +513,9 @@ def insertion_budget(
     ----------
     cases : mapping of str to ErrorContributions, optional
         Default :func:`default_cases` (with ``touch``, ``hold`` and ``settled``).
-    peg, setup : Peg, Insertion
-        Geometry and error parameters (SI).
+    peg, setup : Peg, Insertion, optional
+        Geometry and error parameters (SI; default: the setup in force
+        (:func:`tactstiff.setup.current`)).
     combine : {"worst", "rss"} or sequence of them
         How the contributions add; one total row per mode (default both: the worst-case
         stack-up and the root-sum-square).
@@ -516,6 +528,9 @@ def insertion_budget(
         Rows with the keys :data:`BUDGET_COLUMNS`; lengths in mm (tip errors as magnitudes);
         the pass/fail columns are empty strings on the contribution rows.
     """
+    s = current()
+    peg = s.peg if peg is None else peg
+    setup = s.insertion if setup is None else setup
     modes = (combine,) if isinstance(combine, str) else tuple(combine)
     if not modes:
         raise ValueError("combine must name at least one of worst, rss")
@@ -642,15 +657,19 @@ def allowable_localisation_error(
     *,
     hold_bias_deg: float = 0.0,
     hold_jitter_deg: float = 0.0,
-    peg: Peg = PEG,
-    setup: Insertion = INSERTION,
+    peg: Peg | None = None,
+    setup: Insertion | None = None,
 ) -> float:
     """Largest RMS contact-localisation error (m of arc) for which the tactile case passes.
 
     Inverts the worst-case budget: the tilt left for touch is ``asin((allowance - e_pos) /
     L)`` minus the hold bias's magnitude and ``setup.coverage`` times the hold jitter, divided
-    by ``setup.coverage``; times ``sqrt(2)`` (two fingers) and the array's radius.
+    by ``setup.coverage``; times ``sqrt(2)`` (two fingers) and the array's radius. ``peg``,
+    ``setup`` and the fingertip default to the setup in force (:func:`tactstiff.setup.current`).
     """
+    s = current()
+    peg = s.peg if peg is None else peg
+    setup = s.insertion if setup is None else setup
     allowance = chamfer_allowance(peg.chamfer, peg.diameter, peg.clearance)
     room = allowance - setup.positioning_error
     if room <= 0:
@@ -659,7 +678,7 @@ def allowable_localisation_error(
     jitter = v.scalar_in("hold_jitter_deg", hold_jitter_deg, 0.0, 90.0)
     tilt = np.radians(tilt_for_tip_error(min(room, setup.lever_arm), setup.lever_arm))
     tilt -= np.radians(bias + setup.coverage * jitter)
-    return max(0.0, float(tilt / setup.coverage * np.sqrt(2) * FINGERTIP.sensor_radius))
+    return max(0.0, float(tilt / setup.coverage * np.sqrt(2) * s.fingertip.sensor_radius))
 
 
 # --- Monte Carlo ----------------------------------------------------------------------------
@@ -758,11 +777,14 @@ class SuccessRate:
 
 
 def array_half_range_deg() -> float:
-    """Largest contact angle the 8-row array sees from its centre: ``(rows p / 2) / r_sensor``."""
+    """Largest contact angle the array sees from its centre: ``(rows p / 2) / r_sensor``, for
+    the array and fingertip of the setup in force (:func:`tactstiff.setup.current`; the
+    paper's 8-row array: 34.46 deg)."""
     from .tactile import arc_to_angle_deg
 
-    half_arc_mm = TACTILE_ARRAY.rows * TACTILE_ARRAY.pitch / 2 / MM
-    return float(arc_to_angle_deg(half_arc_mm, FINGERTIP))
+    s = current()
+    half_arc_mm = s.tactile_array.rows * s.tactile_array.pitch / 2 / MM
+    return float(arc_to_angle_deg(half_arc_mm, s.fingertip))
 
 
 MIN_D_OVER_RF = 1 / friction.MAX_RADIUS_RATIO
@@ -784,10 +806,12 @@ def not_sensed_exact(mu: ArrayLike, *, d_over_rf: ArrayLike | None = None) -> np
     With the tilt uniform in ``+-xi_max(mu, d, r_f)`` (eqs 1-2), ``1 - min(1, h / xi_max)``
     with ``h`` the array's half-range (:func:`array_half_range_deg`, 34.46 deg): zero up to
     the friction whose cone reaches the array's edge (``mu`` = 1.76 at the paper's ``d/r_f``).
-    Checks the not-sensed counts of :func:`success_rate`.
+    The tip radius and the default ``d_over_rf`` are those of the setup in force
+    (:func:`tactstiff.setup.current`). Checks the not-sensed counts of :func:`success_rate`.
     """
-    r_f = FINGERTIP.contact_radius
-    ratio = PEG.handle_width / r_f if d_over_rf is None else d_over_rf
+    s = current()
+    r_f = s.fingertip.contact_radius
+    ratio = s.peg.handle_width / r_f if d_over_rf is None else d_over_rf
     mu, ratio = _mu_and_ratio(mu, ratio)
     xi_max = np.asarray(friction.limiting_orientation(mu, ratio * r_f, r_f), dtype=float)
     h = array_half_range_deg()
@@ -845,8 +869,8 @@ def success_rate(
     scan_rate: float | None = None,
     trials: int = 100_000,
     seed: int = 0,
-    peg: Peg = PEG,
-    setup: Insertion = INSERTION,
+    peg: Peg | None = None,
+    setup: Insertion | None = None,
     touch: TouchError | OrientationError | None = None,
     touch_error_deg: float | None = None,
     hold: HoldError | None = None,
@@ -897,14 +921,15 @@ def success_rate(
     mu : float or array_like
         Finger-handle friction coefficient(s), >= 0: one Monte Carlo point each.
     d_over_rf : float or array_like, optional
-        Handle width over tip radius (default the paper's 20 / 15.7); the tip radius stays
-        15.7 mm. Broadcast against ``mu``.
+        Handle width over tip radius (default the setup's, the paper's 20 / 15.7); the tip
+        radius stays the setup's (15.7 mm in the paper). Broadcast against ``mu``.
     tactile : bool
         Whether the tilt is sensed by touch.
     scan_rate : float, optional
-        Tactile update rate, Hz (default the array's 25 Hz; the 200 Hz of an improved sensor,
-        Sec. 5.2). This and ``touch``, ``touch_error_deg``, ``hold``, ``hold_bias_deg`` and
-        ``hold_jitter_deg`` describe the sensing, so they are refused without ``tactile``.
+        Tactile update rate, Hz (default the setup's array's, the paper's 25 Hz; the 200 Hz of
+        an improved sensor, Sec. 5.2). This and ``touch``, ``touch_error_deg``, ``hold``,
+        ``hold_bias_deg`` and ``hold_jitter_deg`` describe the sensing, so they are refused
+        without ``tactile``.
     trials : int
         Grasps per point (10^5).
     seed : int
@@ -923,11 +948,17 @@ def success_rate(
         A fixed initial tilt instead of the uniform draw (the persistent no-tactile tilt).
     require_no_wedging : bool
         Count a grasp whose tilt could wedge as jammed (default: P(inserted)).
+    peg, setup : Peg, Insertion, optional
+        Geometry and error parameters (SI; default: the setup in force
+        (:func:`tactstiff.setup.current`), which also supplies the tip radius and the array).
 
     Returns
     -------
     SuccessRate
     """
+    s = current()
+    peg = s.peg if peg is None else peg
+    setup = s.insertion if setup is None else setup
     trials = v.integer("trials", trials, 1, MAX_TRIALS, why="memory: one array per point")
     seed = v.integer("seed", seed, 0, 2**63 - 1, why="a numpy seed")
     v.flag("tactile", tactile)
@@ -944,9 +975,9 @@ def success_rate(
     if given and not tactile:
         verb = "is a tactile-sensing option" if len(given) == 1 else "are tactile-sensing options"
         raise ValueError(f"{', '.join(given)} {verb}: pass tactile=True or leave them out")
-    scan_rate = TACTILE_ARRAY.scan_rate if scan_rate is None else scan_rate
+    scan_rate = s.tactile_array.scan_rate if scan_rate is None else scan_rate
     scan_rate = float(v.positive("scan_rate", v.scalar("scan_rate", scan_rate)))
-    r_f = FINGERTIP.contact_radius
+    r_f = s.fingertip.contact_radius
     ratio = peg.handle_width / r_f if d_over_rf is None else d_over_rf
     mu, ratio = _mu_and_ratio(mu, ratio)
     xi_max = np.radians(np.asarray(friction.limiting_orientation(mu, ratio * r_f, r_f)))
@@ -1006,8 +1037,8 @@ def no_tactile_success_exact(
     mu: ArrayLike,
     *,
     d_over_rf: ArrayLike | None = None,
-    peg: Peg = PEG,
-    setup: Insertion = INSERTION,
+    peg: Peg | None = None,
+    setup: Insertion | None = None,
     require_no_wedging: bool = True,
 ) -> np.ndarray:
     """Closed-form success probability without tactile sensing and without positioning error.
@@ -1016,9 +1047,13 @@ def no_tactile_success_exact(
     ``|theta| <= asin(A / L)``; the peg enters when ``|theta| < theta_m`` and cannot wedge
     when ``|theta| <= theta_w`` (with ``require_no_wedging``, the default, as
     :func:`success_rate`); so ``P = min(1, min(asin(A / L), theta_m, theta_w) / xi_max)``.
-    Checks :func:`success_rate`.
+    ``peg``, ``setup`` and the tip radius default to the setup in force
+    (:func:`tactstiff.setup.current`). Checks :func:`success_rate`.
     """
-    r_f = FINGERTIP.contact_radius
+    s = current()
+    peg = s.peg if peg is None else peg
+    setup = s.insertion if setup is None else setup
+    r_f = s.fingertip.contact_radius
     ratio = peg.handle_width / r_f if d_over_rf is None else d_over_rf
     mu, ratio = _mu_and_ratio(mu, ratio)
     xi_max = np.radians(np.asarray(friction.limiting_orientation(mu, np.multiply(ratio, r_f), r_f)))
@@ -1035,8 +1070,10 @@ def no_tactile_success_exact(
         return np.minimum(1.0, np.where(xi_max > 0, tilt_ok / xi_max, np.inf))
 
 
-def without_positioning_error(setup: Insertion = INSERTION) -> Insertion:
-    """``setup`` with the positioning error set to zero (for the closed-form checks)."""
+def without_positioning_error(setup: Insertion | None = None) -> Insertion:
+    """``setup`` with the positioning error set to zero (for the closed-form checks; default:
+    the setup in force, :func:`tactstiff.setup.current`)."""
+    setup = current().insertion if setup is None else setup
     return replace(setup, positioning_error=0.0)
 
 
@@ -1126,14 +1163,14 @@ def failure_causes(
     mu: float | None = None,
     *,
     d_over_rf: float | None = None,
-    scan_rate: float = TACTILE_ARRAY.scan_rate,
+    scan_rate: float | None = None,
     touch: TouchError | OrientationError | None = None,
     hold: HoldError | None = None,
     hold_bias_deg: float | None = None,
     hold_bias_ci_deg: tuple[float, float] | None = None,
     hold_jitter_deg: float | None = None,
-    peg: Peg = PEG,
-    setup: Insertion = INSERTION,
+    peg: Peg | None = None,
+    setup: Insertion | None = None,
     n_boot: int = 1000,
     seed: int = 0,
 ) -> FailureCauses:
@@ -1161,18 +1198,20 @@ def failure_causes(
     Parameters
     ----------
     mu : float, optional
-        Finger-handle friction (default :func:`paper_finger_friction`).
+        Finger-handle friction (default the setup's,
+        :func:`tactstiff.friction.configured_friction`).
     d_over_rf : float, optional
-        Handle width over tip radius (default the paper's 20 / 15.7).
-    scan_rate : float
-        Tactile update rate, Hz.
+        Handle width over tip radius (default the setup's, the paper's 20 / 15.7).
+    scan_rate : float, optional
+        Tactile update rate, Hz (default the setup's array's, the paper's 25 Hz).
     touch : TouchError or tactstiff.tactile.OrientationError, optional
         The measured touch error (default :func:`touch_tilt_error`); it must have samples.
     hold : tactstiff.simulation.HoldError, optional
         The hold error at ``scan_rate`` (default simulated by :func:`hold_tilt_error`).
     hold_bias_deg, hold_bias_ci_deg, hold_jitter_deg : optional
         Override the bias (signed), its interval, or the jitter RMS, degrees.
-    peg, setup : Peg, Insertion
+    peg, setup : Peg, Insertion, optional
+        Default: the setup in force (:func:`tactstiff.setup.current`).
     n_boot : int
         Bootstrap resamples of the touch errors.
     seed : int
@@ -1182,12 +1221,17 @@ def failure_causes(
     -------
     FailureCauses
     """
+    here = current()
+    peg = here.peg if peg is None else peg
+    setup = here.insertion if setup is None else setup
+    scan_rate = here.tactile_array.scan_rate if scan_rate is None else scan_rate
     mu = (
         friction.configured_friction()
         if mu is None
         else float(v.nonnegative("mu", v.scalar("mu", mu)))
     )
-    ratio = PEG.handle_width / FINGERTIP.contact_radius if d_over_rf is None else d_over_rf
+    d_default = here.peg.handle_width / here.fingertip.contact_radius
+    ratio = d_default if d_over_rf is None else d_over_rf
     mu, ratio = (float(x) for x in _mu_and_ratio(mu, v.scalar("d_over_rf", ratio, allow_inf=True)))
     _, samples = _touch_samples(touch, None, setup)
     if samples is None:

@@ -16,20 +16,12 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
-from functools import cache
 from typing import Any
 
 import numpy as np
 
-from .params import FINGERTIP, INSERTION, MM, PEG, TACTILE_ARRAY, TACTILE_MODEL
-
-_RATE = TACTILE_ARRAY.scan_rate
-_TARGET = INSERTION.success_target
-_ARRAY = (
-    f"{TACTILE_ARRAY.rows} x {TACTILE_ARRAY.cols} / {TACTILE_ARRAY.pitch / MM:g} mm array read "
-    f"at {_RATE:g} Hz"
-)
-_TASK = f"{PEG.chamfer / MM:g} mm chamfer, {INSERTION.lever_arm / MM:.4g} mm lever arm"
+from .params import MM
+from .setup import PAPER_SETUP, Setup, current, per_setup
 
 # --- criteria -------------------------------------------------------------------------------
 
@@ -107,13 +99,13 @@ def holds(text: str) -> Criterion:
 # --- the Sec. 5 claims over the plausible box of the assumed parameters ----------------------
 
 
-@cache
+@per_setup
 def _sensitivity() -> dict | None:
     """The committed sensitivity study, for the paper's setup only (another hand's box would
     need its own ``make sensitivity``)."""
-    from . import config, io
+    from . import io
 
-    return io.read_sensitivity() if config.active().is_paper else None
+    return io.read_sensitivity() if current().configuration.is_paper else None
 
 
 def _verdict(fraction: float) -> str:
@@ -269,15 +261,14 @@ class Evaluation:
 
 
 def _is_paper() -> bool:
-    from . import config
 
-    return config.active().is_paper
+    return current().configuration.is_paper
 
 
 # --- shared computations (each once per process) ---------------------------------------------
 
 
-@cache
+@per_setup
 def _paper_runs():
     from . import simulation
 
@@ -285,21 +276,21 @@ def _paper_runs():
     return run, tuple(simulation.summarize(run, k) for k in range(3))
 
 
-@cache
+@per_setup
 def _touch():
     from . import tactile
 
     return tactile.orientation_error_from_touch()
 
 
-@cache
+@per_setup
 def _hold() -> dict:
     from .studies.insertion import hold_errors
 
     return hold_errors()
 
 
-@cache
+@per_setup
 def _budget():
     from .studies.insertion import insertion_budget
     from .studies.simulation import grasp_no_tactile
@@ -308,21 +299,21 @@ def _budget():
     return insertion_budget(no_tactile=grasp_no_tactile(run), touch=_touch(), hold=_hold())
 
 
-@cache
+@per_setup
 def _stiffness_limits():
     from .simulation import stability
 
     return stability.paper_stiffness_limits()
 
 
-@cache
+@per_setup
 def _tactile_bias():
     from .studies.tactile import tactile_bias
 
     return tactile_bias()
 
 
-@cache
+@per_setup
 def _schemes():
     from .studies.tactile import tactile_schemes
 
@@ -331,16 +322,16 @@ def _schemes():
 
 def _chamfer_tilt_deg() -> float:
     from . import insertion
-    from .params import INSERTION, PEG
 
-    allowance = insertion.chamfer_allowance(PEG.chamfer, PEG.diameter, PEG.clearance)
-    return float(insertion.tilt_for_tip_error(allowance, INSERTION.lever_arm))
+    peg = current().peg
+    allowance = insertion.chamfer_allowance(peg.chamfer, peg.diameter, peg.clearance)
+    return float(insertion.tilt_for_tip_error(allowance, current().insertion.lever_arm))
 
 
 def _chamfer_arc_mm() -> float:
     from .tactile import angle_to_arc_mm
 
-    return float(angle_to_arc_mm(_chamfer_tilt_deg(), FINGERTIP))
+    return float(angle_to_arc_mm(_chamfer_tilt_deg(), current().fingertip))
 
 
 def _paper_mu() -> float:
@@ -378,11 +369,10 @@ def _typical() -> Value:
 def _hand_tilt() -> Value:
     import math
 
-    from . import params
     from .studies.friction import orientation_uncertainty
 
     r = orientation_uncertainty()
-    d, r_f = params.PEG.handle_width, params.FINGERTIP.contact_radius
+    d, r_f = current().peg.handle_width, current().fingertip.contact_radius
     closed = math.degrees(math.atan(r.hand_mu * d / (d + 2 * r_f)))
     return Value(
         abs(r.hand_deg - closed),
@@ -393,20 +383,20 @@ def _hand_tilt() -> Value:
 
 def _mu_for_bound() -> Value:
     from . import friction
-    from .params import PEG
 
     mu = _paper_mu()
-    back = float(friction.limiting_orientation(mu, PEG.handle_width, FINGERTIP.contact_radius))
+    d, r_f = current().peg.handle_width, current().fingertip.contact_radius
+    back = float(friction.limiting_orientation(mu, d, r_f))
     return Value(back, f"mu = {mu:.3f}; eqs 1-2 at that mu give {back:.6f} deg")
 
 
 def _settled_within_bound() -> Value:
     from . import friction
-    from .params import PAPER, PEG
+    from .params import PAPER
 
     need = float(
         friction.friction_for_orientation(
-            PAPER.settled_tilt_deg, PEG.handle_width, FINGERTIP.contact_radius
+            PAPER.settled_tilt_deg, current().peg.handle_width, current().fingertip.contact_radius
         )
     )
     return Value(need, f"6.5 deg needs mu ≥ {need:.3f}, below the bound's {_paper_mu():.3f}")
@@ -414,11 +404,11 @@ def _settled_within_bound() -> Value:
 
 def _initial_outside_cone() -> Value:
     from . import friction
-    from .params import PAPER, PEG
+    from .params import PAPER
 
     need = float(
         friction.friction_for_orientation(
-            PAPER.initial_tilt_deg, PEG.handle_width, FINGERTIP.contact_radius
+            PAPER.initial_tilt_deg, current().peg.handle_width, current().fingertip.contact_radius
         )
     )
     return Value(need, f"14 deg needs mu ≥ {need:.3f}, above the bound's {_paper_mu():.3f}")
@@ -486,8 +476,9 @@ def _top_rows() -> Value:
 
 def _contact_radius() -> Value:
 
-    r = FINGERTIP.contact_radius * 1e3
-    return Value(r, f"{r:.1f} mm; the array at R_s = {FINGERTIP.sensor_radius * 1e3:.1f} mm")
+    tip = current().fingertip
+    r = tip.contact_radius * 1e3
+    return Value(r, f"{r:.1f} mm; the array at R_s = {tip.sensor_radius * 1e3:.1f} mm")
 
 
 BIAS_FLOOR_UM = 0.05
@@ -543,14 +534,14 @@ def _touch_tilt() -> Value:
 # --- Sec. 5.1 -------------------------------------------------------------------------------
 
 
-@cache
+@per_setup
 def _fig5():
     from .studies.simulation import grasp_no_tactile
 
     return grasp_no_tactile(_paper_runs()[0])
 
 
-@cache
+@per_setup
 def _fig6():
     from .studies.simulation import grasp_tactile
 
@@ -624,7 +615,7 @@ def _rate_order(rate: float) -> Value:
     return Value(ordered, f"{text} N m/rad (5 % brackets)")
 
 
-@cache
+@per_setup
 def _usable():
     from .studies.stability import stiffness_vs_rate
 
@@ -676,7 +667,7 @@ def _interpolated_faster() -> Value:
     )
 
 
-@cache
+@per_setup
 def _jitter():
     from .simulation import stability
 
@@ -710,10 +701,11 @@ def _filtered_lowest() -> Value:
 
 def _tip_error() -> Value:
     from . import insertion
-    from .params import INSERTION, PAPER
+    from .params import PAPER
 
-    tip = float(insertion.tip_lateral_error(PAPER.insertion_tilt_deg, INSERTION.lever_arm)) * 1e3
-    return Value(tip, f"{tip:.2f} mm with L = {INSERTION.lever_arm * 1e3:.2f} mm")
+    lever = current().insertion.lever_arm
+    tip = float(insertion.tip_lateral_error(PAPER.insertion_tilt_deg, lever)) * 1e3
+    return Value(tip, f"{tip:.2f} mm with L = {current().insertion.lever_arm * 1e3:.2f} mm")
 
 
 def _chamfer_fails() -> Value:
@@ -740,7 +732,7 @@ def _no_tactile_fails() -> Value:
     return Value(ok, text + " (worst case): chamfer fails")
 
 
-@cache
+@per_setup
 def _tip_error_study():
     from .studies.insertion import tip_error
 
@@ -755,7 +747,7 @@ def _tilt_range() -> float:
 
 def _tactile_succeeds() -> Value:
     study = _tip_error_study()
-    case = f"tactile {_RATE:g} Hz"
+    case = f"tactile {current().tactile_array.scan_rate:g} Hz"
     p, low, high = study.monte_carlo[case]
     out = study.parameters["outcomes"][case]
     rss = _budget().totals("rss")[case]
@@ -789,7 +781,7 @@ def _no_tactile_rate() -> Value:
 # --- Sec. 6: the design study ---------------------------------------------------------------
 
 
-@cache
+@per_setup
 def _array_success(n: int):
     """Touch-only insertion success of the n x n array over 16 mm, the configured task."""
     from . import design
@@ -814,11 +806,10 @@ def _success_text(s) -> str:
 
 
 def _paper_array() -> Value:
-    from .params import TACTILE_ARRAY
-    from .studies.design import TARGET
+    TARGET = current().insertion.success_target
     from .tactile import readout
 
-    rows, cols = TACTILE_ARRAY.rows, TACTILE_ARRAY.cols
+    rows, cols = current().tactile_array.rows, current().tactile_array.cols
     s = _array_success(rows)
     mean, _ = _exact_meets(rows)
     ok = s.low >= TARGET and s.low <= mean <= s.high
@@ -832,8 +823,10 @@ def _paper_array() -> Value:
 
 def _smallest_array() -> Value:
     from . import design
-    from .design import COVERAGE_MM
-    from .studies.design import FIGURE_SIZES, TARGET
+    from .design import coverage_mm
+    from .studies.design import FIGURE_SIZES
+
+    TARGET = current().insertion.success_target
     from .tactile import readout
 
     meets = [n for n in FIGURE_SIZES if _array_success(n).low >= TARGET]
@@ -857,7 +850,7 @@ def _smallest_array() -> Value:
         for m in readout.READOUTS
     )
     parts = [
-        f"{n} x {n} ({COVERAGE_MM / n:.2f} mm pitch, threshold "
+        f"{n} x {n} ({coverage_mm() / n:.2f} mm pitch, threshold "
         f"{design.calibrated_threshold(n, n):.2f}; coupled read-out {rates}): "
         f"{_success_text(_array_success(n))}"
     ]
@@ -871,9 +864,9 @@ def _smallest_array() -> Value:
 
 def _smallest_over_knobs() -> str:
     """The committed design-robustness study: the smallest array's range over the knobs."""
-    from . import config, io
+    from . import io
 
-    study = io.read_design_robustness() if config.active().is_paper else None
+    study = io.read_design_robustness() if current().configuration.is_paper else None
     if study is None:
         return "not studied (run `make sensitivity`)"
     rows = study["smallest"]
@@ -906,431 +899,465 @@ def _smallest_over_knobs() -> str:
     )
 
 
-CLAIMS: tuple[Claim, ...] = (
-    Claim(
-        "sec2-point-contact",
-        "2",
-        "limiting tilt, point contact (r_f << d)",
-        "atan(mu)",
-        below(1e-9, "deg", "largest |xi_max − atan(mu)|"),
-        _point_contact,
-        "`friction.limiting_orientation(mu, inf, r_f)`",
-        kind="model",
-    ),
-    Claim(
-        "sec2-flat-jaws",
-        "2",
-        "limiting tilt, flat jaws (r_f >> d)",
-        "0",
-        below(0.01, "deg"),
-        _flat_jaws,
-        "closed-form limit of eqs 1-2",
-        kind="model",
-    ),
-    Claim(
-        "sec2-typical-tilt",
-        "2",
-        "limiting tilt, r_f = d, mu = 1",
-        "15–20 deg",
-        between(15.0, 20.0, "deg"),
-        _typical,
-        "`atan(mu d / (d + 2 r_f))`",
-    ),
-    Claim(
-        "sec2-hand-tilt",
-        "2, 5.1",
-        "Figure 2's marker: the configured hand's limiting tilt",
-        "10 deg for the 20 mm handle and 15.7 mm tips",
-        below(1e-9, "deg", "|marker − atan(mu d / (d + 2 r_f))|"),
-        _hand_tilt,
-        "`studies.friction.orientation_uncertainty().hand_deg`",
-        kind="model",
-    ),
-    Claim(
-        "sec5.1-friction-for-bound",
-        "5.1",
-        "friction giving Figure 2's 10 deg bound (20 mm handle, 15.7 mm tips)",
-        "10 deg (mu not stated)",
-        within(10.0, 1e-9, "deg"),
-        _mu_for_bound,
-        "`friction.friction_for_orientation(10, 20, 15.7)`",
-    ),
-    Claim(
-        "sec5.1-settled-within-bound",
-        "5.1",
-        "observed 6.5 deg lies inside the 10 deg bound",
-        "6.5 deg < 10 deg",
-        below(_paper_mu, "", "mu needed", "the bound's mu"),
-        _settled_within_bound,
-        "`friction.friction_for_orientation(6.5, 20, 15.7)`",
-    ),
-    Claim(
-        "sec5.1-initial-outside-cone",
-        "5.1",
-        "the 14 deg first-touch tilt lies outside the cone, so it slides back",
-        "14 deg, slides back",
-        above(_paper_mu, "", "mu needed", "the bound's mu"),
-        _initial_outside_cone,
-        "`friction.friction_for_orientation(14, 20, 15.7)`",
-    ),
-    Claim(
-        "sec3.2-E-paper-convention",
-        "3.2",
-        "E for r_f = 1.5 cm, d = 2 cm, tilt 5 deg, the paper's convention",
-        "printed 4x4 (cm, 3 dp)",
-        below(5e-4, "cm", "max |E − printed|"),
-        _E_paper,
-        "`stiffness.stiffness_error(5, 0.015, 0.02, convention='paper')`",
-    ),
-    Claim(
-        "sec3.2-E-rigid",
-        "3.2",
-        "same E, rigid-object geometry",
-        "printed 4x4 (cm, 3 dp)",
-        below(5e-4, "cm", "max |E − printed|"),
-        _E_rigid,
-        "`stiffness.stiffness_error(5, 0.015, 0.02)`",
-        departure="the printed matrix is not the rigid tilted grasp: it moves the assumed "
-        "contact pair rigidly by finger 1's contact-location error r_f (e_x - n), so the pair "
-        "stays level. That shift adds entries the rigid E has as 0 (E[tau,x] 0.131 cm and "
-        "E[tau,y] -0.006 cm, the shifted pair's moment arms; E[f_z,y] 0.044 /cm), and the pair "
-        "not rotating leaves out the tilted contact line's terms (E[tau,theta] 1, rigid 1.015; "
-        "E[tau,f_z] 0, rigid -2 r_f sin xi = -0.261 cm; E[f_z,theta] -0.044, rigid +0.064; "
-        "E[f_z,f_z] cos xi = 0.996, rigid 0.992). The paper convention reproduces every "
-        "printed entry (the claim above; notebook 02 entry by entry)",
-    ),
-    Claim(
-        "sec3.2-E-rigid-closed-form",
-        "3.2",
-        "rigid E[tau,theta], E[tau,f_z] against their closed forms",
-        "not printed",
-        below(1e-9, "", "largest difference"),
-        _E_rigid_closed_form,
-        "(d + 2 r_f sin² xi)/(d cos xi), −2 r_f sin xi",
-        kind="model",
-    ),
-    Claim(
-        "sec3.2-top-rows",
-        "3.2",
-        "top rows of E, parallel vs rotating-tip finger",
-        "identity; non-zero if the tips rotate",
-        holds("parallel exactly identity, serial not"),
-        _top_rows,
-        "`stiffness_error(..., finger='serial')` (assumed 70 + 70 mm links)",
-        kind="model",
-    ),
-    Claim(
-        "sec4.2-contact-radius",
-        "4.2",
-        "fingertip contact radius 12.7 + 0.6 + 2.4 mm",
-        "15.7 mm (1.5 cm in Sec. 3.2)",
-        within(15.7, 1e-9, "mm"),
-        _contact_radius,
-        "`params.FINGERTIP`",
-    ),
-    Claim(
-        "sec4.2-centroid-bias-point",
-        "4.2",
-        "plain-centroid periodic bias, point sampling of a line load (the configured cover "
-        "z and pitch p)",
-        "-(4π z²/p) e^(-2π z/p) sin(2π x0/p)",
-        holds(
-            "max |model − closed form| / amplitude < 0.02, or below "
-            f"{BIAS_FLOOR_UM:g} um where the amplitude is too small for a relative test"
+def _registry(setup: Setup) -> tuple[Claim, ...]:
+    """Every claim, in paper order, its statements worded for ``setup``."""
+    rate = setup.tactile_array.scan_rate
+    target = setup.insertion.success_target
+    array = setup.tactile_array
+    array_text = f"{array.rows} x {array.cols} / {array.pitch / MM:g} mm array read at {rate:g} Hz"
+    peg, task_setup = setup.peg, setup.insertion
+    task = f"{peg.chamfer / MM:g} mm chamfer, {task_setup.lever_arm / MM:.4g} mm lever arm"
+    return (
+        Claim(
+            id="sec2-point-contact",
+            section="2",
+            quantity="limiting tilt, point contact (r_f << d)",
+            paper="atan(mu)",
+            criterion=below(1e-9, "deg", "largest |xi_max − atan(mu)|"),
+            compute=_point_contact,
+            how="`friction.limiting_orientation(mu, inf, r_f)`",
+            kind="model",
         ),
-        lambda: _bias(0, 0.02),
-        "`tactile.centroid_bias_closed_form(x0, 0, point_sampling=True)`, 201-row array",
-        kind="model",
-    ),
-    Claim(
-        "sec4.2-centroid-bias-elements",
-        "4.2",
-        "same bias with elements integrating over the pitch",
-        "not stated",
-        holds(
-            "max |model − closed form| / amplitude < 0.05, or below "
-            f"{BIAS_FLOOR_UM:g} um where the amplitude is too small for a relative test"
+        Claim(
+            id="sec2-flat-jaws",
+            section="2",
+            quantity="limiting tilt, flat jaws (r_f >> d)",
+            paper="0",
+            criterion=below(0.01, "deg"),
+            compute=_flat_jaws,
+            how="closed-form limit of eqs 1-2",
+            kind="model",
         ),
-        lambda: _bias(1, 0.05),
-        "`tactile.centroid_bias_closed_form(x0, 0)`",
-        kind="model",
-    ),
-    Claim(
-        "sec4.2-localisation",
-        "4.2",
-        f"contact localisation, thresholded centroid, {TACTILE_MODEL.nominal_force:g} N, "
-        "with read-out noise",
-        "not stated",
-        below(_chamfer_arc_mm, "mm", "RMS arc error", "the chamfer's tilt as arc"),
-        _localisation_rms,
-        "`studies.tactile.tactile_schemes()` (assumed noise)",
-        kind="task",
-    ),
-    Claim(
-        "sec3.3-tilt-from-touch",
-        "3.3, 4.2",
-        "tilt error from touch, both fingers, |xi| within the hand's friction bound "
-        f"({_tilt_range():.3g} deg)",
-        "'can effectively determine the initial orientation'",
-        below(
-            _chamfer_tilt_deg,
-            "deg",
-            "upper 95 % bound of the 3-sigma (99.73 %) tilt error",
-            "the chamfer's tilt allowance",
+        Claim(
+            id="sec2-typical-tilt",
+            section="2",
+            quantity="limiting tilt, r_f = d, mu = 1",
+            paper="15–20 deg",
+            criterion=between(15.0, 20.0, "deg"),
+            compute=_typical,
+            how="`atan(mu d / (d + 2 r_f))`",
         ),
-        _touch_tilt,
-        "`tactile.orientation_error_from_touch()`, `python -m tactstiff touch-error`",
-        kind="task",
-    ),
-    Claim(
-        "sec5.1-initial-tilt",
-        "5.1",
-        "tilt when the grasp closes, simulated",
-        "14 deg",
-        within(14.0, 1.0, "deg"),
-        _initial_tilt,
-        "`simulation.paper_runs()` (base offset set from the rigid tipping geometry)",
-    ),
-    Claim(
-        "sec5.1-settled-tilt",
-        "5.1",
-        "tilt at the end of the squeeze, before the lift, simulated",
-        "about 6.5 deg",
-        holds(
-            "the paper's 6.5 deg lies inside the model's 5-95 % range over the plausible box "
-            "of the assumed parameters, and the nominal within 1 deg of it"
+        Claim(
+            id="sec2-hand-tilt",
+            section="2, 5.1",
+            quantity="Figure 2's marker: the configured hand's limiting tilt",
+            paper="10 deg for the 20 mm handle and 15.7 mm tips",
+            criterion=below(1e-9, "deg", "|marker − atan(mu d / (d + 2 r_f))|"),
+            compute=_hand_tilt,
+            how="`studies.friction.orientation_uncertainty().hand_deg`",
+            kind="model",
         ),
-        _settled_near_paper,
-        "`studies.simulation.grasp_no_tactile()`; `python -m tactstiff sensitivity`",
-        box=_over_box("prelift_near_6_5", "within 1 deg of 6.5", "prelift_tilt_deg"),
-    ),
-    Claim(
-        "sec5.1-fig5-error-persists",
-        "5.1, Fig. 5",
-        "no touch: the kinematic error persists to the end, also at 4x stiffness",
-        "persists",
-        above(0.7, "", "error over the final hold / error after the lift"),
-        _persists,
-        "`studies.simulation.grasp_no_tactile()`",
-        box=_over_box("error_persists", "more than 1 deg persists", "persisting_error_deg"),
-    ),
-    Claim(
-        "sec5.1-fig5-calculated-offset",
-        "5.1, Fig. 5",
-        "no touch: the calculated orientation's offset from desired, against its closed form "
-        "(the squeeze couple 2 r_f f_z sin e of E[tau,f_z] over k_theta)",
-        "not stated (the printed E sets E[tau,f_z] to 0)",
-        below(0.1, "", "largest |simulated / closed form − 1| at 1x and 4x"),
-        _offset_closed_form,
-        "`simulation.calculated_offset_deg`",
-        kind="model",
-    ),
-    Claim(
-        "sec5.1-fig5-inside-cone",
-        "5.1",
-        "the carried peg stays inside the weight-narrowed friction cones (rotation ±1.5 deg)",
-        "the grasp holds the peg by friction",
-        above(0.0, "", "smallest friction margin"),
-        _friction_margin,
-        "`simulation.friction_margin`",
-        kind="task",
-    ),
-    Claim(
-        "sec5.1-fig6-upright",
-        "5.1, Fig. 6",
-        "touch: the controller rolls the peg upright",
-        "near desired",
-        below(0.5, "deg", "largest |end of the 95 % interval|"),
-        _tactile_upright,
-        "`studies.simulation.grasp_tactile()` (filtered 25 Hz centroid, 32 seeds)",
-        box=_over_box("fig6_upright", "|residual| < 0.5 deg", "fig6_residual_deg"),
-        kind="task",
-    ),
-    Claim(
-        "sec5.2-rate-order-25hz",
-        "5.2",
-        "stiffness limit at 25 Hz: (a) filtered < (b) interpolated < (c) model",
-        "(a) < (b) < (c)",
-        holds("the brackets are strictly ordered"),
-        lambda: _rate_order(25.0),
-        "`simulation.stability.paper_stiffness_limits()` (noise-free spectral radius per frame)",
-        departure="(a) is far below (b) as the paper says, but (b) reaches (c): at 25 Hz both "
-        "sit at the servo's damping ceiling 2 (b_theta + b_drive d^2 / 2) / T = 2 (0.005 + "
-        "0.0001) / 0.002 = 5.10 N m/rad (tactstiff.contact), set by the assumed servo design "
-        "b_theta = d^2 m_f / (2 T), not by touch; at 50 Hz (b) 5.17-5.39 even lies one "
-        "bracket above (c) 4.96-5.17",
-        box=_over_box("order_25", "(a) < (b) < (c) by more than a bracket"),
-    ),
-    Claim(
-        "sec5.2-usable-order-25hz",
-        "5.2",
-        "usable stiffness for the task at 25 Hz: (a) < (b) < (c)",
-        "(a) < (b) < (c)",
-        holds("the usable brackets are ordered, every scheme usable at some gain"),
-        lambda: _usable_order(25.0),
-        "`simulation.usable.paper_usable_stiffness()` (32 noisy full lift-rotate-hold trials "
-        "per gain)",
-        departure="(a) < (b) holds, far apart as the paper says, but (c) is usable at no "
-        "gain: it reads one frame, scanned before the squeeze slides the peg from 14 to 7 deg, "
-        "so its estimate is off by the slide at every gain (it cannot detect slips); the "
-        "noise-free ceiling, 4.96-5.17 for (b) and (c), is 2 to 30 times the usable stiffness",
-    ),
-    Claim(
-        "sec5.2-rate-order-100hz",
-        "5.2",
-        "same at 100 Hz",
-        "(a) < (b) < (c)",
-        holds("the brackets are strictly ordered"),
-        lambda: _rate_order(100.0),
-        "`simulation.stability.paper_stiffness_limits()`",
-        box=_over_box("order_200", "at 200 Hz (the study's faster rate), (a) < (b) < (c)"),
-    ),
-    Claim(
-        "sec5.2-model-rate-free",
-        "5.2",
-        "the model scheme (c) does not depend on the tactile rate",
-        "(c) uses no tactile data after the first contact",
-        holds("the brackets at every rate overlap"),
-        _model_rate_free,
-        "`simulation.stability.paper_stiffness_limits()`",
-        box=_over_box("c_rate_free", "(c) the same at 25 and 200 Hz", "kmax_c_25"),
-    ),
-    Claim(
-        "sec5.2-faster-sensor-stiffer",
-        "5.2",
-        "the improved 200 Hz sensor allows a stiffer interpolated scheme (b) than 25 Hz",
-        "'should attain 200 Hz' to raise the stiffness",
-        above(1.0, "", "upper bracket at 200 Hz / lower bracket at 25 Hz"),
-        _interpolated_faster,
-        "`simulation.stability.stick_spring_sensitivity()`",
-        departure="the 200 Hz limit is set by the assumed tip-handle stick spring k_t, not by "
-        "the frame latency: k_t 5e3 / 1e4 / 2e4 / 4e4 N/m gives 0.89 / 1.41 / 2.15 / 3.13 "
-        "N m/rad (the unstable mode 23 / 29 / 36 / 42 Hz), while one more frame of latency "
-        "raises it (1 frame 2.15-2.24, 2 frames 2.43-2.54); at the cover's derived "
-        "G A_eff / h = 1.7e4 N/m (tactstiff.contact) it is 1.97-2.06, below 25 Hz's 4.96 "
-        "either way",
-        box=_over_box("b_faster_stiffer", "(b) stiffer at 200 Hz than at 25 Hz", "kmax_b_200"),
-    ),
-    Claim(
-        "sec5.2-faster-sensor-precise",
-        "5.2",
-        "the improved 200 Hz sensor reduces the noise-driven jitter of scheme (a)",
-        "not stated (beyond the paper)",
-        holds("the 95 % intervals at 25 and 200 Hz are disjoint, 200 Hz lower"),
-        _jitter_faster,
-        "`simulation.stability.paper_jitter()`",
-    ),
-    Claim(
-        "sec5.2-filtered-lowest",
-        "5.2",
-        "the filtered centroid limits the stiffness most",
-        "could not be increased to the level possible without tactile feedback",
-        below(0.25, "", "largest (a) upper / (c) lower bracket over the rates"),
-        _filtered_lowest,
-        "`simulation.stability.paper_stiffness_limits()`",
-        box=_over_box("a_limits_most", "(a) below a quarter of (c) at 25 and 200 Hz", "kmax_a_25"),
-    ),
-    Claim(
-        "sec5.2-tip-error",
-        "5.2",
-        "tip error at 6 deg tilt",
-        "4.7 mm",
-        within(4.7, 0.05, "mm"),
-        _tip_error,
-        "`insertion.tip_lateral_error(6, L)`; L inferred from this statement",
-    ),
-    Claim(
-        "sec5.2-chamfer-exceeded",
-        "5.2",
-        "4.7 mm vs the 0.5 mm chamfer",
-        "'far exceeds'",
-        holds("the 6 deg tip error does not cross the chamfer"),
-        _chamfer_fails,
-        "`insertion.check_insertion(6)`",
-    ),
-    Claim(
-        "sec5.2-no-tactile-fails",
-        "5.1-5.2",
-        "no tactile: friction-limited and simulated settled tilt",
-        "insertion needs compensation",
-        holds("both fail the chamfer"),
-        _no_tactile_fails,
-        "`studies.insertion.insertion_budget()`",
-        kind="task",
-    ),
-    Claim(
-        "sec5.2-tactile-succeeds",
-        "5.2, Fig. 7",
-        f"tactile at {_RATE:g} Hz brings the peg in ({_TASK})",
-        "succeeded (at 25 Hz)",
-        above(_TARGET, "", "lower 95 % bound of P(inserted)"),
-        _tactile_succeeds,
-        "`budget.success_rate(mu, tactile=True)`, 10^5 grasps",
-        departure="the tip crosses the chamfer in 99.9 % of grasps, but the touch error "
-        "(3 sigma 0.47 deg) often leaves the peg tilted above Whitney's wedging tilt "
-        "(0.23 deg at mu = 0.2), where two-point contact is shallow enough to wedge: about a "
-        "quarter of first attempts count as jammed. The rule is conservative (the stiffness "
-        "controller's compliance, which can free a wedged peg, is not modelled); the paper's "
-        "peg went in, so its hand either had a smaller tilt error or did not wedge",
-        box=_over_box("inserts_25", f"P(insertion) >= {_TARGET:g} at 25 Hz", "p_insert_25"),
-        kind="task",
-    ),
-    Claim(
-        "sec5.2-no-tactile-rate",
-        "5.2",
-        "no-tactile success rate at the bound's mu (beyond the paper)",
-        "not stated",
-        holds("|Monte Carlo - closed form| within 3.29 standard errors (the 99.9 % band)"),
-        _no_tactile_rate,
-        "`budget.success_rate`, `budget.no_tactile_success_exact`",
-        kind="model",
-    ),
-    Claim(
-        "design-paper-array",
-        "5.2, 6",
-        f"the configured {_ARRAY} inserts the peg ({_TASK}) on the first attempt, from touch alone",
-        "succeeded at 25 Hz; the resolution-rate trade-off is not quantified",
-        holds(
-            "the lower end of P's 95 % interval (hull of the t-interval over the seeds and "
-            f"Wilson) ≥ {_TARGET:g}, and the closed form lies inside the interval"
+        Claim(
+            id="sec5.1-friction-for-bound",
+            section="5.1",
+            quantity="friction giving Figure 2's 10 deg bound (20 mm handle, 15.7 mm tips)",
+            paper="10 deg (mu not stated)",
+            criterion=within(10.0, 1e-9, "deg"),
+            compute=_mu_for_bound,
+            how="`friction.friction_for_orientation(10, 20, 15.7)`",
         ),
-        _paper_array,
-        f"`design.insertion_success({TACTILE_ARRAY.rows}, {TACTILE_ARRAY.cols})`, "
-        "`design.touch_success_exact`; "
-        "`python -m tactstiff design`",
-        departure="P is P(inserted), jamming counted: the 8 x 8 array's touch error crosses "
-        "the chamfer almost always, but the grasps P misses leave the peg above Whitney's "
-        "wedging tilt (0.23 deg), so P falls below the 0.95 target (crossing alone gave "
-        "0.9998); at its own calibrated threshold (0.25) it comes closer than at the 0.3 "
-        "chosen in chapter 03 for 0.5-5 N",
-        kind="task",
-    ),
-    Claim(
-        "design-smallest-array",
-        "6",
-        f"the smallest square array over {TACTILE_ARRAY.rows * TACTILE_ARRAY.pitch / MM:g} mm "
-        "(4 to 32 per side) that meets the same task",
-        "not stated (the trade-off the paper leaves open)",
-        holds("the Monte Carlo and the closed form over the seeds pick the same array"),
-        _smallest_array,
-        "`studies.design.design_tradeoff_figure()` (`make figures`: design_tradeoff); "
-        "the range: `python -m tactstiff design-robustness`",
-        box=_smallest_over_knobs,
-        kind="model",
-    ),
-)
-"""Every claim, in paper order."""
+        Claim(
+            id="sec5.1-settled-within-bound",
+            section="5.1",
+            quantity="observed 6.5 deg lies inside the 10 deg bound",
+            paper="6.5 deg < 10 deg",
+            criterion=below(_paper_mu, "", "mu needed", "the bound's mu"),
+            compute=_settled_within_bound,
+            how="`friction.friction_for_orientation(6.5, 20, 15.7)`",
+        ),
+        Claim(
+            id="sec5.1-initial-outside-cone",
+            section="5.1",
+            quantity="the 14 deg first-touch tilt lies outside the cone, so it slides back",
+            paper="14 deg, slides back",
+            criterion=above(_paper_mu, "", "mu needed", "the bound's mu"),
+            compute=_initial_outside_cone,
+            how="`friction.friction_for_orientation(14, 20, 15.7)`",
+        ),
+        Claim(
+            id="sec3.2-E-paper-convention",
+            section="3.2",
+            quantity="E for r_f = 1.5 cm, d = 2 cm, tilt 5 deg, the paper's convention",
+            paper="printed 4x4 (cm, 3 dp)",
+            criterion=below(5e-4, "cm", "max |E − printed|"),
+            compute=_E_paper,
+            how="`stiffness.stiffness_error(5, 0.015, 0.02, convention='paper')`",
+        ),
+        Claim(
+            id="sec3.2-E-rigid",
+            section="3.2",
+            quantity="same E, rigid-object geometry",
+            paper="printed 4x4 (cm, 3 dp)",
+            criterion=below(5e-4, "cm", "max |E − printed|"),
+            compute=_E_rigid,
+            how="`stiffness.stiffness_error(5, 0.015, 0.02)`",
+            departure="the printed matrix is not the rigid tilted grasp: it moves the assumed "
+            "contact pair rigidly by finger 1's contact-location error r_f (e_x - n), so the pair "
+            "stays level. That shift adds entries the rigid E has as 0 (E[tau,x] 0.131 cm and "
+            "E[tau,y] -0.006 cm, the shifted pair's moment arms; E[f_z,y] 0.044 /cm), and the pair "
+            "not rotating leaves out the tilted contact line's terms (E[tau,theta] 1, rigid 1.015; "
+            "E[tau,f_z] 0, rigid -2 r_f sin xi = -0.261 cm; E[f_z,theta] -0.044, rigid +0.064; "
+            "E[f_z,f_z] cos xi = 0.996, rigid 0.992). The paper convention reproduces every "
+            "printed entry (the claim above; notebook 02 entry by entry)",
+        ),
+        Claim(
+            id="sec3.2-E-rigid-closed-form",
+            section="3.2",
+            quantity="rigid E[tau,theta], E[tau,f_z] against their closed forms",
+            paper="not printed",
+            criterion=below(1e-9, "", "largest difference"),
+            compute=_E_rigid_closed_form,
+            how="(d + 2 r_f sin² xi)/(d cos xi), −2 r_f sin xi",
+            kind="model",
+        ),
+        Claim(
+            id="sec3.2-top-rows",
+            section="3.2",
+            quantity="top rows of E, parallel vs rotating-tip finger",
+            paper="identity; non-zero if the tips rotate",
+            criterion=holds("parallel exactly identity, serial not"),
+            compute=_top_rows,
+            how="`stiffness_error(..., finger='serial')` (assumed 70 + 70 mm links)",
+            kind="model",
+        ),
+        Claim(
+            id="sec4.2-contact-radius",
+            section="4.2",
+            quantity="fingertip contact radius 12.7 + 0.6 + 2.4 mm",
+            paper="15.7 mm (1.5 cm in Sec. 3.2)",
+            criterion=within(15.7, 1e-9, "mm"),
+            compute=_contact_radius,
+            how="`params.FINGERTIP`",
+        ),
+        Claim(
+            id="sec4.2-centroid-bias-point",
+            section="4.2",
+            quantity="plain-centroid periodic bias, point sampling of a line load (the configured "
+            "cover "
+            "z and pitch p)",
+            paper="-(4π z²/p) e^(-2π z/p) sin(2π x0/p)",
+            criterion=holds(
+                "max |model − closed form| / amplitude < 0.02, or below "
+                f"{BIAS_FLOOR_UM:g} um where the amplitude is too small for a relative test"
+            ),
+            compute=lambda: _bias(0, 0.02),
+            how="`tactile.centroid_bias_closed_form(x0, 0, point_sampling=True)`, 201-row array",
+            kind="model",
+        ),
+        Claim(
+            id="sec4.2-centroid-bias-elements",
+            section="4.2",
+            quantity="same bias with elements integrating over the pitch",
+            paper="not stated",
+            criterion=holds(
+                "max |model − closed form| / amplitude < 0.05, or below "
+                f"{BIAS_FLOOR_UM:g} um where the amplitude is too small for a relative test"
+            ),
+            compute=lambda: _bias(1, 0.05),
+            how="`tactile.centroid_bias_closed_form(x0, 0)`",
+            kind="model",
+        ),
+        Claim(
+            id="sec4.2-localisation",
+            section="4.2",
+            quantity="contact localisation, thresholded centroid, "
+            f"{setup.tactile_model.nominal_force:g} N, "
+            "with read-out noise",
+            paper="not stated",
+            criterion=below(_chamfer_arc_mm, "mm", "RMS arc error", "the chamfer's tilt as arc"),
+            compute=_localisation_rms,
+            how="`studies.tactile.tactile_schemes()` (assumed noise)",
+            kind="task",
+        ),
+        Claim(
+            id="sec3.3-tilt-from-touch",
+            section="3.3, 4.2",
+            quantity="tilt error from touch, both fingers, |xi| within the hand's friction bound "
+            f"({_tilt_range():.3g} deg)",
+            paper="'can effectively determine the initial orientation'",
+            criterion=below(
+                _chamfer_tilt_deg,
+                "deg",
+                "upper 95 % bound of the 3-sigma (99.73 %) tilt error",
+                "the chamfer's tilt allowance",
+            ),
+            compute=_touch_tilt,
+            how="`tactile.orientation_error_from_touch()`, `python -m tactstiff touch-error`",
+            kind="task",
+        ),
+        Claim(
+            id="sec5.1-initial-tilt",
+            section="5.1",
+            quantity="tilt when the grasp closes, simulated",
+            paper="14 deg",
+            criterion=within(14.0, 1.0, "deg"),
+            compute=_initial_tilt,
+            how="`simulation.paper_runs()` (base offset set from the rigid tipping geometry)",
+        ),
+        Claim(
+            id="sec5.1-settled-tilt",
+            section="5.1",
+            quantity="tilt at the end of the squeeze, before the lift, simulated",
+            paper="about 6.5 deg",
+            criterion=holds(
+                "the paper's 6.5 deg lies inside the model's 5-95 % range over the plausible box "
+                "of the assumed parameters, and the nominal within 1 deg of it"
+            ),
+            compute=_settled_near_paper,
+            how="`studies.simulation.grasp_no_tactile()`; `python -m tactstiff sensitivity`",
+            box=_over_box("prelift_near_6_5", "within 1 deg of 6.5", "prelift_tilt_deg"),
+        ),
+        Claim(
+            id="sec5.1-fig5-error-persists",
+            section="5.1, Fig. 5",
+            quantity="no touch: the kinematic error persists to the end, also at 4x stiffness",
+            paper="persists",
+            criterion=above(0.7, "", "error over the final hold / error after the lift"),
+            compute=_persists,
+            how="`studies.simulation.grasp_no_tactile()`",
+            box=_over_box("error_persists", "more than 1 deg persists", "persisting_error_deg"),
+        ),
+        Claim(
+            id="sec5.1-fig5-calculated-offset",
+            section="5.1, Fig. 5",
+            quantity="no touch: the calculated orientation's offset from desired, against its "
+            "closed form "
+            "(the squeeze couple 2 r_f f_z sin e of E[tau,f_z] over k_theta)",
+            paper="not stated (the printed E sets E[tau,f_z] to 0)",
+            criterion=below(0.1, "", "largest |simulated / closed form − 1| at 1x and 4x"),
+            compute=_offset_closed_form,
+            how="`simulation.calculated_offset_deg`",
+            kind="model",
+        ),
+        Claim(
+            id="sec5.1-fig5-inside-cone",
+            section="5.1",
+            quantity="the carried peg stays inside the weight-narrowed friction cones (rotation "
+            "±1.5 deg)",
+            paper="the grasp holds the peg by friction",
+            criterion=above(0.0, "", "smallest friction margin"),
+            compute=_friction_margin,
+            how="`simulation.friction_margin`",
+            kind="task",
+        ),
+        Claim(
+            id="sec5.1-fig6-upright",
+            section="5.1, Fig. 6",
+            quantity="touch: the controller rolls the peg upright",
+            paper="near desired",
+            criterion=below(0.5, "deg", "largest |end of the 95 % interval|"),
+            compute=_tactile_upright,
+            how="`studies.simulation.grasp_tactile()` (filtered 25 Hz centroid, 32 seeds)",
+            box=_over_box("fig6_upright", "|residual| < 0.5 deg", "fig6_residual_deg"),
+            kind="task",
+        ),
+        Claim(
+            id="sec5.2-rate-order-25hz",
+            section="5.2",
+            quantity="stiffness limit at 25 Hz: (a) filtered < (b) interpolated < (c) model",
+            paper="(a) < (b) < (c)",
+            criterion=holds("the brackets are strictly ordered"),
+            compute=lambda: _rate_order(25.0),
+            how="`simulation.stability.paper_stiffness_limits()` (noise-free spectral radius per "
+            "frame)",
+            departure="(a) is far below (b) as the paper says, but (b) reaches (c): at 25 Hz both "
+            "sit at the servo's damping ceiling 2 (b_theta + b_drive d^2 / 2) / T = 2 (0.005 + "
+            "0.0001) / 0.002 = 5.10 N m/rad (tactstiff.contact), set by the assumed servo design "
+            "b_theta = d^2 m_f / (2 T), not by touch; at 50 Hz (b) 5.17-5.39 even lies one "
+            "bracket above (c) 4.96-5.17",
+            box=_over_box("order_25", "(a) < (b) < (c) by more than a bracket"),
+        ),
+        Claim(
+            id="sec5.2-usable-order-25hz",
+            section="5.2",
+            quantity="usable stiffness for the task at 25 Hz: (a) < (b) < (c)",
+            paper="(a) < (b) < (c)",
+            criterion=holds("the usable brackets are ordered, every scheme usable at some gain"),
+            compute=lambda: _usable_order(25.0),
+            how="`simulation.usable.paper_usable_stiffness()` (32 noisy full lift-rotate-hold "
+            "trials "
+            "per gain)",
+            departure="(a) < (b) holds, far apart as the paper says, but (c) is usable at no "
+            "gain: it reads one frame, scanned before the squeeze slides the peg from 14 to 7 deg, "
+            "so its estimate is off by the slide at every gain (it cannot detect slips); the "
+            "noise-free ceiling, 4.96-5.17 for (b) and (c), is 2 to 30 times the usable stiffness",
+        ),
+        Claim(
+            id="sec5.2-rate-order-100hz",
+            section="5.2",
+            quantity="same at 100 Hz",
+            paper="(a) < (b) < (c)",
+            criterion=holds("the brackets are strictly ordered"),
+            compute=lambda: _rate_order(100.0),
+            how="`simulation.stability.paper_stiffness_limits()`",
+            box=_over_box("order_200", "at 200 Hz (the study's faster rate), (a) < (b) < (c)"),
+        ),
+        Claim(
+            id="sec5.2-model-rate-free",
+            section="5.2",
+            quantity="the model scheme (c) does not depend on the tactile rate",
+            paper="(c) uses no tactile data after the first contact",
+            criterion=holds("the brackets at every rate overlap"),
+            compute=_model_rate_free,
+            how="`simulation.stability.paper_stiffness_limits()`",
+            box=_over_box("c_rate_free", "(c) the same at 25 and 200 Hz", "kmax_c_25"),
+        ),
+        Claim(
+            id="sec5.2-faster-sensor-stiffer",
+            section="5.2",
+            quantity="the improved 200 Hz sensor allows a stiffer interpolated scheme (b) than 25 "
+            "Hz",
+            paper="'should attain 200 Hz' to raise the stiffness",
+            criterion=above(1.0, "", "upper bracket at 200 Hz / lower bracket at 25 Hz"),
+            compute=_interpolated_faster,
+            how="`simulation.stability.stick_spring_sensitivity()`",
+            departure="the 200 Hz limit is set by the assumed tip-handle stick spring k_t, not by "
+            "the frame latency: k_t 5e3 / 1e4 / 2e4 / 4e4 N/m gives 0.89 / 1.41 / 2.15 / 3.13 "
+            "N m/rad (the unstable mode 23 / 29 / 36 / 42 Hz), while one more frame of latency "
+            "raises it (1 frame 2.15-2.24, 2 frames 2.43-2.54); at the cover's derived "
+            "G A_eff / h = 1.7e4 N/m (tactstiff.contact) it is 1.97-2.06, below 25 Hz's 4.96 "
+            "either way",
+            box=_over_box("b_faster_stiffer", "(b) stiffer at 200 Hz than at 25 Hz", "kmax_b_200"),
+        ),
+        Claim(
+            id="sec5.2-faster-sensor-precise",
+            section="5.2",
+            quantity="the improved 200 Hz sensor reduces the noise-driven jitter of scheme (a)",
+            paper="not stated (beyond the paper)",
+            criterion=holds("the 95 % intervals at 25 and 200 Hz are disjoint, 200 Hz lower"),
+            compute=_jitter_faster,
+            how="`simulation.stability.paper_jitter()`",
+        ),
+        Claim(
+            id="sec5.2-filtered-lowest",
+            section="5.2",
+            quantity="the filtered centroid limits the stiffness most",
+            paper="could not be increased to the level possible without tactile feedback",
+            criterion=below(0.25, "", "largest (a) upper / (c) lower bracket over the rates"),
+            compute=_filtered_lowest,
+            how="`simulation.stability.paper_stiffness_limits()`",
+            box=_over_box(
+                "a_limits_most", "(a) below a quarter of (c) at 25 and 200 Hz", "kmax_a_25"
+            ),
+        ),
+        Claim(
+            id="sec5.2-tip-error",
+            section="5.2",
+            quantity="tip error at 6 deg tilt",
+            paper="4.7 mm",
+            criterion=within(4.7, 0.05, "mm"),
+            compute=_tip_error,
+            how="`insertion.tip_lateral_error(6, L)`; L inferred from this statement",
+        ),
+        Claim(
+            id="sec5.2-chamfer-exceeded",
+            section="5.2",
+            quantity="4.7 mm vs the 0.5 mm chamfer",
+            paper="'far exceeds'",
+            criterion=holds("the 6 deg tip error does not cross the chamfer"),
+            compute=_chamfer_fails,
+            how="`insertion.check_insertion(6)`",
+        ),
+        Claim(
+            id="sec5.2-no-tactile-fails",
+            section="5.1-5.2",
+            quantity="no tactile: friction-limited and simulated settled tilt",
+            paper="insertion needs compensation",
+            criterion=holds("both fail the chamfer"),
+            compute=_no_tactile_fails,
+            how="`studies.insertion.insertion_budget()`",
+            kind="task",
+        ),
+        Claim(
+            id="sec5.2-tactile-succeeds",
+            section="5.2, Fig. 7",
+            quantity=f"tactile at {rate:g} Hz brings the peg in ({task})",
+            paper="succeeded (at 25 Hz)",
+            criterion=above(target, "", "lower 95 % bound of P(inserted)"),
+            compute=_tactile_succeeds,
+            how="`budget.success_rate(mu, tactile=True)`, 10^5 grasps",
+            departure="the tip crosses the chamfer in 99.9 % of grasps, but the touch error "
+            "(3 sigma 0.47 deg) often leaves the peg tilted above Whitney's wedging tilt "
+            "(0.23 deg at mu = 0.2), where two-point contact is shallow enough to wedge: about a "
+            "quarter of first attempts count as jammed. The rule is conservative (the stiffness "
+            "controller's compliance, which can free a wedged peg, is not modelled); the paper's "
+            "peg went in, so its hand either had a smaller tilt error or did not wedge",
+            box=_over_box("inserts_25", f"P(insertion) >= {target:g} at 25 Hz", "p_insert_25"),
+            kind="task",
+        ),
+        Claim(
+            id="sec5.2-no-tactile-rate",
+            section="5.2",
+            quantity="no-tactile success rate at the bound's mu (beyond the paper)",
+            paper="not stated",
+            criterion=holds(
+                "|Monte Carlo - closed form| within 3.29 standard errors (the 99.9 % band)"
+            ),
+            compute=_no_tactile_rate,
+            how="`budget.success_rate`, `budget.no_tactile_success_exact`",
+            kind="model",
+        ),
+        Claim(
+            id="design-paper-array",
+            section="5.2, 6",
+            quantity=f"the configured {array_text} inserts the peg ({task}) on the first attempt, "
+            "from "
+            "touch alone",
+            paper="succeeded at 25 Hz; the resolution-rate trade-off is not quantified",
+            criterion=holds(
+                "the lower end of P's 95 % interval (hull of the t-interval over the seeds and "
+                f"Wilson) ≥ {target:g}, and the closed form lies inside the interval"
+            ),
+            compute=_paper_array,
+            how=f"`design.insertion_success({array.rows}, {array.cols})`, "
+            "`design.touch_success_exact`; "
+            "`python -m tactstiff design`",
+            departure="P is P(inserted), jamming counted: the 8 x 8 array's touch error crosses "
+            "the chamfer almost always, but the grasps P misses leave the peg above Whitney's "
+            "wedging tilt (0.23 deg), so P falls below the 0.95 target (crossing alone gave "
+            "0.9998); at its own calibrated threshold (0.25) it comes closer than at the 0.3 "
+            "chosen in chapter 03 for 0.5-5 N",
+            kind="task",
+        ),
+        Claim(
+            id="design-smallest-array",
+            section="6",
+            quantity=f"the smallest square array over {array.rows * array.pitch / MM:g} mm "
+            "(4 to 32 per side) that meets the same task",
+            paper="not stated (the trade-off the paper leaves open)",
+            criterion=holds(
+                "the Monte Carlo and the closed form over the seeds pick the same array"
+            ),
+            compute=_smallest_array,
+            how="`studies.design.design_tradeoff_figure()` (`make figures`: design_tradeoff); "
+            "the range: `python -m tactstiff design-robustness`",
+            box=_smallest_over_knobs,
+            kind="model",
+        ),
+    )
+
+
+CLAIMS: tuple[Claim, ...] = _registry(PAPER_SETUP)
+"""Every claim, in paper order, worded for the paper's setup (:func:`registry`: for the setup
+in force)."""
+
+
+@per_setup
+def registry() -> tuple[Claim, ...]:
+    """Every claim, in paper order, worded for the setup in force."""
+    return _registry(current())
 
 
 def claim(claim_id: str) -> Claim:
     """The claim with identifier ``claim_id``."""
-    for c in CLAIMS:
+    for c in registry():
         if c.id == claim_id:
             return c
-    raise ValueError(f"unknown claim {claim_id!r}; choose from {', '.join(c.id for c in CLAIMS)}")
+    names = ", ".join(c.id for c in registry())
+    raise ValueError(f"unknown claim {claim_id!r}; choose from {names}")
 
 
-def evaluate(claims: Iterable[Claim] = CLAIMS) -> list[Evaluation]:
+def evaluate(claims: Iterable[Claim] | None = None) -> list[Evaluation]:
     """Compute every claim; return the evaluations in order.
 
     Under a configuration other than the paper's, a reproduction claim is not computed (its
@@ -1339,7 +1366,7 @@ def evaluate(claims: Iterable[Claim] = CLAIMS) -> list[Evaluation]:
     """
     paper = _is_paper()
     out = []
-    for c in claims:
+    for c in registry() if claims is None else claims:
         if c.kind == "reproduction" and not paper:
             text = "not judged: the paper's number, for the paper's setup"
             out.append(Evaluation(c, None, text, False, judged=False))

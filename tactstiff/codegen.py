@@ -215,16 +215,16 @@ def result_cache_path(stem: str, *identity: object) -> Path | None:
     or None when :data:`CACHE_ENV` is ``off``.
 
     The key is the sha256 of :func:`source_key`, every parameter object in force
-    (``tactstiff.params``, so another hand never reads the paper's result) and ``identity``
-    (the result's own arguments, by ``repr``). The files are plain ``.npz``, read without
-    pickle (:func:`tactstiff.io.read_npz`).
+    (:func:`tactstiff.setup.current`, so another hand never reads the paper's result) and
+    ``identity`` (the result's own arguments, by ``repr``). The files are plain ``.npz``,
+    read without pickle (:func:`tactstiff.io.read_npz`).
     """
-    from . import params
+    from .setup import current
 
     folder = cache_dir()
     if folder is None:
         return None
-    state = repr([getattr(params, n) for n in params._CONFIGURABLE])
+    state = repr(list(current().parameters()))
     text = f"{source_key()} {state} {' '.join(repr(x) for x in identity)}"
     return folder / f"{stem}-{hashlib.sha256(text.encode()).hexdigest()[:20]}.npz"
 

@@ -7,11 +7,9 @@ value, and an unknown key, a wrong type or an out-of-range value is refused with
 naming the file, the key and the allowed range. ``python -m tactstiff config --write FILE``
 writes the paper's configuration with a comment on every key (unit, section, *assumed*).
 
-The parameters are process-wide: :mod:`tactstiff.params` holds one set, and every module binds
-them when it is imported. :func:`use` therefore configures the process *before* the other
-tactstiff modules are imported (the CLI's ``--config``, the chapters' papermill parameter);
-:func:`tactstiff.pipeline.run` with a configuration that is not the active one runs in a
-fresh process, so the paper's values of a running session are never changed under it.
+A loaded configuration becomes a :class:`tactstiff.setup.Setup` (:meth:`Setup.from_config`),
+which a computation reads at call time (``with tactstiff.setup.using(cfg): ...``); nothing
+here changes :mod:`tactstiff.params`, whose instances stay the paper's.
 
 A key equal to the paper's value (as written by :func:`write`) leaves the paper's parameter
 object untouched, so the paper's configuration reproduces the committed figures and data
@@ -21,7 +19,6 @@ byte for byte.
 from __future__ import annotations
 
 import math
-import sys
 import tomllib
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -65,7 +62,7 @@ def _p(const: str, attr: str, scale: float = 1.0):
     def paper():
         from . import params
 
-        value = getattr(getattr(params, "_PAPER_" + const), attr)
+        value = getattr(getattr(params, const), attr)
         return _display(value / scale) if isinstance(value, float) else value
 
     return paper
@@ -468,7 +465,7 @@ def _paper_friction() -> float:
     form of :func:`tactstiff.friction.paper_bound_friction`, without importing the models)."""
     from . import params
 
-    d, r_f = params._PAPER_PEG.handle_width, params._PAPER_FINGERTIP.contact_radius
+    d, r_f = params.PEG.handle_width, params.FINGERTIP.contact_radius
     return (1 + 2 * r_f / d) * math.tan(math.radians(params.PAPER.predicted_max_tilt_deg))
 
 
@@ -490,11 +487,13 @@ class Config:
     values: Mapping[str, Mapping[str, object]]
     overrides: Mapping[str, Mapping[str, object]]
     source: str
+    exact: bool = True
 
     @property
     def is_paper(self) -> bool:
-        """True when every key has the paper's value."""
-        return not any(self.overrides.values())
+        """True when every key has the paper's value (and, for the description of a setup
+        built in code, every parameter the keys do not reach is the paper's too)."""
+        return not any(self.overrides.values()) and self.exact
 
     @property
     def name(self) -> str:
@@ -609,7 +608,7 @@ def _noise_as_counts(data: Mapping, where: str) -> Mapping:
     )
     from . import params
 
-    offset = params._PAPER_TACTILE_MODEL.offset_mean_counts
+    offset = params.TACTILE_MODEL.offset_mean_counts
     counts = float(noise) * 1e-3 * (2 ** int(bits) - 1 - offset) / float(full)
     limit = keys["noise_counts"].high
     if counts > limit:
@@ -626,7 +625,7 @@ def _check_consistent(values: Mapping[str, Mapping[str, object]], where: str) ->
     from . import params
 
     tip = values["hand"]["tip_radius_mm"]
-    layers = values["sensor"]["cover_thickness_mm"] + params._PAPER_FINGERTIP.sensor_thickness / MM
+    layers = values["sensor"]["cover_thickness_mm"] + params.FINGERTIP.sensor_thickness / MM
     if tip <= layers + 1.0:
         raise ValueError(
             f"{where}: [hand] tip_radius_mm must exceed the cover and array thickness plus a "
@@ -636,7 +635,7 @@ def _check_consistent(values: Mapping[str, Mapping[str, object]], where: str) ->
     mass = float(values["object"]["mass_kg"])
     force = float(values["hand"]["grasp_force_n"])
     mu = float(values["contact"]["friction_coefficient"])
-    gravity = params._PAPER_SIMULATION.gravity
+    gravity = params.SIMULATION.gravity
     if mass * gravity >= 2 * mu * force:
         raise ValueError(
             f"{where}: the grasp cannot lift the object: its weight [object] mass_kg x g = "
@@ -661,7 +660,7 @@ def _check_sensor_fits(values: Mapping[str, Mapping[str, object]], where: str) -
             f"of arc, more than half the sensing circumference, pi x ([hand] tip_radius_mm - "
             f"[sensor] cover_thickness_mm) = {math.pi * sensing:.3g} mm"
         )
-    model = params._PAPER_TACTILE_MODEL
+    model = params.TACTILE_MODEL
     force, z = float(hand["grasp_force_n"]), float(sensor["cover_thickness_mm"]) * MM
     pitch, length = float(sensor["pitch_mm"]) * MM, model.contact_length
     # a line contact's largest element force through the cover: its whole width on one
@@ -734,6 +733,30 @@ def paper() -> Config:
     return from_mapping({}, "paper")
 
 
+def from_setup(setup) -> Config:
+    """The configuration that describes a setup built in code (:class:`tactstiff.setup.Setup`):
+    each key read back from the parameter it sets. Its ``exact`` is False when the setup
+    differs from the paper's in a parameter no key reaches, so it is never taken for the
+    paper's."""
+    base = paper()
+    values = {section: dict(keys) for section, keys in base.values.items()}
+    for key in KEYS:
+        const, attr, scale = key.targets[0]
+        value = getattr(getattr(setup, const.lower()), attr)
+        if value is None:  # the key's paper default (the friction of Figure 2's bound)
+            continue
+        values[key.section][key.name] = (
+            _display(value / scale) if isinstance(value, float) else value
+        )
+    overrides = {
+        section: {k: v for k, v in keys.items() if v != base.values[section][k]}
+        for section, keys in values.items()
+    }
+    described = not any(overrides.values())
+    exact = not (described and not setup.is_paper)
+    return Config(values, overrides, "<setup built in code>", exact=exact)
+
+
 def _toml_value(value) -> str:
     if isinstance(value, str):
         return f'"{value}"'
@@ -787,74 +810,12 @@ def write(path: str | Path, config: Config | None = None) -> Path:
     return atomic_write_text(path, toml_text(config))
 
 
-ACTIVE: Config | None = None
-"""The configuration this process's parameters hold (None: the paper's, unconfigured)."""
-
-_BOUND_FREE = {
-    "tactstiff",
-    "tactstiff.__main__",
-    "tactstiff.config",
-    "tactstiff.io",
-    "tactstiff.params",
-    "tactstiff.pipeline",
-    "tactstiff.report",
-    "tactstiff.sweep",
-    "tactstiff.seeds",
-    "tactstiff.tasks",
-    "tactstiff.validation",
-}
-"""Modules that read no parameters when imported (the entry points and the writers)."""
-
-
-def modules_bound() -> list[str]:
-    """Imported tactstiff modules that may have bound the parameters already."""
-    return sorted(m for m in sys.modules if m.startswith("tactstiff.") and m not in _BOUND_FREE)
-
-
-def reference_name() -> str:
-    """How labels name the configured hand and array: "the paper's", or "the configured"
-    under any other configuration (no paper label on another hand's figures)."""
-    return "the paper's" if active().is_paper else "the configured"
-
-
-def active() -> Config:
-    """The configuration in force in this process."""
-    return paper() if ACTIVE is None else ACTIVE
-
-
 def same(a: Config, b: Config) -> bool:
     """True when two configurations set the same parameters."""
     return dict(a.overrides) == dict(b.overrides)
 
 
-def use(config: str | Path | Config | None) -> Config:
-    """Configure this process's parameters; call it before the other tactstiff imports.
-
-    ``None`` keeps the paper's. Using the configuration already in force is a no-op; using
-    another once modules have bound the parameters raises ``ValueError`` (start a new process,
-    or call :func:`tactstiff.pipeline.run` with ``config=``, which does).
-    """
-    global ACTIVE
-    if config is None:
-        return active()
-    cfg = config if isinstance(config, Config) else load(config)
-    if same(cfg, active()):
-        ACTIVE = cfg
-        return cfg
-    bound = modules_bound()
-    if bound:
-        raise ValueError(
-            f"{cfg.source}: the parameters are already bound by {bound[0]} (imported before "
-            "tactstiff.config.use); use it first, or run pipeline.run(config=...) / a new process"
-        )
-    from . import params
-
-    params.configure(_targets(cfg))
-    ACTIVE = cfg
-    return cfg
-
-
-def _targets(cfg: Config) -> dict[str, dict[str, float | int | str]]:
+def parameter_targets(cfg: Config) -> dict[str, dict[str, float | int | str]]:
     """``{constant: {field: value in SI}}`` of the configuration's overrides."""
     out: dict[str, dict[str, float | int | str]] = {}
     for section, keys in cfg.overrides.items():
@@ -864,45 +825,3 @@ def _targets(cfg: Config) -> dict[str, dict[str, float | int | str]]:
                 si = value * scale if isinstance(value, float) else value
                 out.setdefault(const, {})[attr] = si
     return out
-
-
-def call_configured(cfg: Config, module: str, function: str, args: tuple) -> object:
-    """In a fresh (spawned) process: :func:`use` ``cfg``, then ``module.function(*args)``.
-
-    The spawned process imports only this module before the call, so the configuration is
-    in force before any other tactstiff module binds the parameters.
-    """
-    import importlib
-
-    use(cfg)
-    return getattr(importlib.import_module(module), function)(*args)
-
-
-def _call_and_send(cfg: Config, module: str, function: str, args: tuple, conn) -> None:
-    try:
-        conn.send(("ok", call_configured(cfg, module, function, args)))
-    except ValueError as exc:
-        conn.send(("ValueError", str(exc)))
-    finally:
-        conn.close()
-
-
-def run_configured(cfg: Config, module: str, function: str, args: tuple) -> object:
-    """``module.function(*args)`` in a fresh process configured with ``cfg``; its result."""
-    import multiprocessing
-
-    ctx = multiprocessing.get_context("spawn")
-    receive, send = ctx.Pipe(duplex=False)
-    child = ctx.Process(target=_call_and_send, args=(cfg, module, function, args, send))
-    child.start()
-    send.close()
-    try:
-        status, value = receive.recv()
-    except EOFError:
-        status, value = "failed", None
-    child.join()
-    if status == "ValueError":
-        raise ValueError(value)
-    if status != "ok" or child.exitcode != 0:
-        raise RuntimeError(f"the configured process failed (exit code {child.exitcode})")
-    return value

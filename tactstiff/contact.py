@@ -41,15 +41,8 @@ import numpy as np
 import sympy as sp
 
 from .codegen import NumericFunctions, cached_derivation, lambdify_named
-from .params import (
-    COVER_LOSS_FACTOR,
-    FINGERTIP,
-    HAND,
-    PEG,
-    SIMULATION,
-    TACTILE_MODEL,
-    SimulationModel,
-)
+from .params import COVER_LOSS_FACTOR, SimulationModel
+from .setup import current
 
 
 @dataclass(frozen=True)
@@ -230,7 +223,8 @@ def derived_parameters(
     model, tactile, fingertip, hand, peg : optional
         :class:`~tactstiff.params.SimulationModel`, :class:`~tactstiff.params.TactileModel`,
         :class:`~tactstiff.params.Fingertip`, :class:`~tactstiff.params.Hand`,
-        :class:`~tactstiff.params.Peg` (default the paper's).
+        :class:`~tactstiff.params.Peg` (default: the setup in force
+        (:func:`tactstiff.setup.current`)).
 
     Returns
     -------
@@ -243,11 +237,12 @@ def derived_parameters(
     """
     from . import validation as v
 
-    model = SIMULATION if model is None else model
-    tactile = TACTILE_MODEL if tactile is None else tactile
-    fingertip = FINGERTIP if fingertip is None else fingertip
-    hand = HAND if hand is None else hand
-    peg = PEG if peg is None else peg
+    s = current()
+    model = s.simulation if model is None else model
+    tactile = s.tactile_model if tactile is None else tactile
+    fingertip = s.fingertip if fingertip is None else fingertip
+    hand = s.hand if hand is None else hand
+    peg = s.peg if peg is None else peg
     force = model.grasp_force if grasp_force is None else grasp_force
     force = v.scalar_in("grasp_force", force, 0.0, 1e3)
     if force <= 0:
@@ -293,8 +288,8 @@ def derived_model(
 
     The normal and tangential stiffnesses and dampings of :func:`derived_parameters`
     (``E A / h``, ``G A_eff / h``, ``eta sqrt(k m_f)``); every other field as in ``model``
-    (default the paper's :data:`~tactstiff.params.SIMULATION`, whose contact constants are
-    the older assumptions). Figure 5 and 6 at both are compared in notebook 04.
+    (default: the setup in force (:func:`tactstiff.setup.current`); the paper's contact
+    constants are the older assumptions). Figure 5 and 6 at both are compared in notebook 04.
 
     Returns
     -------
@@ -302,7 +297,7 @@ def derived_model(
     """
     from dataclasses import replace
 
-    model = SIMULATION if model is None else model
+    model = current().simulation if model is None else model
     c = derived_parameters(model=model, loss_factor=loss_factor)
     return replace(
         model,

@@ -18,7 +18,8 @@ design point at a time, so a sweep (:func:`tactstiff.sweep.run_sweep`) can cover
   the tilt error it gives from touch (two fingers averaged, Sec. 3.3);
 * the largest stable rotational stiffness of the control scheme at that rate
   (:func:`tactstiff.simulation.max_stable_stiffness`, noise-free linearised analysis of the
-  paper's hand: it depends on the rate and the scheme, not on the array's geometry);
+  hand in force, the paper's by default: it depends on the rate and the scheme, not on the
+  array's geometry);
 * the probability that the peg crosses the chamfer and enters on the first attempt with
   that touch error (:func:`insertion_success`, over the same seeds; a lost contact is a
   failed first attempt, jamming counted): *from touch alone*, and, with the point's
@@ -27,9 +28,10 @@ design point at a time, so a sweep (:func:`tactstiff.sweep.run_sweep`) can cover
   its own tactile estimate error left out so the touch error counts once; both numbers are
   kept, so the hold's effect is visible).
 
-A square array covers the paper's 16 mm x 16 mm (8 x 8 elements at 2 mm): ``pitch = 16 mm /
-n``; a non-square array has one pitch, ``16 mm / max(rows, cols)``, so its shorter side covers
-less (an 8 x 4 array covers 16 x 8 mm).
+A square array covers the configured array's square (:func:`coverage_mm`; the paper's 16 mm x
+16 mm, 8 x 8 elements at 2 mm): ``pitch = 16 mm / n``; a non-square array has one pitch,
+``16 mm / max(rows, cols)``, so its shorter side covers less (an 8 x 4 array covers 16 x 8 mm).
+Every parameter is read from the setup in force at call time (:func:`tactstiff.setup.current`).
 Seeds come from each point's identity (:func:`tactstiff.sweep.point_seed`), and the
 localisation draws depend only on the geometry, so the electronics and schemes of one array
 share their contacts (common random numbers).
@@ -40,31 +42,35 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
-from functools import cache
 
 import numpy as np
 
 from . import validation as v
-from .params import (
-    FINGERTIP,
-    HAND,
-    INSERTION,
-    MM,
-    PEG,
-    TACTILE_ARRAY,
-    TACTILE_MODEL,
-    TactileModel,
-)
+from .params import MM, TACTILE_ARRAY, TactileModel
 from .seeds import identity_seed
+from .setup import current, per_setup
 from .sweep import point_seed
 from .tactile import readout
 
 COVERAGE_MM = TACTILE_ARRAY.rows * TACTILE_ARRAY.pitch / MM
-"""Side of the square the arrays cover, mm (the paper's 8 x 2 mm = 16 mm)."""
+"""Side of the square the paper's array covers, mm (8 x 2 mm = 16 mm); the study uses the
+setup in force's, :func:`coverage_mm`."""
 
-CONTACT_HALF_RANGE_MM = COVERAGE_MM / 2 - 2.0
-"""Contacts are drawn within +-6 mm of the centre for every array: half the coarsest pitch
-(4 mm, the 4 x 4 array) in from the edge, so every design is judged on the same contacts."""
+
+def coverage_mm() -> float:
+    """Side of the square the arrays cover, mm: the configured array's rows x pitch (the
+    paper's 8 x 2 mm = 16 mm, :data:`COVERAGE_MM`), of the setup in force
+    (:func:`tactstiff.setup.current`)."""
+    array = current().tactile_array
+    return array.rows * array.pitch / MM
+
+
+def contact_half_range_mm() -> float:
+    """Half range of the contacts about the centre, mm: ``coverage_mm() / 2 - 2`` (+-6 mm
+    for the paper's 16 mm), half the coarsest pitch (4 mm, the 4 x 4 array) in from the edge,
+    so every design is judged on the same contacts."""
+    return coverage_mm() / 2 - 2.0
+
 
 CONTACTS = 200
 """Random contacts per design point for the localisation error."""
@@ -86,13 +92,13 @@ STIFFNESS_RATES = ("analysable", "study")
 :func:`study_rates`."""
 
 
-@cache
+@per_setup
 def hold_terms(rate_hz: float, n_rows: int = 8, n_cols: int = 8) -> tuple[tuple[float, float], ...]:
     """Per-replicate hold deflection and jitter of scheme (a) with an ``n_rows x n_cols``
     array, degrees: ``((deflection, jitter), ...)``.
 
     :func:`tactstiff.simulation.hold_error` over :data:`HOLD_REPLICATES` seeded grasps of
-    the paper's hand (Sec. 5.1-5.2) reading the design's own array and read-out
+    the hand in force (the paper's, Sec. 5.1-5.2) reading the design's own array and read-out
     (:func:`sensor_model`) at ``rate_hz`` (at most the servo rate: the controller cannot use
     frames faster than it runs). The paper's 8 x 8 array at 25 or 200 Hz reuses the
     replicates of :func:`tactstiff.simulation.paper_runs`.
@@ -109,7 +115,7 @@ def hold_terms(rate_hz: float, n_rows: int = 8, n_cols: int = 8) -> tuple[tuple[
     rate_hz : float
         The array's update rate, Hz, > 0.
     n_rows, n_cols : int
-        Elements of the array; its longer side spans :data:`COVERAGE_MM` (one pitch for both
+        Elements of the array; its longer side spans :func:`coverage_mm` (one pitch for both
         directions: a non-square array covers less along its shorter side), 2..64.
 
     Returns
@@ -119,7 +125,7 @@ def hold_terms(rate_hz: float, n_rows: int = 8, n_cols: int = 8) -> tuple[tuple[
     """
     from .simulation import ArraySensor, hold_error
 
-    rate = min(v.scalar_in("rate_hz", rate_hz, 1e-3, 1e6), HAND.servo_rate)
+    rate = min(v.scalar_in("rate_hz", rate_hz, 1e-3, 1e6), current().hand.servo_rate)
     n_rows, n_cols = v.integer("n_rows", n_rows, 2, 64), v.integer("n_cols", n_cols, 2, 64)
     sensor = ArraySensor(_array(n_rows, n_cols), sensor_model(n_rows, n_cols))
     h = hold_error(rate, replicates=HOLD_REPLICATES, sensor=sensor)
@@ -139,23 +145,30 @@ MAX_SERVO_RATE_HZ = 1.0e5
 beyond any hand's servo, and the rates stay well inside float range)."""
 
 
-def analysable_rates(servo_rate_hz: float = HAND.servo_rate) -> tuple[float, ...]:
+def analysable_rates(servo_rate_hz: float | None = None) -> tuple[float, ...]:
     """Rates the design study's stability analysis takes, Hz, ascending.
 
+    ``servo_rate_hz`` is the hand's servo rate, Hz, in [1, :data:`MAX_SERVO_RATE_HZ`]
+    (default: the setup in force, :func:`tactstiff.setup.current`).
+
     A rate ``servo p / q`` (``p`` frames every ``q`` servo ticks, in lowest terms) can be
-    analysed when ``q`` divides the warm-up (:data:`~tactstiff.simulation.stability.
-    WARMUP_TICKS`); the study keeps ``q <= MAX_HYPERPERIOD_TICKS`` (every multiple of 25 Hz,
-    and 62.5, 187.5 Hz, ...) and the slow rates ``servo / k`` (20, 12.5, 10, 5, 2.5 Hz).
+    analysed when ``q`` divides the warm-up of the setup in force
+    (:func:`~tactstiff.simulation.stability.warmup_ticks`, 200 ticks for the paper's hand, as
+    the stability analysis runs at its servo rate); the study keeps
+    ``q <= MAX_HYPERPERIOD_TICKS`` (every multiple of 25 Hz, and 62.5, 187.5 Hz, ...) and the
+    slow rates ``servo / k`` (20, 12.5, 10, 5, 2.5 Hz).
     """
     from math import gcd
 
-    from .simulation.stability import WARMUP_TICKS
+    from .simulation.stability import warmup_ticks
 
+    ticks = warmup_ticks()
+    servo_rate_hz = current().hand.servo_rate if servo_rate_hz is None else servo_rate_hz
     servo_rate_hz = v.scalar("servo_rate_hz", servo_rate_hz)
     v.in_closed_interval("servo_rate_hz", servo_rate_hz, 1.0, MAX_SERVO_RATE_HZ)
     rates = set()
-    for q in range(1, WARMUP_TICKS + 1):
-        if WARMUP_TICKS % q:
+    for q in range(1, ticks + 1):
+        if ticks % q:
             continue
         for p in range(1, q + 1):
             if gcd(p, q) == 1 and (q <= MAX_HYPERPERIOD_TICKS or p == 1):
@@ -164,7 +177,8 @@ def analysable_rates(servo_rate_hz: float = HAND.servo_rate) -> tuple[float, ...
 
 
 def study_rates() -> tuple[float, ...]:
-    """The Sec. 5.2 stiffness study's rates and the servo rate, Hz: 25, 50, 100, 200, 500.
+    """The Sec. 5.2 stiffness study's rates and the servo rate in force, Hz: 25, 50, 100,
+    200, 500 for the paper's hand.
 
     The cheap set of :func:`analysis_rate`: the pipeline has the limits at the first four
     already (:func:`tactstiff.simulation.stability.paper_stiffness_limits`), so only the
@@ -172,7 +186,7 @@ def study_rates() -> tuple[float, ...]:
     """
     from .simulation.stability import RATES_HZ
 
-    return (*RATES_HZ, HAND.servo_rate)
+    return (*RATES_HZ, current().hand.servo_rate)
 
 
 def analysis_rate(rate_hz: float, rates: str = "analysable") -> float:
@@ -195,23 +209,23 @@ def analysis_rate(rate_hz: float, rates: str = "analysable") -> float:
     -------
     float
     """
-    rate = min(v.scalar_in("rate_hz", rate_hz, 0.0, 1e6), HAND.servo_rate)
+    rate = min(v.scalar_in("rate_hz", rate_hz, 0.0, 1e6), current().hand.servo_rate)
     which = v.one_of("rates", rates, STIFFNESS_RATES)
     ladder = analysable_rates() if which == "analysable" else study_rates()
     below = [r for r in ladder if r <= rate * (1 + 1e-12)]
     return max(below) if below else float("nan")
 
 
-@cache
+@per_setup
 def stiffness_limit(scheme: str, rate_hz: float) -> tuple[float, float]:
     """The stiffness bracket of ``scheme`` at ``rate_hz``, N m/rad (Sec. 5.2).
 
     ``(k_max, k_unstable)``: the largest gain found stable and the smallest found unstable
     (``inf`` when none in the searched range is: ``k_max`` is then a lower bound).
 
-    Cached per process and on disk beside the derivations (a plain ``.npz`` keyed by the
-    package's sources, the parameters in force, the scheme and the rate), so the workers of
-    a sweep share each analysis instead of each redoing all of them.
+    Cached per setup in this process and on disk beside the derivations (a plain ``.npz``
+    keyed by the package's sources, the parameters in force, the scheme and the rate), so the
+    workers of a sweep share each analysis instead of each redoing all of them.
     """
     from .codegen import disk_cached
     from .io import read_npz, write_npz
@@ -263,10 +277,11 @@ def known_limits(limits) -> dict[tuple[str, float], tuple[float, float]]:
 
 def _array(n_rows: int, n_cols: int):
     """The array of ``n_rows x n_cols`` square elements whose longer side spans
-    :data:`COVERAGE_MM`: one pitch ``COVERAGE_MM / max(rows, cols)``, so a non-square array
-    covers ``rows x pitch`` by ``cols x pitch`` (an 8 x 4 array 16 x 8 mm)."""
-    pitch = COVERAGE_MM / max(n_rows, n_cols) * MM
-    return replace(TACTILE_ARRAY, rows=n_rows, cols=n_cols, pitch=pitch)
+    :func:`coverage_mm`: one pitch ``coverage_mm() / max(rows, cols)``, so a non-square array
+    covers ``rows x pitch`` by ``cols x pitch`` (an 8 x 4 array 16 x 8 mm); the other
+    fields are the configured array's."""
+    pitch = coverage_mm() / max(n_rows, n_cols) * MM
+    return replace(current().tactile_array, rows=n_rows, cols=n_cols, pitch=pitch)
 
 
 def sensor_model(n_rows: int, n_cols: int, electronics_scale: str = "pressure") -> TactileModel:
@@ -280,12 +295,14 @@ def sensor_model(n_rows: int, n_cols: int, electronics_scale: str = "pressure") 
     fraction of the signal), or the paper's per-element *force* scale (``"force"``: counts per
     newton unchanged, so a finer array's smaller elements read less over the same noise; from
     24 x 24 the peak element falls below the 0.04 N detection force and the contact is lost).
-    :func:`localisation` compares both (the sensitivity of the design answer to it).
+    :func:`localisation` compares both (the sensitivity of the design answer to it). The
+    reference element is the sensor model of the setup in force
+    (:func:`tactstiff.setup.current`; the paper's 2 mm element by default).
 
     Parameters
     ----------
     n_rows, n_cols : int
-        Elements of the array over :data:`COVERAGE_MM`.
+        Elements of the array over :func:`coverage_mm`.
     electronics_scale : {"pressure", "force"}
         What the element electronics keep from the paper's array.
 
@@ -299,15 +316,16 @@ def sensor_model(n_rows: int, n_cols: int, electronics_scale: str = "pressure") 
             f"(got {v.show(electronics_scale)})"
         )
     pitch = _array(n_rows, n_cols).pitch
-    model = replace(TACTILE_MODEL, element_width=pitch)
+    base = current().tactile_model
+    model = replace(base, element_width=pitch)
     if electronics_scale == "force":
         return model
-    area = (pitch / TACTILE_MODEL.element_width) ** 2
+    area = (pitch / base.element_width) ** 2
     return replace(
         model,
-        full_scale_force=TACTILE_MODEL.full_scale_force * area,
-        calibration_force=TACTILE_MODEL.calibration_force * area,
-        detection_force=TACTILE_MODEL.detection_force * area,
+        full_scale_force=base.full_scale_force * area,
+        calibration_force=base.calibration_force * area,
+        detection_force=base.detection_force * area,
     )
 
 
@@ -334,7 +352,7 @@ def _calibration_seeds(n_rows: int, n_cols: int) -> tuple[int, ...]:
     return tuple(point_seed(geometry, salt=r) for r in range(CALIBRATION_SEEDS))
 
 
-@cache
+@per_setup
 def calibrated_threshold(n_rows: int, n_cols: int) -> float:
     """The thresholded centroid's threshold of an ``n_rows x n_cols`` design (Sec. 4.2).
 
@@ -378,7 +396,7 @@ def calibrated_threshold(n_rows: int, n_cols: int) -> float:
     )
 
 
-@cache
+@per_setup
 def _seed_errors(
     n_rows: int,
     n_cols: int,
@@ -394,7 +412,7 @@ def _seed_errors(
     if threshold is not None:
         model = replace(model, threshold=threshold)
     rng = np.random.default_rng(seed)
-    half = CONTACT_HALF_RANGE_MM
+    half = contact_half_range_mm()
     arc = rng.uniform(-half, half, CONTACTS)
     axial = rng.uniform(-half, half, CONTACTS)
     sensor = make_sensor(rng, model=model, array=array)
@@ -446,13 +464,13 @@ def electronics_sensitivity(
     return {k: np.asarray(x) for k, x in out.items()}
 
 
-@cache
+@per_setup
 def localisation(
     n_rows: int, n_cols: int, seeds: tuple[int, ...], threshold: float | None = None
 ) -> dict[str, float]:
     """Arc error of the thresholded centroid on an ``n_rows x n_cols`` array, mm (Sec. 4.2).
 
-    Per seed: :data:`CONTACTS` contacts uniform within :data:`CONTACT_HALF_RANGE_MM` of the
+    Per seed: :data:`CONTACTS` contacts uniform within :func:`contact_half_range_mm` of the
     centre (the same region for every array; the same positions for every array with that
     seed), at the array's nominal force, read through a sensor pattern of
     :func:`tactstiff.tactile.make_sensor` for that array with read-out noise. The RMS and
@@ -491,7 +509,7 @@ def touch_tilt_deg(arc_rms_mm: float) -> float:
     float
     """
     arc = v.scalar_in("arc_rms_mm", arc_rms_mm, 0.0, 100.0)
-    return math.degrees(arc * MM / FINGERTIP.sensor_radius) / math.sqrt(2)
+    return math.degrees(arc * MM / current().fingertip.sensor_radius) / math.sqrt(2)
 
 
 @dataclass(frozen=True)
@@ -548,8 +566,8 @@ class InsertionSuccess:
 def insertion_success(
     n_rows: int,
     n_cols: int,
-    chamfer_mm: float = PEG.chamfer / MM,
-    lever_arm_mm: float = INSERTION.lever_arm / MM,
+    chamfer_mm: float | None = None,
+    lever_arm_mm: float | None = None,
     hold_bias_deg: float = 0.0,
     hold_jitter_deg: float = 0.0,
     threshold: float | None = None,
@@ -570,12 +588,14 @@ def insertion_success(
     Parameters
     ----------
     n_rows, n_cols : int
-        Elements, 2..64 each (the longer side spans :data:`COVERAGE_MM`; one pitch for both
+        Elements, 2..64 each (the longer side spans :func:`coverage_mm`; one pitch for both
         directions, so a non-square array covers ``rows x pitch`` by ``cols x pitch``).
-    chamfer_mm : float
-        Chamfer, mm, in [0, 20].
-    lever_arm_mm : float
-        Grasp-to-tip lever arm, mm, in [1, 1000].
+    chamfer_mm : float, optional
+        Chamfer, mm, in [0, 20] (default: the peg of the setup in force,
+        :func:`tactstiff.setup.current`).
+    lever_arm_mm : float, optional
+        Grasp-to-tip lever arm, mm, in [1, 1000] (default: the task of the setup in force,
+        :func:`tactstiff.setup.current`).
     hold_bias_deg, hold_jitter_deg : float
         The controller's hold bias (signed, in [-10, 10]) and jitter RMS (in [0, 10]),
         degrees; 0: from touch alone.
@@ -591,6 +611,9 @@ def insertion_success(
     -------
     InsertionSuccess
     """
+    s = current()
+    chamfer_mm = s.peg.chamfer / MM if chamfer_mm is None else chamfer_mm
+    lever_arm_mm = s.insertion.lever_arm / MM if lever_arm_mm is None else lever_arm_mm
     if threshold is not None:
         threshold = v.scalar_in("threshold", threshold, 0.0, 0.95)
     if hold_replicates is None:
@@ -623,7 +646,7 @@ def insertion_success(
     )
 
 
-@cache
+@per_setup
 def _insertion_success(
     n_rows: int,
     n_cols: int,
@@ -632,7 +655,7 @@ def _insertion_success(
     hold: tuple[tuple[float, float], ...],
     threshold: float,
 ) -> InsertionSuccess:
-    """:func:`insertion_success`, cached in this process and on disk (a plain ``.npz``
+    """:func:`insertion_success`, cached per setup in this process and on disk (a plain ``.npz``
     keyed by the sources, the parameters in force and these arguments), so the processes
     of ``make test`` (tests, notebooks, the data check) compute each array once."""
     from .codegen import disk_cached
@@ -681,8 +704,9 @@ def _compute_insertion_success(task: tuple) -> InsertionSuccess:
     from . import budget
     from .simulation import mean_ci
 
-    peg = replace(PEG, chamfer=chamfer * MM)
-    setup = replace(INSERTION, lever_arm=lever * MM)
+    s = current()
+    peg = replace(s.peg, chamfer=chamfer * MM)
+    setup = replace(s.insertion, lever_arm=lever * MM)
     task = {"rows": n_rows, "cols": n_cols, "chamfer_mm": chamfer, "lever_arm_mm": lever}
     mu = budget.friction.configured_friction()
     successes, touch, found = [], [], []
@@ -720,8 +744,8 @@ def _compute_insertion_success(task: tuple) -> InsertionSuccess:
 
 def touch_success_exact(
     touch_error_deg: float,
-    chamfer_mm: float = PEG.chamfer / MM,
-    lever_arm_mm: float = INSERTION.lever_arm / MM,
+    chamfer_mm: float | None = None,
+    lever_arm_mm: float | None = None,
 ) -> float:
     """Closed form of the touch-only success probability, no hold error (checks the Monte Carlo).
 
@@ -746,10 +770,12 @@ def touch_success_exact(
     ----------
     touch_error_deg : float
         RMS of the touch error, degrees, in (0, 90].
-    chamfer_mm : float
-        Chamfer, mm, in [0, 20].
-    lever_arm_mm : float
-        Grasp-to-tip lever arm, mm, in [1, 1000].
+    chamfer_mm : float, optional
+        Chamfer, mm, in [0, 20] (default: the peg of the setup in force,
+        :func:`tactstiff.setup.current`).
+    lever_arm_mm : float, optional
+        Grasp-to-tip lever arm, mm, in [1, 1000] (default: the task of the setup in force,
+        :func:`tactstiff.setup.current`).
 
     Returns
     -------
@@ -759,24 +785,29 @@ def touch_success_exact(
 
     from . import budget, friction, insertion
 
+    setup = current()
+    peg, task = setup.peg, setup.insertion
+    chamfer_mm = peg.chamfer / MM if chamfer_mm is None else chamfer_mm
+    lever_arm_mm = task.lever_arm / MM if lever_arm_mm is None else lever_arm_mm
     s = math.radians(v.scalar_in("touch_error_deg", touch_error_deg, 0.0, 90.0))
     if not s > 0:
         raise ValueError("touch_error_deg must be positive (got 0)")
     chamfer = v.scalar_in("chamfer_mm", chamfer_mm, 0.0, 20.0) * MM
     lever = v.scalar_in("lever_arm_mm", lever_arm_mm, 1.0, 1000.0) * MM
-    allowance = float(insertion.chamfer_allowance(chamfer, PEG.diameter, PEG.clearance))
-    theta_m = math.radians(float(insertion.max_entry_tilt(PEG.diameter, PEG.clearance)))
+    allowance = float(insertion.chamfer_allowance(chamfer, peg.diameter, peg.clearance))
+    theta_m = math.radians(float(insertion.max_entry_tilt(peg.diameter, peg.clearance)))
     # a tilt above Whitney's wedging tilt can wedge: jammed (budget.success_rate's P(inserted))
     theta_m = min(
         theta_m,
         math.radians(
-            float(insertion.wedging_tilt(PEG.diameter, PEG.clearance, INSERTION.slot_friction))
+            float(insertion.wedging_tilt(peg.diameter, peg.clearance, task.slot_friction))
         ),
     )
     mu = friction.configured_friction()
-    xi_max = float(friction.limiting_orientation(mu, PEG.handle_width, FINGERTIP.contact_radius))
+    tip = setup.fingertip.contact_radius
+    xi_max = float(friction.limiting_orientation(mu, peg.handle_width, tip))
     sensed = min(1.0, budget.array_half_range_deg() / xi_max) if xi_max > 0 else 1.0
-    e = INSERTION.positioning_error
+    e = task.positioning_error
     nodes, weights = np.polynomial.legendre.leggauss(64)
     u, w = (e * nodes, weights / 2) if e > 0 else (np.zeros(1), np.ones(1))
     high = np.minimum(theta_m, np.arcsin(np.clip((allowance - u) / lever, -1, 1)))
@@ -821,9 +852,9 @@ def readout_of(
     mode: str = "serial",
     model: str = "coupled",
 ) -> readout.ReadoutDesign:
-    """The read-out of a design over :data:`COVERAGE_MM` (its pitch from its longer side):
+    """The read-out of a design over :func:`coverage_mm` (its pitch from its longer side):
     :func:`tactstiff.tactile.readout.design_readout` with the configured read-out noise."""
-    pitch = COVERAGE_MM / max(n_rows, n_cols)
+    pitch = coverage_mm() / max(n_rows, n_cols)
     return readout.design_readout(n_rows, n_cols, pitch, electronics, mode, model)
 
 
@@ -847,7 +878,8 @@ def evaluate(
         ``rows``, ``cols`` (int, 2..64; the array covers 16 mm x 16 mm), ``electronics``
         (``"paper"`` or ``"improved"``), ``readout`` (``"serial"`` or ``"row_parallel"``),
         ``scheme`` (a Sec. 5.2 control scheme), and the task: ``chamfer_mm`` and
-        ``lever_arm_mm``; optional ``readout_model`` (``"coupled"``, default, or
+        ``lever_arm_mm`` (default: the setup in force's, :func:`tactstiff.setup.current`);
+        optional ``readout_model`` (``"coupled"``, default, or
         ``"decoupled"``: :data:`tactstiff.tactile.readout.READOUT_MODELS`); optional ``hold``
         (bool): include the controller's hold error;
         optional ``stiffness_rates`` (``"analysable"``, default, or ``"study"``): the rate
@@ -878,14 +910,15 @@ def evaluate(
     """
     from .simulation.stability import SCHEMES
 
+    s = current()
     n_rows = v.integer("rows", point.get("rows"), 2, 64)
     n_cols = v.integer("cols", point.get("cols"), 2, 64)
     electronics = v.one_of("electronics", point.get("electronics"), ("paper", "improved"))
     mode = v.one_of("readout", point.get("readout"), readout.READOUTS)
     scheme = v.one_of("scheme", point.get("scheme"), SCHEMES)
-    chamfer = v.scalar_in("chamfer_mm", point.get("chamfer_mm", PEG.chamfer / MM), 0.0, 20.0)
+    chamfer = v.scalar_in("chamfer_mm", point.get("chamfer_mm", s.peg.chamfer / MM), 0.0, 20.0)
     lever = v.scalar_in(
-        "lever_arm_mm", point.get("lever_arm_mm", INSERTION.lever_arm / MM), 1.0, 1000.0
+        "lever_arm_mm", point.get("lever_arm_mm", s.insertion.lever_arm / MM), 1.0, 1000.0
     )
     rate_set = v.one_of(
         "stiffness_rates", point.get("stiffness_rates", "analysable"), STIFFNESS_RATES
@@ -909,7 +942,7 @@ def evaluate(
     k_max, k_unstable = limit_at(scheme, analysed, limits)
     reported = touch_only if full is None else full
     return {
-        "pitch_mm": COVERAGE_MM / max(n_rows, n_cols),
+        "pitch_mm": coverage_mm() / max(n_rows, n_cols),
         "elements": n_rows * n_cols,
         "rate_hz": rate,
         "noise_counts": read.noise_counts,

@@ -15,8 +15,10 @@ the numbers and the figure, drawn by the same study and plot functions as ``make
 
 :meth:`Explorer.update` is the panel's callback and a pure function of its settings: it
 recomputes, redraws the panel's figure and returns the numbers the readout shows, so a test (or a
-script) can drive the panel without a browser. ``ipywidgets`` is imported by the builders only;
-importing this module (and :mod:`tactstiff`) stays cheap.
+script) can drive the panel without a browser. A panel keeps the setup in force when it was
+built (:func:`tactstiff.setup.current`): its sliders' ranges and every later move use it.
+``ipywidgets`` is imported by the builders only; importing this module (and :mod:`tactstiff`)
+stays cheap.
 """
 
 from __future__ import annotations
@@ -32,6 +34,7 @@ import numpy as np
 from . import params
 from . import validation as v
 from .params import MM
+from .setup import current, using
 
 if TYPE_CHECKING:
     from .plots.style import Figure
@@ -133,6 +136,9 @@ class Explorer:
     ----------
     name : str
         The builder's name.
+    setup : tactstiff.setup.Setup
+        The setup in force when the panel was built; :meth:`update` computes under it (a
+        slider's callback runs outside any :func:`tactstiff.setup.using` block).
     values : dict
         The current settings, keyed by the controls' names.
     numbers : dict
@@ -164,6 +170,7 @@ class Explorer:
         import ipywidgets as w
 
         self.name = name
+        self.setup = current()
         self._specs = {c.name: c for c in controls}
         self._compute = compute
         self._readout = readout
@@ -210,16 +217,17 @@ class Explorer:
                 f"(settings: {', '.join(self._specs)})"
             )
         new = {**self.values, **{k: self._specs[k].check(x) for k, x in values.items()}}
-        numbers, result = self._compute(**new)
-        self.values, self.numbers, self.result = new, numbers, result
-        self._syncing = True
-        try:
-            for key, control in self.controls.items():
-                control.value = new[key]
-        finally:
-            self._syncing = False
-        self.readout.value = self._readout(numbers)
-        self._draw(result)
+        with using(self.setup):
+            numbers, result = self._compute(**new)
+            self.values, self.numbers, self.result = new, numbers, result
+            self._syncing = True
+            try:
+                for key, control in self.controls.items():
+                    control.value = new[key]
+            finally:
+                self._syncing = False
+            self.readout.value = self._readout(numbers)
+            self._draw(result)
         return dict(numbers)
 
     def _draw(self, result: Any) -> None:
@@ -317,21 +325,21 @@ def friction_cone(
     ``hand_width``, ``hand_tip_radius``) and the limit ``xi_max = atan(mu d / (d + 2 r_f))``.
 
     The sliders span ``mu`` in [0, 2] (Figure 2's axis), ``d`` in [1, 100] mm and ``r_f`` in
-    [1, 50] mm, widened where a configuration (:func:`tactstiff.config.use`) needs it: to twice
-    the configured ``d`` or ``r_f``, and ``mu`` (with Figure 2's axis) to 1.25 times the
-    configured friction, rounded up to 0.5.
+    [1, 50] mm, widened where the setup in force (:func:`tactstiff.setup.current`) needs it:
+    to twice its ``d`` or ``r_f``, and ``mu`` (with Figure 2's axis) to 1.25 times its
+    friction, rounded up to 0.5.
 
     Parameters
     ----------
     mu : float, optional
-        Friction coefficient; default the configured hand's,
+        Friction coefficient; default: the setup in force (:func:`tactstiff.setup.current`),
         :func:`tactstiff.simulation.default_mu` (the paper's: the friction at which Figure 2
         bounds the handle's tilt at 10 deg, Sec. 5.1).
     width_mm : float, optional
-        Object width ``d``, mm; default the configured handle's,
+        Object width ``d``, mm; default: the setup in force's handle,
         :attr:`tactstiff.params.Peg.handle_width` (the paper's 20 mm, Sec. 4.1).
     tip_radius_mm : float, optional
-        Fingertip radius ``r_f``, mm; default the configured fingertip's contact radius,
+        Fingertip radius ``r_f``, mm; default: the setup in force's fingertip contact radius,
         :attr:`tactstiff.params.Fingertip.contact_radius` (the paper's 15.7 mm, Sec. 4.2).
 
     Returns
@@ -343,9 +351,10 @@ def friction_cone(
     """
     from .simulation import default_mu
 
+    s = current()
     hand_mu = default_mu()
-    hand_d = _mm(params.PEG.handle_width)
-    hand_r = _mm(params.FINGERTIP.contact_radius)
+    hand_d = _mm(s.peg.handle_width)
+    hand_r = _mm(s.fingertip.contact_radius)
     mu_max = max(2.0, math.ceil(2.5 * hand_mu) / 2)  # Figure 2's axis, or 1.25 x a larger mu
     controls = (
         Control("mu", "friction coefficient μ (–)", 0.0, mu_max, 0.005, readout_format=".3f"),
@@ -615,8 +624,8 @@ def tactile_frame(
     ----------
     arc_mm, axial_mm : float
         Contact position on the sensing layer, mm from the array centre, each within the
-        array's edges (+-8 mm for the paper's 8 x 8 array at 2 mm; at least +-8 mm for a
-        configured one, :data:`tactstiff.params.TACTILE_ARRAY`).
+        array's edges (+-8 mm for the paper's 8 x 8 array at 2 mm; at least +-8 mm for the
+        array of the setup in force, :func:`tactstiff.setup.current`).
     force_n : float
         Contact force, N, in [0.1, 8].
     seed : int
@@ -631,7 +640,7 @@ def tactile_frame(
         the errors ``arc_error_mm``, ``axial_error_mm``, ``force_error_n`` (estimate minus truth;
         NaN where not found).
     """
-    array = params.TACTILE_ARRAY
+    array = current().tactile_array
     arc_edge = max(8.0, _mm(array.rows * array.pitch / 2))
     axial_edge = max(8.0, _mm(array.cols * array.pitch / 2))
     controls = (
@@ -705,17 +714,18 @@ def _grasp_readout(n: dict) -> str:
 
 
 def _tilt_slider_max() -> float:
-    """Top of the grasp explorer's tilt slider, degrees: 20, or the configured hand's friction
-    bound (eqs 1-2) plus 5 when that is larger (25.6 deg: 31 for a 0.8-friction hand)."""
-    from .tactile.analysis import TILT_HALF_RANGE_DEG
+    """Top of the grasp explorer's tilt slider, degrees: 20, or the friction bound (eqs 1-2)
+    of the setup in force (:func:`tactstiff.setup.current`) plus 5 when that is larger
+    (25.6 deg: 31 for a 0.8-friction hand)."""
+    from .tactile.analysis import TILT_HALF_RANGE_DEG  # read now: the setup in force's
 
     return float(max(20.0, math.ceil(TILT_HALF_RANGE_DEG + 5.0)))
 
 
 def grasp_trial(
     sensing: str = "tactile_filtered",
-    k_theta: float = params.SIMULATION.k_theta_tactile,
-    tactile_rate_hz: float = params.TACTILE_ARRAY.scan_rate,
+    k_theta: float | None = None,
+    tactile_rate_hz: float | None = None,
     seed: int = 0,
     initial_tilt_deg: float = params.PAPER.initial_tilt_deg,
 ) -> Explorer:
@@ -731,16 +741,18 @@ def grasp_trial(
     ----------
     sensing : str
         One of :data:`GRASP_SCHEMES`.
-    k_theta : float
+    k_theta : float, optional
         Rotational stiffness, N m/rad, in [0.01, 2] (beyond a scheme's limit at its rate the
-        grasp goes unstable: Sec. 5.2).
-    tactile_rate_hz : float
-        Tactile update rate, Hz, in [5, 500] (default the configured array's, the paper's 25).
+        grasp goes unstable: Sec. 5.2); default: the setup in force
+        (:func:`tactstiff.setup.current`), its ``k_theta_tactile`` (Figure 6's gain).
+    tactile_rate_hz : float, optional
+        Tactile update rate, Hz, in [5, 500]; default: the setup in force, its array's scan
+        rate (the paper's 25).
     seed : int
         Read-out noise seed, in [0, 100].
     initial_tilt_deg : float
         Tilt when the grasp closes, degrees, from 0 to the larger of 20 and the configured
-        hand's friction bound plus 5 (:func:`_tilt_slider_max`).
+        hand's friction bound plus 5 (:func:`_tilt_slider_max`; default the paper's 14).
 
     Returns
     -------
@@ -751,6 +763,9 @@ def grasp_trial(
         ``min_friction_margin`` and ``diverged_s`` (inf unless the gain made the trial
         unstable; its numbers are then NaN).
     """
+    s = current()
+    k_theta = s.simulation.k_theta_tactile if k_theta is None else k_theta
+    tactile_rate_hz = s.tactile_array.scan_rate if tactile_rate_hz is None else tactile_rate_hz
     controls = (
         Control("sensing", "sensing scheme", options=GRASP_SCHEMES),
         Control("k_theta", "rotational stiffness k_theta (N m/rad)", 0.01, 2.0, 0.01),

@@ -34,6 +34,7 @@ from numpy.typing import ArrayLike
 
 from . import validation as v
 from .codegen import NumericFunctions, cached_derivation, lambdify_named
+from .setup import current
 
 
 @dataclass(frozen=True)
@@ -282,33 +283,34 @@ def paper_bound_friction(
     Parameters
     ----------
     handle_width, tip_radius : float, optional
-        Object width ``d`` and fingertip radius ``r_f``, m (default the paper's: ``PEG`` and
-        ``FINGERTIP`` of :mod:`tactstiff.params`).
+        Object width ``d`` and fingertip radius ``r_f``, m (default: the peg and fingertip of
+        the setup in force (:func:`tactstiff.setup.current`)).
 
     Returns
     -------
     float
     """
-    from .params import FINGERTIP, PAPER, PEG
+    from .params import PAPER
 
-    d = PEG.handle_width if handle_width is None else v.scalar("handle_width", handle_width)
-    r_f = FINGERTIP.contact_radius if tip_radius is None else v.scalar("tip_radius", tip_radius)
+    s = current()
+    d = s.peg.handle_width if handle_width is None else v.scalar("handle_width", handle_width)
+    r_f = s.fingertip.contact_radius if tip_radius is None else v.scalar("tip_radius", tip_radius)
     v.length("handle_width", d)
     v.length("tip_radius", r_f, allow_zero=True)
     return float(friction_for_orientation(PAPER.predicted_max_tilt_deg, d, r_f))
 
 
 def configured_friction() -> float:
-    """The fingertip-object friction of the configured hand (:data:`tactstiff.params.CONTACT`).
+    """The fingertip-object friction of the setup in force (its ``contact``,
+    :func:`tactstiff.setup.current`).
 
     The paper's configuration leaves it unset: then :func:`paper_bound_friction`, the value at
-    which eqs 1-2 give Figure 2's 10 deg bound (Sec. 5.1, *assumed*).
+    which eqs 1-2 give Figure 2's 10 deg bound (Sec. 5.1, *assumed*) for the setup's peg and
+    tips.
 
     Returns
     -------
     float
     """
-    from . import params
-
-    mu = params.CONTACT.friction
+    mu = current().contact.friction
     return paper_bound_friction() if mu is None else float(mu)

@@ -46,7 +46,8 @@ from .codegen import (
     lambdify_one,
     scalar_source,
 )
-from .params import FINGER_LINKAGE, FingerLinkage
+from .params import FingerLinkage
+from .setup import current
 
 FINGERS = ("parallel", "serial")
 """Finger types: ``parallel`` (tip translates, Sec. 4.1) and ``serial`` (2R, tip rotates)."""
@@ -579,7 +580,7 @@ def finger_forward_kinematics(
     finger: str = "parallel",
     *,
     side: int = 1,
-    linkage: FingerLinkage = FINGER_LINKAGE,
+    linkage: FingerLinkage | None = None,
 ) -> np.ndarray:
     """Tip-centre position of one finger, m, shape (..., 2).
 
@@ -592,14 +593,16 @@ def finger_forward_kinematics(
     finger : {"parallel", "serial"}
     side : {1, 2}
         Finger 1 (left, base at ``(-base_x, base_y)``) or 2 (right).
-    linkage : FingerLinkage
-        Link lengths and base position (assumed; :class:`~tactstiff.params.FingerLinkage`).
+    linkage : FingerLinkage, optional
+        Link lengths and base position (assumed; :class:`~tactstiff.params.FingerLinkage`;
+        default: the setup in force (:func:`tactstiff.setup.current`)).
 
     Returns
     -------
     numpy.ndarray, shape (..., 2)
     """
     v.one_of("finger", finger, FINGERS)
+    linkage = current().finger_linkage if linkage is None else linkage
     t1, t2 = _joints(q)
     fin = _links(side, linkage)
     if finger == "parallel":
@@ -613,7 +616,7 @@ def finger_jacobian(
     *,
     side: int = 1,
     contact_offset: ArrayLike | None = None,
-    linkage: FingerLinkage = FINGER_LINKAGE,
+    linkage: FingerLinkage | None = None,
 ) -> np.ndarray:
     """Jacobian of the contact point, ``v_contact = J q_dot``, shape (..., 2, 2), m/rad.
 
@@ -630,7 +633,8 @@ def finger_jacobian(
     side : {1, 2}
     contact_offset : array_like, shape (..., 2), optional
         Contact minus tip centre, m, in the hand frame (default: the tip centre).
-    linkage : FingerLinkage
+    linkage : FingerLinkage, optional
+        As in :func:`finger_forward_kinematics`.
 
     Returns
     -------
@@ -642,6 +646,7 @@ def finger_jacobian(
         If the finger is at a kinematic singularity (``det J = 0``).
     """
     v.one_of("finger", finger, FINGERS)
+    linkage = current().finger_linkage if linkage is None else linkage
     t1, t2 = _joints(q)
     fin = _links(side, linkage)
     if finger == "parallel":
@@ -665,7 +670,7 @@ def finger_inverse_kinematics(
     finger: str = "parallel",
     *,
     side: int = 1,
-    linkage: FingerLinkage = FINGER_LINKAGE,
+    linkage: FingerLinkage | None = None,
 ) -> np.ndarray:
     """Joint angles that put the tip centre at ``tip``, rad, shape (..., 2).
 
@@ -689,6 +694,7 @@ def finger_inverse_kinematics(
         If ``tip`` is out of the finger's reach.
     """
     v.one_of("finger", finger, FINGERS)
+    linkage = current().finger_linkage if linkage is None else linkage
     tip = as_points("tip", tip)
     bx, by = _base(side, linkage)
     l1, l2 = linkage.proximal_length, linkage.distal_length

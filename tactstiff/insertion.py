@@ -31,7 +31,8 @@ from numpy.typing import ArrayLike
 
 from . import validation as v
 from .codegen import NumericFunctions, cached_derivation, lambdify_one
-from .params import INSERTION, PAPER, PEG, Insertion, Peg
+from .params import PAPER, Insertion, Peg
+from .setup import current
 
 # --- the closed forms -----------------------------------------------------------------------
 
@@ -457,8 +458,8 @@ class InsertionCheck:
 def check_insertion(
     tilt_deg: float,
     *,
-    peg: Peg = PEG,
-    setup: Insertion = INSERTION,
+    peg: Peg | None = None,
+    setup: Insertion | None = None,
     positioning_error: float = 0.0,
 ) -> InsertionCheck:
     """Apply every condition to one orientation error, for a peg and slot (SI lengths).
@@ -467,10 +468,12 @@ def check_insertion(
     ----------
     tilt_deg : float
         Orientation error of the peg, degrees.
-    peg : Peg
-        Peg diameter, slot clearance and chamfer (default: the paper's, Sec. 4.1, 5.2).
-    setup : Insertion
-        Lever arm and peg-slot friction (default :data:`tactstiff.params.INSERTION`).
+    peg : Peg, optional
+        Peg diameter, slot clearance and chamfer (default: the setup in force
+        (:func:`tactstiff.setup.current`)).
+    setup : Insertion, optional
+        Lever arm and peg-slot friction (default: the setup in force
+        (:func:`tactstiff.setup.current`)).
     positioning_error : float
         Lateral translation error of the peg added to the tilt's tip error, m.
 
@@ -478,6 +481,9 @@ def check_insertion(
     -------
     InsertionCheck
     """
+    s = current()
+    peg = s.peg if peg is None else peg
+    setup = s.insertion if setup is None else setup
     tilt = float(v.in_open_interval("tilt_deg", v.scalar("tilt_deg", tilt_deg), -90.0, 90.0))
     pos = float(
         v.length(

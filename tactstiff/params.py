@@ -632,29 +632,22 @@ _CONFIGURABLE = (
     "INSERTION",
     "CONTACT",
 )
-_PAPER_FINGERTIP, _PAPER_TACTILE_ARRAY, _PAPER_HAND, _PAPER_PEG = (
-    FINGERTIP,
-    TACTILE_ARRAY,
-    HAND,
-    PEG,
-)
-_PAPER_FINGER_LINKAGE, _PAPER_TACTILE_MODEL = FINGER_LINKAGE, TACTILE_MODEL
-_PAPER_SIMULATION, _PAPER_INSERTION, _PAPER_CONTACT = SIMULATION, INSERTION, CONTACT
 
 
-def configure(targets: dict[str, dict[str, float | int | str]]) -> None:
-    """Rebind the parameter objects to another hand: ``{constant: {field: value}}``, SI.
+def configured(targets: dict[str, dict[str, float | int | str]]) -> dict[str, object]:
+    """The parameter objects of another hand, ``{constant: object}``, from the paper's ones
+    and ``{constant: {field: value}}`` in SI (:meth:`tactstiff.setup.Setup.from_config`).
 
-    Called by :func:`tactstiff.config.use` before the other modules import (and bind) the
-    parameters; the ``_PAPER_*`` objects keep the paper's values. ``FINGERTIP``'s
-    ``contact_radius`` is set through the core diameter (array and cover kept).
+    ``FINGERTIP``'s ``contact_radius`` is set through the core diameter (array and cover
+    kept). Nothing here is changed: the module's instances stay the paper's.
     """
     from dataclasses import replace
 
-    g = globals()
+    paper = {name: globals()[name] for name in _CONFIGURABLE}
+    out: dict[str, object] = {}
     for name in _CONFIGURABLE:
         fields = dict(targets.get(name, {}))
-        base = g["_PAPER_" + name]
+        base = paper[name]
         if name == "FINGERTIP":
             tip = fields.pop("contact_radius", None)
             obj = replace(base, **fields)
@@ -670,7 +663,8 @@ def configure(targets: dict[str, dict[str, float | int | str]]) -> None:
                 )
         else:
             obj = replace(base, **fields)
-        g[name] = obj
+        out[name] = obj
+    return out
 
 
 # The assumed parameters: nominal (the instance's value), plausible range and its source

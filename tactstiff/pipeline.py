@@ -29,6 +29,7 @@ from .io import (
     writable_folder,
     write_csv,
 )
+from .setup import current
 
 
 @dataclass(frozen=True)
@@ -224,9 +225,8 @@ def write_result(
 
 def _sidecar(result) -> dict:
     """The result's parameters, and the configuration when it is not the paper's."""
-    from . import config
 
-    cfg = config.active()
+    cfg = current().configuration
     if cfg.is_paper:
         return result.parameters
     values = {s: dict(k) for s, k in cfg.values.items()}
@@ -262,14 +262,12 @@ def _write(
             print(f"[{index[name]}/{total}] {name}: {took:.1f} s", file=stream, flush=True)
 
 
-def _write_in_child(names, index, total, figures_dir, data_dir, progress) -> None:
-    _end_with_parent()
-    _write(names, index, total, figures_dir, data_dir, progress, sys.stderr)
+def _write_in_child(setup, names, index, total, figures_dir, data_dir, progress) -> None:
+    from .setup import using
 
-
-def _run_in_child(only, figures_dir, data_dir, progress, jobs) -> list[str]:
     _end_with_parent()
-    return run(only, figures_dir=figures_dir, data_dir=data_dir, progress=progress, jobs=jobs)
+    with using(setup):
+        _write(names, index, total, figures_dir, data_dir, progress, sys.stderr)
 
 
 def _end_with_parent(poll_s: float = 0.5) -> None:
@@ -336,7 +334,7 @@ def run(
     progress: bool = True,
     stream=None,
     jobs: int = 1,
-    config=None,
+    setup=None,
 ) -> list[str]:
     """Compute and write the outputs (:data:`DEFAULT_OUTPUTS`, or those named in ``only``).
 
@@ -346,26 +344,24 @@ def run(
     the simulation; the files are the same either way. Returns the names written, in paper
     order.
 
-    ``config`` (a :class:`tactstiff.config.Config` or a TOML path) computes the outputs for
-    that hand: in this process if it is the active configuration, else in a fresh process
-    configured with it (this process's parameters are not changed). Its sidecars record it.
+    ``setup`` (a :class:`tactstiff.setup.Setup`, a :class:`tactstiff.config.Config` or a
+    TOML path; default the setup in force) computes the outputs for that hand, in this
+    process; its sidecars record it.
     """
-    import multiprocessing
-
-    from . import config as configuration
+    from .setup import as_setup, using
 
     stream = sys.stderr if stream is None else stream
     if jobs not in (1, 2):
         raise ValueError(f"jobs must be 1 or 2 (got {jobs!r})")
-    cfg = None
-    if config is not None:
-        cfg = config if isinstance(config, configuration.Config) else configuration.load(config)
-    paper = (cfg if cfg is not None else configuration.active()).is_paper
-    check_destinations(figures_dir, data_dir, paper)
-    if cfg is not None:
-        if not configuration.same(cfg, configuration.active()):
-            args = (only, str(figures_dir), str(data_dir), progress, jobs)
-            return configuration.run_configured(cfg, "tactstiff.pipeline", "_run_in_child", args)
+    chosen = as_setup(setup)
+    check_destinations(figures_dir, data_dir, chosen.configuration.is_paper)
+    with using(chosen):
+        return _run(only, figures_dir, data_dir, progress, stream, jobs, chosen)
+
+
+def _run(only, figures_dir, data_dir, progress, stream, jobs, setup) -> list[str]:
+    import multiprocessing
+
     wanted = list(DEFAULT_OUTPUTS) if only is None else list(dict.fromkeys(only))
     for name in wanted:
         if name not in OUTPUTS:
@@ -376,11 +372,8 @@ def run(
     main = [n for n in names if n not in side]
     child = None
     if side and main:
-        args = (side, index, len(names), str(figures_dir), str(data_dir), progress)
-        target = ("tactstiff.pipeline", "_write_in_child", args)
-        child = multiprocessing.get_context("spawn").Process(
-            target=configuration.call_configured, args=(configuration.active(), *target)
-        )
+        args = (setup, side, index, len(names), str(figures_dir), str(data_dir), progress)
+        child = multiprocessing.get_context("spawn").Process(target=_write_in_child, args=args)
         child.start()
     else:
         main = names
@@ -417,9 +410,9 @@ def readme_table(text: str) -> str:
 def write_claims_table(path: str | os.PathLike, evaluations=None) -> Path:
     """Write the claims table (:func:`tactstiff.claims.markdown`) for this process's
     configuration into ``path``, atomically."""
-    from . import claims, config
+    from . import claims
 
-    head = f"# Claims for the {config.active().name} configuration\n\n"
+    head = f"# Claims for the {current().configuration.name} configuration\n\n"
     return atomic_write_text(path, head + claims.markdown(evaluations))
 
 

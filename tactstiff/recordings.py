@@ -3,7 +3,9 @@
 The package's localisation schemes (:func:`tactstiff.tactile.locate`) applied to frames from a
 file rather than from the forward model, so a recording of a real 8 x 8 array
 (:data:`tactstiff.params.TACTILE_ARRAY`, 2 mm pitch, scanned at 25 Hz) can be run through the
-paper's thresholded centroid.
+paper's thresholded centroid. The sensor (its array's shape and scan rate, its model's
+threshold and nominal force) is the setup in force's (:func:`tactstiff.setup.current`), read at
+call time: the paper's 8 x 8 at 25 Hz unless another setup is in force.
 
 Frame files (:func:`read_frames`)
 ---------------------------------
@@ -32,7 +34,7 @@ Values are element forces, N, or raw ADC counts with a calibration (below). Ever
 be finite. A ``time_s`` column, or a separate timestamps file (``read_frames(path,
 timestamps=PATH)``: a ``.npy`` array of shape ``(N,)`` or a one-column CSV with the header
 ``time_s``), must be finite and strictly increasing, one time per frame; without either, frame
-``k`` is taken at ``k / 25 Hz`` (the paper's scan rate, ``TACTILE_ARRAY.scan_rate``). A frames
+``k`` is taken at ``k / 25 Hz`` (the scan rate of the setup in force, the paper's 25 Hz). A frames
 file with its own ``time_s`` column and a separate timestamps file is refused (ambiguous).
 
 Calibration files (:func:`read_calibration`, :func:`write_calibration`)
@@ -74,21 +76,30 @@ import numpy as np
 from numpy.lib import format as npy_format
 from numpy.typing import ArrayLike
 
-from . import io
+from . import io, params
 from . import validation as v
-from .params import TACTILE_ARRAY, TACTILE_MODEL
+from .setup import current
 from .tactile import SCHEMES, default_sensor, ideal_frame, locate, read_raw, render_frame
 from .tactile.sensor import MAX_COUNTS, MAX_FORCE_N, MAX_FRAME_ELEMENTS
 
 PathLike = str | os.PathLike
 """What every path argument accepts."""
 
-SHAPE = (TACTILE_ARRAY.rows, TACTILE_ARRAY.cols)
-"""Frame shape of the sensor's array, ``(rows, cols)`` = (8, 8) (Sec. 4.2)."""
 
-MAX_FRAMES = MAX_FRAME_ELEMENTS // (SHAPE[0] * SHAPE[1])
-"""Most frames a recording may hold (10^6 frames of 8 x 8, 512 MB as floats: memory; 11 h at
-25 Hz)."""
+def frame_shape() -> tuple[int, int]:
+    """Frame shape of the sensor's array, ``(rows, cols)``, of the setup in force
+    (:func:`tactstiff.setup.current`; (8, 8) for the paper's, Sec. 4.2)."""
+    array = current().tactile_array
+    return (array.rows, array.cols)
+
+
+def max_frames() -> int:
+    """Most frames a recording may hold: :data:`~tactstiff.tactile.sensor.MAX_FRAME_ELEMENTS`
+    over the elements of :func:`frame_shape` (10^6 frames of 8 x 8, 512 MB as floats: memory;
+    11 h at 25 Hz)."""
+    rows, cols = frame_shape()
+    return MAX_FRAME_ELEMENTS // (rows * cols)
+
 
 MAX_EXAMPLE_FRAMES = 100_000
 """Most frames :func:`write_example` renders (an example, not a data set: run time)."""
@@ -105,8 +116,12 @@ EXAMPLE_ARC_MM = (-4.0, 4.0)
 EXAMPLE_AXIAL_MM = -1.0
 """Axial position of the example's contact, mm from the array centre."""
 
-EXAMPLE_FORCE_N = TACTILE_MODEL.nominal_force
-"""Normal force of the example's contact, N (the model's nominal 2 N grasp force)."""
+
+def example_force_n() -> float:
+    """Normal force of the example's contact, N: the nominal grasp force of the setup in
+    force's model (:func:`tactstiff.setup.current`; the paper's 2 N)."""
+    return current().tactile_model.nominal_force
+
 
 _ELEMENT = re.compile(r"e_([0-9]+)_([0-9]+)")
 _NPY_VERSIONS = {
@@ -199,7 +214,7 @@ class Calibration:
         ``counts`` of shape ``(..., rows, cols)``; no range check (see
         :func:`locate_recording`).
         """
-        counts = v.trailing_shape("counts", v.as_real("counts", counts), SHAPE)
+        counts = v.trailing_shape("counts", v.as_real("counts", counts), frame_shape())
         with np.errstate(over="ignore", invalid="ignore"):
             return (counts - self.offset) / self.sensitivity
 
@@ -291,8 +306,8 @@ def read_frames(path: PathLike, timestamps: PathLike | None = None) -> Recording
     ----------
     path : str or os.PathLike
         The frames file; its format is in the module docstring. Frames must be
-        ``(rows, cols)`` = (8, 8) of :data:`tactstiff.params.TACTILE_ARRAY`, finite, at least
-        one and at most :data:`MAX_FRAMES`.
+        ``(rows, cols)`` of the setup in force's array (:func:`frame_shape`; (8, 8) for the
+        paper's), finite, at least one and at most :func:`max_frames`.
     timestamps : str or os.PathLike, optional
         A separate timestamps file: ``.npy`` of shape ``(N,)`` or a one-column CSV
         ``time_s``; finite, strictly increasing, s, one per frame. Refused if the frames CSV
@@ -366,10 +381,10 @@ def read_calibration(path: PathLike) -> Calibration:
                     raise ValueError(f"{label}: no array {name!r} (arrays: {have})")
                 with archive.open(f"{name}.npy") as fh:
                     shape, dtype, fortran = _npy_header(fh, f"{label}: array {name!r}")
-                    if shape != SHAPE:
+                    if shape != frame_shape():
                         raise ValueError(
                             f"{label}: array {name!r} has shape {shape}, the sensor's array is "
-                            f"{SHAPE} (params.TACTILE_ARRAY; "
+                            f"{frame_shape()} ({_array_source()}; "
                             "another array: --config with its [sensor] rows and cols)"
                         )
                     arrays[name] = _npy_data(fh, f"{label}: array {name!r}", shape, dtype, fortran)
@@ -439,8 +454,9 @@ def write_estimates(path: PathLike, estimates: RecordingEstimates) -> Path:
 def example_contacts(n_frames: int = 50) -> dict[str, np.ndarray]:
     """The known contact trajectory of :func:`write_example`: a contact rolling across the array.
 
-    Arc from -4 to +4 mm (evenly, on the sensing layer), axial -1 mm, 2 N, one frame per
-    25 Hz scan (Sec. 4.2).
+    Arc from -4 to +4 mm (evenly, on the sensing layer), axial -1 mm, 2 N
+    (:func:`example_force_n`), one frame per 25 Hz scan (Sec. 4.2; the force and the scan rate
+    of the setup in force, :func:`tactstiff.setup.current`).
 
     Parameters
     ----------
@@ -454,10 +470,10 @@ def example_contacts(n_frames: int = 50) -> dict[str, np.ndarray]:
     """
     n = v.integer("n_frames", n_frames, 1, MAX_EXAMPLE_FRAMES, why="an example: run time")
     return {
-        "time_s": np.arange(n) / TACTILE_ARRAY.scan_rate,
+        "time_s": np.arange(n) / current().tactile_array.scan_rate,
         "arc_mm": np.linspace(*EXAMPLE_ARC_MM, n),
         "axial_mm": np.full(n, EXAMPLE_AXIAL_MM),
-        "force_n": np.full(n, EXAMPLE_FORCE_N),
+        "force_n": np.full(n, example_force_n()),
     }
 
 
@@ -475,7 +491,8 @@ def write_example(path: PathLike, *, n_frames: int = 50, seed: int = 0, raw: boo
 
     The contact of :func:`example_contacts` (arc -4 to +4 mm, axial -1 mm, 2 N, 25 Hz) is
     rendered through the full read-out chain of the default sensor of finger 1 (gain and
-    offset spread, read-out noise drawn from ``seed``, 8-bit ADC): with ``raw=False`` the
+    offset spread, read-out noise drawn from ``seed``, 8-bit ADC; the setup in force's sensor,
+    :func:`tactstiff.setup.current`): with ``raw=False`` the
     calibrated element forces, N (:func:`tactstiff.tactile.render_frame` with
     ``rng=seed``); with ``raw=True`` the ADC counts (:func:`tactstiff.tactile.read_raw`,
     stored as integers) and, beside them at :func:`example_calibration_path`, the sensor's
@@ -519,8 +536,9 @@ def write_example(path: PathLike, *, n_frames: int = 50, seed: int = 0, raw: boo
     if suffix == ".npy":
         return io.atomic_write_bytes(path, _npy_bytes(frames))
     columns = {"time_s": contacts["time_s"]}
-    for r in range(SHAPE[0]):
-        for c in range(SHAPE[1]):
+    rows, cols = frame_shape()
+    for r in range(rows):
+        for c in range(cols):
             columns[f"e_{r}_{c}"] = frames[:, r, c]
     parameters = {
         "what": "example tactile recording (tactstiff.recordings.write_example, Sec. 4.2)",
@@ -531,8 +549,8 @@ def write_example(path: PathLike, *, n_frames: int = 50, seed: int = 0, raw: boo
         "raw": raw,
         "arc_mm": list(EXAMPLE_ARC_MM),
         "axial_mm": EXAMPLE_AXIAL_MM,
-        "force_n": EXAMPLE_FORCE_N,
-        "scan_rate_hz": TACTILE_ARRAY.scan_rate,
+        "force_n": example_force_n(),
+        "scan_rate_hz": current().tactile_array.scan_rate,
         "sensor": "default_sensor(1)",
     }
     return io.write_csv(path, columns, parameters=parameters)
@@ -562,8 +580,9 @@ def locate_recording(
     scheme : str
         One of :data:`tactstiff.tactile.SCHEMES` (default the paper's thresholded centroid).
     threshold : float, optional
-        Thresholded centroid only: fraction of the frame's peak in [0, 1) (default
-        ``TACTILE_MODEL.threshold`` = 0.3); refused with any other scheme.
+        Thresholded centroid only: fraction of the frame's peak in [0, 1) (default the
+        threshold of the setup in force's model, :func:`tactstiff.setup.current`; the paper's
+        0.3); refused with any other scheme.
     calibration : Calibration or (sensitivity, offset), optional
         Convert the frames from ADC counts to element forces, ``(counts - offset) /
         sensitivity``, N (a :func:`read_calibration` result, or the pair that
@@ -573,8 +592,8 @@ def locate_recording(
     Returns
     -------
     RecordingEstimates
-        Times are the recording's, else ``k / TACTILE_ARRAY.scan_rate`` (25 Hz), as
-        ``parameters["time_source"]`` says.
+        Times are the recording's, else ``k / scan_rate`` of the setup in force's array (the
+        paper's 25 Hz), as ``parameters["time_source"]`` says.
 
     Raises
     ------
@@ -600,11 +619,9 @@ def locate_recording(
         else:
             time_source = "the recording's time_s column"
     else:
-        times = np.arange(n) / TACTILE_ARRAY.scan_rate
-        time_source = (
-            f"frame index / {TACTILE_ARRAY.scan_rate:g} Hz scan rate, params.TACTILE_ARRAY "
-            "(Sec. 4.2)"
-        )
+        rate = current().tactile_array.scan_rate
+        time_source = f"frame index / {rate:g} Hz scan rate, {_array_source()} (Sec. 4.2)"
+        times = np.arange(n) / rate
     for a in (times, arc, axial, angle, force, found):
         a.flags.writeable = False
     thr = kwargs.get("threshold")
@@ -685,6 +702,13 @@ def locate_file(
 # --- helpers --------------------------------------------------------------------------------
 
 
+def _array_source() -> str:
+    """Where the sensor's array comes from, for messages and the estimates' time source."""
+    if current().tactile_array == params.TACTILE_ARRAY:  # the paper's array: its outputs' label
+        return "params.TACTILE_ARRAY"
+    return "the configured [sensor]"
+
+
 def _path_arg(name: str, value: object) -> str | os.PathLike:
     if not isinstance(value, (str, os.PathLike)):
         raise TypeError(f"{name} must be a path (str or os.PathLike) (got {v.show(value)})")
@@ -739,7 +763,7 @@ def _scheme_kwargs(scheme: object, threshold: object) -> dict[str, Any]:
             )
         return {}
     if threshold is None:
-        return {"threshold": TACTILE_MODEL.threshold}
+        return {"threshold": current().tactile_model.threshold}
     thr = v.scalar_in("threshold", threshold, 0.0, 1.0)
     if thr >= 1.0:
         raise ValueError(f"threshold must be < 1 (got {thr:g})")
@@ -778,10 +802,11 @@ def _element_forces(recording: Recording, cal: Calibration | None) -> np.ndarray
 
 
 def _check_frames(arr: np.ndarray, prefix: str) -> np.ndarray:
-    """``arr`` as ``(N, rows, cols)`` of the sensor, 1 <= N <= MAX_FRAMES, every value finite."""
+    """``arr`` as ``(N, rows, cols)`` of the sensor, 1 <= N <= max_frames(), every value finite."""
     if arr.ndim not in (2, 3):
+        shape = frame_shape()
         raise ValueError(
-            f"{prefix}frames must have shape (N, {SHAPE[0]}, {SHAPE[1]}) or {SHAPE} (got "
+            f"{prefix}frames must have shape (N, {shape[0]}, {shape[1]}) or {shape} (got "
             f"{arr.ndim}-d shape {arr.shape})"
         )
     _check_frame_shape(arr.shape, prefix)
@@ -795,17 +820,19 @@ def _check_frames(arr: np.ndarray, prefix: str) -> np.ndarray:
 
 def _check_frame_shape(shape: tuple[int, ...], prefix: str) -> None:
     """Shape checks that need no data: sensor frame shape, at least one frame, memory."""
-    if tuple(shape[-2:]) != SHAPE:
+    rows, cols = frame_shape()
+    if tuple(shape[-2:]) != (rows, cols):
         raise ValueError(
             f"{prefix}frames are {shape[-2]} x {shape[-1]} elements (shape {tuple(shape)}), the "
-            f"sensor's array is {SHAPE[0]} x {SHAPE[1]} (params.TACTILE_ARRAY; "
+            f"sensor's array is {rows} x {cols} ({_array_source()}; "
             "another array: --config with its [sensor] rows and cols)"
         )
     n = 1 if len(shape) == 2 else shape[0]
     if n == 0:
         raise ValueError(f"{prefix}no frames (shape {tuple(shape)})")
-    if n > MAX_FRAMES:
-        raise ValueError(f"{prefix}{n} frames, more than {MAX_FRAMES} (memory)")
+    limit = max_frames()
+    if n > limit:
+        raise ValueError(f"{prefix}{n} frames, more than {limit} (memory)")
 
 
 def _check_times(times: np.ndarray, n: int, prefix: str, where: Any, frames_name: str) -> None:
@@ -828,10 +855,11 @@ def _check_times(times: np.ndarray, n: int, prefix: str, where: Any, frames_name
 def _check_calibration(
     sens: np.ndarray, off: np.ndarray, prefix: str
 ) -> tuple[np.ndarray, np.ndarray]:
+    shape = frame_shape()
     for name, arr in (("sensitivity", sens), ("offset", off)):
-        if arr.shape != SHAPE:
+        if arr.shape != shape:
             raise ValueError(
-                f"{prefix}{name} must have the sensor's shape {SHAPE} (params.TACTILE_ARRAY; got "
+                f"{prefix}{name} must have the sensor's shape {shape} ({_array_source()}; got "
                 f"shape {arr.shape})"
             )
         bad = ~np.isfinite(arr)
@@ -916,8 +944,9 @@ def _read_frames_npy(path: Path, label: str) -> np.ndarray:
     with _open_binary(path, label) as fh:
         shape, dtype, fortran = _npy_header(fh, label)
         if len(shape) not in (2, 3):
+            want = frame_shape()
             raise ValueError(
-                f"{label}: frames must have shape (N, {SHAPE[0]}, {SHAPE[1]}) or {SHAPE} (got "
+                f"{label}: frames must have shape (N, {want[0]}, {want[1]}) or {want} (got "
                 f"{len(shape)}-d shape {shape})"
             )
         _check_frame_shape(shape, f"{label}: ")
@@ -985,10 +1014,11 @@ def _frame_header(names: list[str], label: str) -> bool:
         raise ValueError(f"{label}: line 1: no element columns e_<row>_<col> in the header")
     rows = max(r for r, _ in index) + 1
     cols = max(c for _, c in index) + 1
-    if (rows, cols) != SHAPE:
+    want = frame_shape()
+    if (rows, cols) != want:
         raise ValueError(
             f"{label}: line 1: the header names {rows} x {cols} elements, the sensor's array "
-            f"is {SHAPE[0]} x {SHAPE[1]} (params.TACTILE_ARRAY; "
+            f"is {want[0]} x {want[1]} ({_array_source()}; "
             "another array: --config with its [sensor] rows and cols)"
         )
     expected = [f"e_{r}_{c}" for r in range(rows) for c in range(cols)]
@@ -1038,9 +1068,10 @@ def _read_csv_table(path: Path, label: str, header_check: Any) -> tuple:
         extra = header_check(names)
         values = array.array("d")
         lines = []
+        limit = max_frames()
         for line, row in rows:
-            if len(lines) >= MAX_FRAMES:
-                raise ValueError(f"{label}: more than {MAX_FRAMES} rows (memory)")
+            if len(lines) >= limit:
+                raise ValueError(f"{label}: more than {limit} rows (memory)")
             values.extend(_parse_row(line, row, names, label))
             lines.append(line)
     finally:
@@ -1059,7 +1090,7 @@ def _read_frames_csv(path: Path, label: str) -> tuple[np.ndarray, np.ndarray | N
     )
     if not len(lines):
         raise ValueError(f"{label}: no frames (a header and no rows)")
-    frames = table[:, int(has_time) :].reshape(len(lines), *SHAPE)
+    frames = table[:, int(has_time) :].reshape(len(lines), *frame_shape())
     times = None
     if has_time:
         times = table[:, 0].copy()
@@ -1089,8 +1120,9 @@ def _read_timestamps(path: Path, n: int, frames_label: str) -> np.ndarray:
             shape, dtype, fortran = _npy_header(fh, label)
             if len(shape) != 1:
                 raise ValueError(f"{label}: timestamps must have shape (N,) (got shape {shape})")
-            if shape[0] > MAX_FRAMES:
-                raise ValueError(f"{label}: {shape[0]} timestamps, more than {MAX_FRAMES} (memory)")
+            limit = max_frames()
+            if shape[0] > limit:
+                raise ValueError(f"{label}: {shape[0]} timestamps, more than {limit} (memory)")
             times = _npy_data(fh, label, shape, dtype, fortran)
         lines = None
     else:

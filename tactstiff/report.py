@@ -218,26 +218,27 @@ def build_report(
     out_dir = Path(out_dir)
     index_args: dict = {}
     if config is not None:
-        from . import config as configuration
-        from . import pipeline
+        from . import claims, pipeline
+        from .setup import Setup, using
 
         if not execute:
             raise ValueError("--config needs the chapters executed (not --no-execute)")
-        cfg = configuration.load(config)
+        hand = Setup.load(config)
+        cfg = hand.configuration
         out_dir = out_dir / cfg.name
         generated = out_dir / "generated"  # this hand's figures and data (the index shows them)
         pipeline.run(
-            config=cfg,
+            setup=hand,
             figures_dir=generated / "figures",
             data_dir=generated / "data",
             progress=progress,
         )
+        with using(hand):
+            table = claims.markdown(None)
         index_args = {
             "figures_dir": generated / "figures",
             "data_dir": generated / "data",
-            "claims_markdown": configuration.run_configured(
-                cfg, "tactstiff.claims", "markdown", (None,)
-            ),
+            "claims_markdown": table,
             "config_name": cfg.name,
         }
     out_dir.mkdir(parents=True, exist_ok=True)

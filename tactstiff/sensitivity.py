@@ -23,11 +23,13 @@ How each parameter reaches the headlines:
   simulated trials here are noise-free.
 
 Nominal values are read when a point is evaluated, never copied: a point gives only the
-parameters it varies, the others take the values in force.
+parameters it varies, the others take the values in force (the setup in force,
+:func:`tactstiff.setup.current`; a sweep's workers evaluate under the caller's setup).
 """
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 from collections.abc import Mapping, Sequence
@@ -38,6 +40,7 @@ import numpy as np
 
 from . import params
 from .seeds import identity_seed
+from .setup import PAPER_SETUP, Setup, current, using
 from .sweep import INLINE, run_sweep
 
 HEADLINES: dict[str, str] = {
@@ -161,14 +164,22 @@ def _box_by_key() -> dict[str, params.Assumption]:
     return {key(a): a for a in box()}
 
 
+def _nominal(assumption: params.Assumption) -> float:
+    """A box parameter's value in the setup in force (:func:`tactstiff.setup.current`), SI;
+    an unset friction is the assumption's own nominal (the paper's 10 deg bound friction)."""
+    value = getattr(getattr(current(), assumption.owner.lower()), assumption.name)
+    return assumption.nominal if value is None else float(value)
+
+
 def nominal_point() -> dict[str, float]:
-    """Every box parameter at the value in force (read now).
+    """Every box parameter at the value in force (read now: the setup in force,
+    :func:`tactstiff.setup.current`).
 
     Returns
     -------
     dict of str to float
     """
-    return {key(a): a.nominal for a in box()}
+    return {key(a): _nominal(a) for a in box()}
 
 
 def problem(names: Sequence[str] | None = None) -> dict:
@@ -197,7 +208,8 @@ def problem(names: Sequence[str] | None = None) -> dict:
 
 
 def _models(point: Mapping[str, float]) -> tuple[params.SimulationModel, object, float]:
-    """The simulation model, the tactile model and the friction of a point."""
+    """The simulation model, the tactile model and the friction of a point (the box
+    parameters it omits at the setup in force)."""
     by_key = _box_by_key()
     unknown = sorted(set(point) - set(by_key))
     if unknown:
@@ -211,11 +223,12 @@ def _models(point: Mapping[str, float]) -> tuple[params.SimulationModel, object,
         owner, name = k.split(".", 1)
         if owner == "SIMULATION":
             sim[name] = max(round(x), MIN_LATENCY_FRAMES) if name == _LATENCY else x
-    model = replace(params.SIMULATION, **sim)
-    tactile = params.TACTILE_MODEL
+    s = current()
+    model = replace(s.simulation, **sim)
+    tactile = s.tactile_model
     if "TACTILE_MODEL.noise_counts" in values:
         tactile = replace(tactile, noise_counts=values["TACTILE_MODEL.noise_counts"])
-    mu = values.get("CONTACT.friction", by_key["CONTACT.friction"].nominal)
+    mu = values.get("CONTACT.friction", _nominal(by_key["CONTACT.friction"]))
     return model, tactile, mu
 
 
@@ -348,9 +361,32 @@ def headlines(point: Mapping[str, float]) -> dict[str, float]:
 
 def _sweep_key() -> str:
     """The cache key: :data:`SWEEP_KEY` and every parameter in force (a changed nominal, in the
-    box or not, recomputes)."""
-    state = [repr(params.SIMULATION), repr(params.TACTILE_MODEL), repr(params.CONTACT)]
+    box or not, recomputes): the simulation, tactile model and contact of the setup in force
+    and, when any other part differs from the paper's, every part (so the paper's key is
+    unchanged)."""
+    s = current()
+    state = [repr(s.simulation), repr(s.tactile_model), repr(s.contact)]
+    rest = s.replace(
+        simulation=PAPER_SETUP.simulation,
+        tactile_model=PAPER_SETUP.tactile_model,
+        contact=PAPER_SETUP.contact,
+    )
+    if not rest.is_paper:
+        state += [repr(part) for part in s.parameters()]
     return f"{SWEEP_KEY} {identity_seed(*state)}"
+
+
+def _headlines_in(setup: Setup, point: Mapping[str, float]) -> dict[str, float]:
+    """:func:`headlines` at ``point`` under ``setup`` (a sweep's worker process starts with
+    the paper's setup in force)."""
+    with using(setup):
+        return headlines(point)
+
+
+def _headlines_function():
+    """:func:`headlines` bound to the setup in force, for :func:`tactstiff.sweep.run_sweep`:
+    picklable, and named as :func:`headlines` (the sweep cache's identity)."""
+    return functools.update_wrapper(functools.partial(_headlines_in, current()), headlines)
 
 
 def _evaluate(
@@ -372,7 +408,7 @@ def _evaluate(
         point.update({n: float(value) for n, value in zip(names, row, strict=True)})
         points.append(point)
     result = run_sweep(
-        headlines,
+        _headlines_function(),
         points,
         cache_dir=cache_dir,
         key=_sweep_key(),
@@ -899,7 +935,7 @@ def sensitivity(
         p95=p95,
         box=tuple(key(a) for a in parts),
         bounds=np.array([[a.low, a.high] for a in parts], dtype=float),
-        box_nominal=np.array([a.nominal for a in parts], dtype=float),
+        box_nominal=np.array([_nominal(a) for a in parts], dtype=float),
         box_units=tuple(a.unit for a in parts),
         morris=screening,
         sobol=indices,
@@ -930,10 +966,12 @@ def box_fractions(result: SensitivityResult) -> dict[str, dict[str, float]]:
         pre-lift tilt within 1 deg of the paper's "about 6.5"; ``error_persists``, a kinematic
         error of more than 1 deg over the final hold without touch; ``fig6_upright``,
         ``|Fig. 6 residual| < 0.5 deg``; ``inserts_25`` and ``inserts_200``, P(insertion)
-        at least the task's target (:attr:`tactstiff.params.Insertion.success_target`).
+        at least the task's target (:attr:`tactstiff.params.Insertion.success_target` of the
+        setup in force, :func:`tactstiff.setup.current`).
     """
     y = np.vstack([result.morris.y, result.sobol.y])
     col = {name: y[:, i] for i, name in enumerate(result.headlines)}
+    target = current().insertion.success_target
 
     def order(rate: int) -> np.ndarray:
         a, b, c = (col[f"kmax_{s}_{rate}"] for s in "abc")
@@ -962,8 +1000,8 @@ def box_fractions(result: SensitivityResult) -> dict[str, dict[str, float]]:
         "prelift_near_6_5": (np.abs(col["prelift_tilt_deg"] - 6.5) <= 1.0, ("prelift_tilt_deg",)),
         "error_persists": (col["persisting_error_deg"] > 1.0, ("persisting_error_deg",)),
         "fig6_upright": (np.abs(col["fig6_residual_deg"]) < 0.5, ("fig6_residual_deg",)),
-        "inserts_25": (col["p_insert_25"] >= params.INSERTION.success_target, ("p_insert_25",)),
-        "inserts_200": (col["p_insert_200"] >= params.INSERTION.success_target, ("p_insert_200",)),
+        "inserts_25": (col["p_insert_25"] >= target, ("p_insert_25",)),
+        "inserts_200": (col["p_insert_200"] >= target, ("p_insert_200",)),
     }
     out = {}
     for name, (holds, needs) in tests.items():

@@ -62,7 +62,8 @@ from .grasp import (
     grasp_map_transpose,
     net_wrench_map,
 )
-from .params import FINGER_LINKAGE, FingerLinkage
+from .params import FingerLinkage
+from .setup import current
 
 CONVENTIONS = ("rigid", "paper")
 """Geometric conventions of :func:`stiffness_error` (see the module docstring)."""
@@ -327,7 +328,7 @@ def stiffness_error(
     finger: str = "parallel",
     convention: str = "rigid",
     cc: ArrayLike | None = None,
-    linkage: FingerLinkage = FINGER_LINKAGE,
+    linkage: FingerLinkage | None = None,
 ) -> np.ndarray:
     """Stiffness error matrix E, ``K_act = E K_obj`` (eqs 8-11).
 
@@ -351,8 +352,9 @@ def stiffness_error(
     cc : array_like, shape (..., 2), optional
         Centre of compliance in the hand frame, m (default the origin: the midpoint of the
         contacts, as in Sec. 3.2).
-    linkage : FingerLinkage
-        Finger geometry, used by the serial finger (the parallel finger's J cancels).
+    linkage : FingerLinkage, optional
+        Finger geometry, used by the serial finger (the parallel finger's J cancels; default:
+        the setup in force (:func:`tactstiff.setup.current`)).
 
     Returns
     -------
@@ -367,6 +369,7 @@ def stiffness_error(
     array([[ 0.131, -0.006,  1.   ,  0.   ],
            [ 0.   ,  0.044, -0.044,  0.996]])
     """
+    linkage = current().finger_linkage if linkage is None else linkage
     v.one_of("finger", finger, FINGERS)
     v.one_of("convention", convention, CONVENTIONS)
     xi = np.radians(v.in_open_interval("xi_deg", xi_deg, -90.0, 90.0))

@@ -28,6 +28,12 @@ the calling process (a remote cluster's workers need not share its disk), with f
 ``repr`` form, so they are byte-identical whichever worker or how many workers computed
 them.
 
+Setup. The chunks compute with the caller's setup in force (:func:`tactstiff.setup.current`,
+captured when :func:`run_sweep` is called): the Setup travels to every worker with its chunk
+and the worker enters it (:func:`tactstiff.setup.using`), so a worker computes for the caller's
+hand, as inline. A setup other than the paper's is part of every chunk's identity (the paper's
+cache files keep their names).
+
 Worker threads. The local cluster's worker processes run with ``NUMBA_NUM_THREADS``,
 ``OMP_NUM_THREADS``, ``OPENBLAS_NUM_THREADS`` and ``MKL_NUM_THREADS`` set to 1
 (:data:`WORKER_ENV`): the parallelism is the workers', and a worker that also ran numba's or
@@ -58,6 +64,7 @@ import numpy as np
 from . import validation as v
 from .io import atomic_write_bytes, writable_folder
 from .seeds import identity_seed
+from .setup import Setup, current, using
 
 if TYPE_CHECKING:
     from distributed import Client, Future
@@ -197,7 +204,8 @@ def run_sweep(
         ``function(point) -> dict`` of str to bool, int, float or str (numpy scalars are
         converted; NaN and infinities are allowed in results). A top-level, picklable
         function; its result must depend on the point alone (seed random numbers with
-        :func:`point_seed`). A result key may not repeat a point key.
+        :func:`point_seed`) and the setup in force, the caller's on every worker. A result
+        key may not repeat a point key.
     points : sequence of dict
         Non-empty; each a dict of str to bool, int, float (finite) or str: the point's
         identity, given to ``function`` as a new dict.
@@ -254,6 +262,7 @@ def run_sweep(
         cached; a note names the chunk, so a rerun computes only the failed chunks.
     """
     start = time.perf_counter()
+    setup = current()
     if not callable(function):
         raise ValueError(f"function must be callable (got {v.show(function)})")
     points = _plain_points(points)
@@ -291,7 +300,7 @@ def run_sweep(
     files: list[Path | None] = [None] * len(chunks)
     if cache is not None:
         for i, chunk in enumerate(chunks):
-            files[i] = cache / f"{_chunk_id(key, name, chunk)}.json"
+            files[i] = cache / f"{_chunk_id(key, name, chunk, setup)}.json"
             rows[i] = _load_chunk(files[i], key, name, chunk, validate)
     todo = [i for i, r in enumerate(rows) if r is None]
     reused = len(chunks) - len(todo)
@@ -302,13 +311,13 @@ def run_sweep(
             out = stream if progress else None
             if scheduler == INLINE:
                 if prepare is not None:
-                    _prepare(prepare, None, out)
-                finished, label = _inline(function, chunks, todo), INLINE_LABEL
+                    _prepare(prepare, None, out, setup)
+                finished, label = _inline(function, chunks, todo, setup), INLINE_LABEL
             else:
                 client, label = _connect(stack, scheduler, workers, threads_per_worker)
                 if prepare is not None:
-                    _prepare(prepare, client, out)
-                finished = _distributed(client, function, chunks, todo)
+                    _prepare(prepare, client, out, setup)
+                finished = _distributed(client, function, chunks, todo, setup)
             failure = _collect(finished, chunks, todo, rows, files, key, name, start, reused, out)
     elapsed = time.perf_counter() - start
     computed = sum(r is not None for r in rows) - reused
@@ -367,15 +376,21 @@ Finished = Iterator[tuple[int, list | None, Exception | None]]
 """Chunks as they finish: ``(chunk index, rows, None)`` or ``(chunk index, None, error)``."""
 
 
-def _distributed(client: Client, function, chunks, todo) -> Finished:
-    """Submit the chunks ``todo`` to the cluster; yield each as it finishes."""
+def _distributed(client: Client, function, chunks, todo, setup: Setup) -> Finished:
+    """Submit the chunks ``todo`` to the cluster, each with ``setup``; yield each as it
+    finishes."""
     from distributed import as_completed
 
     token = uuid.uuid4().hex[:12]
     futures: dict[Future, int] = {}
     for i in todo:
         future = client.submit(
-            _compute_chunk, function, chunks[i], key=f"tactstiff-sweep-{token}-{i}", pure=False
+            _compute_chunk,
+            function,
+            chunks[i],
+            setup,
+            key=f"tactstiff-sweep-{token}-{i}",
+            pure=False,
         )
         futures[future] = i
     for future in as_completed(list(futures), loop=client.loop):
@@ -390,15 +405,16 @@ def _distributed(client: Client, function, chunks, todo) -> Finished:
         yield i, result, None
 
 
-def _inline(function, chunks, todo) -> Finished:
-    """Compute the chunks ``todo`` in order in this process, numba on one thread as on a
-    worker (the caller's thread count restored at the end); yield each."""
+def _inline(function, chunks, todo, setup: Setup) -> Finished:
+    """Compute the chunks ``todo`` in order in this process with ``setup`` in force, numba
+    on one thread as on a worker (the caller's thread count restored at the end); yield
+    each."""
     numba = sys.modules.get("numba")
     threads = numba.get_num_threads() if numba is not None else None
     try:
         for i in todo:
             try:
-                result = _compute_chunk(function, chunks[i])
+                result = _compute_chunk(function, chunks[i], setup)
             except Exception as exc:  # the others still run and are cached
                 yield i, None, exc
                 continue
@@ -465,32 +481,41 @@ def _collect(
     return min(failures, key=lambda f: f[0]) if failures else None
 
 
-def _prepare(prepare: Callable[[], str], client: Client | None, stream: TextIO | None) -> None:
-    """Run ``prepare`` once, on one worker of ``client`` (or here), announcing it."""
+def _prepare(
+    prepare: Callable[[], str], client: Client | None, stream: TextIO | None, setup: Setup
+) -> None:
+    """Run ``prepare`` once with ``setup`` in force, on one worker of ``client`` (or here),
+    announcing it."""
     if stream is not None:
         where = "one worker" if client is not None else "this process"
         print(f"preparing on {where} before the chunks ...", file=stream, flush=True)
     begin = time.perf_counter()
     if client is None:
-        what = prepare()
+        with using(setup):
+            what = prepare()
     else:
-        what = client.submit(_run_prepare, prepare, pure=False).result()
+        what = client.submit(_run_prepare, prepare, setup, pure=False).result()
     if stream is not None:
         print(f"prepared in {time.perf_counter() - begin:.1f} s: {what}", file=stream, flush=True)
 
 
-def _run_prepare(prepare: Callable[[], str]) -> str:
+def _run_prepare(prepare: Callable[[], str], setup: Setup) -> str:
     _limit_numba_threads()
-    return str(prepare())
+    with using(setup):
+        return str(prepare())
 
 
-def _compute_chunk(function, points: list[dict[str, Value]]) -> list[dict[str, Value]]:
-    """The task: ``function`` at each point of one chunk, in order (runs on a worker)."""
+def _compute_chunk(
+    function, points: list[dict[str, Value]], setup: Setup
+) -> list[dict[str, Value]]:
+    """The task: ``function`` at each point of one chunk, in order, with ``setup`` in force
+    (runs on a worker, where the caller's setup is not in force otherwise)."""
     _limit_numba_threads()
     rows = []
-    for point in points:
-        result = function(dict(point))
-        rows.append(_plain_result(result, point))
+    with using(setup):
+        for point in points:
+            result = function(dict(point))
+            rows.append(_plain_result(result, point))
     return rows
 
 
@@ -512,8 +537,13 @@ def _qualified_name(function) -> str | None:
     return f"{module}.{qualname}"
 
 
-def _chunk_id(key: str, name: str | None, chunk: list[dict[str, Value]]) -> str:
-    identity = canonical_json({"key": key, "function": name, "points": chunk})
+def _chunk_id(key: str, name: str | None, chunk: list[dict[str, Value]], setup: Setup) -> str:
+    """A chunk's file name: the sha256 of its identity, the setup's parameters in it when
+    they are not the paper's."""
+    identity_of = {"key": key, "function": name, "points": chunk}
+    if not setup.is_paper:
+        identity_of["setup"] = repr(list(setup.parameters()))
+    identity = canonical_json(identity_of)
     return hashlib.sha256(identity.encode("ascii")).hexdigest()
 
 

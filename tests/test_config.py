@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from tactstiff import config, params
+from tactstiff import config, params, setup
 from tactstiff.__main__ import main
 from tactstiff.io import ROOT
 
@@ -36,11 +36,12 @@ def test_the_written_paper_configuration_is_the_paper(tmp_path, capsys):
     assert "assumed" in text and "Sec. 4.2" in text and "[contact]" in text
 
 
-def test_the_paper_configuration_leaves_every_parameter_object_untouched():
+def test_the_paper_configuration_is_the_paper_setup():
     # so `figures --config paper.toml` runs exactly the code and numbers of `make figures`
-    config.use(config.paper())
-    for name in params._CONFIGURABLE:
-        assert getattr(params, name) is getattr(params, "_PAPER_" + name)
+    chosen = setup.Setup.from_config(config.paper())
+    assert chosen == setup.PAPER_SETUP and chosen.is_paper
+    for part in chosen.parameters():
+        assert part in vars(params).values()
 
 
 @pytest.mark.parametrize(
@@ -69,7 +70,10 @@ def test_a_bad_configuration_is_one_line_naming_the_key(tmp_path, capsys, text, 
 def test_another_hand_moves_the_figure_2_marker_to_its_closed_form(tmp_path):
     cfg = config.load(_written(tmp_path, HAND_EDITS))
     assert set(cfg.overrides["hand"]) == {"tip_radius_mm"}
-    result = config.run_configured(cfg, "tactstiff.studies.friction", "orientation_uncertainty", ())
+    from tactstiff.studies.friction import orientation_uncertainty
+
+    with setup.using(cfg):
+        result = orientation_uncertainty()
     mu, d, r_f = 0.8, 30.0, 10.0
     assert result.hand_deg == pytest.approx(
         math.degrees(math.atan(mu * d / (d + 2 * r_f))), abs=1e-9
@@ -95,7 +99,7 @@ def test_figures_for_another_hand_go_to_out_and_record_it(tmp_path):
 def test_figures_for_another_hand_without_out_is_refused(tmp_path, capfd):
     path = _written(tmp_path, HAND_EDITS)
     assert main(["figures", "--config", str(path), "--only", "fig2_orientation_uncertainty"]) == 2
-    assert "needs --out DIR" in capfd.readouterr().err  # printed by the configured process
+    assert "needs --out DIR" in capfd.readouterr().err
 
 
 def test_the_paper_configuration_reproduces_committed_files(tmp_path):
@@ -120,19 +124,6 @@ def _tracked_outputs_status() -> str:
         check=False,
     )
     return proc.stdout if proc.returncode == 0 else sys.platform
-
-
-def test_the_entry_points_import_no_parameter_reader():
-    # config.use() may run after these (the CLI, the report, a spawned pipeline process)
-    code = (
-        "import importlib, sys\n"
-        "for m in sorted(__import__('tactstiff.config').config._BOUND_FREE):\n"
-        "    importlib.import_module(m)\n"
-        "from tactstiff import config\n"
-        "print(config.modules_bound())\n"
-    )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "[]"
 
 
 def test_the_configured_finger_type_is_the_stiffness_error_default(tmp_path, capfd):

@@ -260,8 +260,8 @@ def test_panels_leave_no_pyplot_figures():
 
 CONFIGURED = """
 import math, sys
-import tactstiff.config
-tactstiff.config.use(sys.argv[1])
+import tactstiff.setup
+tactstiff.setup.set_default(sys.argv[1])
 from tactstiff import explore
 cone = explore.friction_cone()
 n = cone.numbers

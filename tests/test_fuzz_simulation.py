@@ -280,6 +280,11 @@ SPECS = [
     ),
     Spec(simulation.default_mu, MODEL, check=check_that(is_float(0.0, 3.0))),
     Spec(
+        simulation.paper_rates_hz,
+        {},
+        check=check_that(lambda r, kw: r == (25.0, 200.0)),
+    ),
+    Spec(
         simulation.offset_for_initial_tilt,
         {"tilt_deg": vector(reals(-44.0, 44.0)), **MODEL},
         check=check_broadcast("tilt_deg"),

@@ -301,7 +301,7 @@ def test_a_chamfer_wider_than_the_peg_and_a_missing_peg_are_named(capsys):
     assert "--chamfer 5 mm must be less than the peg's radius 0.5 mm" in err
     assert err.count("\n") == 1
     with pytest.raises(TypeError, match=r"peg must be a tactstiff\.params\.Peg"):
-        insertion.check_insertion(6, peg=None)
+        insertion.check_insertion(6, peg="a peg")
 
 
 @pytest.mark.parametrize(

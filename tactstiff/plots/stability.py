@@ -10,6 +10,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from ..setup import current
 from .style import style
 
 if TYPE_CHECKING:
@@ -110,7 +111,7 @@ def plot_stiffness_vs_rate(result: StiffnessVsRate, ax: Sequence[Axes] | None = 
             color="0.45",
             ls="-.",
             lw=1.1,
-            label="(b), (c) one-axis model: 500 Hz servo limit",
+            label=f"(b), (c) one-axis model: {current().hand.servo_rate:g} Hz servo limit",
         )
         j = int(np.argmin(rates))
         brackets = ""

@@ -16,6 +16,8 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, Rectangle, Wedge
 
+from ..params import MM
+from ..setup import current
 from .style import style
 
 if TYPE_CHECKING:
@@ -28,14 +30,20 @@ if TYPE_CHECKING:
         TactileSchemes,
     )
 
-TACTILE_LABELS = {
-    "centroid": "centroid, all elements",
-    "thresholded_centroid": "thresholded centroid (paper), 0.3 of peak subtracted",
-    "thresholded_centroid_unsubtracted": "thresholded centroid, 0.3 of peak, not subtracted",
-    "peak": "peak element",
-    "fit": "parabolic fit about the peak",
-}
-"""Legend text of the localisation schemes (labels of :data:`tactstiff.tactile.COMPARED`)."""
+
+def tactile_labels() -> dict[str, str]:
+    """Legend text of the localisation schemes (labels of :data:`tactstiff.tactile.COMPARED`),
+    with the threshold of the setup in force (:func:`tactstiff.setup.current`; the paper's
+    0.3 of the peak)."""
+    t = f"{current().tactile_model.threshold:g}"
+    return {
+        "centroid": "centroid, all elements",
+        "thresholded_centroid": f"thresholded centroid (paper), {t} of peak subtracted",
+        "thresholded_centroid_unsubtracted": f"thresholded centroid, {t} of peak, not subtracted",
+        "peak": "peak element",
+        "fit": "parabolic fit about the peak",
+    }
+
 
 SCHEME_STYLE = {
     "centroid": ("C0", "-"),
@@ -331,6 +339,8 @@ def plot_tactile_error_position(result: TactileErrorPosition, ax: AxesArg = None
         Rows (noiseless, noisy) by columns (sweeps); default a new figure (shared axes).
     """
     pos = result.position_mm
+    labels = tactile_labels()
+    length = current().tactile_model.contact_length / MM
     with style():
         if ax is None:
             fig, axes = plt.subplots(2, 2, figsize=(12.0, 7.4), sharex=True, sharey="row")
@@ -346,7 +356,7 @@ def plot_tactile_error_position(result: TactileErrorPosition, ax: AxesArg = None
                     result.noiseless_error_mm[col, j],
                     color=color,
                     ls=ls,
-                    label=TACTILE_LABELS[label],
+                    label=labels[label],
                     **faint,
                 )
                 axes[1, col].plot(pos, result.noisy_rms_mm[col, j], color=color, ls=ls, **faint)
@@ -359,7 +369,7 @@ def plot_tactile_error_position(result: TactileErrorPosition, ax: AxesArg = None
             axes[1, col].set_xlabel(f"true {sweep} position (mm); shaded: the array (±{edge:g} mm)")
             axes[0, col].set_title(
                 f"{sweep} sweep"
-                + (" (10 mm line contact along the axis)" if sweep == "axial" else "")
+                + (f" ({length:g} mm line contact along the axis)" if sweep == "axial" else "")
             )
         axes[0, 0].set_ylim(-1.1, 1.1)
         axes[1, 0].set_ylim(0, 1.1)
@@ -384,6 +394,7 @@ def plot_tactile_error_sweeps(result: TactileErrorSweeps, ax: AxesArg = None) ->
     ax : three Axes, optional
         Threshold, force and noise panels; default a new figure (shared y axis).
     """
+    labels = tactile_labels()
     with style():
         if ax is None:
             fig, axes = plt.subplots(1, 3, figsize=(14.0, 4.4), sharey=True)
@@ -399,7 +410,7 @@ def plot_tactile_error_sweeps(result: TactileErrorSweeps, ax: AxesArg = None) ->
                 vals,
                 color=color,
                 ls=ls,
-                label=TACTILE_LABELS[label].split(",")[0]
+                label=labels[label].split(",")[0]
                 + (", subtracted" if subtract else ", not subtracted"),
             )
         axes[0].axvline(
@@ -419,7 +430,7 @@ def plot_tactile_error_sweeps(result: TactileErrorSweeps, ax: AxesArg = None) ->
                 color=color,
                 ls=ls,
                 marker=".",
-                label=TACTILE_LABELS[label],
+                label=labels[label],
             )
             axes[2].plot(
                 result.noise_counts, result.noise_rms_mm[k], color=color, ls=ls, marker="."

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 from enum import IntEnum
+from functools import cache
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -23,7 +24,8 @@ from numpy.typing import ArrayLike
 
 from .. import grasp, tactile
 from .. import validation as v
-from ..params import FINGERTIP, HAND, SIMULATION, TACTILE_ARRAY, SimulationModel
+from ..params import SimulationModel, TactileArray
+from ..setup import current
 from ..tactile.sensor import line_contact_frames
 from .physics import POSITION_LIMIT_M, State, check_model, scalar, theta_from_clockwise_deg
 from .sensing import SCAN, SENSING, ScanTiming, Sensing, filter_gain, frame_due, is_tactile
@@ -122,16 +124,16 @@ class Phases:
     end: float | np.ndarray
 
 
-def phase_times(t_grasp: float | np.ndarray = 0.0, m: SimulationModel = SIMULATION) -> Phases:
+def phase_times(t_grasp: float | np.ndarray = 0.0, m: SimulationModel | None = None) -> Phases:
     """The phases of :func:`desired_trajectory` for a grasp that closed at ``t_grasp``.
 
     Parameters
     ----------
     t_grasp : float or array
         Time of the switch to stiffness control, s: finite and >= 0.
-    m : SimulationModel
+    m : SimulationModel, optional
         Trajectory timing (``settle_time``, ``lift_time``, ``rotation_pause``,
-        ``rotation_time``).
+        ``rotation_time``; default: the setup in force, :func:`tactstiff.setup.current`).
 
     Returns
     -------
@@ -142,6 +144,7 @@ def phase_times(t_grasp: float | np.ndarray = 0.0, m: SimulationModel = SIMULATI
     ValueError, TypeError
         Naming ``t_grasp`` (NaN, infinite or negative) or ``m`` (not a model).
     """
+    m = current().simulation if m is None else m
     check_model("m", m)
     return unchecked_phase_times(v.scalar_or_array(v.nonnegative("t_grasp", t_grasp)), m)
 
@@ -171,7 +174,7 @@ def unchecked_phase_times(t_grasp: float | np.ndarray, m: SimulationModel) -> Ph
 
 
 def desired_trajectory(
-    t_since_grasp: ArrayLike, theta_at_grasp: ArrayLike, m: SimulationModel = SIMULATION
+    t_since_grasp: ArrayLike, theta_at_grasp: ArrayLike, m: SimulationModel | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
     """Desired CC lift and orientation after the grasp switch (Sec. 5.1).
 
@@ -189,8 +192,8 @@ def desired_trajectory(
         Desired orientation held at the switch, rad, counter-clockwise, strictly between
         -pi/4 and pi/4 (the (-45, 45) deg tilts of the grasp). Broadcast with
         ``t_since_grasp``.
-    m : SimulationModel
-        Trajectory parameters.
+    m : SimulationModel, optional
+        Trajectory parameters (default: the setup in force, :func:`tactstiff.setup.current`).
 
     Returns
     -------
@@ -205,6 +208,7 @@ def desired_trajectory(
         Naming the argument: NaN or infinity, an orientation out of range, shapes that do
         not broadcast (both named), ``m`` not a model.
     """
+    m = current().simulation if m is None else m
     check_model("m", m)
     t = v.in_closed_interval("t_since_grasp", t_since_grasp, -TIME_LIMIT_S, TIME_LIMIT_S)
     theta = v.in_open_interval("theta_at_grasp", theta_at_grasp, -THETA_LIMIT, THETA_LIMIT)
@@ -235,7 +239,7 @@ def _desired_trajectory(
 
 
 def approach_half_span(
-    t: float | np.ndarray, m: SimulationModel = SIMULATION
+    t: float | np.ndarray, m: SimulationModel | None = None
 ) -> float | np.ndarray:
     """Target distance of each tip centre from the fingers' midline during the approach, m.
 
@@ -246,13 +250,15 @@ def approach_half_span(
     ----------
     t : float or array
         Time since the start of the run, s.
-    m : SimulationModel
-        Geometry and approach parameters.
+    m : SimulationModel, optional
+        Geometry and approach parameters (default: the setup in force,
+        :func:`tactstiff.setup.current`).
 
     Returns
     -------
     float or numpy.ndarray
     """
+    m = current().simulation if m is None else m
     return m.handle_width / 2 + m.tip_radius + m.approach_gap - m.approach_speed * t
 
 
@@ -263,7 +269,14 @@ contacts, the tip centres and the rolled angle at the frame's time stamp
 (:meth:`~.sensing.ScanTiming.reference_offset`)."""
 
 _F_THETA, _F_R12, _F_TIPS, _F_ROLLED = 0, slice(1, 3), slice(3, 7), 7
-_ONE_ROW = replace(TACTILE_ARRAY, rows=1)  # one row of the array, centred on the arc origin
+
+
+@cache
+def _one_row(array: TactileArray) -> TactileArray:
+    """One row of ``array``, centred on the arc origin (the scan renders row by row)."""
+    return replace(array, rows=1)
+
+
 _PREV_FIELDS = 8  # theta, normal 1, normal 2, tip1 x, y, tip2 x, y, rolled at the last tick
 _P_THETA, _P_NORMAL, _P_TIPS, _P_ROLLED = 0, slice(1, 3), slice(3, 7), 7
 
@@ -342,7 +355,7 @@ class ControllerState:
 
     @classmethod
     def start(
-        cls, n: int, latency: int, scan: ScanTiming = SCAN, rows: int = TACTILE_ARRAY.rows
+        cls, n: int, latency: int, scan: ScanTiming = SCAN, rows: int | None = None
     ) -> ControllerState:
         """Memory of ``n`` trials in the approach, with ``latency`` frames of delay.
 
@@ -355,13 +368,15 @@ class ControllerState:
             (the model's ``tactile_latency_frames``); the scan must end by then.
         scan : ScanTiming
             When the rows are read (default :data:`~.sensing.SCAN`).
-        rows : int
-            Rows of the tactile array (the paper's 8 by default).
+        rows : int, optional
+            Rows of the tactile array (default: the array of the setup in force,
+            :func:`tactstiff.setup.current`; the paper's 8).
 
         Returns
         -------
         ControllerState
         """
+        rows = current().tactile_array.rows if rows is None else rows
         latency = int(latency)
         last_row = scan.row_offsets(rows)[-1]
         if latency < 0 or last_row > latency:
@@ -569,14 +584,16 @@ def read_frames(
 def _record_rows(j, s, normal, c: ControllerState, trials, idx) -> np.ndarray:
     """Record the rows read since the last tick for tactile trials ``idx``; return the frame
     index each of them finished this tick (-1: none)."""
-    servo = HAND.servo_rate
+    setup = current()
+    servo, fingertip = setup.hand.servo_rate, setup.fingertip
+    rows = setup.tactile_array.rows
     t, t_prev = j / servo, (j - 1) / servo
     rate = trials.tactile_rate[idx]
-    arc = tactile.arc_mm_of_angle_rad(np.clip(s.theta[idx], -1.5, 1.5), FINGERTIP)
-    arc_prev = tactile.arc_mm_of_angle_rad(np.clip(c.prev[_P_THETA, idx], -1.5, 1.5), FINGERTIP)
+    arc = tactile.arc_mm_of_angle_rad(np.clip(s.theta[idx], -1.5, 1.5), fingertip)
+    arc_prev = tactile.arc_mm_of_angle_rad(np.clip(c.prev[_P_THETA, idx], -1.5, 1.5), fingertip)
     now = np.array([arc, normal[0, idx], normal[1, idx]])
     before = np.array([arc_prev, c.prev[_P_NORMAL.start, idx], c.prev[_P_NORMAL.start + 1, idx]])
-    offsets = c.scan.row_offsets(TACTILE_ARRAY.rows)
+    offsets = c.scan.row_offsets(rows)
     finished = np.full(idx.size, -1, dtype=np.int64)
     for r, off in enumerate(offsets):
         k = np.floor(t * rate - off + 1e-9)
@@ -593,7 +610,7 @@ def _record_rows(j, s, normal, c: ControllerState, trials, idx) -> np.ndarray:
         if r == offsets.size - 1:
             finished[got] = k[got].astype(np.int64)
     # the frame's time stamp: tip centres and rolled angle there
-    off = c.scan.reference_offset(TACTILE_ARRAY.rows)
+    off = c.scan.reference_offset(rows)
     k = np.floor(t * rate - off + 1e-9)
     tau = (k + off) / rate
     got = (k >= 0) & (tau > t_prev + 1e-12)
@@ -608,15 +625,18 @@ def _record_rows(j, s, normal, c: ControllerState, trials, idx) -> np.ndarray:
 
 def _render_rows(c: ControllerState, trials, gens, idx, slot) -> np.ndarray:
     """Assemble and localise the finished frames in ``slot`` of trials ``idx``: the sensed
-    contact angle on each tip, rad, (2, k) (NaN where no contact is found)."""
-    rows, cols = TACTILE_ARRAY.rows, TACTILE_ARRAY.cols
+    contact angle on each tip, rad, (2, k) (NaN where no contact is found): the array, read-out
+    and tips of the setup in force (:func:`tactstiff.setup.current`)."""
+    setup = current()
+    arr, model, fingertip = setup.tactile_array, setup.tactile_model, setup.fingertip
+    rows, cols = arr.rows, arr.cols
     k = idx.size
     out = np.full((2, k), np.nan)
     noisy = trials.noise[idx]
     z = np.zeros((k, 2, rows, cols))
     for q in np.flatnonzero(noisy):  # each noisy trial draws from its own generator
         z[q] = gens[idx[q]].standard_normal((2, rows, cols))
-    centres, _ = tactile.element_centres_mm(TACTILE_ARRAY)
+    centres, _ = tactile.element_centres_mm(arr)
     for tip in range(2):
         arc = c.rows[slot, 0, tip, :, idx]  # (k, rows): contact at each row's read time
         force = np.maximum(c.rows[slot, 1, tip, :, idx], 0.0)
@@ -624,12 +644,19 @@ def _render_rows(c: ControllerState, trials, gens, idx, slot) -> np.ndarray:
         # the arc, so it is the one-row array's reading of the contact shifted by -y_r
         # unchecked: the compiled kernel renders the same model for any force, so must this
         frames = line_contact_frames(
-            (arc - centres).ravel(), np.zeros(arc.size), force.ravel(), array=_ONE_ROW
+            (arc - centres).ravel(),
+            np.zeros(arc.size),
+            force.ravel(),
+            model=model,
+            array=_one_row(arr),
+            fingertip=fingertip,
         ).reshape(k, rows, cols)
         if noisy.any():
-            sensor = tactile.default_sensor(tip + 1)
+            sensor = tactile.default_sensor(tip + 1, model, arr)
             frames[noisy] = read_frames(frames[noisy], sensor, z[noisy, tip])
-        est = tactile.locate_thresholded_centroid(frames)
+        est = tactile.locate_thresholded_centroid(
+            frames, model=model, array=arr, fingertip=fingertip
+        )
         out[tip] = np.where(est.found, np.radians(est.angle_deg), np.nan)
     return out
 
@@ -665,9 +692,10 @@ def _scan_and_deliver(tick, s, normal, c: ControllerState, trials, gens, m) -> N
             c.pipeline[p, :, fi] = result.T
             c.pipeline_frame[p, fi] = frame
         # deliver the frame scanned ``latency`` frame periods ago
-        due = idx[frame_due(tick, trials.tactile_rate[idx])]
+        servo = current().hand.servo_rate
+        due = idx[frame_due(tick, trials.tactile_rate[idx], servo)]
         if due.size:
-            k = np.floor(tick * trials.tactile_rate[due] / HAND.servo_rate + 1e-9).astype(int)
+            k = np.floor(tick * trials.tactile_rate[due] / servo + 1e-9).astype(int)
             k -= c.latency
             p = k % c.pipeline.shape[0]
             delivered = c.pipeline[p, :, due].T

@@ -30,7 +30,8 @@ import numpy as np
 from numba import njit, prange
 
 from .. import tactile
-from ..params import FINGERTIP, HAND, MM, SimulationModel
+from ..params import MM, SimulationModel
+from ..setup import current
 from ..tactile import sensor as _sensor
 from ._closed_forms import kernel, kernel_cdf, tip_forces
 from .controller import FRAME_FIELDS, SQUEEZE_SETTLE_S, ControllerState, Mode
@@ -45,7 +46,7 @@ from .physics import (
     contact_forces,
     model_vector,
 )
-from .sensing import PAPER_SENSOR, ArraySensor, Sensing, filter_gain
+from .sensing import ArraySensor, Sensing, filter_gain
 
 CONTROLLER_FIELDS = (
     "handle_width",
@@ -123,9 +124,13 @@ MAX_POSITION_MM = _sensor.MAX_POSITION_MM
 
 
 def controller_vector(
-    m: SimulationModel, substeps: int, sensor: ArraySensor = PAPER_SENSOR
+    m: SimulationModel, substeps: int, sensor: ArraySensor | None = None
 ) -> np.ndarray:
     """The controller, scan and read-out parameters as the float vector the kernel reads.
+
+    The servo rate, the centroid filter and the fingertip are those of the setup in force
+    (:func:`tactstiff.setup.current`): the compiled loop reads them from this vector, never
+    from a global bound when it was compiled.
 
     Parameters
     ----------
@@ -133,15 +138,17 @@ def controller_vector(
         Controller parameters.
     substeps : int
         Integration steps per servo tick.
-    sensor : ArraySensor
-        The tactile array and its read-out.
+    sensor : ArraySensor, optional
+        The tactile array and its read-out (default: the setup in force's, ``ArraySensor()``).
 
     Returns
     -------
     numpy.ndarray
         Shape ``(len(CONTROLLER_FIELDS),)``, in that order.
     """
-    model, tip = sensor.model, FINGERTIP
+    setup = current()
+    sensor = ArraySensor() if sensor is None else sensor
+    model, tip, servo_rate = sensor.model, setup.fingertip, setup.hand.servo_rate
     width = model.element_width / MM
     values = {
         "handle_width": m.handle_width,
@@ -167,8 +174,8 @@ def controller_vector(
         "approach_start": m.handle_width / 2 + m.tip_radius + m.approach_gap,
         "approach_speed": m.approach_speed,
         "finger_mass": m.finger_mass,
-        "filter_gain": filter_gain(),
-        "servo_rate": HAND.servo_rate,
+        "filter_gain": filter_gain(servo_rate),
+        "servo_rate": servo_rate,
         "reference_offset": 0.0,  # set per scan timing by :func:`inputs`
         "sensor_radius": tip.sensor_radius,
         "counts_per_newton": model.counts_per_newton,
@@ -197,7 +204,7 @@ def inputs(
     model: SimulationModel,
     ctl: ControllerState,
     substeps: int,
-    sensor: ArraySensor = PAPER_SENSOR,
+    sensor: ArraySensor | None = None,
 ) -> tuple:
     """Everything the kernel reads besides the state: parameters, the array and the sensors.
 
@@ -210,13 +217,14 @@ def inputs(
     ctl : ControllerState
         Its scan timing and latency.
     substeps, sensor
-        As :func:`controller_vector`.
+        As :func:`controller_vector` (``sensor`` default: the setup in force's).
 
     Returns
     -------
     tuple
         ``(p, q, settings, array)`` as :func:`run_ticks` takes them.
     """
+    sensor = ArraySensor() if sensor is None else sensor
     arr = sensor.array
     p = model_vector(model)
     q = controller_vector(model, substeps, sensor)
@@ -229,7 +237,7 @@ def inputs(
         np.ascontiguousarray(trials.tactile_rate, dtype=float),
     )
     rows_mm, cols_mm = tactile.element_centres_mm(arr)
-    row = _sensor.row_model(sensor.model, arr)
+    row = _sensor.row_model(sensor.model, arr, current().fingertip)
     q[Q_ELO], q[Q_EHI] = row.edges
     sensors = [tactile.default_sensor(f, model=sensor.model, array=arr) for f in (1, 2)]
     array = (
@@ -283,7 +291,8 @@ class NoiseFrames:
     cols)`` standard-normal block of it. :meth:`buffer` draws the blocks a chunk can use at
     most, after the ones the last chunk left (each generator fills its own trial's blocks,
     on numba's threads: the draws do not depend on which thread made them); :meth:`keep` keeps
-    the unused ones.
+    the unused ones. The servo rate that sizes a chunk's draws is the hand's of the setup in
+    force when the buffer is made (:func:`tactstiff.setup.current`).
 
     Parameters
     ----------
@@ -291,15 +300,18 @@ class NoiseFrames:
         One :class:`numpy.random.Generator` per trial, None where a trial draws no noise.
     rates : (N,) array
         Tactile rate of each trial, Hz (how many frames a chunk can finish).
-    sensor : ArraySensor
-        The array (its rows and columns set the block shape).
+    sensor : ArraySensor, optional
+        The array (its rows and columns set the block shape; default: the setup in force's,
+        ``ArraySensor()``).
     """
 
     THREADED = 1_000_000
     """Draws above which the buffer is filled on numba's threads
     (:func:`numba.get_num_threads`; below, starting them costs more than it saves)."""
 
-    def __init__(self, gens: list, rates: np.ndarray, sensor: ArraySensor = PAPER_SENSOR) -> None:
+    def __init__(self, gens: list, rates: np.ndarray, sensor: ArraySensor | None = None) -> None:
+        sensor = ArraySensor() if sensor is None else sensor
+        self.servo_rate = current().hand.servo_rate
         self.rows = np.array([-1 if g is None else 0 for g in gens], dtype=np.int64)
         self.noisy = np.flatnonzero(self.rows >= 0)
         self.rows[self.noisy] = np.arange(self.noisy.size)
@@ -314,7 +326,7 @@ class NoiseFrames:
         """Most frames one noisy trial can finish in ``ticks`` servo ticks."""
         if not self.noisy.size:
             return 1
-        return int(np.ceil(ticks * self.rates.max() / HAND.servo_rate)) + 2
+        return int(np.ceil(ticks * self.rates.max() / self.servo_rate)) + 2
 
     def buffer(self, ticks: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(z, rows, used)`` for a chunk of ``ticks`` ticks: ``z[rows[i], used[i]]`` is the

@@ -26,7 +26,8 @@ from numpy.typing import ArrayLike
 
 from .. import friction, stiffness
 from .. import validation as v
-from ..params import SIMULATION, SimulationModel
+from ..params import SimulationModel
+from ..setup import current
 from .controller import unchecked_phase_times
 from .physics import (
     K_THETA_RANGE,
@@ -168,7 +169,7 @@ def relative_tilt_deg(run: Run) -> np.ndarray:
 
 
 def friction_margin(
-    run: Run, *, start: str = "lift_end", model: SimulationModel = SIMULATION
+    run: Run, *, start: str = "lift_end", model: SimulationModel | None = None
 ) -> FrictionMargin:
     """Friction-cone margin of each trial of ``run``, step by step.
 
@@ -186,8 +187,9 @@ def friction_margin(
         end of the lift (default: the carried peg, rotation and final hold), at its start,
         or when the grasp closes (the squeeze, which starts outside the cone at 14 deg and
         must slide, is then included).
-    model : SimulationModel
-        The model the run used (timing, weight, contact threshold).
+    model : SimulationModel, optional
+        The model the run used (timing, weight, contact threshold; default: the setup in
+        force (:func:`tactstiff.setup.current`)).
 
     Returns
     -------
@@ -199,6 +201,7 @@ def friction_margin(
         Naming ``start`` (not one of the three), ``run`` or ``model`` (wrong type).
     """
     _check_run(run)
+    model = current().simulation if model is None else model
     check_model("model", model)
     choice("start", start, ("lift_end", "lift_start", "grasp"))
     mu = run.trials.mu[None, None, :]
@@ -260,7 +263,7 @@ def cone_utilisation(
     grasp_force: ArrayLike | None = None,
     *,
     mu: ArrayLike | None = None,
-    model: SimulationModel = SIMULATION,
+    model: SimulationModel | None = None,
 ) -> np.ndarray:
     r"""Friction-cone use of the more loaded contact of the carried peg, quasi-static.
 
@@ -285,8 +288,8 @@ def cone_utilisation(
     mu : array_like, optional
         Tip-handle friction in [:data:`CONE_MU_MIN`, :data:`~.physics.MU_MAX`] (default
         :func:`~.scenario.default_mu`, the Figure 2 bound).
-    model : SimulationModel
-        Geometry and weight.
+    model : SimulationModel, optional
+        Geometry and weight (default: the setup in force (:func:`tactstiff.setup.current`)).
 
     Returns
     -------
@@ -298,6 +301,7 @@ def cone_utilisation(
     ValueError, TypeError
         Naming the argument out of range, or two whose shapes do not broadcast.
     """
+    model = current().simulation if model is None else model
     check_model("model", model)
     tilt = v.in_open_interval("relative_tilt_deg", relative_tilt_deg, -90.0, 90.0)
     force = _grasp_force(grasp_force, model)
@@ -311,7 +315,7 @@ def usable_relative_tilt_deg(
     grasp_force: ArrayLike | None = None,
     *,
     mu: ArrayLike | None = None,
-    model: SimulationModel = SIMULATION,
+    model: SimulationModel | None = None,
 ) -> np.ndarray:
     """Largest tilt relative to the tip line at which the carried peg still sticks, degrees.
 
@@ -327,8 +331,8 @@ def usable_relative_tilt_deg(
     mu : array_like, optional
         Tip-handle friction, as in :func:`cone_utilisation` (default
         :func:`~.scenario.default_mu`).
-    model : SimulationModel
-        Geometry and weight.
+    model : SimulationModel, optional
+        Geometry and weight (default: the setup in force (:func:`tactstiff.setup.current`)).
 
     Returns
     -------
@@ -340,6 +344,7 @@ def usable_relative_tilt_deg(
     ValueError, TypeError
         As :func:`cone_utilisation`.
     """
+    model = current().simulation if model is None else model
     check_model("model", model)
     force = _grasp_force(grasp_force, model)
     mu = _cone_mu(mu, model)
@@ -352,7 +357,7 @@ def usable_relative_tilt_deg(
     return np.where(left > 0, tilt, np.nan)
 
 
-def relative_tilt_rate(model: SimulationModel = SIMULATION) -> float:
+def relative_tilt_rate(model: SimulationModel | None = None) -> float:
     """Change of the tilt relative to the tip line per unit of peg rotation, by rolling.
 
     A flat face rolling on two translating round tips turns ``(d + 2 r_f) / d`` times faster
@@ -362,13 +367,14 @@ def relative_tilt_rate(model: SimulationModel = SIMULATION) -> float:
 
     Parameters
     ----------
-    model : SimulationModel
-        Geometry.
+    model : SimulationModel, optional
+        Geometry (default: the setup in force (:func:`tactstiff.setup.current`)).
 
     Returns
     -------
     float
     """
+    model = current().simulation if model is None else model
     check_model("model", model)
     r, d = model.tip_radius, model.handle_width
     return 2 * r / (d + 2 * r)
@@ -379,7 +385,7 @@ def max_rotation_amplitude_deg(
     grasp_force: ArrayLike | None = None,
     *,
     mu: ArrayLike | None = None,
-    model: SimulationModel = SIMULATION,
+    model: SimulationModel | None = None,
 ) -> np.ndarray:
     r"""Largest rotation amplitude the carried peg takes without a contact sliding, degrees.
 
@@ -407,6 +413,7 @@ def max_rotation_amplitude_deg(
     ValueError, TypeError
         As :func:`cone_utilisation`.
     """
+    model = current().simulation if model is None else model
     check_model("model", model)
     tilt = v.in_open_interval("relative_tilt_deg", relative_tilt_deg, -90.0, 90.0)
     v.broadcast(
@@ -428,7 +435,7 @@ def calculated_offset_deg(
     grasp_force: ArrayLike | None = None,
     *,
     tip_line_deg: ArrayLike = 0.0,
-    model: SimulationModel = SIMULATION,
+    model: SimulationModel | None = None,
     corrections: bool = True,
 ) -> np.ndarray:
     r"""Steady offset of the calculated orientation from the desired one, degrees (Sec. 3.2).
@@ -474,8 +481,9 @@ def calculated_offset_deg(
     tip_line_deg : array_like
         Tilt of the line between the tip centres, degrees clockwise (0: level tips),
         strictly between -45 and 45.
-    model : SimulationModel
-        Geometry, cover stiffness and weight.
+    model : SimulationModel, optional
+        Geometry, cover stiffness and weight (default: the setup in force
+        (:func:`tactstiff.setup.current`)).
     corrections : bool
         Evaluate the whole balance (default) or give the leading term only.
 
@@ -490,6 +498,7 @@ def calculated_offset_deg(
     ValueError, TypeError
         Naming the argument out of range, or two whose shapes do not broadcast.
     """
+    model = current().simulation if model is None else model
     check_model("model", model)
     if not isinstance(corrections, (bool, np.bool_)):
         raise TypeError(f"corrections must be True or False (got {describe(corrections)})")

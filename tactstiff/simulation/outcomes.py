@@ -24,7 +24,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..params import SIMULATION, SimulationModel
+from ..params import SimulationModel
+from ..setup import current
 from .controller import FINAL_HOLD, unchecked_phase_times
 
 HELD, SLID, DROPPED, LIMIT_CYCLE, DIVERGED, NOT_GRASPED = (
@@ -90,7 +91,7 @@ def _first_run(mask: np.ndarray, samples: int) -> int | None:
     return int(idx[0]) if idx.size else None
 
 
-def trial_outcome(run, trial: int = 0, model: SimulationModel = SIMULATION) -> TrialOutcome:
+def trial_outcome(run, trial: int = 0, model: SimulationModel | None = None) -> TrialOutcome:
     """Classify one trial of a :class:`~.scenario.Run` (module docstring for the rules).
 
     Parameters
@@ -99,13 +100,15 @@ def trial_outcome(run, trial: int = 0, model: SimulationModel = SIMULATION) -> T
         A simulated batch.
     trial : int
         The trial's index in the batch.
-    model : SimulationModel
-        The model the run used (its phase timing, grasp force and lift height).
+    model : SimulationModel, optional
+        The model the run used (its phase timing, grasp force and lift height; default: the
+        setup in force, :func:`tactstiff.setup.current`).
 
     Returns
     -------
     TrialOutcome
     """
+    model = current().simulation if model is None else model
     t = run.time_s
     t_grasp = float(run.t_grasp_s[trial])
     diverged = float(run.diverged_s[trial])
@@ -165,6 +168,8 @@ def trial_outcome(run, trial: int = 0, model: SimulationModel = SIMULATION) -> T
     )
 
 
-def trial_outcomes(run, model: SimulationModel = SIMULATION) -> tuple[TrialOutcome, ...]:
-    """:func:`trial_outcome` of every trial of ``run``."""
+def trial_outcomes(run, model: SimulationModel | None = None) -> tuple[TrialOutcome, ...]:
+    """:func:`trial_outcome` of every trial of ``run`` (``model`` default: the setup in force,
+    :func:`tactstiff.setup.current`)."""
+    model = current().simulation if model is None else model
     return tuple(trial_outcome(run, k, model) for k in range(run.t_grasp_s.size))

@@ -3,14 +3,14 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
-from functools import cache
 
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import friction
 from .. import validation as v
-from ..params import HAND, PAPER, SIMULATION, TACTILE_ARRAY, SimulationModel
+from ..params import PAPER, TACTILE_ARRAY, SimulationModel
+from ..setup import current, per_setup
 from . import kernel
 from .controller import (
     FINAL_HOLD,
@@ -37,7 +37,7 @@ from .physics import (
     unchecked_contact_wrench,
     whole,
 )
-from .sensing import PAPER_SENSOR, SENSING, ArraySensor, Sensing, is_tactile
+from .sensing import SENSING, ArraySensor, Sensing, is_tactile
 
 _HELD_CLEARANCE = 0.05
 """Height by which :func:`grasped_state` lifts the peg and tips clear of the table, m."""
@@ -98,7 +98,7 @@ def make_trials(
     tactile_rate: ArrayLike | None = None,
     noise: ArrayLike = True,
     seed: ArrayLike = 0,
-    model: SimulationModel = SIMULATION,
+    model: SimulationModel | None = None,
 ) -> Trials:
     """Build :class:`Trials`, broadcasting every argument to one trial axis.
 
@@ -121,13 +121,15 @@ def make_trials(
         Rotational stiffness, N m/rad, in :data:`K_THETA_RANGE` (default the model's
         ``k_theta``).
     tactile_rate : array_like, optional
-        Tactile scan rate, Hz, in (0, servo rate] (default the 25 Hz of Sec. 4.2).
+        Tactile scan rate, Hz, in (0, servo rate] (default: the array's of the setup in force,
+        :func:`tactstiff.setup.current`; the paper's 25 Hz, Sec. 4.2).
     noise : array_like of bool
         Whether the tactile frames carry sensor noise (booleans, or the integers 0 and 1).
     seed : array_like of int
         Seed of each trial's tactile noise generator, 0 to 2**63 - 1.
-    model : SimulationModel
-        Model the defaults and the checks refer to.
+    model : SimulationModel, optional
+        Model the defaults and the checks refer to (default: the setup in force,
+        :func:`tactstiff.setup.current`).
 
     Returns
     -------
@@ -141,12 +143,15 @@ def make_trials(
     TypeError
         If ``model`` is not a :class:`~tactstiff.params.SimulationModel`.
     """
+    setup = current()
+    model = setup.simulation if model is None else model
+    servo = setup.hand.servo_rate
     check_model("model", model)
     codes = _sensing_codes(sensing)
     mu = default_mu(model) if mu is None else mu
     offset = offset_for_initial_tilt(PAPER.initial_tilt_deg, model) if offset is None else offset
     k_theta = model.k_theta if k_theta is None else k_theta
-    rate = TACTILE_ARRAY.scan_rate if tactile_rate is None else tactile_rate
+    rate = setup.tactile_array.scan_rate if tactile_rate is None else tactile_rate
     seed_cells = np.asarray(seed, dtype=object)
     seed = np.array(
         [whole("seed", x, 0, 2**63 - 1, why="a numpy seed") for x in seed_cells.ravel()],
@@ -188,10 +193,10 @@ def make_trials(
             f"k_theta must lie in [{lo:g}, {hi:g}] N m/rad "
             f"(got {_first(k_theta, (k_theta < lo) | (k_theta > hi))})"
         )
-    if np.any(rate <= 0) or np.any(rate > HAND.servo_rate):
+    if np.any(rate <= 0) or np.any(rate > servo):
         raise ValueError(
-            f"tactile_rate must lie in (0, {HAND.servo_rate:g}] Hz (the servo rate) "
-            f"(got {_first(rate, (rate <= 0) | (rate > HAND.servo_rate))})"
+            f"tactile_rate must lie in (0, {servo:g}] Hz (the servo rate) "
+            f"(got {_first(rate, (rate <= 0) | (rate > servo))})"
         )
     return Trials(codes, mu, offset, k_theta, rate, noise, seed)
 
@@ -255,31 +260,34 @@ def check_run(name: str, run: object) -> Run:
     return v.instance(name, run, Run, "simulate")
 
 
-def default_mu(model: SimulationModel = SIMULATION) -> float:
+def default_mu(model: SimulationModel | None = None) -> float:
     """The fingertip-handle friction coefficient of the simulation (Sec. 5.1).
 
-    The configured hand's (``[contact] friction_coefficient``, :data:`tactstiff.params.CONTACT`)
-    if set; else the paper's, which states the 10 deg prediction of Figure 2 but not ``mu``:
-    inverting eqs 1-2 for the model's handle and tips (20 mm, 15.7 mm) gives 0.453.
+    The setup's (``[contact] friction_coefficient``, the ``contact`` of the setup in force,
+    :func:`tactstiff.setup.current`) if set; else the paper's, which states the 10 deg
+    prediction of Figure 2 but not ``mu``: inverting eqs 1-2 for the model's handle and tips
+    (20 mm, 15.7 mm) gives 0.453.
 
     Parameters
     ----------
-    model : SimulationModel
-        Handle width and tip radius.
+    model : SimulationModel, optional
+        Handle width and tip radius (default: the setup in force).
 
     Returns
     -------
     float
     """
-    from .. import params
-
+    setup = current()
+    model = setup.simulation if model is None else model
     check_model("model", model)
-    if params.CONTACT.friction is not None:
-        return float(params.CONTACT.friction)
+    if setup.contact.friction is not None:
+        return float(setup.contact.friction)
     return friction.paper_bound_friction(model.handle_width, model.tip_radius)
 
 
-def offset_for_initial_tilt(tilt_deg: ArrayLike, model: SimulationModel = SIMULATION) -> np.ndarray:
+def offset_for_initial_tilt(
+    tilt_deg: ArrayLike, model: SimulationModel | None = None
+) -> np.ndarray:
     """Base offset at which finger 1 has tipped the peg to ``tilt_deg`` when finger 2 touches.
 
     Rigid geometry: the peg pivots on its base corner; with both tips level and touching, the
@@ -290,33 +298,37 @@ def offset_for_initial_tilt(tilt_deg: ArrayLike, model: SimulationModel = SIMULA
     ----------
     tilt_deg : array_like
         Tilt when the grasp closes, degrees, strictly between -45 and 45.
-    model : SimulationModel
-        Base half-width and grasp height.
+    model : SimulationModel, optional
+        Base half-width and grasp height (default: the setup in force,
+        :func:`tactstiff.setup.current`).
 
     Returns
     -------
     numpy.ndarray
         Offset towards finger 1, m.
     """
+    model = current().simulation if model is None else model
     check_model("model", model)
     t = np.radians(v.in_open_interval("tilt_deg", tilt_deg, -45.0, 45.0))
     w, h = model.base_half_width, model.grasp_height
     return w * (1 - np.cos(t)) + np.tan(t) * (h - w * np.sin(t))
 
 
-def scenario_duration(m: SimulationModel = SIMULATION) -> float:
+def scenario_duration(m: SimulationModel | None = None) -> float:
     """Length of the Sec. 5.1 scenario, s: approach, then the phases of
     :func:`~.controller.phase_times` to the end of the final hold.
 
     Parameters
     ----------
-    m : SimulationModel
-        Approach and trajectory timing.
+    m : SimulationModel, optional
+        Approach and trajectory timing (default: the setup in force,
+        :func:`tactstiff.setup.current`).
 
     Returns
     -------
     float
     """
+    m = current().simulation if m is None else m
     check_model("m", m)
     approach = (m.approach_gap + m.handle_width) / m.approach_speed
     return unchecked_phase_times(approach, m).end
@@ -330,20 +342,21 @@ def _level_tips(half_span, height: float, n: int) -> np.ndarray:
     return tip
 
 
-def standing_state(trials: Trials, m: SimulationModel = SIMULATION) -> State:
+def standing_state(trials: Trials, m: SimulationModel | None = None) -> State:
     """Peg upright on the table at its offset, fingers open and level (start of Sec. 5.1).
 
     Parameters
     ----------
     trials : Trials
         Per-trial base offsets.
-    m : SimulationModel
-        Geometry.
+    m : SimulationModel, optional
+        Geometry (default: the setup in force, :func:`tactstiff.setup.current`).
 
     Returns
     -------
     State
     """
+    m = current().simulation if m is None else m
     check_trials("trials", trials)
     check_model("m", m)
     n = trials.n
@@ -360,7 +373,7 @@ def standing_state(trials: Trials, m: SimulationModel = SIMULATION) -> State:
 def grasped_state(
     trials: Trials,
     tilt_deg: ArrayLike = 0.0,
-    m: SimulationModel = SIMULATION,
+    m: SimulationModel | None = None,
     *,
     squeeze: float | None = None,
 ) -> State:
@@ -373,8 +386,9 @@ def grasped_state(
     tilt_deg : array_like
         Peg tilt, degrees from vertical, positive clockwise, strictly between -45 and 45; a
         scalar or one per trial.
-    m : SimulationModel
-        Geometry and contact stiffness.
+    m : SimulationModel, optional
+        Geometry and contact stiffness (default: the setup in force,
+        :func:`tactstiff.setup.current`).
     squeeze : float, optional
         Normal force whose indentation of the cover the tips start at, N, in [0,
         :data:`MAX_FORCE_N`] (default the grasp force).
@@ -389,6 +403,7 @@ def grasped_state(
         Naming the argument out of range, or ``tilt_deg`` and ``trials`` when the tilts are
         not one per trial.
     """
+    m = current().simulation if m is None else m
     check_trials("trials", trials)
     check_model("m", m)
     n = trials.n
@@ -573,8 +588,12 @@ def contact_points(s: State, m: SimulationModel) -> np.ndarray:
 MAX_DURATION_S = 600.0
 """Longest simulated time of one call, s (ten minutes: a run of that length takes minutes)."""
 
-MIN_DURATION_S = 1 / HAND.servo_rate
-"""Shortest simulated time of one call, s: one servo tick (so a run records a sample)."""
+
+def min_duration_s() -> float:
+    """Shortest simulated time of one call, s: one servo tick of the hand of the setup in
+    force (:func:`tactstiff.setup.current`), so a run records a sample."""
+    return 1 / current().hand.servo_rate
+
 
 MAX_SAMPLES = 10_000_000
 """Most recorded samples (servo ticks recorded times trials) of one run: each takes about
@@ -591,12 +610,12 @@ def simulate(
     trials: Trials,
     *,
     duration: float | None = None,
-    model: SimulationModel = SIMULATION,
+    model: SimulationModel | None = None,
     state: State | None = None,
     record_every: int = 1,
     progress: bool = False,
     engine: str = "compiled",
-    sensor: ArraySensor = PAPER_SENSOR,
+    sensor: ArraySensor | None = None,
 ) -> Run:
     """Run every trial of ``trials`` at once through the Sec. 5.1 scenario.
 
@@ -605,10 +624,11 @@ def simulate(
     trials : Trials
         From :func:`make_trials`.
     duration : float, optional
-        Simulated time, s, in [:data:`MIN_DURATION_S`, :data:`MAX_DURATION_S`] (default
+        Simulated time, s, in [:func:`min_duration_s`, :data:`MAX_DURATION_S`] (default
         :func:`scenario_duration`).
-    model : SimulationModel
-        Physical and controller parameters.
+    model : SimulationModel, optional
+        Physical and controller parameters (default: the setup in force,
+        :func:`tactstiff.setup.current`, whose hand also sets the servo rate).
     state : State, optional
         Initial state (default :func:`standing_state`: the peg upright on the table), finite,
         one column per trial. A state whose tips already press harder than the contact
@@ -623,9 +643,10 @@ def simulate(
         physics in one compiled loop per trial). ``"numpy"``: the reference loop, the
         controller of :func:`.controller.controller_tick` stepping the whole batch per tick
         (about a hundred times slower; the tests hold the two to 1e-9).
-    sensor : ArraySensor
-        The tactile array on each fingertip and its read-out (default the paper's 8 x 8;
-        another array needs the compiled engine).
+    sensor : ArraySensor, optional
+        The tactile array on each fingertip and its read-out (default: the setup in force's,
+        ``ArraySensor()``; the paper's 8 x 8; another array than the setup's needs the
+        compiled engine).
 
     Returns
     -------
@@ -637,13 +658,16 @@ def simulate(
     ValueError, TypeError
         Naming the argument out of range (or ``state`` and ``trials`` whose trials differ).
     """
+    model = current().simulation if model is None else model
+    sensor = ArraySensor() if sensor is None else sensor
+    servo = current().hand.servo_rate
     check_trials("trials", trials)
     check_model("model", model)
     sub = _substeps(model)
     duration = scenario_duration(model) if duration is None else _duration("duration", duration)
     record_every = whole("record_every", record_every, 1, 10**6)
     n = trials.n
-    ticks = round(duration * HAND.servo_rate)
+    ticks = round(duration * servo)
     samples = -(-ticks // record_every) * n
     if samples > MAX_SAMPLES:
         raise ValueError(
@@ -657,8 +681,10 @@ def simulate(
     if not isinstance(sensor, ArraySensor):
         raise TypeError(f"sensor must be an ArraySensor (got {describe(sensor)})")
     engine = choice("engine", engine, ENGINES)
-    if engine == "numpy" and sensor != PAPER_SENSOR:
-        raise ValueError("engine='numpy' reads the paper's array only: use engine='compiled'")
+    if engine == "numpy" and sensor != ArraySensor():
+        raise ValueError(
+            "engine='numpy' reads the array of the setup in force only: use engine='compiled'"
+        )
     s = standing_state(trials, model) if state is None else state.copy()
     ctl = ControllerState.start(n, model.tactile_latency_frames, rows=sensor.array.rows)
     # one generator per noisy tactile trial, so a trial's noise does not depend on the batch
@@ -680,12 +706,12 @@ def simulate(
                                   sensor)  # fmt: skip
     rec = _Recorder()
     for tick in range(ticks):
-        t = tick / HAND.servo_rate
+        t = tick / servo
         theta_est, theta_des, lift = controller_tick(tick, t, s, normal, ctl, trials, gens, model)
         if tick % record_every == 0:
             rec.add(t, s, mu, theta_des, theta_est, lift, model)
         advance_state(s, sub, ctl.command, mu, p, normal)
-        _freeze_diverged(s, start, normal, ctl, diverged, t + 1 / HAND.servo_rate)
+        _freeze_diverged(s, start, normal, ctl, diverged, t + 1 / servo)
         bar(1)
     bar(None)
     return rec.run(ctl.t_switch.copy(), trials, diverged)
@@ -704,6 +730,7 @@ def _simulate_compiled(
     """:func:`simulate`'s servo loop in the compiled kernel, in chunks of ticks (the noise
     each chunk may use is drawn ahead; the progress bar moves per chunk)."""
     n = trials.n
+    servo = current().hand.servo_rate
     if bar is not None:
         kernel.announce_compile()
     p, q, settings, array = kernel.inputs(trials, model, ctl, sub, sensor)
@@ -713,7 +740,7 @@ def _simulate_compiled(
     rec = tuple(np.full((rows, *sh, n), np.nan) for sh in shapes)
     chunk = ticks
     if noise.noisy.size:  # noise drawn ahead: about rate / servo blocks per trial and tick
-        block = np.prod(noise.shape) * 8 * noise.rates.max() / HAND.servo_rate
+        block = np.prod(noise.shape) * 8 * noise.rates.max() / servo
         chunk = max(1, int(_NOISE_CHUNK_BYTES / (block * noise.noisy.size)))
     if bar is not None:
         chunk = min(chunk, max(1, -(-ticks // 20)))  # at least 20 progress updates
@@ -729,7 +756,7 @@ def _simulate_compiled(
     if bar is not None:
         bar(None)
     des, calc, act, force, nrm, tang, point, tip, lift, base = rec
-    time_s = np.arange(0, ticks, record_every) / HAND.servo_rate
+    time_s = np.arange(0, ticks, record_every) / servo
     dead = time_s[:, None] >= diverged[None, :]
     nan_after = lambda a: np.where(dead.reshape(dead.shape[0], *([1] * (a.ndim - 2)), n), np.nan, a)  # noqa: E731
     return Run(
@@ -751,23 +778,25 @@ def _simulate_compiled(
 
 
 def _duration(name: str, value: object) -> float:
-    """A simulated time in [:data:`MIN_DURATION_S`, :data:`MAX_DURATION_S`], s."""
+    """A simulated time in [:func:`min_duration_s`, :data:`MAX_DURATION_S`], s."""
     t = scalar(name, value)
-    if not MIN_DURATION_S <= t <= MAX_DURATION_S:
+    shortest = min_duration_s()
+    if not shortest <= t <= MAX_DURATION_S:
         raise ValueError(
-            f"{name} must lie in [{MIN_DURATION_S:g}, {MAX_DURATION_S:g}] s (got {t:g}): at "
+            f"{name} must lie in [{shortest:g}, {MAX_DURATION_S:g}] s (got {t:g}): at "
             "least one servo tick, and longer runs take hours"
         )
     return t
 
 
 def _substeps(m: SimulationModel) -> int:
-    """Integration steps per servo tick; ``m.dt`` must divide the servo period."""
-    sub = round(1 / (m.dt * HAND.servo_rate))
-    if sub < 1 or abs(sub * m.dt * HAND.servo_rate - 1) > 1e-9:
+    """Integration steps per servo tick (the hand's of the setup in force); ``m.dt`` must
+    divide the servo period."""
+    servo = current().hand.servo_rate
+    sub = round(1 / (m.dt * servo))
+    if sub < 1 or abs(sub * m.dt * servo - 1) > 1e-9:
         raise ValueError(
-            f"model.dt must divide the servo period ({1e3 / HAND.servo_rate:g} ms at "
-            f"{HAND.servo_rate:g} Hz)"
+            f"model.dt must divide the servo period ({1e3 / servo:g} ms at {servo:g} Hz)"
         )
     return sub
 
@@ -809,7 +838,7 @@ def squeeze(
     duration: float,
     rise_time: float,
     force: float | None = None,
-    model: SimulationModel = SIMULATION,
+    model: SimulationModel | None = None,
     hold_stiffness: float = 2.0e4,
     hold_damping: float = 40.0,
 ) -> Run:
@@ -828,14 +857,14 @@ def squeeze(
         Initial tilt, degrees from vertical, positive clockwise, strictly between -45 and
         45; a scalar or one per trial.
     duration : float
-        Simulated time, s, in [:data:`MIN_DURATION_S`, :data:`MAX_DURATION_S`].
+        Simulated time, s, in [:func:`min_duration_s`, :data:`MAX_DURATION_S`].
     rise_time : float
         Time for the squeeze force to rise to ``force``, s, in (0, :data:`MAX_DURATION_S`].
     force : float, optional
         Final squeeze force of each tip, N, in [0, :data:`MAX_FORCE_N`] (default
         ``model.grasp_force``).
-    model : SimulationModel
-        Physical parameters.
+    model : SimulationModel, optional
+        Physical parameters (default: the setup in force, :func:`tactstiff.setup.current`).
     hold_stiffness, hold_damping : float
         Servo holding each tip's height, N/m in (0, :data:`MAX_HOLD_STIFFNESS`] and N s/m in
         [0, :data:`MAX_HOLD_DAMPING`] (stiffer or more damped, the servo updated every
@@ -855,6 +884,7 @@ def squeeze(
         Naming the argument out of range (or ``tilt_deg`` and ``trials`` when the tilts are
         not one per trial).
     """
+    model = current().simulation if model is None else model
     m = check_model("model", model)
     check_trials("trials", trials)
     duration = _duration("duration", duration)
@@ -875,7 +905,7 @@ def squeeze(
             "hold_damping", scalar("hold_damping", hold_damping), 0, MAX_HOLD_DAMPING
         )
     )
-    if trials.n * round(duration * HAND.servo_rate) > MAX_SAMPLES:
+    if trials.n * round(duration * current().hand.servo_rate) > MAX_SAMPLES:
         raise ValueError(
             f"duration and trials would record more than {MAX_SAMPLES} samples (memory)"
         )
@@ -957,10 +987,9 @@ def trial_seed(scheme: str | int, rate_hz: float, gain_index: int, replicate: in
         values = [int(s) for s in Sensing]
         code = whole("scheme", scheme, min(values), max(values), why="a Sensing value")
     rate = scalar("rate_hz", rate_hz)
-    if not 0 < rate <= HAND.servo_rate:
-        raise ValueError(
-            f"rate_hz must lie in (0, {HAND.servo_rate:g}] Hz (the servo rate) (got {rate:g})"
-        )
+    servo = current().hand.servo_rate
+    if not 0 < rate <= servo:
+        raise ValueError(f"rate_hz must lie in (0, {servo:g}] Hz (the servo rate) (got {rate:g})")
     gain_index = whole("gain_index", gain_index, 0, 2**63 - 1)
     replicate = whole("replicate", replicate, 0, 2**63 - 1)
     entropy = [code, round(rate * 1000), int(gain_index), int(replicate)]
@@ -1084,7 +1113,7 @@ class GraspSummary:
 
 
 def final_hold(
-    run: Run, trial: int | None = None, model: SimulationModel = SIMULATION
+    run: Run, trial: int | None = None, model: SimulationModel | None = None
 ) -> np.ndarray:
     """Which samples of ``run`` lie in the final hold after the rotation.
 
@@ -1094,8 +1123,8 @@ def final_hold(
         A simulated batch.
     trial : int, optional
         One trial, an index into the run (default every trial).
-    model : SimulationModel
-        The timing the run used.
+    model : SimulationModel, optional
+        The timing the run used (default: the setup in force, :func:`tactstiff.setup.current`).
 
     Returns
     -------
@@ -1109,6 +1138,7 @@ def final_hold(
     ValueError, TypeError
         Naming ``trial`` (not an index of the run), ``run`` or ``model`` (wrong type).
     """
+    model = current().simulation if model is None else model
     check_run("run", run)
     check_model("model", model)
     if trial is not None:
@@ -1119,7 +1149,7 @@ def final_hold(
     return hold if trial is None else hold[:, trial]
 
 
-def summarize(run: Run, trial: int = 0, model: SimulationModel = SIMULATION) -> GraspSummary:
+def summarize(run: Run, trial: int = 0, model: SimulationModel | None = None) -> GraspSummary:
     """The Sec. 5.1 numbers of one trial.
 
     Parameters
@@ -1128,13 +1158,15 @@ def summarize(run: Run, trial: int = 0, model: SimulationModel = SIMULATION) -> 
         From :func:`simulate`.
     trial : int
         Trial index in the batch.
-    model : SimulationModel
-        The trajectory timing the run used (:func:`~.controller.phase_times`).
+    model : SimulationModel, optional
+        The trajectory timing the run used (:func:`~.controller.phase_times`; default: the
+        setup in force, :func:`tactstiff.setup.current`).
 
     Returns
     -------
     GraspSummary
     """
+    model = current().simulation if model is None else model
     check_run("run", run)
     check_model("model", model)
     t = run.time_s
@@ -1167,31 +1199,49 @@ PAPER_TRIALS = ("no tactile", "no tactile, 4x gain", "tactile")
 """The kinds of trial of :func:`paper_runs`, in batch order: trial 0 is Figure 5, trial 1 the
 same grasp at four times the rotational stiffness, and from trial 2 on
 :data:`PAPER_REPLICATES` seeded replicates of tactile scheme (a) at each rate of
-:data:`PAPER_RATES_HZ` (:func:`paper_replicates`); Figure 6 draws the first one at 25 Hz."""
+:func:`paper_rates_hz` (:func:`paper_replicates`); Figure 6 draws the first one at the
+array's scan rate (the paper's 25 Hz)."""
 
 PAPER_REPLICATES = 32
 """Seeded replicates of the tactile trials of :func:`paper_runs` at each rate: the Figure 6
 statistics and the hold errors (:func:`hold_error`) are means over them with 95 % intervals."""
 
 PAPER_RATES_HZ = (TACTILE_ARRAY.scan_rate, TACTILE_ARRAY.improved_scan_rate)
-"""Tactile rates of :func:`paper_runs`' replicates: the paper's 25 Hz and the 200 Hz an
-improved sensor "should attain" (Sec. 5.2)."""
+"""The paper's tactile rates, whatever the setup in force: its 25 Hz and the 200 Hz an
+improved sensor "should attain" (Sec. 5.2); :func:`paper_runs` runs its replicates at the
+setup's (:func:`paper_rates_hz`), these for the paper's setup."""
 
 
-def paper_replicates(rate_hz: float = TACTILE_ARRAY.scan_rate) -> np.ndarray:
+def paper_rates_hz() -> tuple[float, ...]:
+    """Tactile rates of :func:`paper_runs`' replicates: the scan rate and the improved scan
+    rate of the array of the setup in force (:func:`tactstiff.setup.current`; for the
+    paper's, :data:`PAPER_RATES_HZ`), once each.
+
+    Returns
+    -------
+    tuple of float
+        Hz, the scan rate first.
+    """
+    array = current().tactile_array
+    return tuple(dict.fromkeys(float(r) for r in (array.scan_rate, array.improved_scan_rate)))
+
+
+def paper_replicates(rate_hz: float | None = None) -> np.ndarray:
     """Indices in :func:`paper_runs` of the tactile replicates at ``rate_hz``.
 
     Parameters
     ----------
-    rate_hz : float
-        One of :data:`PAPER_RATES_HZ`.
+    rate_hz : float, optional
+        One of :func:`paper_rates_hz` (default: the array's scan rate of the setup in force,
+        :func:`tactstiff.setup.current`).
 
     Returns
     -------
     numpy.ndarray of int
         :data:`PAPER_REPLICATES` indices, replicate 0 first.
     """
-    rates = [float(r) for r in PAPER_RATES_HZ]
+    rate_hz = current().tactile_array.scan_rate if rate_hz is None else rate_hz
+    rates = list(paper_rates_hz())
     if scalar("rate_hz", rate_hz) not in rates:
         raise ValueError(f"rate_hz must be one of {rates} Hz (got {rate_hz!r})")
     start = 2 + rates.index(float(rate_hz)) * PAPER_REPLICATES
@@ -1210,41 +1260,45 @@ def _replicate_trials(rate_hz: float, replicates: int, model: SimulationModel) -
     )
 
 
-def paper_runs(model: SimulationModel = SIMULATION) -> Run:
+def paper_runs(model: SimulationModel | None = None) -> Run:
     """Figures 5 and 6 and the tactile replicates in one batch (seeded by identity; cached).
 
     Trials (:data:`PAPER_TRIALS`): no tactile sensing at gain ``k_theta`` and at four times
     it (noise-free: without touch there is no sensor noise), then
     :data:`PAPER_REPLICATES` replicates of tactile scheme (a), the filtered thresholded
-    centroid, at ``k_theta_tactile``, at each rate of :data:`PAPER_RATES_HZ`, each seeded
+    centroid, at ``k_theta_tactile``, at each rate of :func:`paper_rates_hz`, each seeded
     :func:`trial_seed` ``("tactile_filtered", rate, 0, replicate)``. One batch shares the
-    servo loop's per-tick cost.
+    servo loop's per-tick cost. The hand, sensor and rates are those of the setup in force
+    (:func:`tactstiff.setup.current`); the batch is cached per setup.
 
     Parameters
     ----------
-    model : SimulationModel
-        Physical and controller parameters.
+    model : SimulationModel, optional
+        Physical and controller parameters (default: the setup in force).
 
     Returns
     -------
     Run
     """
+    model = current().simulation if model is None else model
     return _paper_runs(check_model("model", model))
 
 
-@cache
+@per_setup
 def _paper_runs(model: SimulationModel) -> Run:
-    """:func:`paper_runs`, cached on the model alone (however the caller spelt it)."""
+    """:func:`paper_runs`, cached on the setup and the model alone (however the caller spelt
+    it)."""
     none = [Sensing.NONE, Sensing.NONE]
+    scan_rate = current().tactile_array.scan_rate
     figure5 = make_trials(
         none,
         k_theta=[model.k_theta, 4 * model.k_theta],
         noise=False,
-        seed=[trial_seed(Sensing.NONE, TACTILE_ARRAY.scan_rate, g, 0) for g in (0, 1)],
+        seed=[trial_seed(Sensing.NONE, scan_rate, g, 0) for g in (0, 1)],
         model=model,
     )
     batches = [figure5] + [
-        _replicate_trials(rate, PAPER_REPLICATES, model) for rate in PAPER_RATES_HZ
+        _replicate_trials(rate, PAPER_REPLICATES, model) for rate in paper_rates_hz()
     ]
     trials = Trials(
         *(np.concatenate([getattr(b, f) for b in batches]) for f in Trials.__dataclass_fields__)
@@ -1310,15 +1364,16 @@ class HoldError:
 def _replicate_run(
     rate_hz: float, replicates: int, model: SimulationModel, sensor: ArraySensor
 ) -> tuple[Run, np.ndarray]:
-    """The run holding the replicates and their indices: :func:`paper_runs` when it has them."""
-    paper_rate = float(rate_hz) in [float(r) for r in PAPER_RATES_HZ]
-    if paper_rate and replicates <= PAPER_REPLICATES and sensor == PAPER_SENSOR:
+    """The run holding the replicates and their indices: :func:`paper_runs` when it has them
+    (at the rates of the setup in force and with its sensor)."""
+    paper_rate = float(rate_hz) in paper_rates_hz()
+    if paper_rate and replicates <= PAPER_REPLICATES and sensor == ArraySensor():
         return paper_runs(model), paper_replicates(rate_hz)[:replicates]
     run = _own_replicates(float(rate_hz), int(replicates), model, sensor)
     return run, np.arange(int(replicates))
 
 
-@cache
+@per_setup
 def _own_replicates(
     rate_hz: float, replicates: int, model: SimulationModel, sensor: ArraySensor
 ) -> Run:
@@ -1327,17 +1382,17 @@ def _own_replicates(
 
 
 def hold_error(
-    scan_rate: float = 25.0,
+    scan_rate: float | None = None,
     *,
     replicates: int = PAPER_REPLICATES,
-    model: SimulationModel = SIMULATION,
-    sensor: ArraySensor = PAPER_SENSOR,
+    model: SimulationModel | None = None,
+    sensor: ArraySensor | None = None,
 ) -> HoldError:
     """Hold error of tactile scheme (a) at ``scan_rate`` over seeded replicates (cached).
 
     Each replicate runs the Sec. 5.1 scenario (grasp, lift, rotation, final hold) at the
     Figure 6 gain ``k_theta_tactile``; over its final hold the mean of actual - desired is
-    its bias and the RMS about that mean its jitter. At the rates of :data:`PAPER_RATES_HZ`
+    its bias and the RMS about that mean its jitter. At the rates of :func:`paper_rates_hz`
     the replicates are those of :func:`paper_runs` (no extra simulation); other rates run
     their own batch with the same identity seeds.
 
@@ -1348,14 +1403,16 @@ def hold_error(
 
     Parameters
     ----------
-    scan_rate : float
-        Tactile scan rate, Hz, in (0, servo rate].
+    scan_rate : float, optional
+        Tactile scan rate, Hz, in (0, servo rate] (default: the array's of the setup in force,
+        :func:`tactstiff.setup.current`; the paper's 25 Hz).
     replicates : int
         Number of seeded replicates, 2 to :data:`MAX_REPLICATES`.
-    model : SimulationModel
-        Physical and controller parameters.
-    sensor : ArraySensor
-        The tactile array read (default the paper's; another array runs its own batch).
+    model : SimulationModel, optional
+        Physical and controller parameters (default: the setup in force).
+    sensor : ArraySensor, optional
+        The tactile array read (default: the setup in force's, ``ArraySensor()``; another
+        array runs its own batch).
 
     Returns
     -------
@@ -1366,13 +1423,18 @@ def hold_error(
     ValueError, TypeError
         Naming the argument out of range (or ``model`` not a model).
     """
+    setup = current()
+    scan_rate = setup.tactile_array.scan_rate if scan_rate is None else scan_rate
+    model = setup.simulation if model is None else model
+    sensor = ArraySensor() if sensor is None else sensor
     check_model("model", model)
     replicates = whole(
         "replicates", replicates, 2, MAX_REPLICATES, why="each one a full run of the scenario"
     )
     rate = scalar("scan_rate", scan_rate)
-    if not 0 < rate <= HAND.servo_rate:
-        raise ValueError(f"scan_rate must lie in (0, {HAND.servo_rate:g}] Hz (got {rate:g})")
+    servo = setup.hand.servo_rate
+    if not 0 < rate <= servo:
+        raise ValueError(f"scan_rate must lie in (0, {servo:g}] Hz (got {rate:g})")
     if not isinstance(sensor, ArraySensor):
         raise TypeError(f"sensor must be an ArraySensor (got {describe(sensor)})")
     return _hold_error(rate, replicates, model, sensor)
@@ -1382,11 +1444,11 @@ MAX_REPLICATES = 1024
 """Most replicates of :func:`hold_error` (each is a full run of the Sec. 5.1 scenario)."""
 
 
-@cache
+@per_setup
 def _hold_error(
-    scan_rate: float, replicates: int, model: SimulationModel, sensor: ArraySensor = PAPER_SENSOR
+    scan_rate: float, replicates: int, model: SimulationModel, sensor: ArraySensor
 ) -> HoldError:
-    """:func:`hold_error`, cached on its normalised arguments."""
+    """:func:`hold_error`, cached on the setup in force and its normalised arguments."""
     from . import margins
 
     run, idx = _replicate_run(scan_rate, replicates, model, sensor)
@@ -1449,7 +1511,7 @@ def _hold_error(
 
 
 def tracking_error_deg(
-    scan_rate: float = TACTILE_ARRAY.scan_rate, model: SimulationModel = SIMULATION
+    scan_rate: float | None = None, model: SimulationModel | None = None
 ) -> float:
     """RMS of actual - desired orientation over the final hold, degrees (Sec. 5.1-5.2).
 
@@ -1459,10 +1521,11 @@ def tracking_error_deg(
 
     Parameters
     ----------
-    scan_rate : float
-        Tactile scan rate, Hz, in (0, servo rate].
-    model : SimulationModel
-        Physical and controller parameters.
+    scan_rate : float, optional
+        Tactile scan rate, Hz, in (0, servo rate] (default: the array's of the setup in force,
+        :func:`tactstiff.setup.current`).
+    model : SimulationModel, optional
+        Physical and controller parameters (default: the setup in force).
 
     Returns
     -------
@@ -1537,7 +1600,7 @@ MAX_SENSITIVITY_VALUES = 64
 def squeeze_sensitivity(
     rise_times_s: tuple[float, ...] = RISE_TIMES_S,
     k_xy: tuple[float, ...] = K_XY_N_PER_M,
-    model: SimulationModel = SIMULATION,
+    model: SimulationModel | None = None,
 ) -> SqueezeSensitivity:
     """Tilt after the squeeze against the grasp-force rise time and ``k_xy`` (cached).
 
@@ -1555,8 +1618,8 @@ def squeeze_sensitivity(
     k_xy : sequence of float
         Cartesian stiffnesses, N/m, in :data:`K_XY_RANGE`; 1 to
         :data:`MAX_SENSITIVITY_VALUES`.
-    model : SimulationModel
-        The model varied.
+    model : SimulationModel, optional
+        The model varied (default: the setup in force, :func:`tactstiff.setup.current`).
 
     Returns
     -------
@@ -1567,6 +1630,7 @@ def squeeze_sensitivity(
     ValueError, TypeError
         Naming the argument that is empty, too long, out of range or not a model.
     """
+    model = current().simulation if model is None else model
     check_model("model", model)
     rise = _values("rise_times_s", rise_times_s, RISE_TIME_RANGE_S)
     kxy = _values("k_xy", k_xy, K_XY_RANGE)
@@ -1583,11 +1647,12 @@ def _values(name: str, values: object, bounds: tuple[float, float]) -> tuple[flo
     return tuple(float(x) for x in arr)
 
 
-@cache
+@per_setup
 def _squeeze_sensitivity(
     rise_times_s: tuple[float, ...], k_xy: tuple[float, ...], model: SimulationModel
 ) -> SqueezeSensitivity:
-    """:func:`squeeze_sensitivity`, cached on its normalised arguments."""
+    """:func:`squeeze_sensitivity`, cached on the setup in force and its normalised
+    arguments."""
     rise = np.array([float(r) for r in rise_times_s])
     kxy = np.array([float(k) for k in k_xy])
     return SqueezeSensitivity(

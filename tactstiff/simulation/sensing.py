@@ -17,7 +17,8 @@ from enum import IntEnum
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..params import HAND, TACTILE_ARRAY, TACTILE_MODEL, TactileArray, TactileModel
+from ..params import TACTILE_ARRAY, TACTILE_MODEL, TactileArray, TactileModel
+from ..setup import current
 
 
 class Sensing(IntEnum):
@@ -155,34 +156,38 @@ class ScanTiming:
         if not 0.0 <= self.scan_fraction <= 1.0:
             raise ValueError(f"scan_fraction must lie in [0, 1] (got {self.scan_fraction!r})")
 
-    def row_offsets(self, rows: int = TACTILE_ARRAY.rows) -> np.ndarray:
+    def row_offsets(self, rows: int | None = None) -> np.ndarray:
         """Read time of each row after the frame's start, in frame periods: ``f r / R``.
 
         Parameters
         ----------
-        rows : int
-            Rows of the array ``R``.
+        rows : int, optional
+            Rows of the array ``R`` (default: the array of the setup in force,
+            :func:`tactstiff.setup.current`).
 
         Returns
         -------
         numpy.ndarray
             Shape ``(rows,)``, in ``[0, f)``.
         """
+        rows = current().tactile_array.rows if rows is None else rows
         return self.scan_fraction * np.arange(rows) / rows
 
-    def reference_offset(self, rows: int = TACTILE_ARRAY.rows) -> float:
+    def reference_offset(self, rows: int | None = None) -> float:
         """The frame's time stamp after its start, in frame periods: the mean row time,
         ``f (R - 1) / (2 R)``.
 
         Parameters
         ----------
-        rows : int
-            Rows of the array ``R``.
+        rows : int, optional
+            Rows of the array ``R`` (default: the array of the setup in force,
+            :func:`tactstiff.setup.current`).
 
         Returns
         -------
         float
         """
+        rows = current().tactile_array.rows if rows is None else rows
         return float(self.scan_fraction * (rows - 1) / (2 * rows))
 
 
@@ -195,7 +200,7 @@ SNAPSHOT = ScanTiming(0.0)
 
 
 def row_times(
-    frame: ArrayLike, rate: ArrayLike, timing: ScanTiming = SCAN, rows: int = TACTILE_ARRAY.rows
+    frame: ArrayLike, rate: ArrayLike, timing: ScanTiming = SCAN, rows: int | None = None
 ) -> np.ndarray:
     """Read times of the rows of tactile frame ``frame`` (s; :class:`ScanTiming`, Sec. 5.2).
 
@@ -207,19 +212,21 @@ def row_times(
         Tactile frame rate, Hz.
     timing : ScanTiming
         When the rows are read.
-    rows : int
-        Rows of the array.
+    rows : int, optional
+        Rows of the array (default: the array of the setup in force,
+        :func:`tactstiff.setup.current`).
 
     Returns
     -------
     numpy.ndarray
         ``frame`` and ``rate`` broadcast, with a trailing axis of ``rows``.
     """
+    rows = current().tactile_array.rows if rows is None else rows
     k = np.asarray(frame, dtype=float)[..., None]
     return (k + timing.row_offsets(rows)) / np.asarray(rate, dtype=float)[..., None]
 
 
-def frame_due(tick: ArrayLike, rate: ArrayLike, servo_rate: float = HAND.servo_rate) -> np.ndarray:
+def frame_due(tick: ArrayLike, rate: ArrayLike, servo_rate: float | None = None) -> np.ndarray:
     """Whether a tactile frame period starts at servo tick ``tick`` (Sec. 4.2, 5.2).
 
     Frame ``k`` starts at ``k / rate`` (its rows are then read over the frame,
@@ -233,37 +240,43 @@ def frame_due(tick: ArrayLike, rate: ArrayLike, servo_rate: float = HAND.servo_r
         Servo tick index (0 at the start of the run).
     rate : array_like of float
         Tactile scan rate, Hz.
-    servo_rate : float
-        Servo rate, Hz (500 Hz, Sec. 4.1).
+    servo_rate : float, optional
+        Servo rate, Hz (default: the hand's of the setup in force,
+        :func:`tactstiff.setup.current`; the paper's 500 Hz, Sec. 4.1).
 
     Returns
     -------
     numpy.ndarray of bool
         ``tick`` and ``rate`` broadcast together.
     """
+    servo_rate = current().hand.servo_rate if servo_rate is None else servo_rate
     tick = np.asarray(tick)
     now = np.floor(tick * rate / servo_rate + 1e-9)
     before = np.floor((tick - 1) * rate / servo_rate + 1e-9)
     return (now > before) | (tick == 0)
 
 
-def filter_gain(servo_rate: float = HAND.servo_rate) -> float:
+def filter_gain(servo_rate: float | None = None) -> float:
     """Per-tick gain ``alpha`` of scheme (a)'s one-pole centroid filter (Sec. 5.2).
 
     The filter steps ``y += alpha (x - y)`` once per servo tick;
     ``alpha = 1 - exp(-2 pi f_c / f_servo)`` for the cutoff ``f_c`` of
-    :attr:`~tactstiff.params.TactileArray.centroid_filter_cutoff`.
+    :attr:`~tactstiff.params.TactileArray.centroid_filter_cutoff` of the array of the setup
+    in force (:func:`tactstiff.setup.current`).
 
     Parameters
     ----------
-    servo_rate : float
-        Servo rate, Hz.
+    servo_rate : float, optional
+        Servo rate, Hz (default: the hand's of the setup in force).
 
     Returns
     -------
     float
     """
-    return float(1 - np.exp(-2 * np.pi * TACTILE_ARRAY.centroid_filter_cutoff / servo_rate))
+    s = current()
+    servo_rate = s.hand.servo_rate if servo_rate is None else servo_rate
+    cutoff = s.tactile_array.centroid_filter_cutoff
+    return float(1 - np.exp(-2 * np.pi * cutoff / servo_rate))
 
 
 @dataclass(frozen=True)
@@ -273,21 +286,28 @@ class ArraySensor:
     The simulation renders every row of this array from the contact at the row's read time,
     reads it out through the model's gain/offset pattern, noise, ADC and calibration
     (:func:`tactstiff.tactile.default_sensor` of this model and array) and localises it with
-    the thresholded centroid. The default is the paper's 8 x 8 / 2 mm array; the design study
-    passes its own arrays.
+    the thresholded centroid. The default is the array and read-out of the setup in force
+    (:func:`tactstiff.setup.current`, the paper's 8 x 8 / 2 mm array by default), taken when
+    the sensor is made; the design study passes its own arrays.
 
     Attributes
     ----------
     array : tactstiff.params.TactileArray
-        Rows, columns and pitch (1 to 64 elements per side).
+        Rows, columns and pitch (1 to 64 elements per side; default: the setup in force's).
     model : tactstiff.params.TactileModel
-        Read-out, threshold and detection force.
+        Read-out, threshold and detection force (default: the setup in force's).
     """
 
-    array: TactileArray = TACTILE_ARRAY
-    model: TactileModel = TACTILE_MODEL
+    array: TactileArray | None = None
+    model: TactileModel | None = None
 
     def __post_init__(self) -> None:
+        if self.array is None or self.model is None:
+            s = current()
+            if self.array is None:
+                object.__setattr__(self, "array", s.tactile_array)
+            if self.model is None:
+                object.__setattr__(self, "model", s.tactile_model)
         if not isinstance(self.array, TactileArray) or not isinstance(self.model, TactileModel):
             raise TypeError("ArraySensor takes a TactileArray and a TactileModel")
         if not (1 <= self.array.rows <= 64 and 1 <= self.array.cols <= 64):
@@ -297,5 +317,6 @@ class ArraySensor:
             )
 
 
-PAPER_SENSOR = ArraySensor()
-"""The paper's 8 x 8 / 2 mm array with its read-out (the default of every simulation)."""
+PAPER_SENSOR = ArraySensor(TACTILE_ARRAY, TACTILE_MODEL)
+"""The paper's 8 x 8 / 2 mm array with its read-out, whatever the setup in force (a
+simulation's default is the setup's own, ``ArraySensor()``)."""

@@ -28,16 +28,17 @@ stays as the analytic comparison.
 from __future__ import annotations
 
 import contextlib
+import contextvars
 import itertools
 from collections.abc import Iterator
 from dataclasses import dataclass, replace
-from functools import cache
 from math import gcd
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..params import HAND, SIMULATION, TACTILE_ARRAY, SimulationModel
+from ..params import HAND, SIMULATION, SimulationModel  # the paper's: its constants only
+from ..setup import current, per_setup
 from ..validation import as_real, broadcast, in_closed_interval, one_of, positive
 from . import kernel
 from .controller import FRAME_FIELDS, ControllerState, controller_tick
@@ -72,7 +73,7 @@ SCHEMES = tuple(scheme.name.lower() for scheme in TACTILE_SCHEMES)
 RATES_HZ = (25.0, 50.0, 100.0, 200.0)
 """Tactile rates of the stiffness study, Hz: the paper's 25 Hz, the improved sensor's 200 Hz
 (Sec. 5.2) and two between. Each period of the tactile and servo schedules divides
-:data:`WARMUP_TICKS`."""
+:func:`warmup_ticks`."""
 
 STEP_DEG = 2.0
 """Initial tilt of :func:`step_response`, degrees."""
@@ -95,7 +96,21 @@ def _warmup_ticks(servo_rate_hz: float) -> int:
 
 
 WARMUP_TICKS = _warmup_ticks(HAND.servo_rate)
-"""Servo ticks of the warm-up (:func:`_warmup_ticks`: 200 at the paper's 500 Hz servo)."""
+"""Servo ticks of the paper's warm-up (:func:`_warmup_ticks`: 200 at its 500 Hz servo); the
+study reads :func:`warmup_ticks`, that of the setup in force."""
+
+
+def servo_rate() -> float:
+    """The servo rate of the setup in force, Hz (:func:`tactstiff.setup.current`)."""
+    return current().hand.servo_rate
+
+
+def warmup_ticks(servo_rate_hz: float | None = None) -> int:
+    """Servo ticks of the warm-up at ``servo_rate_hz``, Hz (:func:`_warmup_ticks`; default:
+    the servo rate of the setup in force, :func:`tactstiff.setup.current`;
+    :data:`WARMUP_TICKS` for the paper's)."""
+    return _warmup_ticks(servo_rate() if servo_rate_hz is None else servo_rate_hz)
+
 
 WARMUP_GAIN = 0.03
 """Rotational stiffness of the warm-up, N m/rad: stable for every scheme and rate studied."""
@@ -116,7 +131,15 @@ BRACKET_RATIO = 1.05
 """Each stiffness limit is bracketed to 5 %: ``k_max_high / k_max_low <= 1.05``."""
 
 JITTER_GAINS = (SIMULATION.k_theta_tactile,)
-"""Gains of the jitter study, N m/rad: the Figure 6 gain, stable for every scheme and rate."""
+"""The paper's gains of the jitter study, N m/rad: the Figure 6 gain, stable for every scheme
+and rate; the study reads :func:`jitter_gains`, those of the setup in force."""
+
+
+def jitter_gains() -> tuple[float, ...]:
+    """Gains of the jitter study for the setup in force, N m/rad: its simulation's
+    ``k_theta_tactile`` (:data:`JITTER_GAINS` for the paper's)."""
+    return (current().simulation.k_theta_tactile,)
+
 
 JITTER_SEEDS = 32
 """Replicates (noise seeds) per scheme, rate and gain of :func:`jitter`."""
@@ -126,20 +149,28 @@ JITTER_SETTLE_S, JITTER_WINDOW_S = 0.2, 1.0
 ``JITTER_SETTLE_S`` and measures over the next ``JITTER_WINDOW_S`` (about 12 closed-loop
 time constants ``b / k`` at the Figure 6 gain)."""
 
-SERVO = HAND.servo_rate
+_WARM: contextvars.ContextVar[dict] = contextvars.ContextVar("tactstiff_stability_warm")
+"""The warm-ups of the :func:`_session` in force: (scheme, rate, model, scan, setup) -> settled
+(State, ControllerState). A context variable, so two computations in two threads keep their
+own."""
 
-_WARM: dict = {}  # (scheme, rate, model, scan) -> settled (State, ControllerState), per session
+_WARM_OUTSIDE: dict = {}  # the warm-ups of calls outside any session (same key)
+
+
+def _warm_memo() -> dict:
+    """The warm-ups of the session in force (outside any, one module-wide memo)."""
+    return _WARM.get(_WARM_OUTSIDE)
 
 
 @contextlib.contextmanager
 def _session() -> Iterator[None]:
     """One public computation: its own warm-ups, memoised only inside it, so a result never
     depends on what ran before."""
-    _WARM.clear()
+    token = _WARM.set({})
     try:
         yield
     finally:
-        _WARM.clear()
+        _WARM.reset(token)
 
 
 # --- trials and their identity ----------------------------------------------------------
@@ -169,7 +200,8 @@ def noise_seed(scheme: str, rate: float, replicate: int) -> int:
 
 
 STABILITY_DT = 1 / (64 * HAND.servo_rate)
-"""Integration step of the stiffness study, s (31.25 us: 64 steps per servo period).
+"""Integration step of the stiffness study at the paper's 500 Hz servo, s (31.25 us: 64 steps
+per servo period); the study reads :func:`stability_dt`, that of the setup in force.
 
 The limits of schemes (b) and (c) are set by a mode at the servo's Nyquist rate (250 Hz),
 where the contacts' semi-implicit Euler integration at the model's 0.5 ms step is not
@@ -179,26 +211,33 @@ limits of scheme (a) and of (b) at 100-200 Hz do not move with the step. Checked
 ``tests/test_stability.py`` (half the step moves no bracket by more than one 5 % step)."""
 
 
-def hold_model(model: SimulationModel = SIMULATION) -> SimulationModel:
+def stability_dt() -> float:
+    """Integration step of the stiffness study for the setup in force, s: 64 steps per servo
+    period (:data:`STABILITY_DT` for the paper's)."""
+    return 1 / (64 * servo_rate())
+
+
+def hold_model(model: SimulationModel | None = None) -> SimulationModel:
     """The model of the stiffness study: grasp held (no lift), desired orientation vertical,
-    full grasp force from the start, integrated at :data:`STABILITY_DT` (when finer than
+    full grasp force from the start, integrated at :func:`stability_dt` (when finer than
     the model's step).
 
     Parameters
     ----------
-    model : SimulationModel
-        The model to modify.
+    model : SimulationModel, optional
+        The model to modify (default: the setup in force (:func:`tactstiff.setup.current`)).
 
     Returns
     -------
     SimulationModel
     """
+    model = current().simulation if model is None else model
     return replace(
         model,
         settle_time=1e6,
         hold_grasp_orientation=False,
         grasp_rise_time=1e-3,
-        dt=min(model.dt, STABILITY_DT),
+        dt=min(model.dt, stability_dt()),
     )
 
 
@@ -211,7 +250,7 @@ def step_response(
     duration: float = 2.5,
     noise: bool = True,
     replicate: ArrayLike = 0,
-    model: SimulationModel = SIMULATION,
+    model: SimulationModel | None = None,
     progress: bool = False,
 ) -> Run:
     """Release a peg held ``step_deg`` off vertical and let each controller roll it upright.
@@ -234,8 +273,9 @@ def step_response(
         identity (:func:`noise_seed`).
     replicate : array_like of int
         Replicate index of each trial (its noise seed).
-    model : SimulationModel
-        The model before :func:`hold_model`.
+    model : SimulationModel, optional
+        The model before :func:`hold_model` (default: the setup in force
+        (:func:`tactstiff.setup.current`)).
     progress : bool
         Show a progress bar.
 
@@ -243,6 +283,7 @@ def step_response(
     -------
     Run
     """
+    model = current().simulation if model is None else model
     m = hold_model(model)
     b = np.broadcast_arrays(np.asarray(schemes, dtype=object), rates, gains, replicate)
     names, rates, gains, reps = (np.asarray(x).ravel() for x in b)
@@ -275,7 +316,7 @@ _PREV = range(7)  # previous-tick values without the rolled angle
 
 def _period_ticks(rate: float) -> int:
     """Servo ticks after which the tactile and servo schedules repeat."""
-    r, s = round(rate * 1000), round(SERVO * 1000)
+    r, s = round(rate * 1000), round(servo_rate() * 1000)
     return s // gcd(r, s)
 
 
@@ -287,14 +328,16 @@ def _layout(scheme: str, c: ControllerState, trial: int, tick: int, rate: float)
         return [*lay, ("c", "rolled", ()), *(("c", "prev", (i,)) for i in range(3, 7))]
     lay += [("c", "filtered", ()), *(("c", "held", (i,)) for i in _FRAME)]
     lay += [("c", "prev", (i,)) for i in _PREV]
-    t = tick / SERVO
+    setup = current()
+    rows = setup.tactile_array.rows
+    t = tick / setup.hand.servo_rate
     k = int(np.floor(t * rate + 1e-9))  # the frame being scanned
-    offsets = c.scan.row_offsets(TACTILE_ARRAY.rows)
+    offsets = c.scan.row_offsets(rows)
     read = (k + offsets) / rate <= t + 1e-12
     if not read.all():  # rows already read of an unfinished frame
         for r in np.flatnonzero(read):
             lay += [("c", "rows", (k % 2, q, tip, int(r))) for q in range(2) for tip in range(2)]
-        if (k + c.scan.reference_offset(TACTILE_ARRAY.rows)) / rate <= t + 1e-12:
+        if (k + c.scan.reference_offset(rows)) / rate <= t + 1e-12:
             lay += [("c", "ref", (k % 2, q)) for q in range(4)]
     slots = c.pipeline.shape[0]
     for f in range(k - c.latency + 1, k + 1):  # finished, not yet delivered
@@ -365,7 +408,8 @@ def _run(
     spinning or flung away; ``ticks + 1`` if never): such a trial is put back to its starting
     state and its command zeroed, so the batch runs on.
     """
-    sub = round(1 / (m.dt * SERVO))
+    servo = servo_rate()
+    sub = round(1 / (m.dt * servo))
     normal = np.zeros((2, trials.n))
     gens = [None] * trials.n if gens is None else gens
     start = s.copy()
@@ -382,7 +426,7 @@ def _run(
                     getattr(s, f)[..., bad] = getattr(start, f)[..., bad]
                 normal[:, bad] = 0.0
                 failed = np.where(bad & (failed > ticks), j - tick0, failed)
-            controller_tick(j, j / SERVO, s, normal, c, trials, gens, m)
+            controller_tick(j, j / servo, s, normal, c, trials, gens, m)
             c.command[..., failed <= ticks] = 0.0
             if trace is not None:
                 trace[j - tick0 - 1] = s.theta
@@ -418,20 +462,22 @@ def _start(trials: Trials, m: SimulationModel, scan: ScanTiming) -> tuple:
 
 
 def _warm(scheme: str, rate: float, model: SimulationModel, scan: ScanTiming) -> tuple:
-    """The held grasp of one scheme and rate after :data:`WARMUP_TICKS` at
-    :data:`WARMUP_GAIN` (memoised in the :func:`_session`; :func:`_warm_up` computes several
-    in one batch)."""
-    key = (scheme, float(rate), model, scan)
-    if key not in _WARM:
+    """The held grasp of one scheme and rate after :func:`warmup_ticks` at
+    :data:`WARMUP_GAIN` (memoised in the :func:`_session`, per setup; :func:`_warm_up`
+    computes several in one batch)."""
+    memo = _warm_memo()
+    key = (scheme, float(rate), model, scan, current())
+    if key not in memo:
         _warm_up([(scheme, rate)], model, scan)
-    return _WARM[key]
+    return memo[key]
 
 
 def _warm_up(pairs: list, model: SimulationModel, scan: ScanTiming) -> None:
     """Settle the held grasp of every ``(scheme, rate)`` not yet memoised, in one batch (each
     trial is independent of the others, so the result is that of a batch of one)."""
+    memo, setup = _warm_memo(), current()
     todo = sorted(
-        {(s, float(r)) for s, r in pairs} - {k[:2] for k in _WARM if k[2:] == (model, scan)}
+        {(s, float(r)) for s, r in pairs} - {k[:2] for k in memo if k[2:] == (model, scan, setup)}
     )
     if not todo:
         return
@@ -447,13 +493,13 @@ def _warm_up(pairs: list, model: SimulationModel, scan: ScanTiming) -> None:
         model=m,
     )
     s, c = _start(trials, m, scan)
-    _run(s, c, trials, m, 0, WARMUP_TICKS)
+    _run(s, c, trials, m, 0, warmup_ticks())
     theta, rolled = FRAME_FIELDS.index("theta"), FRAME_FIELDS.index("rolled")
     c.model_offset[model_pair] = c.held[theta, model_pair] - c.held[rolled, model_pair]
     c.model_ready[model_pair] = True
     c.theta_est[model_pair] = c.model_offset[model_pair] + c.rolled[model_pair]
     for i, (scheme, rate) in enumerate(todo):
-        _WARM[(scheme, rate, model, scan)] = (s.take([i]), c.take([i]))
+        memo[(scheme, rate, model, scan, setup)] = (s.take([i]), c.take([i]))
 
 
 def _evaluate(items: list, model: SimulationModel, scan: ScanTiming, jacobian: bool) -> list:
@@ -461,10 +507,11 @@ def _evaluate(items: list, model: SimulationModel, scan: ScanTiming, jacobian: b
     ``(scheme, rate, gain, x)``, all in one noise-free batch; each item is read after its own
     period (:func:`_period_ticks`)."""
     m = hold_model(model)
+    warm_ticks, servo = warmup_ticks(), servo_rate()
     idx, blocks, states, ctrls = [], [], [], []
     for q, (scheme, rate, _, x) in enumerate(items):
         s0, c0 = _warm(scheme, rate, model, scan)
-        lay = _layout(scheme, c0, 0, WARMUP_TICKS, rate)
+        lay = _layout(scheme, c0, 0, warm_ticks, rate)
         steps = np.array([_step(e) for e in lay])
         cols = 2 * len(lay) + 1 if jacobian else 1
         xs = np.repeat(np.asarray(x, dtype=float)[:, None], cols, axis=1)
@@ -493,14 +540,14 @@ def _evaluate(items: list, model: SimulationModel, scan: ScanTiming, jacobian: b
         for q, lay, steps, first, cols, period in blocks:
             if period != ticks:
                 continue
-            frames = round(ticks * items[q][1] / SERVO)
+            frames = round(ticks * items[q][1] / servo)
             end = [_shift(e, frames, c.pipeline.shape[0]) for e in lay]
             x_end = _read(s, c, end, np.arange(first, first + cols))
             jac = (x_end[:, 1::2] - x_end[:, 2::2]) / (2 * steps) if jacobian else None
             out[q] = (lay, steps, x_end[:, 0], jac, ticks)
 
     periods = tuple(sorted({b[5] for b in blocks}))
-    failed = _run(s, c, trials, m, WARMUP_TICKS, periods[-1], read, stops=periods)
+    failed = _run(s, c, trials, m, warm_ticks, periods[-1], read, stops=periods)
     for q, _, _, first, cols, period in blocks:  # left the valid range within its period
         if (failed[first : first + cols] <= period).any():
             out[q] = None
@@ -607,7 +654,7 @@ Newton iteration stops there (near an equilibrium the radius moves by far less).
 
 def _warm_vector(scheme: str, rate: float, model: SimulationModel, scan: ScanTiming):
     s0, c0 = _warm(scheme, rate, model, scan)
-    return _read(s0, c0, _layout(scheme, c0, 0, WARMUP_TICKS, rate), np.zeros(1, int))[:, 0]
+    return _read(s0, c0, _layout(scheme, c0, 0, warmup_ticks(), rate), np.zeros(1, int))[:, 0]
 
 
 def _growth(items: list, guesses: list, model: SimulationModel, scan: ScanTiming) -> list[tuple]:
@@ -653,9 +700,10 @@ def _spectrum(item: tuple, steps, jac, ticks: int, resid: float, x) -> tuple:
     order = np.argsort(np.abs(lam - 1.0))
     rest = lam[order[neutral:]]
     top = rest[np.argmax(np.abs(rest))]
-    period = ticks / SERVO
+    servo = servo_rate()
+    period = ticks / servo
     return (
-        float(np.abs(top)) ** (SERVO / (ticks * rate)),
+        float(np.abs(top)) ** (servo / (ticks * rate)),
         float(np.log(np.abs(top)) / period),
         float(abs(np.angle(top)) / (2 * np.pi * period)),
         float(np.max(np.abs(lam[order[:neutral]] - 1.0))),
@@ -714,12 +762,12 @@ def loop_growth(
     rate: float,
     gains: ArrayLike,
     *,
-    model: SimulationModel = SIMULATION,
+    model: SimulationModel | None = None,
     scan: ScanTiming = SCAN,
 ) -> LoopGrowth:
     """Spectral radius of the held grasp's sampled-data loop, linearised from the full model.
 
-    The grasp settles noise-free for :data:`WARMUP_TICKS` at :data:`WARMUP_GAIN`
+    The grasp settles noise-free for :func:`warmup_ticks` at :data:`WARMUP_GAIN`
     (:func:`hold_model`); at each gain the equilibrium is refined by chord-Newton steps on the
     period map ``x -> F(x)`` over one period of the tactile and servo schedules (20 servo
     ticks at 25 Hz, 5 at 100 and 200 Hz), and ``F`` is differentiated by central differences
@@ -733,12 +781,12 @@ def loop_growth(
     scheme : str
         A name of :data:`SCHEMES`.
     rate : float
-        Tactile rate, Hz (its period with the 500 Hz servo must divide
-        :data:`WARMUP_TICKS`).
+        Tactile rate, Hz (its period with the servo must divide :func:`warmup_ticks`).
     gains : array_like
         Rotational stiffness, N m/rad.
-    model : SimulationModel
-        The model before :func:`hold_model`.
+    model : SimulationModel, optional
+        The model before :func:`hold_model` (default: the setup in force
+        (:func:`tactstiff.setup.current`)).
     scan : ScanTiming
         When the tactile rows are read.
 
@@ -746,6 +794,7 @@ def loop_growth(
     -------
     LoopGrowth
     """
+    model = current().simulation if model is None else model
     gains = _checked_gains(scheme, rate, gains)
     with _session():
         res, _ = _sweep([(scheme, float(rate))], gains, model, scan)
@@ -755,22 +804,25 @@ def loop_growth(
 
 def check_analysable_rate(rate: float) -> None:
     """Refuse a tactile rate, Hz, that the Floquet analysis cannot use (``ValueError``): not in
-    (0, 500] Hz, below 1 mHz, or with a period that does not divide :data:`WARMUP_TICKS`."""
+    (0, servo rate] Hz, below 1 mHz, or with a period that does not divide
+    :func:`warmup_ticks`."""
     _check_rate(rate)
 
 
 def _check_rate(rate: float, name: str = "rate") -> None:
     r = scalar(name, rate)
-    if not 0 < r <= SERVO:
-        raise ValueError(f"{name} must lie in (0, {SERVO:g}] Hz (the servo rate) (got {r:g})")
+    servo = servo_rate()
+    if not 0 < r <= servo:
+        raise ValueError(f"{name} must lie in (0, {servo:g}] Hz (the servo rate) (got {r:g})")
     where = "" if name == "rate" else f" (in {name})"
     if not round(r * 1000):
         raise ValueError(f"rate {r:g} Hz{where} is below 1 mHz, the schedules' resolution")
     ticks = _period_ticks(r)
-    if WARMUP_TICKS % ticks:
+    warm_ticks = warmup_ticks()
+    if warm_ticks % ticks:
         raise ValueError(
-            f"rate {r:g} Hz{where} repeats with the {SERVO:g} Hz servo every {ticks} ticks, "
-            f"which does not divide the {WARMUP_TICKS}-tick warm-up; use e.g. 25, 50, 100, "
+            f"rate {r:g} Hz{where} repeats with the {servo:g} Hz servo every {ticks} ticks, "
+            f"which does not divide the {warm_ticks}-tick warm-up; use e.g. 25, 50, 100, "
             "200 Hz"
         )
 
@@ -833,7 +885,7 @@ def max_stable_stiffness(
     k_range: tuple[float, float] = GAIN_RANGE,
     grid: int = 12,
     ratio: float = BRACKET_RATIO,
-    model: SimulationModel = SIMULATION,
+    model: SimulationModel | None = None,
     scan: ScanTiming = SCAN,
 ) -> StiffnessLimits:
     """Bracket the gain at which the held grasp's spectral radius crosses 1, per scheme and rate.
@@ -851,7 +903,7 @@ def max_stable_stiffness(
         Scheme names (:data:`SCHEMES`; one name alone is one scheme).
     rates : array_like
         Tactile rates, Hz, each in (0, servo rate] with a period of the tactile and servo
-        schedules that divides :data:`WARMUP_TICKS` (e.g. 25, 50, 100, 200 Hz). At most
+        schedules that divides :func:`warmup_ticks` (e.g. 25, 50, 100, 200 Hz). At most
         :data:`MAX_PAIRS` (scheme, rate) pairs.
     k_range : (float, float)
         Gains searched ``(low, high)``, N m/rad, ``low < high`` inside
@@ -861,8 +913,9 @@ def max_stable_stiffness(
         Gains of the initial grid, 2 to :data:`MAX_GRID`.
     ratio : float
         Largest bracket ratio ``k_unstable / k_max``, in :data:`RATIO_RANGE`.
-    model : SimulationModel
-        The model before :func:`hold_model`.
+    model : SimulationModel, optional
+        The model before :func:`hold_model` (default: the setup in force
+        (:func:`tactstiff.setup.current`)).
     scan : ScanTiming
         When the tactile rows are read.
 
@@ -875,6 +928,7 @@ def max_stable_stiffness(
     ValueError, TypeError
         Naming the argument out of range, or ``k_range`` if its lowest gain is unstable.
     """
+    model = current().simulation if model is None else model
     schemes = _scheme_names("schemes", schemes)
     rates = _study_rates("rates", rates)
     if len(schemes) * rates.size > MAX_PAIRS:
@@ -1009,14 +1063,15 @@ STABILITY_CRITERION = (
 """The stability criterion of :func:`max_stable_stiffness` (sidecar text)."""
 
 
-def paper_stiffness_limits(model: SimulationModel = SIMULATION) -> StiffnessLimits:
+def paper_stiffness_limits(model: SimulationModel | None = None) -> StiffnessLimits:
     """:func:`max_stable_stiffness` for the paper's three schemes at :data:`RATES_HZ`
-    (Sec. 5.2; cached; about 2 s).
+    (Sec. 5.2; cached per setup; about 2 s).
 
     Parameters
     ----------
-    model : SimulationModel
-        The model before :func:`hold_model`.
+    model : SimulationModel, optional
+        The model before :func:`hold_model` (default: the setup in force
+        (:func:`tactstiff.setup.current`)).
 
     Returns
     -------
@@ -1027,19 +1082,20 @@ def paper_stiffness_limits(model: SimulationModel = SIMULATION) -> StiffnessLimi
     TypeError
         If ``model`` is not a :class:`~tactstiff.params.SimulationModel`.
     """
+    model = current().simulation if model is None else model
     return _paper_stiffness_limits(check_model("model", model))
 
 
-@cache
+@per_setup
 def _paper_stiffness_limits(model: SimulationModel) -> StiffnessLimits:
-    """:func:`paper_stiffness_limits`, cached on the model in this process and, for the
-    configured model, on disk beside the derivations as a plain ``.npz`` keyed by the sources
-    and every parameter in force (:func:`tactstiff.codegen.result_cache_path`), so the
-    processes of ``make test`` and of a configured report (pipeline, notebooks, claims)
-    compute it once per machine and code."""
+    """:func:`paper_stiffness_limits`, cached on the setup in force and the model in this
+    process and, for the setup's own model, on disk beside the derivations as a plain
+    ``.npz`` keyed by the sources and every parameter in force
+    (:func:`tactstiff.codegen.result_cache_path`), so the processes of ``make test`` and of a
+    configured report (pipeline, notebooks, claims) compute it once per machine and code."""
     from ..codegen import disk_cached
 
-    if model != SIMULATION:  # the disk key holds the parameters in force, not this model
+    if model != current().simulation:  # the disk key holds the setup in force, not this model
         return max_stable_stiffness(model=model)
     return disk_cached(
         "stiffness-limits", lambda: max_stable_stiffness(model=model), _save_limits, _load_limits
@@ -1088,7 +1144,7 @@ class HoldResponse:
     Attributes
     ----------
     time_s : (T,) array
-        Time since the perturbation, s, at the 500 Hz servo rate.
+        Time since the perturbation, s, at the servo rate (500 Hz for the paper's hand).
     deviation_deg : (T, N) array
         Peg orientation minus its equilibrium value, degrees, one column per gain.
     gains : (N,) array
@@ -1110,7 +1166,7 @@ def hold_response(
     *,
     tilt_deg: float = 1e-3,
     duration: float = 4.0,
-    model: SimulationModel = SIMULATION,
+    model: SimulationModel | None = None,
     scan: ScanTiming = SCAN,
 ) -> HoldResponse:
     """Tilt the peg of the noise-free held equilibrium by ``tilt_deg`` and simulate on.
@@ -1134,8 +1190,9 @@ def hold_response(
         Initial tilt of the peg away from its equilibrium, degrees.
     duration : float
         Simulated time, s.
-    model : SimulationModel
-        The model before :func:`hold_model`.
+    model : SimulationModel, optional
+        The model before :func:`hold_model` (default: the setup in force
+        (:func:`tactstiff.setup.current`)).
     scan : ScanTiming
         When the tactile rows are read.
 
@@ -1143,11 +1200,13 @@ def hold_response(
     -------
     HoldResponse
     """
+    model = current().simulation if model is None else model
     gains = _checked_gains(scheme, rate, gains)
+    servo, warm_ticks = servo_rate(), warmup_ticks()
     with _session():
         res, _ = _sweep([(scheme, float(rate))], gains, model, scan)
         s0, c0 = _warm(scheme, rate, model, scan)
-        lay = _layout(scheme, c0, 0, WARMUP_TICKS, rate)
+        lay = _layout(scheme, c0, 0, warm_ticks, rate)
         n = gains.size
         s, c = s0.take(np.zeros(n, int)), c0.take(np.zeros(n, int))
         _write(s, c, lay, np.arange(n), np.array([o[5] for o in res[0]]).T)
@@ -1159,12 +1218,12 @@ def hold_response(
             c.theta_est -= s_est
         m = hold_model(model)
         trials = make_trials(scheme, k_theta=gains, tactile_rate=rate, noise=False, model=m)
-        ticks = round(duration * SERVO)
+        ticks = round(duration * servo)
         trace = np.empty((ticks, n))
-        _run(s, c, trials, m, WARMUP_TICKS, ticks, trace=trace)
+        _run(s, c, trials, m, warm_ticks, ticks, trace=trace)
         trace -= base
     return HoldResponse(
-        np.arange(1, ticks + 1) / SERVO,
+        np.arange(1, ticks + 1) / servo,
         clockwise_deg(trace),
         gains,
         np.array([o[1] for o in res[0]]),
@@ -1264,7 +1323,7 @@ def stick_spring_sensitivity(
     schemes: tuple[str, ...] = ("tactile_interpolated",),
     rates: ArrayLike = (25.0, 200.0),
     *,
-    model: SimulationModel = SIMULATION,
+    model: SimulationModel | None = None,
 ) -> Sensitivity:
     """Stiffness limits against the tangential stick-spring stiffness (Sec. 5.2 evidence).
 
@@ -1282,13 +1341,15 @@ def stick_spring_sensitivity(
         Schemes.
     rates : array_like
         Tactile rates, Hz.
-    model : SimulationModel
-        The model whose ``tangential_stiffness`` is varied.
+    model : SimulationModel, optional
+        The model whose ``tangential_stiffness`` is varied (default: the setup in force
+        (:func:`tactstiff.setup.current`)).
 
     Returns
     -------
     Sensitivity
     """
+    model = current().simulation if model is None else model
     values = np.atleast_1d(np.asarray(values, dtype=float))
     limits = tuple(
         max_stable_stiffness(schemes, rates, model=replace(model, tangential_stiffness=float(v)))
@@ -1306,7 +1367,7 @@ def scan_sensitivity(
     schemes: tuple[str, ...] = ("tactile_filtered", "tactile_interpolated"),
     rates: ArrayLike = (25.0, 200.0),
     *,
-    model: SimulationModel = SIMULATION,
+    model: SimulationModel | None = None,
 ) -> Sensitivity:
     """Stiffness limits against the assumed :attr:`~.sensing.ScanTiming.scan_fraction`.
 
@@ -1318,13 +1379,14 @@ def scan_sensitivity(
         Schemes.
     rates : array_like
         Tactile rates, Hz.
-    model : SimulationModel
-        The model.
+    model : SimulationModel, optional
+        The model (default: the setup in force (:func:`tactstiff.setup.current`)).
 
     Returns
     -------
     Sensitivity
     """
+    model = current().simulation if model is None else model
     fractions = np.atleast_1d(np.asarray(fractions, dtype=float))
     limits = tuple(
         max_stable_stiffness(schemes, rates, model=model, scan=ScanTiming(float(f)))
@@ -1411,11 +1473,11 @@ def _t_interval(x: np.ndarray, level: float) -> tuple[np.ndarray, np.ndarray, np
 def jitter(
     schemes: tuple[str, ...] = SCHEMES,
     rates: ArrayLike = RATES_HZ,
-    gains: ArrayLike = JITTER_GAINS,
+    gains: ArrayLike | None = None,
     replicates: int = JITTER_SEEDS,
     *,
     first_replicate: int = 0,
-    model: SimulationModel = SIMULATION,
+    model: SimulationModel | None = None,
     scan: ScanTiming = SCAN,
 ) -> Jitter:
     """RMS orientation jitter from the tactile read-out noise, per scheme, rate and gain.
@@ -1430,14 +1492,17 @@ def jitter(
         Scheme names.
     rates : array_like
         Tactile rates, Hz.
-    gains : array_like
-        Rotational stiffness, N m/rad; each must be stable for every scheme and rate.
+    gains : array_like, optional
+        Rotational stiffness, N m/rad; each must be stable for every scheme and rate
+        (default: :func:`jitter_gains`, those of the setup in force
+        (:func:`tactstiff.setup.current`)).
     replicates : int
         Noise seeds per (scheme, rate, gain).
     first_replicate : int
         Index of the first replicate (the replicates are ``first_replicate`` onwards).
-    model : SimulationModel
-        The model before :func:`hold_model`.
+    model : SimulationModel, optional
+        The model before :func:`hold_model` (default: the setup in force
+        (:func:`tactstiff.setup.current`)).
     scan : ScanTiming
         When the tactile rows are read.
 
@@ -1445,6 +1510,8 @@ def jitter(
     -------
     Jitter
     """
+    gains = jitter_gains() if gains is None else gains
+    model = current().simulation if model is None else model
     schemes = tuple(one_of("scheme", s, SCHEMES) for s in schemes)
     rates = np.atleast_1d(np.asarray(rates, dtype=float))
     gains = np.atleast_1d(np.asarray(gains, dtype=float))
@@ -1466,11 +1533,12 @@ def jitter(
 def _noisy_hold(schemes, rates, gains, n, first, combos, eq, model, scan) -> Jitter:
     """The noisy runs of :func:`jitter` from the noise-free equilibria ``eq``."""
     m = hold_model(model)
+    servo, warm_ticks = servo_rate(), warmup_ticks()
     states, ctrls, names, k, r, seeds = [], [], [], [], [], []
     for (scheme, rate, gain), o in zip(combos, eq, strict=True):
         s0, c0 = _warm(scheme, rate, model, scan)
         s, c = s0.take(np.zeros(n, int)), c0.take(np.zeros(n, int))
-        _write(s, c, _layout(scheme, c0, 0, WARMUP_TICKS, rate), np.arange(n), o[5][:, None])
+        _write(s, c, _layout(scheme, c0, 0, warm_ticks, rate), np.arange(n), o[5][:, None])
         if SENSING[scheme] is Sensing.MODEL:  # its offset comes from the next, noisy frame
             c.model_ready[:] = False
             c.have_frame[:] = False
@@ -1484,10 +1552,10 @@ def _noisy_hold(schemes, rates, gains, n, first, combos, eq, model, scan) -> Jit
     s, c = _concat_states(states), _concat_controllers(ctrls)
     trials = make_trials(names, k_theta=k, tactile_rate=r, noise=True, seed=seeds, model=m)
     gens = [np.random.default_rng(int(q)) for q in seeds]
-    settle = round(JITTER_SETTLE_S * SERVO)
-    window = round(JITTER_WINDOW_S * SERVO)
+    settle = round(JITTER_SETTLE_S * servo)
+    window = round(JITTER_WINDOW_S * servo)
     trace = np.empty((settle + window, trials.n))
-    failed = _run(s, c, trials, m, WARMUP_TICKS, settle + window, gens=gens, trace=trace)
+    failed = _run(s, c, trials, m, warm_ticks, settle + window, gens=gens, trace=trace)
     record = trace[settle:]
     if (failed <= settle + window).any():
         raise ValueError("a noisy hold left the valid range: lower the jitter gains")
@@ -1503,27 +1571,30 @@ def _noisy_hold(schemes, rates, gains, n, first, combos, eq, model, scan) -> Jit
     )
 
 
-@cache
-def paper_jitter(model: SimulationModel = SIMULATION) -> Jitter:
+@per_setup
+def paper_jitter(model: SimulationModel | None = None) -> Jitter:
     """:func:`jitter` for the paper's three schemes at :data:`RATES_HZ` and
-    :data:`JITTER_GAINS`, :data:`JITTER_SEEDS` seeds each (Sec. 5.2; cached; about 1 s).
+    :func:`jitter_gains`, :data:`JITTER_SEEDS` seeds each (Sec. 5.2; cached per setup;
+    about 1 s).
 
     Parameters
     ----------
-    model : SimulationModel
-        The model before :func:`hold_model`.
+    model : SimulationModel, optional
+        The model before :func:`hold_model` (default: the setup in force
+        (:func:`tactstiff.setup.current`)).
 
     Returns
     -------
     Jitter
     """
+    model = current().simulation if model is None else model
     return jitter(model=model)
 
 
 # --- one-axis sampled-data analysis ----------------------------------------------------------
 
 
-def axis_parameters(model: SimulationModel = SIMULATION) -> tuple[float, float]:
+def axis_parameters(model: SimulationModel | None = None) -> tuple[float, float]:
     """Effective inertia (kg m^2) and damping (N m s/rad) of the rolling axis.
 
     Rolling without slip turns the peg at ``omega`` while each tip moves ``d/2 omega`` across
@@ -1532,8 +1603,9 @@ def axis_parameters(model: SimulationModel = SIMULATION) -> tuple[float, float]:
 
     Parameters
     ----------
-    model : SimulationModel
-        Peg, finger and controller parameters.
+    model : SimulationModel, optional
+        Peg, finger and controller parameters (default: the setup in force
+        (:func:`tactstiff.setup.current`)).
 
     Returns
     -------
@@ -1542,6 +1614,7 @@ def axis_parameters(model: SimulationModel = SIMULATION) -> tuple[float, float]:
     damping : float
         N m s/rad.
     """
+    model = current().simulation if model is None else model
     arm = (model.handle_width / 2) ** 2
     inertia = model.peg_inertia + 2 * model.finger_mass * arm
     damping = model.b_theta + 2 * model.finger_damping * arm
@@ -1570,7 +1643,7 @@ def spectral_radius(
     scheme: str,
     rate: float,
     *,
-    model: SimulationModel = SIMULATION,
+    model: SimulationModel | None = None,
     latency_frames: int | None = None,
     scan: ScanTiming = SNAPSHOT,
 ) -> float:
@@ -1595,8 +1668,9 @@ def spectral_radius(
     rate : float
         Tactile scan rate, Hz, in (0, servo rate]; its hyperperiod with the servo (the rate
         taken to 1 mHz) must be at most :data:`MAX_HYPERPERIOD_TICKS` ticks.
-    model : SimulationModel
-        Axis parameters (:func:`axis_parameters`) and tactile latency.
+    model : SimulationModel, optional
+        Axis parameters (:func:`axis_parameters`) and tactile latency (default: the setup in
+        force (:func:`tactstiff.setup.current`)).
     latency_frames : int, optional
         Frame periods from the frame's start to its delivery, 0 to
         :data:`MAX_LATENCY_FRAMES` (default ``model.tactile_latency_frames``).
@@ -1613,6 +1687,7 @@ def spectral_radius(
         Naming the argument out of range; or ``k_theta`` when the gain is so far beyond the
         stability limit that the growth over the hyperperiod exceeds the float range.
     """
+    model = current().simulation if model is None else model
     k, scheme, rate, n = _axis_arguments(k_theta, scheme, rate, model, latency_frames, scan)
     radius = _radius(k, scheme, rate, model, n, scan)
     if not np.isfinite(radius):
@@ -1643,15 +1718,14 @@ def _axis_arguments(k_theta, scheme, rate, model, latency_frames, scan) -> tuple
 def _axis_rate(name: str, rate: object) -> float:
     """A tactile rate in (0, servo] whose hyperperiod with the servo is short enough."""
     r = scalar(name, rate)
-    if not 0 < r <= HAND.servo_rate:
-        raise ValueError(
-            f"{name} must lie in (0, {HAND.servo_rate:g}] Hz (the servo rate) (got {r:g})"
-        )
-    ticks = _hyperperiod_ticks(r, HAND.servo_rate) if round(r * 1000) else None
+    servo = servo_rate()
+    if not 0 < r <= servo:
+        raise ValueError(f"{name} must lie in (0, {servo:g}] Hz (the servo rate) (got {r:g})")
+    ticks = _hyperperiod_ticks(r, servo) if round(r * 1000) else None
     if ticks is None or ticks > MAX_HYPERPERIOD_TICKS:
         period = "no" if ticks is None else f"a hyperperiod of {ticks} servo ticks,"
         raise ValueError(
-            f"{name} {r:g} Hz has {period} hyperperiod with the {HAND.servo_rate:g} Hz servo "
+            f"{name} {r:g} Hz has {period} hyperperiod with the {servo:g} Hz servo "
             f"(at most {MAX_HYPERPERIOD_TICKS} ticks); use a rate like 25, 100, 200 or 250 Hz"
         )
     return r
@@ -1663,18 +1737,20 @@ def _radius(
     """:func:`spectral_radius` of checked arguments; infinite when it exceeds the float range."""
     filtered = SENSING[scheme] is Sensing.TACTILE_FILTERED
     inertia, damping = axis_parameters(model)
-    T = 1 / HAND.servo_rate
-    alpha = filter_gain(HAND.servo_rate)
+    setup = current()
+    servo = setup.hand.servo_rate
+    T = 1 / servo
+    alpha = filter_gain(servo)
     TH, OM, F, H, PR, PIPE = 0, 1, 2, 3, 4, 5  # ..., theta at the last tick, oldest sample
     size = PIPE + n
-    ticks = _hyperperiod_ticks(rate, HAND.servo_rate)
-    ref = scan.reference_offset(TACTILE_ARRAY.rows)
+    ticks = _hyperperiod_ticks(rate, servo)
+    ref = scan.reference_offset(setup.tactile_array.rows)
     eye = np.eye(size)
     M = np.eye(size)
     log_scale = 0.0  # M is the product over the ticks divided by exp(log_scale)
     for j in range(ticks):
         A = np.eye(size)
-        if frame_due(j, rate, HAND.servo_rate) and n:
+        if frame_due(j, rate, servo) and n:
             S = np.eye(size)
             S[H] = eye[PIPE]  # oldest sample delivered
             for q in range(PIPE, size - 1):
@@ -1715,7 +1791,7 @@ def sampled_data_limit(
     scheme: str,
     rate: float,
     *,
-    model: SimulationModel = SIMULATION,
+    model: SimulationModel | None = None,
     k_range: tuple[float, float] = (1e-4, 1e3),
     scan: ScanTiming = SNAPSHOT,
 ) -> float:
@@ -1730,8 +1806,9 @@ def sampled_data_limit(
         A name of :data:`~.sensing.SENSING`.
     rate : float
         Tactile scan rate, Hz, as in :func:`spectral_radius`.
-    model : SimulationModel
-        Axis parameters and tactile latency.
+    model : SimulationModel, optional
+        Axis parameters and tactile latency (default: the setup in force
+        (:func:`tactstiff.setup.current`)).
     k_range : (float, float)
         Search bracket ``(low, high)``, N m/rad, ``low < high`` inside
         :data:`~.physics.K_THETA_RANGE`; ``low`` must be stable.
@@ -1749,6 +1826,7 @@ def sampled_data_limit(
         Naming the argument out of range, a reversed or degenerate ``k_range``, or a
         ``k_range`` whose lower end is already unstable.
     """
+    model = current().simulation if model is None else model
     lo, hi = _gain_bracket("k_range", k_range)
     _, scheme, rate, n = _axis_arguments(lo, scheme, rate, model, None, scan)
 
@@ -1814,12 +1892,12 @@ def damper_dominated_bound(
     if (b > MAX_DAMPING).any():
         raise ValueError(f"damping must lie in (0, {MAX_DAMPING:g}] N m s/rad")
     period = as_real("frame_period", frame_period)
-    short = period < 1 / HAND.servo_rate
+    servo = servo_rate()
+    short = period < 1 / servo
     if short.any():
         got = period[short].flat[0] if period.ndim else float(period)
         raise ValueError(
-            f"frame_period must be at least one servo period, {1 / HAND.servo_rate:g} s "
-            f"(got {got:g})"
+            f"frame_period must be at least one servo period, {1 / servo:g} s (got {got:g})"
         )
     n = in_closed_interval("delay_frames", delay_frames, 0, MAX_DELAY_FRAMES)
     if (n != np.round(n)).any():

@@ -25,11 +25,11 @@ Seeds come from each trial's identity (scheme, rate, replicate) and are shared b
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cache
 
 import numpy as np
 
-from ..params import INSERTION, PEG, SIMULATION, SimulationModel
+from ..params import Insertion, Peg, SimulationModel
+from ..setup import current, per_setup
 from .controller import FINAL_HOLD, unchecked_phase_times
 from .outcomes import trial_outcomes
 from .scenario import make_trials, simulate, trial_seed
@@ -49,9 +49,16 @@ LOWEST_GAIN = 0.03
 """Lowest gain tried, N m/rad."""
 
 
-def tilt_allowance_deg(peg=PEG, setup=INSERTION) -> float:
-    """The chamfer's tilt allowance: the tilt whose tip error equals the chamfer allowance."""
+def tilt_allowance_deg(peg: Peg | None = None, setup: Insertion | None = None) -> float:
+    """The chamfer's tilt allowance: the tilt whose tip error equals the chamfer allowance.
+
+    ``peg`` and ``setup`` (the insertion task) default: the setup in force
+    (:func:`tactstiff.setup.current`)."""
     from ..insertion import chamfer_allowance, tilt_for_tip_error
+
+    in_force = current()
+    peg = in_force.peg if peg is None else peg
+    setup = in_force.insertion if setup is None else setup
 
     allowance = chamfer_allowance(peg.chamfer, peg.diameter, peg.clearance)
     return float(tilt_for_tip_error(allowance, setup.lever_arm))
@@ -164,14 +171,15 @@ def _why(g: GainTrials, seeds: int, limit_deg: float) -> str:
     return f"3-sigma error {3 * g.error_rms_deg:.2f} deg > {limit_deg:.2f} deg"
 
 
-@cache
+@per_setup
 def paper_usable_stiffness() -> UsableStiffness:
     """:func:`usable_stiffness` of the configured hand's schemes and rates (about 25 s).
 
-    Cached per process and on disk beside the derivations (:func:`tactstiff.codegen.cache_dir`;
-    ``TACTSTIFF_CACHE=off`` computes every time) as a plain ``.npz`` (no pickle), keyed by the
-    package's sources and every parameter object in force, so ``make test``'s processes (the
-    tests, the notebooks, the data check) compute it once per machine and code.
+    Cached per process and setup (:func:`tactstiff.setup.current`) and on disk beside the
+    derivations (:func:`tactstiff.codegen.cache_dir`; ``TACTSTIFF_CACHE=off`` computes every
+    time) as a plain ``.npz`` (no pickle), keyed by the package's sources and every parameter
+    object in force, so ``make test``'s processes (the tests, the notebooks, the data check)
+    compute it once per machine and code.
     """
     from ..codegen import disk_cached
     from .stability import paper_stiffness_limits
@@ -184,11 +192,11 @@ def paper_usable_stiffness() -> UsableStiffness:
     )
 
 
-@cache
+@per_setup
 def usable_at(scheme: str, rate_hz: float) -> tuple[float, float]:
     """The usable bracket ``(low, high)`` of one scheme at one rate at the stated threshold
     (:data:`ERROR_SHARE`), N m/rad: from :func:`paper_usable_stiffness` at its rates, else
-    computed for this pair (a few seconds; cached per process)."""
+    computed for this pair (a few seconds; cached per process and setup)."""
     u = paper_usable_stiffness()
     if scheme in u.schemes and rate_hz in u.rates:
         i, j = u.schemes.index(scheme), int(np.flatnonzero(u.rates == rate_hz)[0])
@@ -235,7 +243,7 @@ def usable_stiffness(
     ceilings: np.ndarray | None = None,
     seeds: int = SEEDS,
     shares: tuple[float, ...] = (ERROR_SHARE, ALTERNATIVE_SHARE),
-    model: SimulationModel = SIMULATION,
+    model: SimulationModel | None = None,
 ) -> UsableStiffness:
     """Bracket the usable stiffness per scheme, rate and threshold (module docstring).
 
@@ -250,13 +258,16 @@ def usable_stiffness(
     seeds : int
         Noisy trials per gain.
     shares : tuple of float
-        Error thresholds as shares of the chamfer's tilt allowance.
-    model : SimulationModel
+        Error thresholds as shares of the chamfer's tilt allowance (:func:`tilt_allowance_deg`
+        of the setup in force).
+    model : SimulationModel, optional
+        Default: the setup in force (:func:`tactstiff.setup.current`).
 
     Returns
     -------
     UsableStiffness
     """
+    model = current().simulation if model is None else model
     if ceilings is None:
         from .stability import max_stable_stiffness
 

@@ -10,14 +10,15 @@ process). :func:`design_tradeoff_figure` is the small grid ``make figures`` draw
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import partial
 from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
 from .. import validation as v
-from ..params import INSERTION, MM, PEG, TACTILE_ARRAY
+from ..params import INSERTION, MM
+from ..setup import current, reference_name
 
 if TYPE_CHECKING:
     from ..plots.style import Figure
@@ -35,7 +36,22 @@ whose limit depends most on the rate ((b) and (c) reach the servo loop's limit).
 
 TARGET = INSERTION.success_target
 """First-attempt insertion probability a design must reach (by its lower 95 % bound): the
-task's one target (:attr:`tactstiff.params.Insertion.success_target`, 0.95)."""
+paper's task's one target (:attr:`tactstiff.params.Insertion.success_target`, 0.95); the
+study uses the setup in force's, :func:`success_target`."""
+
+
+def success_target() -> float:
+    """The insertion probability a design must reach (by its lower 95 % bound): the task's
+    :attr:`~tactstiff.params.Insertion.success_target` in the setup in force
+    (:func:`tactstiff.setup.current`; the paper's 0.95, :data:`TARGET`)."""
+    return current().insertion.success_target
+
+
+def _reference_array() -> tuple[int, int]:
+    """Rows and cols of the configured array (the setup in force's; the paper's 8 x 8)."""
+    array = current().tactile_array
+    return (array.rows, array.cols)
+
 
 MIN_RATE_HZ = 25.0
 """Slowest update rate a design may have, Hz: the paper's 25 Hz, the slowest rate the Sec. 5.2
@@ -68,11 +84,12 @@ class DesignTradeoff:
         next (the rounding of :func:`tactstiff.design.analysis_rate`); None when the points
         use every analysable rate (the map would need them all).
     reference : (int, int)
-        Rows and cols of the configured array (the paper's 8 x 8), marked in the figure.
+        Rows and cols of the configured array (the paper's 8 x 8), marked in the figure;
+        default: the setup in force's (:func:`tactstiff.setup.current`).
     min_rate_hz : float
         The slowest rate a design that meets may have (:data:`MIN_RATE_HZ`).
     reference_name : str
-        How labels name the configured array (:func:`tactstiff.config.reference_name`).
+        How labels name the configured array (:func:`tactstiff.setup.reference_name`).
     """
 
     stem: ClassVar[str] = "design_tradeoff"
@@ -83,7 +100,7 @@ class DesignTradeoff:
     parameters: dict
     curves: dict
     stiffness_map: dict | None = None
-    reference: tuple[int, int] = (TACTILE_ARRAY.rows, TACTILE_ARRAY.cols)
+    reference: tuple[int, int] = field(default_factory=_reference_array)
     min_rate_hz: float = MIN_RATE_HZ
     reference_name: str = "the paper's"
 
@@ -190,8 +207,8 @@ def design_points(
     sizes: Sequence[int] = SIZES,
     *,
     square: bool = True,
-    chamfer_mm: float = PEG.chamfer / MM,
-    lever_arm_mm: float = INSERTION.lever_arm / MM,
+    chamfer_mm: float | None = None,
+    lever_arm_mm: float | None = None,
     hold: bool = False,
     schemes: Sequence[str] | None = None,
     readouts: Sequence[str] | None = None,
@@ -204,12 +221,16 @@ def design_points(
     SCHEMES`, :data:`~tactstiff.tactile.readout.READOUTS`); ``stiffness_rates`` is the rate
     set of :func:`tactstiff.design.analysis_rate` (``"analysable"`` or ``"study"``);
     ``readout_model`` the read-out model of every point
-    (:data:`~tactstiff.tactile.readout.READOUT_MODELS`).
+    (:data:`~tactstiff.tactile.readout.READOUT_MODELS`); ``chamfer_mm`` and ``lever_arm_mm``,
+    the task of every point, default to the setup in force's (:func:`tactstiff.setup.current`).
     """
     from ..design import STIFFNESS_RATES
     from ..simulation.stability import SCHEMES
     from ..tactile.readout import READOUT_MODELS, READOUTS
 
+    s = current()
+    chamfer_mm = s.peg.chamfer / MM if chamfer_mm is None else chamfer_mm
+    lever_arm_mm = s.insertion.lever_arm / MM if lever_arm_mm is None else lever_arm_mm
     sizes = [v.integer("sizes", n, 2, 64) for n in v.real_sequence("sizes", sizes, 2, 64)]
     arrays = [(n, n) for n in sizes] if square else [(r, c) for r in sizes for c in sizes]
     schemes = _names("schemes", SCHEMES if schemes is None else schemes, SCHEMES)
@@ -251,9 +272,9 @@ def design_tradeoff(
     sizes: Sequence[int] = SIZES,
     *,
     square: bool = True,
-    chamfer_mm: float = PEG.chamfer / MM,
-    lever_arm_mm: float = INSERTION.lever_arm / MM,
-    target: float = TARGET,
+    chamfer_mm: float | None = None,
+    lever_arm_mm: float | None = None,
+    target: float | None = None,
     hold: bool = False,
     schemes: Sequence[str] | None = None,
     readouts: Sequence[str] | None = None,
@@ -273,11 +294,12 @@ def design_tradeoff(
         Elements per side (2..64).
     square : bool
         Square arrays only (else every rows x cols pair).
-    chamfer_mm, lever_arm_mm : float
-        The task, mm (default the configured peg's chamfer and lever arm: the paper's 0.5
-        mm and 44.96 mm).
-    target : float
-        Insertion probability to reach, in (0, 1), by the lower end of the interval.
+    chamfer_mm, lever_arm_mm : float, optional
+        The task, mm (default: the setup in force's peg chamfer and lever arm,
+        :func:`tactstiff.setup.current`; the paper's 0.5 mm and 44.96 mm).
+    target : float, optional
+        Insertion probability to reach, in (0, 1), by the lower end of the interval
+        (default: the setup in force's, :func:`success_target`).
     hold : bool
         Include the controller's hold error in P(success) (a grasp simulation per rate).
     schemes, readouts : sequence of str, optional
@@ -305,6 +327,10 @@ def design_tradeoff(
     from .. import design
     from ..sweep import run_sweep
 
+    setup = current()
+    chamfer_mm = setup.peg.chamfer / MM if chamfer_mm is None else chamfer_mm
+    lever_arm_mm = setup.insertion.lever_arm / MM if lever_arm_mm is None else lever_arm_mm
+    target = setup.insertion.success_target if target is None else target
     chamfer = v.scalar_in("chamfer_mm", chamfer_mm, 0.0, 20.0)
     lever = v.scalar_in("lever_arm_mm", lever_arm_mm, 1.0, 1000.0)
     goal = float(v.in_open_interval("target", v.scalar("target", target), 0.0, 1.0))
@@ -326,13 +352,19 @@ def design_tradeoff(
                 "limits and cache_dir: give one (the cache identifies the function by name)"
             )
         known = design.known_limits(limits)
-    from .. import config, tasks
+    from .. import tasks
 
-    if known is None:  # the configuration travels with every point (and keys the cache)
-        points = tasks.with_config(points, config.active())
+    if known is None and tasks.carried(setup):
+        # the configuration travels with every point (and keys the cache)
+        points = tasks.with_config(points, setup.configuration)
         function = tasks.design_point
-    else:
-        function = partial(design.evaluate, limits=known)
+    else:  # the setup travels with the function (a setup built in code keys no cache)
+        if cache_dir is not None:
+            raise ValueError(
+                "cache_dir needs a setup read from a configuration (Setup.load, "
+                "Setup.from_config): a setup built in code does not key the cache"
+            )
+        function = partial(tasks.evaluate_in, setup, limits=known)
     result = run_sweep(
         function,
         points,
@@ -381,7 +413,7 @@ def design_tradeoff(
         "readout_model": model,
         "threshold": "per design: tactstiff.design.calibrated_threshold (the smallest arc RMS "
         "of 0.05-0.6 on calibration seeds apart from the evaluation seeds)",
-        "coverage_mm": design.COVERAGE_MM,
+        "coverage_mm": design.coverage_mm(),
         "contacts": design.CONTACTS,
         "seeds": design.SEEDS,
         "success_trials_per_seed": design.SUCCESS_TRIALS,
@@ -405,13 +437,14 @@ def design_tradeoff(
             "k_usable_rule": "tactstiff.simulation.usable: 32 noisy full trials per gain, none "
             "dropped or slid, 3 sigma within half the chamfer's tilt allowance",
         }
+    array = setup.tactile_array
     parameters["reference_array"] = {
-        "name": config.reference_name(),
-        "rows": TACTILE_ARRAY.rows,
-        "cols": TACTILE_ARRAY.cols,
-        "pitch_mm": TACTILE_ARRAY.pitch / MM,
-        "scan_rate_hz": TACTILE_ARRAY.scan_rate,
-        "improved_scan_rate_hz": TACTILE_ARRAY.improved_scan_rate,
+        "name": reference_name(),
+        "rows": array.rows,
+        "cols": array.cols,
+        "pitch_mm": array.pitch / MM,
+        "scan_rate_hz": array.scan_rate,
+        "improved_scan_rate_hz": array.improved_scan_rate,
     }
     return DesignTradeoff(
         table,
@@ -421,7 +454,8 @@ def design_tradeoff(
         parameters,
         curves,
         stiffness_map,
-        reference_name=config.reference_name(),
+        reference=(array.rows, array.cols),
+        reference_name=reference_name(),
     )
 
 

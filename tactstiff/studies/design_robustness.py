@@ -10,20 +10,23 @@ smallest array that meets, so the claim can be worded as what survives.
 Knobs: the threshold rule (each design's own calibrated threshold, the nominal; or one
 fixed threshold at every pitch, the old rule), the read-out noise, the finger positioning
 error, the cover thickness and the slot friction (which sets Whitney's wedging tilt, so
-P(inserted)). A configured knob runs in a fresh process configured for it
-(:func:`tactstiff.config.run_configured`); two run at a time.
+P(inserted)). A configured knob computes with its own setup in force
+(:func:`tactstiff.setup.using`), in a spawned worker process that receives the setup; two run
+at a time.
 """
 
 from __future__ import annotations
 
+import multiprocessing
 from collections.abc import Sequence
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
 from .. import validation as v
+from ..setup import Setup, current, using
 
 if TYPE_CHECKING:
     from ..plots.style import Figure
@@ -160,13 +163,11 @@ class DesignRobustness:
         return plot_design_robustness(self, ax)
 
 
-def _configured_row(overrides: dict, sizes: tuple[int, ...]) -> list:
-    from .. import config
-
-    cfg = config.from_mapping(overrides, "design robustness")
-    return config.run_configured(
-        cfg, "tactstiff.studies.design_robustness", "success_by_size", (sizes,)
-    )
+def _configured_row(setup: Setup, sizes: tuple[int, ...]) -> list:
+    """:func:`success_by_size` with ``setup`` in force (a worker process's task: it
+    receives the setup, so it needs nothing of its parent's state)."""
+    with using(setup):
+        return success_by_size(sizes)
 
 
 def design_robustness(
@@ -179,35 +180,49 @@ def design_robustness(
     sizes : sequence of int
         Elements per side, ascending, 2..64.
     workers : int
-        Configured processes run at once, 1..8.
+        Configured knob settings computed at once, each in a spawned worker process, 1..8.
     progress : bool
         Print one line per finished setting.
 
     Returns
     -------
     DesignRobustness
+
+    Raises
+    ------
+    ValueError
+        When the setup in force was built in code rather than read from a configuration:
+        the knob settings are configurations on top of it.
     """
-    from .. import config, design
-    from .design import TARGET
+    from .. import design, tasks
+    from .design import success_target
 
     sizes = tuple(v.integer("sizes", n, 2, 64) for n in v.real_sequence("sizes", sizes, 1, 64))
     if list(sizes) != sorted(set(sizes)):
         raise ValueError(f"sizes must be ascending without repeats (got {list(sizes)})")
     workers = v.integer("workers", workers, 1, 8)
-    base = {s: dict(k) for s, k in config.active().overrides.items() if k}
+    setup = current()
+    if not tasks.carried(setup):
+        raise ValueError(
+            "design_robustness needs a setup read from a configuration (Setup.load, "
+            "Setup.from_config): its knob settings are configurations on top of it"
+        )
+    base = {s: dict(k) for s, k in setup.configuration.overrides.items() if k}
     settings = [(NOMINAL, "every parameter at its value in force")]
-    jobs = [lambda: success_by_size(sizes)]
-    for key, setting, section, value in KNOBS:
+    jobs: list = [lambda: success_by_size(sizes)]
+    knob_setups: dict[int, Setup] = {}
+    for i, (key, setting, section, value) in enumerate(KNOBS, start=1):
         settings.append((key, setting))
         if section is None:
             jobs.append(lambda value=value: success_by_size(sizes, threshold=value))
         else:
             overrides = {**base, section: {**base.get(section, {}), key: value}}
-            jobs.append(lambda o=overrides: _configured_row(o, sizes))
+            knob_setups[i] = Setup.from_mapping(overrides, "design robustness")
+            jobs.append(None)
     rows: list = [None] * len(jobs)
-    configured = [i for i, (_, _, section, _) in enumerate(KNOBS, start=1) if section is not None]
-    with ThreadPoolExecutor(workers) as pool:
-        futures = {i: pool.submit(jobs[i]) for i in configured}
+    spawn = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(workers, mp_context=spawn) as pool:
+        futures = {i: pool.submit(_configured_row, s, sizes) for i, s in knob_setups.items()}
         for i in range(len(jobs)):
             if i not in futures:
                 rows[i] = jobs[i]()
@@ -218,7 +233,7 @@ def design_robustness(
     arr = np.array(rows, dtype=float)  # (settings, sizes, 4)
     return DesignRobustness(
         sizes=sizes,
-        target=TARGET,
+        target=success_target(),
         settings=tuple(settings),
         p=arr[:, :, 0],
         p_low=arr[:, :, 1],
@@ -226,8 +241,8 @@ def design_robustness(
         threshold=arr[:, :, 3],
         parameters={
             "sizes": list(sizes),
-            "target": TARGET,
-            "coverage_mm": design.COVERAGE_MM,
+            "target": success_target(),
+            "coverage_mm": design.coverage_mm(),
             "seeds": design.SEEDS,
             "success_trials_per_seed": design.SUCCESS_TRIALS,
             "p": "P(inserted) from touch alone, jamming and lost contacts counted "

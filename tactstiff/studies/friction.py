@@ -11,6 +11,7 @@ import numpy as np
 from .. import friction
 from .. import validation as v
 from ..params import PAPER
+from ..setup import current
 
 if TYPE_CHECKING:
     from ..plots.style import Figure
@@ -101,8 +102,8 @@ def orientation_uncertainty(
         [1e-12, 1e6].
     hand_mu, hand_width, hand_tip_radius : float, optional
         The marked hand: fingertip friction, object width ``d`` and tip radius ``r_f`` (m);
-        default the configured hand (:func:`tactstiff.friction.configured_friction`,
-        ``PEG.handle_width``, ``FINGERTIP.contact_radius``).
+        default: the setup in force (:func:`tactstiff.setup.current`; its friction
+        :func:`tactstiff.friction.configured_friction`, handle width and tip contact radius).
 
     Returns
     -------
@@ -120,13 +121,12 @@ def orientation_uncertainty(
         curves.append(friction.limiting_orientation(mu, width, 1.0))
     lo, hi = PAPER.typical_band_deg
     typical = friction.limiting_orientation(PAPER.typical_mu, 1.0, 1.0)
-    from .. import params
-
+    s = current()
     h_mu = friction.configured_friction() if hand_mu is None else hand_mu
     h_mu = float(v.in_closed_interval("hand_mu", v.scalar("hand_mu", h_mu), 0.0, 100.0))
-    h_d = params.PEG.handle_width if hand_width is None else hand_width
+    h_d = s.peg.handle_width if hand_width is None else hand_width
     h_d = float(v.length("hand_width", v.scalar("hand_width", h_d)))
-    h_r = params.FINGERTIP.contact_radius if hand_tip_radius is None else hand_tip_radius
+    h_r = s.fingertip.contact_radius if hand_tip_radius is None else hand_tip_radius
     h_r = float(v.length("hand_tip_radius", v.scalar("hand_tip_radius", h_r), allow_zero=True))
     hand = float(friction.limiting_orientation(h_mu, h_d, h_r))
     parameters = {"mu_max": mu_max, "ratios": [str(r) for r in ratios], "equation": "eqs 1-2"}

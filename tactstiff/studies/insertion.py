@@ -23,7 +23,8 @@ import numpy as np
 from .. import budget as bud
 from .. import friction, insertion
 from .. import validation as v
-from ..params import FINGERTIP, INSERTION, PAPER, PEG, TACTILE_ARRAY
+from ..params import INSERTION, PAPER, TACTILE_ARRAY
+from ..setup import current
 from .simulation import GraspNoTactile
 
 if TYPE_CHECKING:
@@ -32,7 +33,16 @@ if TYPE_CHECKING:
     from ..tactile import OrientationError
 
 BUDGET_RATES_HZ = (TACTILE_ARRAY.scan_rate, TACTILE_ARRAY.improved_scan_rate)
-"""Tactile scan rates of the budget's and the success rate's tactile cases (25, 200 Hz)."""
+"""The paper's tactile scan rates of the budget's and the success rate's tactile cases (25,
+200 Hz); the studies read the rates in force, :func:`budget_rates_hz`."""
+
+
+def budget_rates_hz() -> tuple[float, float]:
+    """Tactile scan rates of the budget's and the success rate's tactile cases, Hz: the
+    array's and its improved electronics' of the setup in force (:func:`tactstiff.setup.
+    current`; the paper's 25 and 200 Hz, :data:`BUDGET_RATES_HZ`)."""
+    array = current().tactile_array
+    return (array.scan_rate, array.improved_scan_rate)
 
 
 def _settled(no_tactile: GraspNoTactile | Run | None) -> bud.Sourced:
@@ -49,19 +59,21 @@ def _settled(no_tactile: GraspNoTactile | Run | None) -> bud.Sourced:
     return bud.settled_tilt(no_tactile)
 
 
-def hold_errors(rates: Sequence[float] = BUDGET_RATES_HZ) -> dict[float, HoldError]:
+def hold_errors(rates: Sequence[float] | None = None) -> dict[float, HoldError]:
     """The hold error of the tactile controller per scan rate (Sec. 5.1-5.2), the budget's and
     the success rate's ``hold`` input: rate (Hz) -> :func:`tactstiff.simulation.hold_error`
-    (its static bias and its jitter over seeded replicates; cached there)."""
+    (its static bias and its jitter over seeded replicates; cached there). ``rates``: default
+    :func:`budget_rates_hz`, the setup in force (:func:`tactstiff.setup.current`)."""
     from ..simulation import hold_error
 
+    rates = budget_rates_hz() if rates is None else rates
     return {float(r): hold_error(float(r)) for r in rates}
 
 
 def _hold(hold: Mapping[float, HoldError] | None) -> dict[float, HoldError]:
     """Hold error per budget rate: the given ones, the missing ones simulated."""
     hold = {} if hold is None else {float(r): h for r, h in hold.items()}
-    return {r: bud.hold_tilt_error(r, hold.get(r)) for r in BUDGET_RATES_HZ}
+    return {r: bud.hold_tilt_error(r, hold.get(r)) for r in budget_rates_hz()}
 
 
 def _hold_parameters(hold: Mapping[float, HoldError]) -> dict:
@@ -184,13 +196,14 @@ def insertion_budget(
     -------
     InsertionBudget
     """
+    s = current()
     settled = _settled(no_tactile)
     touch_error = bud.touch_tilt_error(measured=touch)
     hold = _hold(hold)
     cases = bud.default_cases(touch=touch_error, hold=hold, settled=settled)
     parameters = {
-        "peg": asdict(PEG),
-        "setup": asdict(INSERTION),
+        "peg": asdict(s.peg),
+        "setup": asdict(s.insertion),
         "units": "mm, deg",
         "conditions": "Sec. 5.2; Whitney (1982)",
         "touch": _bound_parameters(touch_error),
@@ -225,9 +238,16 @@ BUDGET_TRIALS = 100_000
 # --- tip error vs tilt ---
 
 SUCCESS_LEVEL = INSERTION.success_target
-"""A case "inserts" when the lower 95 % bound of its Monte Carlo P(inserted) is at least this:
-the task's one target (:attr:`tactstiff.params.Insertion.success_target`, 0.95), as in the
-design study and the claims."""
+"""The paper's task's target, 0.95; the studies read the one in force, :func:`success_level`."""
+
+
+def success_level() -> float:
+    """A case "inserts" when the lower 95 % bound of its Monte Carlo P(inserted) is at least
+    this: the task's one target (:attr:`tactstiff.params.Insertion.success_target` of the setup
+    in force, :func:`tactstiff.setup.current`; the paper's 0.95, :data:`SUCCESS_LEVEL`), as in
+    the design study and the claims."""
+    return current().insertion.success_target
+
 
 MC_SEEDS = {"no tactile": 0, "tactile": 1}
 """Monte Carlo seed of the no-tactile and of the tactile cases; the tactile cases share one
@@ -291,7 +311,7 @@ class TipError:
         ``(p, low, high)`` (:func:`tactstiff.budget.success_rate`; the settled no-tactile case
         at its fixed persistent tilt).
     verdicts : mapping of str to str
-        ``"inserts"`` when the band's low end reaches :data:`SUCCESS_LEVEL`, else ``"fails"``.
+        ``"inserts"`` when the band's low end reaches :func:`success_level`, else ``"fails"``.
     mu_paper : float
         Friction of the paper's 10 deg bound, where the Monte Carlo is run.
     trials : int
@@ -352,34 +372,36 @@ def tip_error(budget: InsertionBudget | None = None, trials: int = 100_000) -> T
     -------
     TipError
     """
+    s = current()
+    peg, task, level = s.peg, s.insertion, success_level()
     budget = insertion_budget() if budget is None else budget
     trials = int(v.positive("trials", trials))
     tilt = np.geomspace(0.02, 30.0, 400)
-    tip = insertion.tip_lateral_error(tilt, INSERTION.lever_arm)
-    allowance = insertion.chamfer_allowance(PEG.chamfer, PEG.diameter, PEG.clearance)
-    theta_m = insertion.max_entry_tilt(PEG.diameter, PEG.clearance)
-    theta_w = insertion.wedging_tilt(PEG.diameter, PEG.clearance, INSERTION.slot_friction)
+    tip = insertion.tip_lateral_error(tilt, task.lever_arm)
+    allowance = insertion.chamfer_allowance(peg.chamfer, peg.diameter, peg.clearance)
+    theta_m = insertion.max_entry_tilt(peg.diameter, peg.clearance)
+    theta_w = insertion.wedging_tilt(peg.diameter, peg.clearance, task.slot_friction)
     mu = friction.configured_friction()
     monte_carlo, verdicts, outcomes = {}, {}, {}
     for case in budget.cases:
         sr = _case_success(case, budget, mu, trials)
         if sr is not None:
             monte_carlo[case] = (float(sr.probability), float(sr.low), float(sr.high))
-            verdicts[case] = "inserts" if float(sr.low) >= SUCCESS_LEVEL else "fails"
+            verdicts[case] = "inserts" if float(sr.low) >= level else "fails"
             outcomes[case] = {
                 "p_crosses": float(sr.p_crosses),
                 "p_jams": float(sr.p_jams),
                 "p_inserted": float(sr.probability),
             }
     parameters = {
-        "lever_arm_m": INSERTION.lever_arm,
+        "lever_arm_m": task.lever_arm,
         "allowance_m": allowance,
         "theta_m_deg": theta_m,
         "wedging_tilt_deg": theta_w,
         "mu_paper": mu,
         "trials": trials,
         "seeds": MC_SEEDS,
-        "success_level": SUCCESS_LEVEL,
+        "success_level": level,
         "monte_carlo": {c: list(p) for c, p in monte_carlo.items()},
         "outcomes": outcomes,
         "wedging_rule": "a grasp that crosses the chamfer tilted above Whitney's wedging tilt "
@@ -390,12 +412,12 @@ def tip_error(budget: InsertionBudget | None = None, trials: int = 100_000) -> T
     return TipError(
         tilt_deg=tilt,
         tip_error_m=tip,
-        lever_arm_m=INSERTION.lever_arm,
-        positioning_error_m=INSERTION.positioning_error,
+        lever_arm_m=task.lever_arm,
+        positioning_error_m=task.positioning_error,
         allowance_m=allowance,
         theta_m_deg=theta_m,
         wedging_tilt_deg=theta_w,
-        slot_friction=INSERTION.slot_friction,
+        slot_friction=task.slot_friction,
         paper_tilt_deg=PAPER.insertion_tilt_deg,
         paper_tip_error_m=PAPER.insertion_tip_error,
         totals=budget.totals("worst"),
@@ -410,8 +432,11 @@ def tip_error(budget: InsertionBudget | None = None, trials: int = 100_000) -> T
 
 # --- Monte Carlo success rate ---
 
-SUCCESS_CASES = ("no tactile", *(f"tactile {r:g} Hz" for r in BUDGET_RATES_HZ))
-"""Cases of :func:`insertion_success`: no tactile sensing, tactile at :data:`BUDGET_RATES_HZ`."""
+
+def success_cases() -> tuple[str, ...]:
+    """Cases of :func:`insertion_success`: no tactile sensing, tactile at the rates in force
+    (:func:`budget_rates_hz`; the paper's ``"tactile 25 Hz"``, ``"tactile 200 Hz"``)."""
+    return ("no tactile", *(f"tactile {r:g} Hz" for r in budget_rates_hz()))
 
 
 @dataclass(frozen=True)
@@ -419,7 +444,7 @@ class InsertionSuccess:
     """Sec. 5.2: Monte Carlo outcome of sampled grasps, with 95 % Wilson bands.
 
     Two sweeps: the finger friction ``mu`` at the paper's ``d/r_f``, and ``d/r_f`` at the
-    friction that gives the paper's 10 deg bound; three cases each (:data:`SUCCESS_CASES`).
+    friction that gives the paper's 10 deg bound; three cases each (:func:`success_cases`).
     A tactile grasp whose tilt lies beyond the array's edge is *not sensed*: the hand has no
     tilt reading, knows it, and regrasps instead of inserting (:func:`tactstiff.budget.
     success_rate`); it is its own outcome, neither a success nor a failed insertion.
@@ -439,7 +464,8 @@ class InsertionSuccess:
     mu_paper : float
         Friction of the paper's 10 deg bound (:func:`tactstiff.budget.paper_finger_friction`).
     d_over_rf_paper : float
-        The paper's 20 mm / 15.7 mm.
+        The handle width over tip radius in force (:func:`peg_ratio`; the paper's
+        20 mm / 15.7 mm).
     by_mu, by_d_over_rf : tuple of tactstiff.budget.SuccessRate
         Monte Carlo result of each case along each sweep.
     exact_by_mu, exact_by_d_over_rf : numpy.ndarray
@@ -526,8 +552,10 @@ class InsertionSuccess:
 
 
 def peg_ratio() -> float:
-    """The paper's handle width over tip radius, d/r_f (2 cm / 15.7 mm, Sec. 4.1-4.2)."""
-    return PEG.handle_width / FINGERTIP.contact_radius
+    """The handle width over tip radius of the setup in force, d/r_f
+    (:func:`tactstiff.setup.current`; the paper's 2 cm / 15.7 mm, Sec. 4.1-4.2)."""
+    s = current()
+    return s.peg.handle_width / s.fingertip.contact_radius
 
 
 def insertion_success(
@@ -563,6 +591,8 @@ def insertion_success(
     """
     from .. import friction
 
+    s = current()
+    rates = budget_rates_hz()
     trials = int(v.positive("trials", trials))
     mu = np.linspace(0.01, 2.0, 34)
     ratio = np.geomspace(0.2, 10.0, 30)
@@ -570,10 +600,9 @@ def insertion_success(
     touch_error = bud.touch_tilt_error(measured=touch)
     hold = _hold(hold)
     kinds = [{"tactile": False}] + [
-        {"tactile": True, "scan_rate": r, "touch": touch_error, "hold": hold[r]}
-        for r in BUDGET_RATES_HZ
+        {"tactile": True, "scan_rate": r, "touch": touch_error, "hold": hold[r]} for r in rates
     ]
-    seeds = (MC_SEEDS["no tactile"],) + (MC_SEEDS["tactile"],) * len(BUDGET_RATES_HZ)
+    seeds = (MC_SEEDS["no tactile"],) + (MC_SEEDS["tactile"],) * len(rates)
     sweeps = {}
     for sweep, x in (("mu", mu), ("d_over_rf", ratio)):
         args = {"mu": x} if sweep == "mu" else {"mu": mu_paper, "d_over_rf": x}
@@ -587,13 +616,13 @@ def insertion_success(
         )
     half = bud.array_half_range_deg()
     mu_edge = float(
-        friction.friction_for_orientation(half, PEG.handle_width, FINGERTIP.contact_radius)
+        friction.friction_for_orientation(half, s.peg.handle_width, s.fingertip.contact_radius)
     )
     causes = {
         f"tactile {r:g} Hz": bud.failure_causes(
             mu_paper, scan_rate=r, touch=touch_error, hold=hold[r]
         )
-        for r in BUDGET_RATES_HZ
+        for r in rates
     }
     parameters = {
         "trials": trials,
@@ -611,7 +640,7 @@ def insertion_success(
     return InsertionSuccess(
         trials=trials,
         seeds=seeds,
-        cases=SUCCESS_CASES,
+        cases=success_cases(),
         mu=mu,
         d_over_rf=ratio,
         mu_paper=mu_paper,

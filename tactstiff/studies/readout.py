@@ -18,7 +18,8 @@ from typing import TYPE_CHECKING, ClassVar
 import numpy as np
 
 from .. import validation as v
-from ..params import HAND, MM, TACTILE_ARRAY, TACTILE_MODEL
+from ..params import MM
+from ..setup import current, reference_name
 
 if TYPE_CHECKING:
     from ..plots.style import Figure
@@ -26,8 +27,13 @@ if TYPE_CHECKING:
 SIZES = (4, 5, 6, 7, 8, 10, 12, 16, 24, 32)
 """Elements per side of the square arrays of the default study (the design figure's)."""
 
-COVERAGE_MM = TACTILE_ARRAY.rows * TACTILE_ARRAY.pitch / MM
-"""Side of the square every array covers, mm (the configured array's: 8 x 2 mm = 16 mm)."""
+
+def coverage_mm() -> float:
+    """Side of the square every array covers, mm: the configured array's rows x pitch (the
+    paper's 8 x 2 mm = 16 mm), of the setup in force (:func:`tactstiff.setup.current`)."""
+    array = current().tactile_array
+    return array.rows * array.pitch / MM
+
 
 RULE = (
     "coupled: element signal ~ area x pressure, integrating-amplifier noise ~ 1/sqrt(t_int); "
@@ -80,7 +86,7 @@ class ReadoutModel:
     parameters : dict
         The inputs and the rule, as written to the JSON sidecar.
     reference_name : str
-        How labels name the reference array (:func:`tactstiff.config.reference_name`).
+        How labels name the reference array (:func:`tactstiff.setup.reference_name`).
     """
 
     stem: ClassVar[str] = "readout_model"
@@ -118,7 +124,9 @@ class ReadoutModel:
 def readout_model(sizes: Sequence[int] = SIZES) -> ReadoutModel:
     """The read-out of square ``n x n`` arrays over the 16 mm square under both models.
 
-    Pitch ``16 mm / n`` (elements filling it); for each, both electronics (the paper's and
+    The square is the configured array's (:func:`coverage_mm`; the paper's 16 mm) and every
+    parameter the setup in force's (:func:`tactstiff.setup.current`). Pitch ``16 mm / n``
+    (elements filling it); for each, both electronics (the paper's and
     the improved, :func:`~tactstiff.tactile.readout.calibrated`) and read-outs (serial and
     row-parallel), the coupled and the decoupled :func:`~tactstiff.tactile.readout.
     design_readout` and :func:`~tactstiff.tactile.readout.noise_at_reference_time`, at the
@@ -133,16 +141,18 @@ def readout_model(sizes: Sequence[int] = SIZES) -> ReadoutModel:
     -------
     ReadoutModel
     """
-    from .. import config
     from ..tactile import readout as ro
 
     values = v.real_sequence("sizes", sizes, 2, 64)
     ns = sorted(v.integer("sizes", n, 2, 64) for n in values)
     if len(set(ns)) != len(ns):
         raise ValueError(f"sizes must not repeat a size (got {v.show(sizes)})")
+    setup = current()
+    array, model = setup.tactile_array, setup.tactile_model
+    coverage = coverage_mm()
     rows: dict[str, list] = {k: [] for k in COLUMNS}
     for n in ns:
-        pitch = COVERAGE_MM / n
+        pitch = coverage / n
         for e in ro.ELECTRONICS:
             for mode in ro.READOUTS:
                 c = ro.design_readout(n, n, pitch, e, mode, "coupled")
@@ -170,11 +180,11 @@ def readout_model(sizes: Sequence[int] = SIZES) -> ReadoutModel:
         }
     parameters = {
         "sizes": ns,
-        "coverage_mm": COVERAGE_MM,
+        "coverage_mm": coverage,
         "pitch_rule": "pitch = coverage / n; elements fill the pitch",
-        "reference_array": [TACTILE_ARRAY.rows, TACTILE_ARRAY.cols],
-        "reference_pitch_mm": TACTILE_ARRAY.pitch / MM,
-        "noise_ref_counts": float(TACTILE_MODEL.noise_counts),
+        "reference_array": [array.rows, array.cols],
+        "reference_pitch_mm": array.pitch / MM,
+        "noise_ref_counts": float(model.noise_counts),
         "electronics": timing,
         "readouts": list(ro.READOUTS),
         "models": list(ro.READOUT_MODELS),
@@ -182,11 +192,11 @@ def readout_model(sizes: Sequence[int] = SIZES) -> ReadoutModel:
     }
     return ReadoutModel(
         table=table,
-        noise_ref_counts=float(TACTILE_MODEL.noise_counts),
-        paper_rate_hz=float(TACTILE_ARRAY.scan_rate),
-        improved_rate_hz=float(TACTILE_ARRAY.improved_scan_rate),
-        servo_rate_hz=float(HAND.servo_rate),
-        reference=(TACTILE_ARRAY.rows, TACTILE_ARRAY.cols),
+        noise_ref_counts=float(model.noise_counts),
+        paper_rate_hz=float(array.scan_rate),
+        improved_rate_hz=float(array.improved_scan_rate),
+        servo_rate_hz=float(setup.hand.servo_rate),
+        reference=(array.rows, array.cols),
         parameters=parameters,
-        reference_name=config.reference_name(),
+        reference_name=reference_name(),
     )

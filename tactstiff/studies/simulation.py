@@ -21,7 +21,8 @@ from typing import TYPE_CHECKING, ClassVar
 import numpy as np
 
 from .. import validation as v
-from ..params import PAPER, SIMULATION, SimulationModel
+from ..params import PAPER, SimulationModel
+from ..setup import current
 
 if TYPE_CHECKING:
     from ..plots.style import Figure
@@ -429,7 +430,7 @@ def grasp_no_tactile(run: Run | None = None) -> GraspNoTactile:
     """
     from .. import simulation
 
-    model = SIMULATION
+    model = current().simulation
     run = simulation.paper_runs() if run is None else run
     k, k4 = FIG5_TRIAL, FIG5_4X_TRIAL
     margin = simulation.friction_margin(run, model=model)
@@ -509,9 +510,9 @@ def grasp_tactile(run: Run | None = None) -> GraspTactile:
     """
     from .. import simulation
 
-    model = SIMULATION
+    model = current().simulation
     run = simulation.paper_runs() if run is None else run
-    idx = simulation.paper_replicates(simulation.PAPER_RATES_HZ[0])
+    idx = simulation.paper_replicates(current().tactile_array.scan_rate)
     margin = simulation.friction_margin(run, model=model)
     fields = _trial_fields(run, FIG6_TRIAL, model, 6, margin)
     err = run.actual_deg[:, idx] - run.desired_deg[:, idx]
@@ -580,7 +581,7 @@ def grasp_trial(
     """
     from .. import simulation
 
-    model = SIMULATION
+    model = current().simulation
     sensing = v.one_of("sensing", sensing, tuple(simulation.SENSING))
     tactile = simulation.SENSING[sensing].uses_tactile
     default_k = model.k_theta_tactile if tactile else model.k_theta

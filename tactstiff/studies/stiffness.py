@@ -10,7 +10,8 @@ import numpy as np
 
 from .. import stiffness
 from .. import validation as v
-from ..params import FINGER_LINKAGE, STIFFNESS_EXAMPLE, FingerLinkage, StiffnessExample
+from ..params import STIFFNESS_EXAMPLE, FingerLinkage, StiffnessExample
+from ..setup import current
 
 if TYPE_CHECKING:
     from ..plots.style import Figure
@@ -107,14 +108,15 @@ def _tilt_max(tilt_max_deg: float) -> float:
 
 def example_geometry() -> StiffnessExample:
     """The Sec. 3 studies' grasp: the Sec. 3.2 example (``r_f`` = 1.5 cm, ``d`` = 2 cm,
-    :data:`tactstiff.params.STIFFNESS_EXAMPLE`) for the paper's setup, else the configured
-    hand's contact radius and object width (the example's tilt and printed matrix kept)."""
-    from .. import config
-    from ..params import FINGERTIP, PEG
-
-    if config.active().is_paper:
+    :data:`tactstiff.params.STIFFNESS_EXAMPLE`) for the paper's setup, else the contact radius
+    and object width of the setup in force (:func:`tactstiff.setup.current`; the example's
+    tilt and printed matrix kept)."""
+    s = current()
+    if s.is_paper:
         return STIFFNESS_EXAMPLE
-    return replace(STIFFNESS_EXAMPLE, tip_radius=FINGERTIP.contact_radius, width=PEG.handle_width)
+    return replace(
+        STIFFNESS_EXAMPLE, tip_radius=s.fingertip.contact_radius, width=s.peg.handle_width
+    )
 
 
 def stiffness_error_entries(
@@ -412,8 +414,9 @@ class SerialFingerCoupling:
 def serial_finger_coupling(tilt_max_deg: float = 20.0) -> SerialFingerCoupling:
     """Sec. 3.2: translational coupling of a serial 2R finger (rotating tip), rigid convention.
 
-    Top two rows of E minus the identity, paper geometry, links of
-    :data:`~tactstiff.params.FINGER_LINKAGE`; the parallel finger alongside.
+    Top two rows of E minus the identity, the geometry of :func:`example_geometry`, the finger
+    links of the setup in force (:attr:`tactstiff.setup.Setup.finger_linkage`; the paper's
+    :data:`~tactstiff.params.FINGER_LINKAGE`); the parallel finger alongside.
 
     Parameters
     ----------
@@ -424,7 +427,7 @@ def serial_finger_coupling(tilt_max_deg: float = 20.0) -> SerialFingerCoupling:
     -------
     SerialFingerCoupling
     """
-    ex, link = example_geometry(), FINGER_LINKAGE
+    ex, link = example_geometry(), current().finger_linkage
     tilt_max_deg = _tilt_max(tilt_max_deg)
     xi = np.linspace(0.0, tilt_max_deg, 161)
     E = stiffness.stiffness_error(xi, ex.tip_radius, ex.width, finger="serial", linkage=link)

@@ -25,7 +25,8 @@ from typing import TYPE_CHECKING, Any, ClassVar
 import numpy as np
 
 from .. import insertion
-from ..params import FINGERTIP, INSERTION, MM, PAPER, PEG, TACTILE_ARRAY, TACTILE_MODEL
+from ..params import MM, PAPER
+from ..setup import current
 from ..tactile import analysis, localisation, sensor
 
 if TYPE_CHECKING:
@@ -120,16 +121,18 @@ def tactile_geometry() -> TactileGeometry:
     layer (:func:`~tactstiff.tactile.sensor.angle_to_arc_mm`), axial 0.6 mm; the footprint
     is the Hertz half-width of the nominal force times the contact length.
     """
+    s = current()
+    tip, model = s.fingertip, s.tactile_model
     rows_mm, cols_mm = sensor.element_centres_mm()
     r_core, r_s, r_c = (
-        FINGERTIP.core_radius / MM,
-        FINGERTIP.sensor_radius / MM,
-        FINGERTIP.contact_radius / MM,
+        tip.core_radius / MM,
+        tip.sensor_radius / MM,
+        tip.contact_radius / MM,
     )
-    pitch = TACTILE_ARRAY.pitch / MM
-    xi = PAPER.settled_tilt_deg
+    pitch = s.tactile_array.pitch / MM
+    xi = PAPER.settled_tilt_deg  # the paper's example tilt on any hand (documented)
     edges = np.stack([rows_mm - pitch / 2, rows_mm + pitch / 2], axis=1)
-    force = TACTILE_MODEL.nominal_force
+    force = model.nominal_force
     return TactileGeometry(
         row_arc_mm=rows_mm,
         col_axial_mm=cols_mm,
@@ -144,7 +147,7 @@ def tactile_geometry() -> TactileGeometry:
         contact_axial_mm=0.6,
         force_n=force,
         hertz_half_width_mm=float(sensor.hertz_half_width_mm(force)),
-        contact_length_mm=TACTILE_MODEL.contact_length / MM,
+        contact_length_mm=model.contact_length / MM,
         parameters={
             "sensor_radius_mm": r_s,
             "contact_radius_mm": r_c,
@@ -347,7 +350,9 @@ def tactile_bias() -> TactileBias:
     further. Model: a 201-row array (no edge effect), noiseless
     (:func:`~tactstiff.tactile.analysis.centroid_bias_model`).
     """
-    pitch, force = TACTILE_ARRAY.pitch / MM, TACTILE_MODEL.nominal_force
+    s = current()
+    pitch, force = s.tactile_array.pitch / MM, s.tactile_model.nominal_force
+    cover = s.fingertip.cover_thickness / MM
     cases = (
         ("point sampling, line load", 1e-6, True),
         (f"{pitch:g} mm elements, line load", 1e-6, False),
@@ -371,11 +376,11 @@ def tactile_bias() -> TactileBias:
         dense_offset_mm=xs,
         dense_closed_form_mm=dense_closed,
         amplitude_mm=np.abs(dense_closed).max(axis=1),
-        cover_thickness_mm=FINGERTIP.cover_thickness / MM,
-        pitch_mm=TACTILE_ARRAY.pitch / MM,
+        cover_thickness_mm=cover,
+        pitch_mm=pitch,
         parameters={
             "rows": BIAS_ROWS,
-            "z_mm": FINGERTIP.cover_thickness / MM,
+            "z_mm": cover,
             "pitch_mm": pitch,
             "noise": False,
         },
@@ -455,6 +460,7 @@ def tactile_error_position(n_noisy: int = 300, seed: int = 0) -> TactileErrorPos
     """Sec. 4.2: error of every scheme vs true position (:func:`~tactstiff.tactile.analysis.
     error_vs_position`), nominal force, ``n_noisy`` noisy frames per position (seed ``seed``).
     """
+    array = current().tactile_array
     errors = analysis.error_vs_position(n_noisy, seed)
     return TactileErrorPosition(
         position_mm=errors.position_mm,
@@ -470,8 +476,8 @@ def tactile_error_position(n_noisy: int = 300, seed: int = 0) -> TactileErrorPos
         n_noisy=errors.n_noisy,
         parameters={"force_n": errors.force_n, "n_noisy": n_noisy, "seed": seed},
         array_half_extent_mm=(
-            TACTILE_ARRAY.rows * TACTILE_ARRAY.pitch / MM / 2,
-            TACTILE_ARRAY.cols * TACTILE_ARRAY.pitch / MM / 2,
+            array.rows * array.pitch / MM / 2,
+            array.cols * array.pitch / MM / 2,
         ),
     )
 
@@ -570,7 +576,7 @@ def tactile_error_sweeps(n: int = 3000, seed: int = 0) -> TactileErrorSweeps:
         hertz_half_width_mm=sweeps.hertz_half_width_mm,
         noise_counts=sweeps.noise_counts,
         noise_rms_mm=sweeps.noise_rms_mm,
-        newton_per_count=1 / TACTILE_MODEL.counts_per_newton,
+        newton_per_count=1 / current().tactile_model.counts_per_newton,
         n=sweeps.n,
         parameters={
             "n": n,
@@ -670,11 +676,13 @@ def chamfer_tilt_allowance_deg() -> float:
     """Tilt whose tip error uses up the chamfer allowance, degrees (Sec. 5.2).
 
     The chamfer allowance ``w + (D - d) / 2`` (:func:`tactstiff.insertion.chamfer_allowance`
-    of :data:`~tactstiff.params.PEG`) over the lever arm of
-    :data:`~tactstiff.params.INSERTION` (:func:`tactstiff.insertion.tilt_for_tip_error`).
+    of the peg in force) over the insertion task's lever arm, both of the setup in force
+    (:func:`tactstiff.setup.current`; :func:`tactstiff.insertion.tilt_for_tip_error`).
     """
-    allowance = insertion.chamfer_allowance(PEG.chamfer, PEG.diameter, PEG.clearance)
-    return float(insertion.tilt_for_tip_error(allowance, INSERTION.lever_arm))
+    s = current()
+    peg = s.peg
+    allowance = insertion.chamfer_allowance(peg.chamfer, peg.diameter, peg.clearance)
+    return float(insertion.tilt_for_tip_error(allowance, s.insertion.lever_arm))
 
 
 def _scheme_table(n: int, seed: int, percentile: float) -> dict[str, list]:
@@ -722,6 +730,8 @@ def tactile_schemes(
     (:func:`~tactstiff.tactile.analysis.touch_error_bound`; 99.73, the insertion budget's
     coverage), against the Sec. 5.2 chamfer allowance.
     """
+    s = current()
+    array = s.tactile_array
     allow = chamfer_tilt_allowance_deg()
     return TactileSchemes(
         table=_scheme_table(n, seed, percentile),
@@ -731,9 +741,9 @@ def tactile_schemes(
         tilt_allowance_arc_mm=float(sensor.angle_to_arc_mm(allow)),
         n=n,
         tilt_half_range_deg=analysis.TILT_HALF_RANGE_DEG,
-        force_n=TACTILE_MODEL.nominal_force,
-        array_shape=(TACTILE_ARRAY.rows, TACTILE_ARRAY.cols),
-        cover_thickness_mm=FINGERTIP.cover_thickness / MM,
+        force_n=s.tactile_model.nominal_force,
+        array_shape=(array.rows, array.cols),
+        cover_thickness_mm=s.fingertip.cover_thickness / MM,
         parameters={
             "n": n,
             "seed": seed,

@@ -106,9 +106,7 @@ def __getattr__(name: str) -> Any:
     if name in _ANALYSIS:
         from . import analysis
 
-        value = getattr(analysis, name)
-        globals()[name] = value
-        return value
+        return getattr(analysis, name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 

@@ -10,6 +10,12 @@ claims); the error of every scheme vs the true position
 (:func:`error_vs_position`) and vs threshold, force and noise (:func:`error_sweeps`); the
 plain centroid's periodic bias, simulated (:func:`centroid_bias_model`) and in closed form
 (:func:`centroid_bias_closed_form`), and its noise (:func:`centroid_noise_std`).
+
+Every ``model``, ``array`` or ``fingertip`` argument left out (None) is the setup in force's
+(:func:`tactstiff.setup.current`), read at call time. So is ``TILT_HALF_RANGE_DEG``, the default
+tilt half-range of :func:`orientation_error_from_touch`: the friction bound of the hand in force
+(eqs 1-2; the paper's 10 deg of Sec. 5.1), :func:`default_tilt_half_range_deg`; the module
+attribute is computed on each access.
 """
 
 from __future__ import annotations
@@ -17,6 +23,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from functools import cache
 from math import erf, sqrt
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import sympy as sp
@@ -24,8 +31,9 @@ from numpy.typing import ArrayLike
 
 from .. import validation as v
 from ..codegen import NumericFunction, lambdify_one
-from ..params import FINGERTIP, MM, TACTILE_ARRAY, TACTILE_MODEL, Fingertip, TactileArray
+from ..params import MM, Fingertip, TactileArray
 from ..params import TactileModel as _Model
+from ..setup import Setup, current, per_setup, using
 from .localisation import (
     SCHEMES,
     ContactEstimate,
@@ -65,19 +73,31 @@ AXIAL_HALF_RANGE_MM = 2.0
 """Default axial half-range of :func:`random_contacts`, mm (the 10 mm strip stays on the array)."""
 
 
-def _friction_bound_deg() -> float:
-    """The configured hand's friction-limited tilt, eqs 1-2, degrees (9 decimals)."""
-    from .. import friction
-    from ..params import PEG
+@per_setup
+def default_tilt_half_range_deg() -> float:
+    """Default tilt half-range of :func:`orientation_error_from_touch`, degrees: the friction
+    bound of the hand in force (eqs 1-2, 9 decimals; the paper's 10 deg of Sec. 5.1).
 
+    Also the module attribute ``TILT_HALF_RANGE_DEG`` (computed on each access, for the setup in
+    force, :func:`tactstiff.setup.current`). Cached per setup.
+    """
+    from .. import friction
+
+    s = current()
     mu = friction.configured_friction()
-    bound = friction.limiting_orientation(mu, PEG.handle_width, FINGERTIP.contact_radius)
+    bound = friction.limiting_orientation(mu, s.peg.handle_width, s.fingertip.contact_radius)
     return round(float(bound), 9)
 
 
-TILT_HALF_RANGE_DEG = _friction_bound_deg()
-"""Default tilt half-range of :func:`orientation_error_from_touch`, degrees: the configured
-hand's friction bound (eqs 1-2; the paper's 10 deg of Sec. 5.1)."""
+def __getattr__(name: str) -> Any:
+    # TILT_HALF_RANGE_DEG follows the setup in force: it is computed on access, not at import
+    if name == "TILT_HALF_RANGE_DEG":
+        return default_tilt_half_range_deg()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+if TYPE_CHECKING:
+    TILT_HALF_RANGE_DEG: float
 
 MAX_CONTACTS = 10**6
 """Most simulated contacts (or grasps) per call: 10^6 frames of the 8 x 8 array are 512 MB."""
@@ -106,7 +126,9 @@ def _half_range(name: str, value: object) -> float:
     return float(v.in_closed_interval(name, value, 0.0, MAX_POSITION_MM)) + 0.0
 
 
-def _optional_force(name: str, value: object, default: float, model=TACTILE_MODEL) -> float:
+def _optional_force(name: str, value: object, default: float, model=None) -> float:
+    """``value`` checked as a contact force (``model`` None: the setup in force's), or
+    ``default`` if None."""
     if value is None:
         return default
     check_scalar(name, value)
@@ -159,14 +181,14 @@ def random_contacts(
         Half-ranges, mm, in [0, 1000].
     force_n : float, optional
         The force of every contact, N, in [0, the Hertz limit
-        :func:`~tactstiff.tactile.sensor.max_contact_force_n`] (default
-        ``TACTILE_MODEL.nominal_force``).
+        :func:`~tactstiff.tactile.sensor.max_contact_force_n`] (default the nominal force of
+        the setup in force, :func:`tactstiff.setup.current`).
     """
     gen = as_generator(rng)
     n = _count("n", n)
     arc_half = _half_range("arc_half_range_mm", arc_half_range_mm)
     axial_half = _half_range("axial_half_range_mm", axial_half_range_mm)
-    force = _optional_force("force_n", force_n, TACTILE_MODEL.nominal_force)
+    force = _optional_force("force_n", force_n, current().tactile_model.nominal_force)
     arc = gen.uniform(-arc_half, arc_half, n)
     axial = gen.uniform(-axial_half, axial_half, n)
     return arc, axial, np.full(n, force)
@@ -181,7 +203,7 @@ def localisation_errors(
     noise: bool = True,
     rng: RNG = None,
     sensor: TactileSensor | None = None,
-    model: _Model = TACTILE_MODEL,
+    model: _Model | None = None,
     **locate_kwargs,
 ) -> LocalisationErrors:
     """Render frames of the given contacts, locate them, return estimate minus truth, mm.
@@ -195,15 +217,18 @@ def localisation_errors(
     scheme : str
         One of :data:`~tactstiff.tactile.localisation.SCHEMES`.
     noise, rng, sensor, model
-        As in :func:`~tactstiff.tactile.sensor.render_frame`.
+        As in :func:`~tactstiff.tactile.sensor.render_frame` (``model`` default: the setup in
+        force, :func:`tactstiff.setup.current`; the array is the setup in force's).
 
     Returns
     -------
     LocalisationErrors
         Arrays of shape ``(N,)`` (the broadcast contacts, raveled); NaN where not found.
     """
+    s = current()
+    model = s.tactile_model if model is None else model
     v.one_of("scheme", scheme, SCHEMES)
-    arc, axial, _, _ = check_contacts(arc_mm, axial_mm, force_n, TACTILE_ARRAY, model)
+    arc, axial, _, _ = check_contacts(arc_mm, axial_mm, force_n, s.tactile_array, model)
     frames = render_frame(
         arc_mm, axial_mm, force_n, noise=noise, rng=rng, sensor=sensor, model=model
     )
@@ -221,7 +246,8 @@ def contact_angle_sigma_deg(n: int = 4000, seed: int = 0) -> float:
     thresholded centroid; the RMS arc error becomes an angle, ``arc / R_s``
     (:func:`~tactstiff.tactile.sensor.arc_to_angle_deg`). Pass it as ``angle_sigma_deg`` of
     :func:`~tactstiff.tactile.localisation.orientation_from_touch` for the model's per-finger
-    uncertainty. Cached per ``(n, seed)``; about a second at the default 4000 contacts.
+    uncertainty. For the setup in force (:func:`tactstiff.setup.current`); cached per
+    ``(setup, n, seed)``; about a second at the default 4000 contacts.
 
     Parameters
     ----------
@@ -235,15 +261,17 @@ def contact_angle_sigma_deg(n: int = 4000, seed: int = 0) -> float:
     float
         RMS error of the sensed contact angle, degrees.
     """
-    return _contact_angle_sigma_deg(_count("n", n), _seed("seed", seed))
+    return _contact_angle_sigma_deg(current(), _count("n", n), _seed("seed", seed))
 
 
 @cache
-def _contact_angle_sigma_deg(n: int, seed: int) -> float:
-    err = localisation_errors(
-        *random_contacts(n, rng=seed), scheme="thresholded_centroid", noise=True, rng=seed + 1
-    )
-    return float(arc_to_angle_deg(_nan_rms(err.arc_mm)))
+def _contact_angle_sigma_deg(setup: Setup, n: int, seed: int) -> float:
+    # keyed by the setup explicitly (not per_setup): the cache_info of a plain cache is public
+    with using(setup):
+        err = localisation_errors(
+            *random_contacts(n, rng=seed), scheme="thresholded_centroid", noise=True, rng=seed + 1
+        )
+        return float(arc_to_angle_deg(_nan_rms(err.arc_mm)))
 
 
 contact_angle_sigma_deg.cache_info = _contact_angle_sigma_deg.cache_info  # type: ignore[attr-defined]
@@ -277,16 +305,16 @@ def orientation_error_from_touch(
     n: int = 4000,
     rng: RNG = 0,
     *,
-    tilt_half_range_deg: float = TILT_HALF_RANGE_DEG,
+    tilt_half_range_deg: float | None = None,
     axial_half_range_mm: float = AXIAL_HALF_RANGE_MM,
     force_n: float | None = None,
-    model: _Model = TACTILE_MODEL,
+    model: _Model | None = None,
     **locate_kwargs,
 ) -> OrientationError:
     """Error of the tilt ``xi`` estimated from touch by both fingers (Sec. 3.3, 4.2).
 
-    Each grasp has a tilt uniform in +-``tilt_half_range_deg`` (default the configured
-    hand's friction bound, :data:`TILT_HALF_RANGE_DEG`: the paper's 10 deg), so both tips
+    Each grasp has a tilt uniform in +-``tilt_half_range_deg`` (default the friction bound of
+    the hand in force, :func:`default_tilt_half_range_deg`: the paper's 10 deg), so both tips
     touch at angle ``xi`` (arc ``R_s xi``), at one random axial position. Each finger has its
     own sensor (:func:`default_sensor` 1 and 2) and independent read-out noise;
     :func:`orientation_from_touch` combines them.
@@ -301,13 +329,15 @@ def orientation_error_from_touch(
         Number of simulated grasps, 1 to :data:`MAX_CONTACTS`.
     rng : numpy.random.Generator or int
         Source of the grasps and the noise (default seed 0: reproducible numbers).
-    tilt_half_range_deg : float
-        Tilt half-range, degrees, in (0, 45).
+    tilt_half_range_deg : float, optional
+        Tilt half-range, degrees, in (0, 45) (default :func:`default_tilt_half_range_deg`).
     axial_half_range_mm : float
         Axial half-range, mm, in [0, 1000].
     force_n : float, optional
         Normal force at each tip, N, in (0, the Hertz limit
         :func:`~tactstiff.tactile.sensor.max_contact_force_n`] (default ``model.nominal_force``).
+    model : TactileModel, optional
+        The sensors' model (default: the setup in force, :func:`tactstiff.setup.current`).
 
     Returns
     -------
@@ -315,6 +345,9 @@ def orientation_error_from_touch(
         ``errors_deg`` of shape ``(n,)``; the summary statistics are NaN when no grasp is
         found (a force too small to detect).
     """
+    model = current().tactile_model if model is None else model
+    if tilt_half_range_deg is None:
+        tilt_half_range_deg = default_tilt_half_range_deg()
     v.one_of("scheme", scheme, SCHEMES)
     noise = v.flag("noise", noise)
     check_model(model)
@@ -418,7 +451,7 @@ def touch_error_bound(
     errors_deg : array_like, optional
         Signed errors, degrees, NaN (not found, dropped) or finite; at least 2 finite. Default
         the errors of :func:`orientation_error_from_touch` (the paper's thresholded centroid
-        with read-out noise, 4000 grasps, seed 0).
+        with read-out noise, 4000 grasps, seed 0, the setup in force).
     percentile : float
         Percentile of ``|error|``, in (0, 100].
     n_boot : int
@@ -483,7 +516,7 @@ COMPARED = (
 
 
 def scheme_comparison(
-    n: int = 4000, rng: RNG = 0, *, force_n: float | None = None, model: _Model = TACTILE_MODEL
+    n: int = 4000, rng: RNG = 0, *, force_n: float | None = None, model: _Model | None = None
 ) -> dict[str, list]:
     """RMS and worst localisation and tilt error of every scheme, with and without noise.
 
@@ -500,6 +533,8 @@ def scheme_comparison(
     force_n : float, optional
         Contact force, N, in [0, the Hertz limit
         :func:`~tactstiff.tactile.sensor.max_contact_force_n`] (default ``model.nominal_force``).
+    model : TactileModel, optional
+        The sensor's model (default: the setup in force, :func:`tactstiff.setup.current`).
 
     Returns
     -------
@@ -508,6 +543,7 @@ def scheme_comparison(
         rms_tilt_deg, worst_tilt_deg, found_fraction``, one row per (scheme, noise)
         (``2 * len(COMPARED)`` rows); the error columns are NaN where nothing was found.
     """
+    model = current().tactile_model if model is None else model
     check_model(model)
     gen = as_generator(rng)
     arc, axial, force = random_contacts(n, gen, force_n=force_n)
@@ -603,7 +639,7 @@ def error_vs_position(
     position_mm: ArrayLike | None = None,
     fixed_mm: float = 0.3,
     force_n: float | None = None,
-    model: _Model = TACTILE_MODEL,
+    model: _Model | None = None,
 ) -> PositionErrors:
     """Error of every scheme (:data:`COMPARED`) vs true position, across and past the array.
 
@@ -627,6 +663,9 @@ def error_vs_position(
     force_n : float, optional
         Contact force, N, in [0, the Hertz limit
         :func:`~tactstiff.tactile.sensor.max_contact_force_n`] (default ``model.nominal_force``).
+    model : TactileModel, optional
+        The sensor's model (default: the setup in force, :func:`tactstiff.setup.current`; the
+        array is the setup in force's).
 
     Returns
     -------
@@ -634,6 +673,8 @@ def error_vs_position(
         Errors of shape ``(2, len(COMPARED), P)``; NaN where not found (the noisy RMS: where no
         frame at that position is found).
     """
+    s = current()
+    model = s.tactile_model if model is None else model
     check_model(model)
     gen = as_generator(rng)
     n_noisy = _count("n_noisy", n_noisy)
@@ -648,7 +689,7 @@ def error_vs_position(
             raise ValueError(
                 f"position_mm must be a number or a non-empty 1-d array (got shape {pos.shape})"
             )
-    check_frame_count("position_mm and n_noisy", pos.size * n_noisy, TACTILE_ARRAY)
+    check_frame_count("position_mm and n_noisy", pos.size * n_noisy, s.tactile_array)
     sweeps = ("arc", "axial")
     shape = (len(sweeps), len(COMPARED), pos.size)
     noiseless, noisy_rms = np.empty(shape), np.empty(shape)
@@ -732,7 +773,7 @@ class ErrorSweeps:
     n: int
 
 
-def error_sweeps(n: int = 3000, seed: int = 0, *, model: _Model = TACTILE_MODEL) -> ErrorSweeps:
+def error_sweeps(n: int = 3000, seed: int = 0, *, model: _Model | None = None) -> ErrorSweeps:
     """RMS arc error of the schemes vs threshold, grasp force and read-out noise (Sec. 4.2).
 
     ``n`` contacts of :func:`random_contacts` (seed ``seed``; arc +-6 mm, axial +-2 mm) are
@@ -748,11 +789,14 @@ def error_sweeps(n: int = 3000, seed: int = 0, *, model: _Model = TACTILE_MODEL)
         ``n`` frames are held at once).
     seed : int
         Seed of the contacts, 0 to :data:`MAX_SEED`; the noise seeds follow from it.
+    model : TactileModel, optional
+        The sensor's model (default: the setup in force, :func:`tactstiff.setup.current`).
 
     Returns
     -------
     ErrorSweeps
     """
+    model = current().tactile_model if model is None else model
     check_model(model)
     n = _count("n", n, MAX_CONTACTS // 22)
     seed = _seed("seed", seed)
@@ -826,9 +870,9 @@ def centroid_bias_closed_form(
     force_n: float = 0.0,
     *,
     point_sampling: bool = False,
-    model: _Model = TACTILE_MODEL,
-    array: TactileArray = TACTILE_ARRAY,
-    fingertip: Fingertip = FINGERTIP,
+    model: _Model | None = None,
+    array: TactileArray | None = None,
+    fingertip: Fingertip | None = None,
 ) -> float | np.ndarray:
     """First-harmonic periodic bias of the plain centroid on an infinite array, mm.
 
@@ -849,7 +893,14 @@ def centroid_bias_closed_form(
     point_sampling : bool
         Elements read the stress at their centre (True) or integrate it over
         ``model.element_width`` (False, the model of :func:`render_frame`).
+    model, array, fingertip : TactileModel, TactileArray, Fingertip, optional
+        The sensor, the array (its pitch) and the tip (its cover); default: the setup in
+        force (:func:`tactstiff.setup.current`).
     """
+    s = current()
+    model = s.tactile_model if model is None else model
+    array = s.tactile_array if array is None else array
+    fingertip = s.fingertip if fingertip is None else fingertip
     s0 = check_position("offset_mm", offset_mm)
     check_scalar("force_n", force_n)
     point_sampling = v.flag("point_sampling", point_sampling)
@@ -870,8 +921,8 @@ def centroid_bias_model(
     *,
     point_sampling: bool = False,
     rows: int = 201,
-    model: _Model = TACTILE_MODEL,
-    array: TactileArray = TACTILE_ARRAY,
+    model: _Model | None = None,
+    array: TactileArray | None = None,
 ) -> float | np.ndarray:
     """Plain-centroid bias of the forward model on a long array, noiseless, mm (Sec. 4.2).
 
@@ -894,7 +945,13 @@ def centroid_bias_model(
     rows : int
         Number of rows of the long array, 1 to
         :data:`~tactstiff.tactile.sensor.MAX_ARRAY_SIDE`.
+    model, array : TactileModel, TactileArray, optional
+        The sensor and the array lengthened to ``rows`` (default: the setup in force,
+        :func:`tactstiff.setup.current`; so is the tip).
     """
+    s = current()
+    model = s.tactile_model if model is None else model
+    array = s.tactile_array if array is None else array
     check_scalar("force_n", force_n)
     v.in_closed_interval("force_n", force_n, MIN_BIAS_FORCE_N, max_contact_force_n(model))
     point_sampling = v.flag("point_sampling", point_sampling)
@@ -913,7 +970,7 @@ def centroid_bias_model(
 
 
 def centroid_noise_std(
-    frame: ArrayLike, sensor: TactileSensor | None = None, *, array: TactileArray = TACTILE_ARRAY
+    frame: ArrayLike, sensor: TactileSensor | None = None, *, array: TactileArray | None = None
 ) -> tuple[float, float]:
     """Linearised standard deviation of the plain centroid from read-out noise, mm.
 
@@ -927,18 +984,23 @@ def centroid_noise_std(
         Mean (noise-free) calibrated frame, ``(rows, cols)``, elements within +-1e6 N, total
         above the sensor model's ``detection_force`` (a contact).
     sensor : TactileSensor, optional
-        Default :func:`default_sensor` (finger 1); its frame shape must be ``array``'s.
+        Default :func:`default_sensor` (finger 1, the model of the setup in force); its frame
+        shape must be ``array``'s.
+    array : TactileArray, optional
+        Default: the setup in force (:func:`tactstiff.setup.current`).
 
     Returns
     -------
     (float, float)
         Standard deviations of the arc and axial estimates, mm.
     """
+    s = current()
+    array = s.tactile_array if array is None else array
     f = check_frame(frame, array)
     if f.ndim != 2:
         raise ValueError(f"frame must be one ({array.rows}, {array.cols}) frame (got {f.shape})")
     if sensor is None:
-        sensor = default_sensor(1, TACTILE_MODEL, array)
+        sensor = default_sensor(1, s.tactile_model, array)
     else:
         check_instance("sensor", sensor, TactileSensor)
         if sensor.gain_estimate.shape != f.shape:

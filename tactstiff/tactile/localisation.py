@@ -3,7 +3,9 @@
 Localisation (:func:`locate_centroid`, :func:`locate_thresholded_centroid` (the paper's),
 :func:`locate_peak`, :func:`locate_fit`) returns a :class:`ContactEstimate`; orientation from
 touch (Sec. 3.3) is :func:`orientation_from_touch`. All are vectorised over a leading frame axis;
-an empty stack ``(0, rows, cols)`` gives an empty estimate (arrays of length 0).
+an empty stack ``(0, rows, cols)`` gives an empty estimate (arrays of length 0). A ``model``,
+``array`` or ``fingertip`` left out (None) is the setup in force's
+(:func:`tactstiff.setup.current`), read at call time.
 """
 
 from __future__ import annotations
@@ -14,11 +16,12 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import validation as v
-from ..params import FINGERTIP, MM, TACTILE_ARRAY, TACTILE_MODEL, Fingertip, TactileArray
+from ..params import MM, Fingertip, TactileArray
 from ..params import TactileModel as _Model
 from .sensor import (
     MAX_FORCE_N,
     MAX_POSITION_MM,
+    resolve_parts,
     angle_deg_of_arc,
     check_array,
     check_fingertip,
@@ -126,9 +129,9 @@ def _prepare(frame, array, model, fingertip):
 def locate_centroid(
     frame: ArrayLike,
     *,
-    model: _Model = TACTILE_MODEL,
-    array: TactileArray = TACTILE_ARRAY,
-    fingertip: Fingertip = FINGERTIP,
+    model: _Model | None = None,
+    array: TactileArray | None = None,
+    fingertip: Fingertip | None = None,
 ) -> ContactEstimate:
     """Plain centroid of all elements, ``x = sum x_i f_i / sum f_i`` (negative noise included).
 
@@ -137,6 +140,9 @@ def locate_centroid(
     frame : array_like
         Calibrated frame(s), N per element (finite, ``|f|`` <= 1e6 N), shape
         ``(rows, cols)`` or ``(N, rows, cols)`` (``N`` >= 0).
+    model, array, fingertip : TactileModel, TactileArray, Fingertip, optional
+        The sensor, the array and the tip (default: the setup in force,
+        :func:`tactstiff.setup.current`).
 
     Returns
     -------
@@ -145,6 +151,7 @@ def locate_centroid(
         is at most ``model.detection_force``, the total is not positive, or the estimate lies
         beyond :data:`~tactstiff.tactile.sensor.MAX_POSITION_MM` (a near-cancelling total).
     """
+    model, array, fingertip = resolve_parts(model, array, fingertip)
     frames, _, scalar, found = _prepare(frame, array, model, fingertip)
     arc, axial, total = _weighted_centroid(frames, array)
     return _estimate(arc, axial, frames, found & (total > 0), scalar, fingertip)
@@ -155,9 +162,9 @@ def locate_thresholded_centroid(
     threshold: float | None = None,
     *,
     subtract: bool = True,
-    model: _Model = TACTILE_MODEL,
-    array: TactileArray = TACTILE_ARRAY,
-    fingertip: Fingertip = FINGERTIP,
+    model: _Model | None = None,
+    array: TactileArray | None = None,
+    fingertip: Fingertip | None = None,
 ) -> ContactEstimate:
     """The paper's thresholded centroid: centroid of the elements above a threshold (Sec. 4.2).
 
@@ -177,12 +184,15 @@ def locate_thresholded_centroid(
         ``model.threshold``.
     subtract : bool
         Weight by ``f_i - threshold * max(f)`` (True) or by ``f_i`` (False).
+    model, array, fingertip : TactileModel, TactileArray, Fingertip, optional
+        As :func:`locate_centroid` (default: the setup in force).
 
     Returns
     -------
     ContactEstimate
         As :func:`locate_centroid`.
     """
+    model, array, fingertip = resolve_parts(model, array, fingertip)
     check_model(model)
     subtract = v.flag("subtract", subtract)
     thr = model.threshold if threshold is None else threshold
@@ -202,14 +212,16 @@ def locate_thresholded_centroid(
 def locate_peak(
     frame: ArrayLike,
     *,
-    model: _Model = TACTILE_MODEL,
-    array: TactileArray = TACTILE_ARRAY,
-    fingertip: Fingertip = FINGERTIP,
+    model: _Model | None = None,
+    array: TactileArray | None = None,
+    fingertip: Fingertip | None = None,
 ) -> ContactEstimate:
     """Centre of the largest element (resolution one pitch).
 
-    ``frame`` as in :func:`locate_centroid`; returns a :class:`ContactEstimate`.
+    ``frame``, ``model``, ``array`` and ``fingertip`` as in :func:`locate_centroid` (default:
+    the setup in force); returns a :class:`ContactEstimate`.
     """
+    model, array, fingertip = resolve_parts(model, array, fingertip)
     frames, _, scalar, found = _prepare(frame, array, model, fingertip)
     rows_mm, cols_mm = element_centres_mm(array)
     idx = frames.reshape(frames.shape[0], array.rows * array.cols).argmax(axis=1)
@@ -235,17 +247,19 @@ def _parabolic_peak(profile, centres_mm, pitch_mm):
 def locate_fit(
     frame: ArrayLike,
     *,
-    model: _Model = TACTILE_MODEL,
-    array: TactileArray = TACTILE_ARRAY,
-    fingertip: Fingertip = FINGERTIP,
+    model: _Model | None = None,
+    array: TactileArray | None = None,
+    fingertip: Fingertip | None = None,
 ) -> ContactEstimate:
     """Sub-element parabolic interpolation about the peak of each marginal profile.
 
     The arc comes from the row sums, the axial position from the column sums: a parabola
     through the peak and its neighbours, vertex clipped to +-half a pitch; a peak on the
-    border element is reported at that element's centre. ``frame`` as in
-    :func:`locate_centroid`; returns a :class:`ContactEstimate`.
+    border element is reported at that element's centre. ``frame``, ``model``, ``array`` and
+    ``fingertip`` as in :func:`locate_centroid` (default: the setup in force); returns a
+    :class:`ContactEstimate`.
     """
+    model, array, fingertip = resolve_parts(model, array, fingertip)
     frames, _, scalar, found = _prepare(frame, array, model, fingertip)
     rows_mm, cols_mm = element_centres_mm(array)
     pitch = array.pitch / MM

@@ -52,6 +52,10 @@ electronics' faster conversion is a better amplifier, not a noisier one), the no
 
 The hand's 500 Hz controller uses the newest frame at every servo tick, so a frame need not
 arrive on a whole tick (the simulation's tactile schedule, :mod:`tactstiff.simulation`).
+
+An ``array`` or ``noise_counts`` left out (None) is the setup in force's
+(:func:`tactstiff.setup.current`: for the paper's setup the 8 x 8 array and 1 count), read at
+call time.
 """
 
 from __future__ import annotations
@@ -59,7 +63,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .. import validation as v
-from ..params import MM, TACTILE_ARRAY, TACTILE_MODEL, TactileArray
+from ..params import MM, TactileArray
+from ..setup import current
 
 READOUTS = ("serial", "row_parallel")
 """How elements are converted: one at a time, or a row at a time (a converter per column)."""
@@ -84,7 +89,7 @@ class Electronics:
     processing_time: float
 
 
-def calibrated(name: str = "paper", array: TactileArray = TACTILE_ARRAY) -> Electronics:
+def calibrated(name: str = "paper", array: TactileArray | None = None) -> Electronics:
     """The electronics whose serial scan of ``array`` gives its stated rate.
 
     ``t_element = (1 / rate - t_processing) / (rows * cols)`` with the paper's rate and the
@@ -94,13 +99,15 @@ def calibrated(name: str = "paper", array: TactileArray = TACTILE_ARRAY) -> Elec
     ----------
     name : {"paper", "improved"}
         The paper's electronics (``array.scan_rate``, 25 Hz) or the improved (200 Hz).
-    array : TactileArray
-        The array it is calibrated on (default the paper's 8 x 8).
+    array : TactileArray, optional
+        The array it is calibrated on (default: the setup in force,
+        :func:`tactstiff.setup.current`; the paper's 8 x 8 for the paper's setup).
 
     Returns
     -------
     Electronics
     """
+    array = current().tactile_array if array is None else array
     v.one_of("name", name, ("paper", "improved"))
     v.instance("array", array, TactileArray)
     rate = array.scan_rate if name == "paper" else array.improved_scan_rate
@@ -127,7 +134,8 @@ def update_rate(
     rows, cols : int
         Elements around the circumference and along the axis, 1 to 1024 each.
     electronics : {"paper", "improved"} or Electronics
-        The read-out timing (:func:`calibrated`).
+        The read-out timing (:func:`calibrated`; a name: calibrated on the array of the setup
+        in force, :func:`tactstiff.setup.current`).
     readout : {"serial", "row_parallel"}
         One converter, or one per column.
 
@@ -215,13 +223,14 @@ def _area_ratio(pitch_mm, array: TactileArray) -> float:
 
 
 def _reference_noise(noise_counts) -> float:
+    """``noise_counts`` checked, or (None) the read-out noise of the setup in force's model."""
     if noise_counts is None:
-        return float(TACTILE_MODEL.noise_counts)
+        return float(current().tactile_model.noise_counts)
     return float(v.nonnegative("noise_counts", v.scalar("noise_counts", noise_counts)))
 
 
 def correction_times(
-    electronics: str = "paper", array: TactileArray = TACTILE_ARRAY
+    electronics: str = "paper", array: TactileArray | None = None
 ) -> tuple[float, float]:
     """The coupled model's split of the processing time: ``(t_corr, t_fixed)``, s.
 
@@ -234,8 +243,9 @@ def correction_times(
     ----------
     electronics : {"paper", "improved"}
         The electronics (:func:`calibrated`).
-    array : TactileArray
-        The array they are calibrated on (default the paper's 8 x 8).
+    array : TactileArray, optional
+        The array they are calibrated on (default: the setup in force,
+        :func:`tactstiff.setup.current`; the paper's 8 x 8 for the paper's setup).
 
     Returns
     -------
@@ -247,6 +257,7 @@ def correction_times(
     >>> [round(t * 1e6, 6) for t in correction_times()]
     [10.0, 1360.0]
     """
+    array = current().tactile_array if array is None else array
     e = calibrated(v.one_of("electronics", electronics, ELECTRONICS), array)
     share = array.correction_share if e.name == "paper" else array.improved_correction_share
     if not 0.0 <= share <= 1.0:
@@ -266,7 +277,7 @@ def design_readout(
     model: str = "coupled",
     *,
     noise_counts: float | None = None,
-    array: TactileArray = TACTILE_ARRAY,
+    array: TactileArray | None = None,
 ) -> ReadoutDesign:
     """The read-out of a ``rows x cols`` array of ``pitch_mm`` elements: rate, noise, times.
 
@@ -291,10 +302,11 @@ def design_readout(
     noise_counts : float, optional
         The reference noise ``noise_ref``: the reference element's at its calibrated element
         time, ADC counts rms, >= 0 (default :attr:`~tactstiff.params.TactileModel.
-        noise_counts`, 1 count).
-    array : TactileArray
-        The reference array the electronics are calibrated on (default the paper's 8 x 8 of
-        2 mm elements).
+        noise_counts` of the setup in force, :func:`tactstiff.setup.current`; 1 count for the
+        paper's).
+    array : TactileArray, optional
+        The reference array the electronics are calibrated on (default: the setup in force;
+        the paper's 8 x 8 of 2 mm elements for the paper's setup).
 
     Returns
     -------
@@ -313,6 +325,7 @@ def design_readout(
     e_name = v.one_of("electronics", electronics, ELECTRONICS)
     mode = v.one_of("readout", readout, READOUTS)
     m = v.one_of("model", model, READOUT_MODELS)
+    array = current().tactile_array if array is None else array
     v.instance("array", array, TactileArray)
     a = _area_ratio(pitch_mm, array)
     noise = _reference_noise(noise_counts)
@@ -339,7 +352,7 @@ def design_readout(
 
 
 def noise_at_reference_time(
-    pitch_mm: float, *, noise_counts: float | None = None, array: TactileArray = TACTILE_ARRAY
+    pitch_mm: float, *, noise_counts: float | None = None, array: TactileArray | None = None
 ) -> float:
     """The noise of a ``pitch_mm`` element integrated for the reference time ``t_ref``.
 
@@ -354,9 +367,10 @@ def noise_at_reference_time(
         Element pitch, mm (0.01 to 100); the elements fill it.
     noise_counts : float, optional
         ``noise_ref``, ADC counts rms, >= 0 (default :attr:`~tactstiff.params.TactileModel.
-        noise_counts`).
-    array : TactileArray
-        The reference array (default the paper's: 2 mm elements).
+        noise_counts` of the setup in force, :func:`tactstiff.setup.current`).
+    array : TactileArray, optional
+        The reference array (default: the setup in force; the paper's 2 mm elements for the
+        paper's setup).
 
     Returns
     -------
@@ -368,6 +382,7 @@ def noise_at_reference_time(
     >>> noise_at_reference_time(1.0, noise_counts=1.0), noise_at_reference_time(4.0)
     (4.0, 0.25)
     """
+    array = current().tactile_array if array is None else array
     v.instance("array", array, TactileArray)
     a = _area_ratio(pitch_mm, array)
     return _reference_noise(noise_counts) / a

@@ -50,8 +50,9 @@ from numpy.typing import ArrayLike
 
 from .. import validation as v
 from ..codegen import NumericFunctions, cached_derivation, lambdify_named, lambdify_one
-from ..params import FINGERTIP, MM, TACTILE_ARRAY, TACTILE_MODEL, Fingertip, TactileArray
+from ..params import FINGERTIP, MM, TACTILE_ARRAY, Fingertip, TactileArray
 from ..params import TactileModel as _Model
+from ..setup import current
 
 RNG: TypeAlias = np.random.Generator | int | None
 """What every ``rng`` argument accepts: a generator, an integer seed or None (fresh, unseeded)."""
@@ -121,7 +122,7 @@ def check_rng(rng: object) -> None:
 
 def check_array(array: object) -> TactileArray:
     """``array`` if it is a :class:`~tactstiff.params.TactileArray` of a sane size and pitch."""
-    if array is TACTILE_ARRAY:
+    if array is TACTILE_ARRAY:  # the paper's array, known sane: skip the checks
         return array
     check_instance("array", array, TactileArray)
     why = "memory"
@@ -138,7 +139,7 @@ def check_array(array: object) -> TactileArray:
 
 def check_fingertip(fingertip: object) -> Fingertip:
     """``fingertip`` if it is a :class:`~tactstiff.params.Fingertip` with positive dimensions."""
-    if fingertip is FINGERTIP:
+    if fingertip is FINGERTIP:  # the paper's tip, known sane: skip the checks
         return fingertip
     check_instance("fingertip", fingertip, Fingertip)
     for field in ("core_diameter", "sensor_thickness", "cover_thickness"):
@@ -162,22 +163,46 @@ def check_force(name: str, value: ArrayLike) -> np.ndarray:
     return v.in_closed_interval(name, value, 0.0, MAX_FORCE_N)
 
 
-def max_contact_force_n(model: _Model = TACTILE_MODEL, fingertip: Fingertip = FINGERTIP) -> float:
+def max_contact_force_n(model: _Model | None = None, fingertip: Fingertip | None = None) -> float:
     """Largest contact force the Hertz line-contact model holds for, N (41.1 N on the paper's
-    tip; :meth:`~tactstiff.params.TactileModel.max_contact_force`)."""
+    tip; :meth:`~tactstiff.params.TactileModel.max_contact_force`).
+
+    ``model`` and ``fingertip`` default: the setup in force (:func:`tactstiff.setup.current`).
+    """
+    s = current()
+    model = s.tactile_model if model is None else model
+    fingertip = s.fingertip if fingertip is None else fingertip
     check_model(model)
     check_fingertip(fingertip)
     return model.max_contact_force(fingertip.contact_radius)
 
 
 def check_contact_force(
-    name: str, value: ArrayLike, model: _Model = TACTILE_MODEL, fingertip: Fingertip = FINGERTIP
+    name: str,
+    value: ArrayLike,
+    model: _Model | None = None,
+    fingertip: Fingertip | None = None,
 ) -> np.ndarray:
-    """A contact force, N, as floats in [0, :func:`max_contact_force_n`] (Hertz's range)."""
+    """A contact force, N, as floats in [0, :func:`max_contact_force_n`] (Hertz's range).
+
+    ``model`` and ``fingertip`` default: the setup in force (:func:`tactstiff.setup.current`).
+    """
     top = max_contact_force_n(model, fingertip)
     return v.in_closed_interval(
         name, value, 0.0, top, why="the Hertz contact no wider than half the tip's radius"
     )
+
+
+def resolve_parts(
+    model: _Model | None, array: TactileArray | None, fingertip: Fingertip | None
+) -> tuple[_Model, TactileArray, Fingertip]:
+    """``model``, ``array`` and ``fingertip``, each None replaced by the setup in force's."""
+    if model is None or array is None or fingertip is None:
+        s = current()
+        model = s.tactile_model if model is None else model
+        array = s.tactile_array if array is None else array
+        fingertip = s.fingertip if fingertip is None else fingertip
+    return model, array, fingertip
 
 
 def check_frame_count(names: str, n: int, array: TactileArray) -> None:
@@ -386,12 +411,14 @@ def _kernel_cdf(x: ArrayLike, z: float) -> np.ndarray:
 # --- geometry -------------------------------------------------------------------------------
 
 
-def element_centres_mm(array: TactileArray = TACTILE_ARRAY) -> tuple[np.ndarray, np.ndarray]:
+def element_centres_mm(array: TactileArray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Arc (rows) and axial (columns) element-centre positions, mm from the array centre.
 
     ``array`` a :class:`~tactstiff.params.TactileArray` of 1 to :data:`MAX_ARRAY_SIDE` rows
-    and columns; returns arrays of shape ``(rows,)`` and ``(cols,)``.
+    and columns (default: the setup in force, :func:`tactstiff.setup.current`); returns arrays
+    of shape ``(rows,)`` and ``(cols,)``.
     """
+    array = current().tactile_array if array is None else array
     check_array(array)
     pitch = array.pitch / MM
     return (
@@ -408,47 +435,57 @@ def angle_deg_of_arc(arc_mm: np.ndarray, fingertip: Fingertip) -> np.ndarray:
     return np.degrees(arc_mm * MM / fingertip.sensor_radius)
 
 
-def arc_to_angle_deg(arc_mm: ArrayLike, fingertip: Fingertip = FINGERTIP) -> float | np.ndarray:
+def arc_to_angle_deg(arc_mm: ArrayLike, fingertip: Fingertip | None = None) -> float | np.ndarray:
     """Contact angle on the tip, degrees, from the arc on the sensing layer (radius 13.3 mm).
 
     ``alpha = arc / R_s`` (Sec. 4.2): the contact and its image on the sensing layer lie on one
     radius of the tip. ``arc_mm`` finite, ``|arc_mm|`` <= :data:`MAX_POSITION_MM` (1000 mm);
-    ``fingertip`` a :class:`~tactstiff.params.Fingertip` with positive dimensions.
+    ``fingertip`` a :class:`~tactstiff.params.Fingertip` with positive dimensions (default: the
+    setup in force, :func:`tactstiff.setup.current`).
     """
+    fingertip = current().fingertip if fingertip is None else fingertip
     arc = check_position("arc_mm", arc_mm)
     return v.scalar_or_array(angle_deg_of_arc(arc, check_fingertip(fingertip)))
 
 
-def angle_to_arc_mm(angle_deg: ArrayLike, fingertip: Fingertip = FINGERTIP) -> float | np.ndarray:
+def angle_to_arc_mm(angle_deg: ArrayLike, fingertip: Fingertip | None = None) -> float | np.ndarray:
     """Arc on the sensing layer, mm from the array centre, of a contact at ``angle_deg``.
 
     ``arc = R_s alpha`` (Sec. 4.2), the inverse of :func:`arc_to_angle_deg`; ``angle_deg`` in
-    [-90, 90] (the semi-cylindrical tip).
+    [-90, 90] (the semi-cylindrical tip); ``fingertip`` default: the setup in force
+    (:func:`tactstiff.setup.current`).
     """
+    fingertip = current().fingertip if fingertip is None else fingertip
     a = v.in_closed_interval("angle_deg", angle_deg, -90.0, 90.0)
     return v.scalar_or_array(np.radians(a) * check_fingertip(fingertip).sensor_radius / MM)
 
 
 def arc_mm_of_angle_rad(
-    angle_rad: ArrayLike, fingertip: Fingertip = FINGERTIP
+    angle_rad: ArrayLike, fingertip: Fingertip | None = None
 ) -> float | np.ndarray:
     """Arc on the sensing layer, mm, of a contact at ``angle_rad`` (radians).
 
     ``arc = R_s alpha`` (Sec. 4.2) for the controller's internal angles: ``angle_rad`` in
     [-pi/2, pi/2] (the semi-cylindrical tip); :func:`angle_to_arc_mm` takes degrees.
+    ``fingertip`` default: the setup in force (:func:`tactstiff.setup.current`).
     """
+    fingertip = current().fingertip if fingertip is None else fingertip
     a = v.in_closed_interval("angle_rad", angle_rad, -np.pi / 2, np.pi / 2)
     return v.scalar_or_array(a * check_fingertip(fingertip).sensor_radius * 1e3)  # m -> mm
 
 
 def hertz_half_width_mm(
-    force_n: ArrayLike, model: _Model = TACTILE_MODEL, fingertip: Fingertip = FINGERTIP
+    force_n: ArrayLike, model: _Model | None = None, fingertip: Fingertip | None = None
 ) -> float | np.ndarray:
     """Hertz line-contact half-width ``b = sqrt(4 F' R / (pi E*))``, mm (``R`` = 15.7 mm).
 
     ``force_n`` in [0, :func:`max_contact_force_n`] N (a float or an array; the result has
-    its shape).
+    its shape); ``model`` and ``fingertip`` default: the setup in force
+    (:func:`tactstiff.setup.current`).
     """
+    s = current()
+    model = s.tactile_model if model is None else model
+    fingertip = s.fingertip if fingertip is None else fingertip
     force = check_contact_force("force_n", force_n, model, fingertip)
     return v.scalar_or_array(_half_width_mm(force, model, fingertip))
 
@@ -466,13 +503,14 @@ def scan_times(duration_s: float, rate_hz: float | None = None) -> np.ndarray:
     """Frame time stamps ``k / rate`` in [0, duration), s (25 Hz scan, Sec. 4.2 and 5.2).
 
     ``duration_s`` in [0, :data:`MAX_SCAN_DURATION_S`]; ``rate_hz`` finite, > 0 and at most
-    the 500 Hz servo rate (single numbers).
+    the 500 Hz servo rate (single numbers; default the scan rate of the setup in force,
+    :func:`tactstiff.setup.current`).
     """
     check_scalar("duration_s", duration_s)
     if rate_hz is not None:
         check_scalar("rate_hz", rate_hz)
     rate = (
-        TACTILE_ARRAY.scan_rate
+        current().tactile_array.scan_rate
         if rate_hz is None
         else float(v.in_open_interval("rate_hz", rate_hz, 0.0, 500.000001))
     )
@@ -488,10 +526,13 @@ def check_contacts(
     axial_mm: ArrayLike,
     force_n: ArrayLike,
     array: TactileArray,
-    model: _Model = TACTILE_MODEL,
-    fingertip: Fingertip = FINGERTIP,
+    model: _Model | None = None,
+    fingertip: Fingertip | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
-    """The checked contacts of :func:`ideal_frame`, broadcast and raveled, and whether scalar."""
+    """The checked contacts of :func:`ideal_frame`, broadcast and raveled, and whether scalar.
+
+    ``model`` and ``fingertip`` default: the setup in force (:func:`tactstiff.setup.current`).
+    """
     arc = check_position("arc_mm", arc_mm)
     axial = check_position("axial_mm", axial_mm)
     force = check_contact_force("force_n", force_n, model, fingertip)
@@ -546,9 +587,9 @@ def ideal_frame(
     axial_mm: ArrayLike,
     force_n: ArrayLike,
     *,
-    model: _Model = TACTILE_MODEL,
-    array: TactileArray = TACTILE_ARRAY,
-    fingertip: Fingertip = FINGERTIP,
+    model: _Model | None = None,
+    array: TactileArray | None = None,
+    fingertip: Fingertip | None = None,
 ) -> np.ndarray:
     """Noiseless element forces of a line contact, N per element (Hertz + Flamant, Sec. 4.2).
 
@@ -561,6 +602,9 @@ def ideal_frame(
         ``force_n``.
     force_n : float or array_like
         Normal contact force, N, in [0, :func:`max_contact_force_n`] (41 N on the paper's tip).
+    model, array, fingertip : TactileModel, TactileArray, Fingertip, optional
+        The sensor, the array and the tip (default: the setup in force,
+        :func:`tactstiff.setup.current`).
 
     Returns
     -------
@@ -568,6 +612,7 @@ def ideal_frame(
         ``(rows, cols)`` for scalar input, else ``(N, rows, cols)`` (inputs raveled; an empty
         input gives ``(0, rows, cols)``). At most :data:`MAX_FRAME_ELEMENTS` elements (memory).
     """
+    model, array, fingertip = resolve_parts(model, array, fingertip)
     check_model(model)
     check_fingertip(fingertip)
     arc, axial, force, scalar = check_contacts(arc_mm, axial_mm, force_n, array, model, fingertip)
@@ -580,15 +625,17 @@ def line_contact_frames(
     axial: np.ndarray,
     force: np.ndarray,
     *,
-    model: _Model = TACTILE_MODEL,
-    array: TactileArray = TACTILE_ARRAY,
-    fingertip: Fingertip = FINGERTIP,
+    model: _Model | None = None,
+    array: TactileArray | None = None,
+    fingertip: Fingertip | None = None,
 ) -> np.ndarray:
     """:func:`ideal_frame` of ``(N,)`` float arrays, unchecked, ``(N, rows, cols)``, N.
 
     For callers that hold checked contacts, such as the simulation's scan, which renders the
-    model for any force the dynamics produce, as its compiled kernel does.
+    model for any force the dynamics produce, as its compiled kernel does. ``model``,
+    ``array`` and ``fingertip`` default: the setup in force (:func:`tactstiff.setup.current`).
     """
+    model, array, fingertip = resolve_parts(model, array, fingertip)
     b = _half_width_mm(force, model, fingertip)
     rows_mm, cols_mm = element_centres_mm(array)
     pitch, width = array.pitch / MM, model.element_width / MM
@@ -629,21 +676,23 @@ class RowModel(NamedTuple):
 
 
 def row_model(
-    model: _Model = TACTILE_MODEL,
-    array: TactileArray = TACTILE_ARRAY,
-    fingertip: Fingertip = FINGERTIP,
+    model: _Model | None = None,
+    array: TactileArray | None = None,
+    fingertip: Fingertip | None = None,
 ) -> RowModel:
     """:class:`RowModel` of ``array``'s rows (what :func:`ideal_frame` computes per row).
 
     Parameters
     ----------
     model, array, fingertip
-        The sensor, the array and the tip.
+        The sensor, the array and the tip (default: the setup in force,
+        :func:`tactstiff.setup.current`).
 
     Returns
     -------
     RowModel
     """
+    model, array, fingertip = resolve_parts(model, array, fingertip)
     check_model(model)
     array = check_array(array)
     check_fingertip(fingertip)
@@ -687,14 +736,19 @@ class TactileSensor:
     gain_estimate, offset_estimate : numpy.ndarray
         The two-load calibration's estimates (:func:`two_load_calibration`).
     model : TactileModel
-        Read-out parameters (noise, ADC, sensitivity).
+        Read-out parameters (noise, ADC, sensitivity); not given (None): the setup in force's
+        when the sensor is made (:func:`tactstiff.setup.current`).
     """
 
     gain: np.ndarray
     offset: np.ndarray
     gain_estimate: np.ndarray
     offset_estimate: np.ndarray
-    model: _Model = TACTILE_MODEL
+    model: _Model = None  # type: ignore[assignment]  # None: the setup in force's, below
+
+    def __post_init__(self) -> None:
+        if self.model is None:
+            object.__setattr__(self, "model", current().tactile_model)
 
 
 def read_raw(
@@ -795,7 +849,7 @@ def _calibration_frames(name: str, raw: ArrayLike) -> np.ndarray:
 
 
 def make_sensor(
-    rng: RNG = None, *, model: _Model = TACTILE_MODEL, array: TactileArray = TACTILE_ARRAY
+    rng: RNG = None, *, model: _Model | None = None, array: TactileArray | None = None
 ) -> TactileSensor:
     """Draw an array's gain/offset pattern and calibrate it from two known loads.
 
@@ -807,17 +861,20 @@ def make_sensor(
     ----------
     rng : numpy.random.Generator, int or None
         Source of the pattern and the calibration noise (an int seed >= 0).
-    model : TactileModel
-        Read-out parameters.
-    array : TactileArray
+    model : TactileModel, optional
+        Read-out parameters (default: the setup in force, :func:`tactstiff.setup.current`).
+    array : TactileArray, optional
         The array's size (its ``calibration_frames`` frames must fit
-        :data:`MAX_FRAME_ELEMENTS`).
+        :data:`MAX_FRAME_ELEMENTS`; default: the setup in force).
 
     Returns
     -------
     TactileSensor
         Gains, offsets and their estimates of shape ``(rows, cols)``.
     """
+    s = current()
+    model = s.tactile_model if model is None else model
+    array = s.tactile_array if array is None else array
     check_model(model)
     check_array(array)
     check_frame_count("model.calibration_frames", model.calibration_frames, array)
@@ -837,13 +894,17 @@ def make_sensor(
 
 
 def default_sensor(
-    finger: int = 1, model: _Model = TACTILE_MODEL, array: TactileArray = TACTILE_ARRAY
+    finger: int = 1, model: _Model | None = None, array: TactileArray | None = None
 ) -> TactileSensor:
     """The reproducible sensor of finger 1 or 2 (seed ``model.sensor_seed + finger - 1``).
 
-    ``finger`` the integer 1 or 2. Cached per ``(finger, model, array)``: the same object on
-    every call.
+    ``finger`` the integer 1 or 2; ``model`` and ``array`` default: the setup in force
+    (:func:`tactstiff.setup.current`). Cached per ``(finger, model, array)`` (the defaults
+    resolved): the same object on every call.
     """
+    s = current()
+    model = s.tactile_model if model is None else model
+    array = s.tactile_array if array is None else array
     finger = v.integer("finger", finger, 1, 2, why="the hand's two fingers")
     check_model(model)
     check_array(array)
@@ -876,9 +937,9 @@ def render_frame(
     noise: bool = True,
     rng: RNG = None,
     sensor: TactileSensor | None = None,
-    model: _Model = TACTILE_MODEL,
-    array: TactileArray = TACTILE_ARRAY,
-    fingertip: Fingertip = FINGERTIP,
+    model: _Model | None = None,
+    array: TactileArray | None = None,
+    fingertip: Fingertip | None = None,
 ) -> np.ndarray:
     """A calibrated tactile frame of a line contact, N per element (Sec. 4.2).
 
@@ -898,12 +959,16 @@ def render_frame(
     sensor : TactileSensor, optional
         The array (default: :func:`default_sensor` of finger 1 for ``model``); its frame shape
         must be ``array``'s.
+    model, array, fingertip : TactileModel, TactileArray, Fingertip, optional
+        The sensor's model, the array and the tip (default: the setup in force,
+        :func:`tactstiff.setup.current`).
 
     Returns
     -------
     numpy.ndarray
         ``(rows, cols)`` for scalar input, ``(N, rows, cols)`` for arrays of contacts.
     """
+    model, array, fingertip = resolve_parts(model, array, fingertip)
     noise = v.flag("noise", noise)
     check_rng(rng)
     check_array(array)
