@@ -45,7 +45,6 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.special import ndtri
 
 from . import friction
 from . import validation as v
@@ -60,6 +59,7 @@ from .insertion import (
 from .params import MM, Insertion, Peg
 from .seeds import identity_seed
 from .setup import current, per_setup
+from .stats import wilson_interval
 
 if TYPE_CHECKING:
     from .simulation import HoldError, Run
@@ -682,37 +682,6 @@ def allowable_localisation_error(
 
 
 # --- Monte Carlo ----------------------------------------------------------------------------
-
-
-MAX_CONFIDENCE = 1 - 1e-12
-"""Highest confidence level of :func:`wilson_interval` (its normal quantile is 7.1)."""
-
-
-def wilson_interval(
-    successes: ArrayLike, trials: ArrayLike, confidence: float = 0.95
-) -> tuple[np.ndarray, np.ndarray]:
-    """Wilson score interval for a binomial proportion; returns ``(low, high)`` arrays.
-
-    ``successes`` in ``[0, trials]``, ``trials`` in ``[1, 1e15]`` (broadcast together),
-    ``confidence`` in (0, :data:`MAX_CONFIDENCE`].
-    """
-    k = v.nonnegative("successes", successes)
-    n = v.in_closed_interval("trials", trials, 1.0, 1e15)
-    k, n = v.broadcast(successes=k, trials=n)
-    if np.any(k > n):
-        raise ValueError("successes must not exceed trials")
-    conf = float(v.in_open_interval("confidence", v.scalar("confidence", confidence), 0.0, 1.0))
-    if conf > MAX_CONFIDENCE:  # the normal quantile overflows as the level nears 1
-        raise ValueError(
-            f"confidence must lie in (0, {MAX_CONFIDENCE}] (got {confidence!r}: no finite "
-            "interval that close to 1)"
-        )
-    z = ndtri(0.5 + conf / 2)
-    p = k / n
-    centre = (p + z**2 / (2 * n)) / (1 + z**2 / n)
-    half = z / (1 + z**2 / n) * np.sqrt(p * (1 - p) / n + z**2 / (4 * n**2))
-    # The interval contains p and lies in [0, 1]; the clip removes rounding at k = 0 or n.
-    return np.clip(np.minimum(centre - half, p), 0, 1), np.clip(np.maximum(centre + half, p), 0, 1)
 
 
 @dataclass(frozen=True)

@@ -45,6 +45,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from . import stats
 from . import validation as v
 from .params import MM, TACTILE_ARRAY, TactileModel
 from .seeds import identity_seed
@@ -730,7 +731,7 @@ def _compute_insertion_success(task: tuple) -> InsertionSuccess:
     k = np.array(successes)
     fractions = k / SUCCESS_TRIALS
     mean, (t_low, t_high) = mean_ci(fractions, CONFIDENCE)
-    w_low, w_high = budget.wilson_interval(k.sum(), k.size * SUCCESS_TRIALS, CONFIDENCE)
+    w_low, w_high = stats.wilson_interval(k.sum(), k.size * SUCCESS_TRIALS, CONFIDENCE)
     return InsertionSuccess(
         probability=float(mean),
         seeds_t=(max(float(t_low), 0.0), min(float(t_high), 1.0)),

@@ -11,6 +11,7 @@ from .. import friction
 from .. import validation as v
 from ..params import PAPER, TACTILE_ARRAY, SimulationModel
 from ..setup import current, per_setup
+from ..stats import mean_ci
 from . import kernel
 from .controller import (
     FINAL_HOLD,
@@ -995,70 +996,6 @@ def trial_seed(scheme: str | int, rate_hz: float, gain_index: int, replicate: in
     entropy = [code, round(rate * 1000), int(gain_index), int(replicate)]
     state = np.random.SeedSequence(entropy).generate_state(1, dtype=np.uint64)[0]
     return int(state >> np.uint64(1))
-
-
-def mean_ci(values: ArrayLike, level: float = 0.95) -> tuple[float, tuple[float, float]]:
-    """Mean of ``values`` with its Student-t confidence interval.
-
-    Parameters
-    ----------
-    values : array_like
-        Independent per-trial numbers (NaN and infinite values are dropped), each at most
-        :data:`MEAN_CI_LIMIT` in magnitude; at most :data:`MAX_TRIALS` of them.
-    level : float
-        Confidence level, strictly between 0 and 1 (0.95: the 95 % interval).
-
-    Returns
-    -------
-    mean : float
-        NaN for no finite value.
-    interval : (float, float)
-        ``mean -+ t_{(1+level)/2, n-1} s / sqrt(n)``; NaN for fewer than two finite values.
-
-    Raises
-    ------
-    ValueError
-        Naming ``values`` (not numbers, or too large) or ``level`` (out of (0, 1), or so
-        close to 1 that the t quantile is infinite).
-    """
-    from scipy.special import stdtrit
-
-    x = _reals("values", values).ravel()
-    if x.size > MAX_TRIALS:
-        raise ValueError(f"values has {x.size} entries, more than {MAX_TRIALS}")
-    level = scalar("level", level)
-    if not 0 < level < 1:
-        raise ValueError(f"level must lie strictly between 0 and 1 (got {level:g})")
-    x = x[np.isfinite(x)]
-    if (np.abs(x) > MEAN_CI_LIMIT).any():
-        raise ValueError(f"values must lie within -+{MEAN_CI_LIMIT:g} (the sums would overflow)")
-    if x.size < 2:
-        m = float(x.mean()) if x.size else float("nan")
-        return m, (float("nan"), float("nan"))
-    q = stdtrit(x.size - 1, 0.5 + level / 2)
-    if not np.isfinite(q):
-        raise ValueError(f"level {level!r} is too close to 1: its t quantile is infinite")
-    m = float(x.mean())
-    half = float(q * x.std(ddof=1) / np.sqrt(x.size))
-    return m, (m - half, m + half)
-
-
-MEAN_CI_LIMIT = 1e150
-"""Largest magnitude of a value :func:`mean_ci` accepts (per-trial numbers are degrees or
-forces; beyond this the sums of squares could overflow)."""
-
-
-def _reals(name: str, values: object) -> np.ndarray:
-    """``values`` as a float array, NaN and infinity kept; anything else named."""
-    try:
-        arr = np.asarray(values)
-        if arr.dtype.kind in "biuf":
-            return arr.astype(float)
-        if arr.dtype.kind == "O":
-            return arr.astype(float)
-    except (TypeError, ValueError):
-        pass
-    raise ValueError(f"{name} must be real numbers (got {describe(values)})")
 
 
 # --- the paper's experiment (Figs 5 and 6) ----------------------------------------------------

@@ -39,6 +39,7 @@ from numpy.typing import ArrayLike
 
 from ..params import HAND, SIMULATION, SimulationModel  # the paper's: its constants only
 from ..setup import current, per_setup
+from ..stats import t_interval
 from ..validation import as_real, broadcast, in_closed_interval, one_of, positive
 from . import kernel
 from .controller import FRAME_FIELDS, ControllerState, controller_tick
@@ -1443,7 +1444,7 @@ class Jitter:
         -------
         mean, low, high : (S, R, G) arrays
         """
-        return _t_interval(self.rms_deg, level)
+        return t_interval(self.rms_deg, level)
 
     def offset_interval(self, level: float = 0.95) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Mean static offset over the replicates and its ``level`` Student-t interval, deg.
@@ -1457,17 +1458,7 @@ class Jitter:
         -------
         mean, low, high : (S, R, G) arrays
         """
-        return _t_interval(self.offset_deg, level)
-
-
-def _t_interval(x: np.ndarray, level: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Mean over the last axis and its Student-t interval (as :func:`~.scenario.mean_ci`)."""
-    from scipy.special import stdtrit
-
-    n = x.shape[-1]
-    mean = x.mean(axis=-1)
-    half = stdtrit(n - 1, 0.5 + level / 2) * x.std(axis=-1, ddof=1) / np.sqrt(n)
-    return mean, mean - half, mean + half
+        return t_interval(self.offset_deg, level)
 
 
 def jitter(

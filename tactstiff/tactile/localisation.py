@@ -21,12 +21,12 @@ from ..params import TactileModel as _Model
 from .sensor import (
     MAX_FORCE_N,
     MAX_POSITION_MM,
-    resolve_parts,
     angle_deg_of_arc,
     check_array,
     check_fingertip,
     check_model,
     element_centres_mm,
+    resolve_parts,
 )
 
 SCHEMES = ("centroid", "thresholded_centroid", "peak", "fit")
