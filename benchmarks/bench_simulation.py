@@ -11,7 +11,7 @@ from run import best_of, report
 
 from tactstiff import simulation
 from tactstiff.params import SIMULATION
-from tactstiff.simulation import scenario
+from tactstiff.simulation import experiments, scenario
 
 STEPS_PER_S = 1 / SIMULATION.dt
 
@@ -83,7 +83,7 @@ def main() -> None:
         "(target <= 1e-9)",
     )
 
-    scenario._paper_runs.cache_clear()
+    experiments._paper_runs.cache_clear()
     t0 = time.perf_counter()
     simulation.paper_runs()
     report(

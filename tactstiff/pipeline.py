@@ -11,15 +11,23 @@ and a rerun gives byte-identical files.
 
 from __future__ import annotations
 
-import importlib
 import os
 import sys
 import time
-from collections.abc import Callable, Iterable, Mapping
-from dataclasses import dataclass, field
+from collections.abc import Iterable
 from pathlib import Path
-from typing import Any
 
+from .graph import (
+    DEFAULT_OUTPUTS,
+    NODES,
+    OUTPUTS,
+    SENSITIVITY_CACHE,
+    Output,
+    compute,
+    node,
+    results,
+    sensitivity,
+)
 from .io import (
     DATA_DIR,
     FIGURES_DIR,
@@ -31,174 +39,25 @@ from .io import (
 )
 from .setup import current
 
-
-@dataclass(frozen=True)
-class Output:
-    """One node of the pipeline.
-
-    Attributes
-    ----------
-    name : str
-        File stem of the output (or the name of an in-memory intermediate).
-    study : str or callable
-        ``"module:function"`` under :mod:`tactstiff` computing the result (imported lazily),
-        or the function itself.
-    needs : mapping of str to str
-        Study keyword -> name of the node whose result it takes.
-    files : {"figure", "table", "none"}
-        ``figure``: ``<name>.png|svg`` and ``<name>.csv|json``; ``table``: ``<name>.csv|json``
-        and ``<name>.md``; ``none``: an intermediate kept in memory.
-    section : str
-        The paper's section or figure.
-    on_demand : bool
-        Written only when named (``make sensitivity``: minutes of simulation), not by
-        ``make figures``; the data check verifies its committed file another way
-        (:mod:`tactstiff.reproducibility`).
-    """
-
-    name: str
-    study: str | Callable[..., Any]
-    needs: Mapping[str, str] = field(default_factory=dict)
-    files: str = "figure"
-    section: str = ""
-    on_demand: bool = False
-
-    def function(self) -> Callable[..., Any]:
-        """The study function."""
-        if callable(self.study):
-            return self.study
-        module, _, func = self.study.partition(":")
-        return getattr(importlib.import_module(f"tactstiff.{module}"), func)
-
-
-_NODES = (
-    Output(
-        "fig2_orientation_uncertainty",
-        "studies.friction:orientation_uncertainty",
-        section="Sec. 2, Fig. 2",
-    ),
-    Output(
-        "sec3_stiffness_error_entries",
-        "studies.stiffness:stiffness_error_entries",
-        section="Sec. 3.2",
-    ),
-    Output("sec3_stiffness_coupling", "studies.stiffness:stiffness_coupling", section="Sec. 3.2"),
-    Output(
-        "sec3_serial_finger_coupling",
-        "studies.stiffness:serial_finger_coupling",
-        section="Sec. 3.2",
-    ),
-    Output("sec42_tactile_geometry", "studies.tactile:tactile_geometry", section="Sec. 4.2"),
-    Output("sec42_tactile_frames", "studies.tactile:tactile_frames", section="Sec. 4.2"),
-    Output("sec42_tactile_bias", "studies.tactile:tactile_bias", section="Sec. 4.2"),
-    Output(
-        "sec42_tactile_error_position", "studies.tactile:tactile_error_position", section="Sec. 4.2"
-    ),
-    Output(
-        "sec42_tactile_error_sweeps", "studies.tactile:tactile_error_sweeps", section="Sec. 4.2"
-    ),
-    Output("sec42_tactile_schemes", "studies.tactile:tactile_schemes", section="Sec. 4.2"),
-    Output("paper_runs", "simulation:paper_runs", files="none", section="Sec. 5.1"),
-    Output(
-        "fig5_grasp_no_tactile",
-        "studies.simulation:grasp_no_tactile",
-        needs={"run": "paper_runs"},
-        section="Sec. 5.1, Fig. 5",
-    ),
-    Output(
-        "fig6_grasp_tactile",
-        "studies.simulation:grasp_tactile",
-        needs={"run": "paper_runs"},
-        section="Sec. 5.1, Fig. 6",
-    ),
-    Output("sec52_stiffness_vs_rate", "studies.stability:stiffness_vs_rate", section="Sec. 5.2"),
-    Output(
-        "touch_error", "tactile:orientation_error_from_touch", files="none", section="Sec. 3.3, 4.2"
-    ),
-    Output("hold_error", "studies.insertion:hold_errors", files="none", section="Sec. 5.1-5.2"),
-    Output(
-        "insertion_budget",
-        "studies.insertion:insertion_budget",
-        files="table",
-        needs={"no_tactile": "fig5_grasp_no_tactile", "touch": "touch_error", "hold": "hold_error"},
-        section="Sec. 5.2",
-    ),
-    Output(
-        "sec52_tip_error",
-        "studies.insertion:tip_error",
-        needs={"budget": "insertion_budget"},
-        section="Sec. 5.2",
-    ),
-    Output(
-        "sec52_insertion_success",
-        "studies.insertion:insertion_success",
-        needs={"touch": "touch_error", "hold": "hold_error"},
-        section="Sec. 5.2",
-    ),
-    Output(
-        "sec5_sensitivity",
-        lambda: sensitivity(),
-        section="Sec. 5.1-5.2",
-        on_demand=True,
-    ),
-    Output("readout_model", "studies.readout:readout_model", section="Sec. 5.2, 6"),
-    Output(
-        "design_robustness",
-        "studies.design_robustness:design_robustness",
-        section="Sec. 5.2, 6",
-        on_demand=True,
-    ),
-    Output(
-        "stiffness_limits",
-        "simulation.stability:paper_stiffness_limits",
-        files="none",
-        section="Sec. 5.2",
-    ),
-    Output(
-        "design_tradeoff",
-        "studies.design:design_tradeoff_figure",
-        needs={"limits": "stiffness_limits"},
-        section="Sec. 5.2, 6",
-    ),
-)
-
-SENSITIVITY_CACHE = ROOT / ".sweep" / "sensitivity"
-"""The sensitivity study's resumable sweep cache (``make sensitivity``)."""
-
-
-def sensitivity(**kwargs) -> Any:
-    """The Sec. 5 sensitivity study (:func:`tactstiff.studies.sensitivity.sensitivity_study`)
-    with its sweeps cached in :data:`SENSITIVITY_CACHE`."""
-    from .studies.sensitivity import sensitivity_study
-
-    return sensitivity_study(**{"cache_dir": SENSITIVITY_CACHE, **kwargs})
-
-
-NODES: dict[str, Output] = {node.name: node for node in _NODES}
-"""Every node of the pipeline, in paper order, by name."""
-
-OUTPUTS: dict[str, Output] = {n: node for n, node in NODES.items() if node.files != "none"}
-"""Every output, in paper order, by file stem."""
-
-DEFAULT_OUTPUTS: dict[str, Output] = {n: o for n, o in OUTPUTS.items() if not o.on_demand}
-"""The outputs ``make figures`` writes (all but the on-demand ones)."""
-
-
-def compute(name: str, cache: dict[str, Any] | None = None) -> Any:
-    """The result of node ``name``, computing what it needs first (memoised in ``cache``)."""
-    cache = {} if cache is None else cache
-    if name not in cache:
-        node = _node(name)
-        inputs = {kw: compute(dep, cache) for kw, dep in node.needs.items()}
-        cache[name] = node.function()(**inputs)
-    return cache[name]
-
-
-def _node(name: str) -> Output:
-    try:
-        return NODES[name]
-    except KeyError:
-        raise ValueError(f"unknown output {name!r}; choose from {', '.join(OUTPUTS)}") from None
+__all__ = [
+    "DEFAULT_OUTPUTS",
+    "NODES",
+    "OUTPUTS",
+    "SENSITIVITY_CACHE",
+    "Output",
+    "check_destinations",
+    "compute",
+    "node",
+    "readme_table",
+    "refuse_committed",
+    "results",
+    "run",
+    "sensitivity",
+    "write_claims_table",
+    "write_readme_table",
+    "write_result",
+    "write_table",
+]
 
 
 def write_result(
@@ -243,13 +102,13 @@ def write_table(result, data_dir: str | os.PathLike = DATA_DIR) -> list[Path]:
 
 def _simulated(name: str) -> bool:
     """Whether an output belongs to Sec. 5 (the simulations and what consumes them)."""
-    return _node(name).section.startswith("Sec. 5")
+    return node(name).section.startswith("Sec. 5")
 
 
 def _write(
     names: list[str], index: dict[str, int], total: int, figures_dir, data_dir, progress, stream
 ) -> None:
-    cache: dict[str, Any] = {}
+    cache = results()
     for name in names:
         start = time.perf_counter()
         result = compute(name, cache)
@@ -419,7 +278,6 @@ def write_claims_table(path: str | os.PathLike, evaluations=None) -> Path:
 def write_readme_table(readme: str | os.PathLike | None = None, evaluations=None) -> Path:
     """Replace the README's claims table with :func:`tactstiff.claims.markdown` (atomically)."""
     from . import claims
-    from .io import ROOT
 
     path = Path(ROOT / "README.md" if readme is None else readme)
     text = path.read_text(encoding="utf-8")

@@ -61,44 +61,40 @@ gives a ``ValueError`` (or ``TypeError`` for the wrong kind of object) naming th
 
 from __future__ import annotations
 
-import array
-import csv
-import math
 import os
-import re
-import zipfile
 from dataclasses import dataclass
-from io import BytesIO
 from pathlib import Path
-from typing import IO, Any
+from typing import Any
 
 import numpy as np
-from numpy.lib import format as npy_format
 from numpy.typing import ArrayLike
 
-from . import io, params
+from . import io
 from . import validation as v
+from .frame_files import (
+    array_source,
+    check_calibration,
+    check_frames,
+    check_suffix,
+    check_times,
+    file_label,
+    npy_bytes,
+    npz_bytes,
+    path_arg,
+    read_calibration_npz,
+    read_frames_csv,
+    read_frames_npy,
+    read_timestamps,
+    time_where,
+)
+from .frame_files import frame_shape as frame_shape
+from .frame_files import max_frames as max_frames
 from .setup import current
 from .tactile import SCHEMES, default_sensor, ideal_frame, locate, read_raw, render_frame
-from .tactile.sensor import MAX_COUNTS, MAX_FORCE_N, MAX_FRAME_ELEMENTS
+from .tactile.sensor import MAX_FORCE_N
 
 PathLike = str | os.PathLike
 """What every path argument accepts."""
-
-
-def frame_shape() -> tuple[int, int]:
-    """Frame shape of the sensor's array, ``(rows, cols)``, of the setup in force
-    (:func:`tactstiff.setup.current`; (8, 8) for the paper's, Sec. 4.2)."""
-    array = current().tactile_array
-    return (array.rows, array.cols)
-
-
-def max_frames() -> int:
-    """Most frames a recording may hold: :data:`~tactstiff.tactile.sensor.MAX_FRAME_ELEMENTS`
-    over the elements of :func:`frame_shape` (10^6 frames of 8 x 8, 512 MB as floats: memory;
-    11 h at 25 Hz)."""
-    rows, cols = frame_shape()
-    return MAX_FRAME_ELEMENTS // (rows * cols)
 
 
 MAX_EXAMPLE_FRAMES = 100_000
@@ -121,14 +117,6 @@ def example_force_n() -> float:
     """Normal force of the example's contact, N: the nominal grasp force of the setup in
     force's model (:func:`tactstiff.setup.current`; the paper's 2 N)."""
     return current().tactile_model.nominal_force
-
-
-_ELEMENT = re.compile(r"e_([0-9]+)_([0-9]+)")
-_NPY_VERSIONS = {
-    (1, 0): npy_format.read_array_header_1_0,
-    (2, 0): npy_format.read_array_header_2_0,
-}
-_ZIP_TIME = (1980, 1, 1, 0, 0, 0)  # fixed member time stamps: byte-identical archives
 
 
 # --- containers -----------------------------------------------------------------------------
@@ -158,20 +146,20 @@ class Recording:
     timestamps_source: Path | None = None
 
     def __post_init__(self) -> None:
-        frames = _check_frames(v.as_real("frames", self.frames).copy(), "frames: ")
+        frames = check_frames(v.as_real("frames", self.frames).copy(), "frames: ")
         frames.flags.writeable = False
         object.__setattr__(self, "frames", frames)
         if self.time_s is not None:
             times = v.as_real("time_s", self.time_s).copy()
             if times.ndim != 1:
                 raise ValueError(f"time_s must have shape (N,) (got shape {times.shape})")
-            _check_times(times, len(frames), "time_s: ", _where(None), "frames")
+            check_times(times, len(frames), "time_s: ", time_where(None), "frames")
             times.flags.writeable = False
             object.__setattr__(self, "time_s", times)
         for name in ("source", "timestamps_source"):
             value = getattr(self, name)
             if value is not None:
-                object.__setattr__(self, name, Path(_path_arg(name, value)))
+                object.__setattr__(self, name, Path(path_arg(name, value)))
 
     @property
     def n_frames(self) -> int:
@@ -198,7 +186,7 @@ class Calibration:
     source: Path | None = None
 
     def __post_init__(self) -> None:
-        sens, off = _check_calibration(
+        sens, off = check_calibration(
             v.as_real("sensitivity", self.sensitivity), v.as_real("offset", self.offset), ""
         )
         for name, arr in (("sensitivity", sens), ("offset", off)):
@@ -206,7 +194,7 @@ class Calibration:
             arr.flags.writeable = False
             object.__setattr__(self, name, arr)
         if self.source is not None:
-            object.__setattr__(self, "source", Path(_path_arg("source", self.source)))
+            object.__setattr__(self, "source", Path(path_arg("source", self.source)))
 
     def forces(self, counts: ArrayLike) -> np.ndarray:
         """Element forces, N, of frames of ADC counts: ``(counts - offset) / sensitivity``.
@@ -326,23 +314,23 @@ def read_frames(path: PathLike, timestamps: PathLike | None = None) -> Recording
         infinity, no frames, a truncated file or row, a non-numeric cell, timestamps not
         strictly increasing or of the wrong length.
     """
-    path = Path(_path_arg("path", path))
-    tpath = None if timestamps is None else Path(_path_arg("timestamps", timestamps))
-    label = _label(path)
-    suffix = _suffix(path, FRAME_SUFFIXES, label)
+    path = Path(path_arg("path", path))
+    tpath = None if timestamps is None else Path(path_arg("timestamps", timestamps))
+    label = file_label(path)
+    suffix = check_suffix(path, FRAME_SUFFIXES, label)
     if tpath is not None:
-        _suffix(tpath, (".npy", ".csv"), _label(tpath))
+        check_suffix(tpath, (".npy", ".csv"), file_label(tpath))
     if suffix == ".npy":
-        frames, times = _read_frames_npy(path, label), None
+        frames, times = read_frames_npy(path, label), None
     else:
-        frames, times = _read_frames_csv(path, label)
+        frames, times = read_frames_csv(path, label)
     if tpath is not None:
         if times is not None:
             raise ValueError(
-                f"{_label(tpath)}: the frames file {label} has its own time_s column; give "
+                f"{file_label(tpath)}: the frames file {label} has its own time_s column; give "
                 "the times once"
             )
-        times = _read_timestamps(tpath, len(frames), label)
+        times = read_timestamps(tpath, len(frames), label)
     return Recording(frames, times, path, tpath)
 
 
@@ -367,32 +355,10 @@ def read_calibration(path: PathLike) -> Calibration:
         One line naming the file: missing, not a ``.npz``, not a zip archive, an array
         missing, truncated, of the wrong dtype or shape, not finite, a sensitivity <= 0.
     """
-    path = Path(_path_arg("path", path))
-    label = _label(path)
-    _suffix(path, (".npz",), label)
-    _check_readable(path, label)
-    arrays = {}
-    try:
-        with zipfile.ZipFile(path) as archive:
-            members = set(archive.namelist())
-            for name in ("sensitivity", "offset"):
-                if f"{name}.npy" not in members:
-                    have = ", ".join(sorted(m.removesuffix(".npy") for m in members)) or "none"
-                    raise ValueError(f"{label}: no array {name!r} (arrays: {have})")
-                with archive.open(f"{name}.npy") as fh:
-                    shape, dtype, fortran = _npy_header(fh, f"{label}: array {name!r}")
-                    if shape != frame_shape():
-                        raise ValueError(
-                            f"{label}: array {name!r} has shape {shape}, the sensor's array is "
-                            f"{frame_shape()} ({_array_source()}; "
-                            "another array: --config with its [sensor] rows and cols)"
-                        )
-                    arrays[name] = _npy_data(fh, f"{label}: array {name!r}", shape, dtype, fortran)
-    except ValueError:
-        raise
-    except (OSError, zipfile.BadZipFile, zipfile.LargeZipFile, EOFError, RuntimeError) as exc:
-        raise ValueError(f"{label}: not a readable .npz archive ({_one_line(exc)})") from None
-    sens, off = _check_calibration(arrays["sensitivity"], arrays["offset"], f"{label}: ")
+    path = Path(path_arg("path", path))
+    label = file_label(path)
+    check_suffix(path, (".npz",), label)
+    sens, off = read_calibration_npz(path, label)
     return Calibration(sens, off, path)
 
 
@@ -419,12 +385,12 @@ def write_calibration(path: PathLike, sensitivity: ArrayLike, offset: ArrayLike)
     pathlib.Path
         The file written.
     """
-    path = Path(_path_arg("path", path))
-    _suffix(path, (".npz",), "path " + _label(path))
-    sens, off = _check_calibration(
+    path = Path(path_arg("path", path))
+    check_suffix(path, (".npz",), "path " + file_label(path))
+    sens, off = check_calibration(
         v.as_real("sensitivity", sensitivity), v.as_real("offset", offset), ""
     )
-    return io.atomic_write_bytes(path, _npz_bytes({"sensitivity": sens, "offset": off}))
+    return io.atomic_write_bytes(path, npz_bytes({"sensitivity": sens, "offset": off}))
 
 
 def write_estimates(path: PathLike, estimates: RecordingEstimates) -> Path:
@@ -445,9 +411,9 @@ def write_estimates(path: PathLike, estimates: RecordingEstimates) -> Path:
     pathlib.Path
         The CSV written.
     """
-    path = Path(_path_arg("path", path))
+    path = Path(path_arg("path", path))
     v.instance("estimates", estimates, RecordingEstimates, "locate_recording")
-    _suffix(path, (".csv",), "path " + _label(path))
+    check_suffix(path, (".csv",), "path " + file_label(path))
     return io.write_csv(path, estimates.columns(), parameters=estimates.parameters)
 
 
@@ -482,7 +448,7 @@ def example_calibration_path(path: PathLike) -> Path:
 
     ``<stem>.calibration.npz``: ``rec.npy`` -> ``rec.calibration.npz``.
     """
-    path = Path(_path_arg("path", path))
+    path = Path(path_arg("path", path))
     return path.with_name(f"{path.stem}.calibration.npz")
 
 
@@ -520,8 +486,8 @@ def write_example(path: PathLike, *, n_frames: int = 50, seed: int = 0, raw: boo
         The frames file (with ``raw=True`` the calibration is at
         ``example_calibration_path(path)``).
     """
-    path = Path(_path_arg("path", path))
-    suffix = _suffix(path, FRAME_SUFFIXES, "path " + _label(path))
+    path = Path(path_arg("path", path))
+    suffix = check_suffix(path, FRAME_SUFFIXES, "path " + file_label(path))
     contacts = example_contacts(n_frames)
     seed = v.integer("seed", seed, 0, 2**63 - 1, why="a noise seed")
     raw = v.flag("raw", raw)
@@ -534,7 +500,7 @@ def write_example(path: PathLike, *, n_frames: int = 50, seed: int = 0, raw: boo
     else:
         frames = render_frame(arc, axial, force, rng=seed)
     if suffix == ".npy":
-        return io.atomic_write_bytes(path, _npy_bytes(frames))
+        return io.atomic_write_bytes(path, npy_bytes(frames))
     columns = {"time_s": contacts["time_s"]}
     rows, cols = frame_shape()
     for r in range(rows):
@@ -620,7 +586,7 @@ def locate_recording(
             time_source = "the recording's time_s column"
     else:
         rate = current().tactile_array.scan_rate
-        time_source = f"frame index / {rate:g} Hz scan rate, {_array_source()} (Sec. 4.2)"
+        time_source = f"frame index / {rate:g} Hz scan rate, {array_source()} (Sec. 4.2)"
         times = np.arange(n) / rate
     for a in (times, arc, axial, angle, force, found):
         a.flags.writeable = False
@@ -673,20 +639,20 @@ def locate_file(
     -------
     RecordingEstimates
     """
-    frames_path = Path(_path_arg("frames_path", frames_path))
+    frames_path = Path(path_arg("frames_path", frames_path))
     inputs = [frames_path]
     for name, p in (("timestamps_path", timestamps_path), ("calibration_path", calibration_path)):
         if p is not None:
-            inputs.append(Path(_path_arg(name, p)))
+            inputs.append(Path(path_arg(name, p)))
     out = None
     if out_path is not None:
-        out = Path(_path_arg("out_path", out_path))
-        _suffix(out, (".csv",), "out_path " + _label(out))
+        out = Path(path_arg("out_path", out_path))
+        check_suffix(out, (".csv",), "out_path " + file_label(out))
         for target in (out, out.with_suffix(".json")):
             for p in inputs:
                 if _same_file(target, p):
                     raise ValueError(
-                        f"out_path {_label(out)} would overwrite the input file {_label(p)}"
+                        f"out_path {file_label(out)} would overwrite the input file {file_label(p)}"
                     )
     _scheme_kwargs(scheme, threshold)
     recording = read_frames(frames_path, timestamps=timestamps_path)
@@ -700,47 +666,6 @@ def locate_file(
 
 
 # --- helpers --------------------------------------------------------------------------------
-
-
-def _array_source() -> str:
-    """Where the sensor's array comes from, for messages and the estimates' time source."""
-    if current().tactile_array == params.TACTILE_ARRAY:  # the paper's array: its outputs' label
-        return "params.TACTILE_ARRAY"
-    return "the configured [sensor]"
-
-
-def _path_arg(name: str, value: object) -> str | os.PathLike:
-    if not isinstance(value, (str, os.PathLike)):
-        raise TypeError(f"{name} must be a path (str or os.PathLike) (got {v.show(value)})")
-    return value
-
-
-def _label(path: Path) -> str:
-    """The file's name for a one-line message (repr if it holds control characters)."""
-    text = str(path)
-    return text if text.isprintable() else repr(text)
-
-
-def _one_line(exc: BaseException) -> str:
-    text = " ".join(str(exc).split()) or type(exc).__name__
-    return text if len(text) <= 200 else text[:197] + "..."
-
-
-def _suffix(path: Path, allowed: tuple[str, ...], label: str) -> str:
-    suffix = path.suffix.lower()
-    if suffix not in allowed:
-        raise ValueError(
-            f"{label}: unsupported file type {path.suffix or '(none)'!r} (expected "
-            f"{' or '.join(allowed)})"
-        )
-    return suffix
-
-
-def _check_readable(path: Path, label: str) -> None:
-    if not path.exists():
-        raise ValueError(f"{label}: no such file")
-    if not path.is_file():
-        raise ValueError(f"{label}: not a regular file")
 
 
 def _same_file(a: Path, b: Path) -> bool:
@@ -783,13 +708,13 @@ def _as_calibration(calibration: object) -> Calibration | None:
 
 def _element_forces(recording: Recording, cal: Calibration | None) -> np.ndarray:
     """The recording's element forces, N: converted with ``cal``, checked finite and in range."""
-    who = _label(recording.source) if recording.source is not None else "recording"
+    who = file_label(recording.source) if recording.source is not None else "recording"
     if cal is None:
         forces, what = recording.frames, "reads"
         hint = " (raw ADC counts need a calibration)"
     else:
         forces, what = cal.forces(recording.frames), "reads, after calibration,"
-        hint = f" (is the calibration{'' if cal.source is None else ' ' + _label(cal.source)} "
+        hint = f" (is the calibration{'' if cal.source is None else ' ' + file_label(cal.source)} "
         hint += "this array's?)"
     bad = ~(np.abs(forces) <= MAX_FORCE_N)
     if bad.any():
@@ -799,336 +724,3 @@ def _element_forces(recording: Recording, cal: Calibration | None) -> np.ndarray
             f"+-{MAX_FORCE_N:g} N{hint}"
         )
     return forces
-
-
-def _check_frames(arr: np.ndarray, prefix: str) -> np.ndarray:
-    """``arr`` as ``(N, rows, cols)`` of the sensor, 1 <= N <= max_frames(), every value finite."""
-    if arr.ndim not in (2, 3):
-        shape = frame_shape()
-        raise ValueError(
-            f"{prefix}frames must have shape (N, {shape[0]}, {shape[1]}) or {shape} (got "
-            f"{arr.ndim}-d shape {arr.shape})"
-        )
-    _check_frame_shape(arr.shape, prefix)
-    frames = arr[None] if arr.ndim == 2 else arr
-    bad = ~np.isfinite(frames)
-    if bad.any():
-        k, r, c = (int(i) for i in np.argwhere(bad)[0])
-        raise ValueError(f"{prefix}frame {k}, element ({r}, {c}) is {frames[k, r, c]} (not finite)")
-    return frames
-
-
-def _check_frame_shape(shape: tuple[int, ...], prefix: str) -> None:
-    """Shape checks that need no data: sensor frame shape, at least one frame, memory."""
-    rows, cols = frame_shape()
-    if tuple(shape[-2:]) != (rows, cols):
-        raise ValueError(
-            f"{prefix}frames are {shape[-2]} x {shape[-1]} elements (shape {tuple(shape)}), the "
-            f"sensor's array is {rows} x {cols} ({_array_source()}; "
-            "another array: --config with its [sensor] rows and cols)"
-        )
-    n = 1 if len(shape) == 2 else shape[0]
-    if n == 0:
-        raise ValueError(f"{prefix}no frames (shape {tuple(shape)})")
-    limit = max_frames()
-    if n > limit:
-        raise ValueError(f"{prefix}{n} frames, more than {limit} (memory)")
-
-
-def _check_times(times: np.ndarray, n: int, prefix: str, where: Any, frames_name: str) -> None:
-    """Finite, strictly increasing, one per frame; ``where(k)`` names entry ``k``."""
-    bad = ~np.isfinite(times)
-    if bad.any():
-        k = int(np.argmax(bad))
-        raise ValueError(f"{prefix}{where(k)}: time {times[k]} is not finite")
-    if len(times) != n:
-        raise ValueError(f"{prefix}{len(times)} timestamps for {n} frames of {frames_name}")
-    steps = np.diff(times)
-    if (steps <= 0).any():
-        k = int(np.argmax(steps <= 0)) + 1
-        raise ValueError(
-            f"{prefix}{where(k)}: times must increase strictly ({times[k]:g} s after "
-            f"{times[k - 1]:g} s)"
-        )
-
-
-def _check_calibration(
-    sens: np.ndarray, off: np.ndarray, prefix: str
-) -> tuple[np.ndarray, np.ndarray]:
-    shape = frame_shape()
-    for name, arr in (("sensitivity", sens), ("offset", off)):
-        if arr.shape != shape:
-            raise ValueError(
-                f"{prefix}{name} must have the sensor's shape {shape} ({_array_source()}; got "
-                f"shape {arr.shape})"
-            )
-        bad = ~np.isfinite(arr)
-        if bad.any():
-            r, c = (int(i) for i in np.argwhere(bad)[0])
-            raise ValueError(f"{prefix}{name} element ({r}, {c}) is {arr[r, c]} (not finite)")
-    bad = ~(sens > 0)
-    if bad.any():
-        r, c = (int(i) for i in np.argwhere(bad)[0])
-        raise ValueError(
-            f"{prefix}sensitivity must be > 0 counts per N (element ({r}, {c}) is {sens[r, c]:g})"
-        )
-    bad = np.abs(off) > MAX_COUNTS
-    if bad.any():
-        r, c = (int(i) for i in np.argwhere(bad)[0])
-        raise ValueError(
-            f"{prefix}offset must lie within +-{MAX_COUNTS:g} counts (element ({r}, {c}) is "
-            f"{off[r, c]:g})"
-        )
-    return sens.astype(float), off.astype(float)
-
-
-def _open_text(path: Path, label: str) -> IO[str]:
-    _check_readable(path, label)
-    try:
-        return open(path, encoding="utf-8-sig", newline="")  # the caller closes it
-    except OSError as exc:
-        raise ValueError(f"{label}: cannot read ({exc.strerror or _one_line(exc)})") from None
-
-
-def _open_binary(path: Path, label: str) -> IO[bytes]:
-    _check_readable(path, label)
-    try:
-        return open(path, "rb")  # the caller closes it
-    except OSError as exc:
-        raise ValueError(f"{label}: cannot read ({exc.strerror or _one_line(exc)})") from None
-
-
-# .npy -----------------------------------------------------------------------------------------
-
-
-def _npy_header(fh: IO[bytes], label: str) -> tuple[tuple[int, ...], np.dtype, bool]:
-    """Shape, dtype and Fortran order from a ``.npy`` header; refuse non-real dtypes."""
-    try:
-        version = npy_format.read_magic(fh)
-        reader = _NPY_VERSIONS.get(version)
-        if reader is None:
-            raise ValueError(f"unsupported .npy format version {version[0]}.{version[1]}")
-        shape, fortran, dtype = reader(fh)
-    except Exception as exc:  # numpy's header parser: any failure is a bad file
-        raise ValueError(f"{label}: not a readable .npy file ({_one_line(exc)})") from None
-    if dtype.kind not in "fiu" or dtype.fields is not None or dtype.subdtype is not None:
-        raise ValueError(f"{label}: dtype {dtype} is not a real number type (float or integer)")
-    shape = tuple(int(s) for s in shape)
-    if any(s < 0 for s in shape):
-        raise ValueError(f"{label}: not a readable .npy file (negative dimension in shape {shape})")
-    return shape, dtype, bool(fortran)
-
-
-def _npy_data(
-    fh: IO[bytes], label: str, shape: tuple[int, ...], dtype: np.dtype, fortran: bool
-) -> np.ndarray:
-    """The array data after the header: exactly ``prod(shape) * itemsize`` bytes, as floats."""
-    count = math.prod(shape)
-    nbytes = count * dtype.itemsize
-    data = fh.read(nbytes)
-    if len(data) < nbytes:
-        raise ValueError(
-            f"{label}: truncated: shape {shape} needs {nbytes} bytes of data, the file holds "
-            f"{len(data)}"
-        )
-    if fh.read(1):
-        raise ValueError(f"{label}: extra bytes after the {nbytes} bytes of shape {shape}")
-    arr = np.frombuffer(data, dtype=dtype, count=count).reshape(
-        shape, order="F" if fortran else "C"
-    )
-    with np.errstate(over="ignore"):  # a float128 beyond float64's range becomes inf: refused
-        return arr.astype(float)
-
-
-def _read_frames_npy(path: Path, label: str) -> np.ndarray:
-    with _open_binary(path, label) as fh:
-        shape, dtype, fortran = _npy_header(fh, label)
-        if len(shape) not in (2, 3):
-            want = frame_shape()
-            raise ValueError(
-                f"{label}: frames must have shape (N, {want[0]}, {want[1]}) or {want} (got "
-                f"{len(shape)}-d shape {shape})"
-            )
-        _check_frame_shape(shape, f"{label}: ")
-        try:
-            arr = _npy_data(fh, label, shape, dtype, fortran)
-        except OSError as exc:
-            raise ValueError(f"{label}: cannot read ({_one_line(exc)})") from None
-    return _check_frames(arr, f"{label}: ")
-
-
-def _npy_bytes(arr: np.ndarray) -> bytes:
-    buf = BytesIO()
-    npy_format.write_array(buf, np.ascontiguousarray(arr), version=(1, 0), allow_pickle=False)
-    return buf.getvalue()
-
-
-def _npz_bytes(arrays: dict[str, np.ndarray]) -> bytes:
-    """A ``.npz`` archive (stored members ``<name>.npy``) with fixed time stamps."""
-    buf = BytesIO()
-    with zipfile.ZipFile(buf, mode="w", compression=zipfile.ZIP_STORED) as archive:
-        for name, arr in arrays.items():
-            info = zipfile.ZipInfo(f"{name}.npy", date_time=_ZIP_TIME)
-            info.external_attr = 0o644 << 16
-            archive.writestr(info, _npy_bytes(arr))
-    return buf.getvalue()
-
-
-# CSV ------------------------------------------------------------------------------------------
-
-
-def _csv_rows(path: Path, label: str):
-    """Yield ``(line, fields)`` of the non-empty rows; csv and decoding errors are named."""
-    with _open_text(path, label) as fh:
-        reader = csv.reader(fh)
-        try:
-            for row in reader:
-                if row:
-                    yield reader.line_num, [cell.strip() for cell in row]
-        except csv.Error as exc:
-            raise ValueError(
-                f"{label}: line {reader.line_num + 1}: malformed CSV ({_one_line(exc)})"
-            ) from None
-        except UnicodeDecodeError as exc:
-            byte = exc.object[exc.start : exc.start + 1]
-            raise ValueError(f"{label}: not UTF-8 text (undecodable byte {byte!r})") from None
-        except OSError as exc:
-            raise ValueError(f"{label}: cannot read ({_one_line(exc)})") from None
-
-
-def _frame_header(names: list[str], label: str) -> bool:
-    """Check the frames header; return whether it starts with ``time_s``."""
-    has_time = bool(names) and names[0] == "time_s"
-    elements = names[1:] if has_time else names
-    index = []
-    for i, name in enumerate(elements, start=2 if has_time else 1):
-        m = _ELEMENT.fullmatch(name)
-        if m is None:
-            where = "must be the first column" if name == "time_s" else "is not e_<row>_<col>"
-            raise ValueError(
-                f"{label}: line 1, field {i}: {v.show(name)} {where} (header: optional time_s, "
-                "then e_<row>_<col> for every element in row-major order)"
-            )
-        index.append((int(m[1]), int(m[2])))
-    if not index:
-        raise ValueError(f"{label}: line 1: no element columns e_<row>_<col> in the header")
-    rows = max(r for r, _ in index) + 1
-    cols = max(c for _, c in index) + 1
-    want = frame_shape()
-    if (rows, cols) != want:
-        raise ValueError(
-            f"{label}: line 1: the header names {rows} x {cols} elements, the sensor's array "
-            f"is {want[0]} x {want[1]} ({_array_source()}; "
-            "another array: --config with its [sensor] rows and cols)"
-        )
-    expected = [f"e_{r}_{c}" for r in range(rows) for c in range(cols)]
-    for i, want in enumerate(expected):
-        got = elements[i] if i < len(elements) else None
-        if got != want:
-            field = i + 1 + has_time
-            found = "missing" if got is None else f"got {v.show(got)}"
-            raise ValueError(
-                f"{label}: line 1, field {field}: expected {want!r}, {found} (every element in "
-                "row-major order e_0_0, e_0_1, ...)"
-            )
-    if len(elements) > len(expected):
-        field = len(expected) + 1 + has_time
-        raise ValueError(f"{label}: line 1, field {field}: extra column {v.show(elements[-1])}")
-    return has_time
-
-
-def _parse_row(line: int, row: list[str], names: list[str], label: str) -> list[float]:
-    if len(row) != len(names):
-        raise ValueError(
-            f"{label}: line {line} has {len(row)} fields, the header {len(names)} "
-            f"({'missing' if len(row) < len(names) else 'extra'} fields: truncated or "
-            "malformed row)"
-        )
-    try:
-        return [float(cell) for cell in row]
-    except ValueError:
-        for name, cell in zip(names, row, strict=True):
-            try:
-                float(cell)
-            except ValueError:
-                raise ValueError(
-                    f"{label}: line {line}, field {name}: not a number ({v.show(cell)})"
-                ) from None
-        raise
-
-
-def _read_csv_table(path: Path, label: str, header_check: Any) -> tuple:
-    """Rows of numbers as a ``(rows, fields)`` array, the header and each row's line number."""
-    rows = _csv_rows(path, label)
-    try:
-        first = next(rows, None)
-        if first is None:
-            raise ValueError(f"{label}: empty file (no header)")
-        _, names = first
-        extra = header_check(names)
-        values = array.array("d")
-        lines = []
-        limit = max_frames()
-        for line, row in rows:
-            if len(lines) >= limit:
-                raise ValueError(f"{label}: more than {limit} rows (memory)")
-            values.extend(_parse_row(line, row, names, label))
-            lines.append(line)
-    finally:
-        rows.close()  # closes the file now, also on an error
-    table = np.frombuffer(values, dtype=float).reshape(len(lines), len(names))
-    bad = ~np.isfinite(table)
-    if bad.any():
-        i, j = (int(k) for k in np.argwhere(bad)[0])
-        raise ValueError(f"{label}: line {lines[i]}, field {names[j]}: {table[i, j]} is not finite")
-    return table, names, lines, extra
-
-
-def _read_frames_csv(path: Path, label: str) -> tuple[np.ndarray, np.ndarray | None]:
-    table, _, lines, has_time = _read_csv_table(
-        path, label, lambda names: _frame_header(names, label)
-    )
-    if not len(lines):
-        raise ValueError(f"{label}: no frames (a header and no rows)")
-    frames = table[:, int(has_time) :].reshape(len(lines), *frame_shape())
-    times = None
-    if has_time:
-        times = table[:, 0].copy()
-        _check_times(times, len(lines), f"{label}: ", _where(lines), label)
-    return frames, times
-
-
-def _where(lines: list[int] | None) -> Any:
-    """Names entry ``k`` of a time column: its CSV line (``lines``) or its index (None)."""
-    if lines is None:
-        return lambda k: f"entry {k}"
-    return lambda k: f"line {lines[k]}, field time_s"
-
-
-def _timestamps_header(names: list[str], label: str) -> None:
-    if names != ["time_s"]:
-        raise ValueError(
-            f"{label}: line 1: a timestamps CSV has the one column 'time_s' (got header "
-            f"{v.show(','.join(names))})"
-        )
-
-
-def _read_timestamps(path: Path, n: int, frames_label: str) -> np.ndarray:
-    label = _label(path)
-    if path.suffix.lower() == ".npy":
-        with _open_binary(path, label) as fh:
-            shape, dtype, fortran = _npy_header(fh, label)
-            if len(shape) != 1:
-                raise ValueError(f"{label}: timestamps must have shape (N,) (got shape {shape})")
-            limit = max_frames()
-            if shape[0] > limit:
-                raise ValueError(f"{label}: {shape[0]} timestamps, more than {limit} (memory)")
-            times = _npy_data(fh, label, shape, dtype, fortran)
-        lines = None
-    else:
-        table, _, lines, _ = _read_csv_table(
-            path, label, lambda names: _timestamps_header(names, label)
-        )
-        times = table[:, 0].copy()
-    _check_times(times, n, f"{label}: ", _where(lines), frames_label)
-    return times

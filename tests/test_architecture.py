@@ -30,10 +30,11 @@ def _type_checking_nodes(tree: ast.Module) -> set[int]:
     return skip
 
 
-def _imports(path: Path) -> list[tuple[str, list[str]]]:
-    """(imported module, imported names) of every import, inside functions too."""
+def _imports(path: Path, *, type_only: bool = False) -> list[tuple[str, list[str]]]:
+    """(imported module, imported names) of every import, inside functions too (and, with
+    ``type_only``, those under ``if TYPE_CHECKING:``)."""
     tree = _tree(path)
-    skip = _type_checking_nodes(tree)
+    skip = set() if type_only else _type_checking_nodes(tree)
     package = _name(path) if path.name == "__init__.py" else _name(path).rpartition(".")[0]
     out = []
     for node in ast.walk(tree):
@@ -87,7 +88,7 @@ def test_only_io_and_the_pipeline_write_files():
 
 
 def test_no_domain_module_references_the_output_folders():
-    allowed = {"io.py", "pipeline.py", "report.py", "__main__.py"}
+    allowed = {"io.py", "pipeline.py", "report.py", "cli/outputs.py"}
     pattern = re.compile(r"DATA_DIR|FIGURES_DIR|['\"](data|figures)/")
     offenders = [
         p.relative_to(PACKAGE).as_posix()
@@ -98,17 +99,20 @@ def test_no_domain_module_references_the_output_folders():
     assert offenders == []
 
 
-def _graph() -> dict[str, set[str]]:
+def _graph(*, type_only: bool = False) -> dict[str, set[str]]:
     names = {_name(p): p for p in MODULES}
     graph = {}
     for name, path in names.items():
-        deps = {m for m, _ in _imports(path) if m in names and m != name}
+        deps = {m for m, _ in _imports(path, type_only=type_only) if m in names and m != name}
         graph[name] = deps
     return graph
 
 
-def test_no_import_cycles():
-    graph = _graph()
+@pytest.mark.parametrize("type_only", [False, True], ids=["run-time", "with-type-only"])
+def test_no_import_cycles(type_only):
+    """No cycle, counting the imports inside functions and, second, those made only for type
+    checking (``if TYPE_CHECKING:``), which a reader follows just the same."""
+    graph = _graph(type_only=type_only)
     # a package's __init__ re-exporting its submodules is not a cycle with them
     for name in graph:
         graph[name] = {d for d in graph[name] if not name.startswith(d + ".")}
@@ -187,3 +191,15 @@ def test_no_tracker_numbers(path):
     if path.suffix == ".ipynb":
         text = "\n".join("".join(c["source"]) for c in json.loads(text)["cells"])
     assert TRACKER.findall(text) == []
+
+
+MAX_MODULE_LINES = 900
+"""No module is longer than this (the aim is about 800: split by job, not by kind)."""
+
+
+def test_no_module_is_too_long():
+    lengths = {
+        p.relative_to(PACKAGE).as_posix(): len(p.read_text(encoding="utf-8").splitlines())
+        for p in MODULES
+    }
+    assert {p: n for p, n in lengths.items() if n >= MAX_MODULE_LINES} == {}

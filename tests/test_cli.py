@@ -246,7 +246,7 @@ def test_design_defaults_are_the_configured_task(tmp_path):
 
 
 def test_ctrl_c_is_one_line_and_exit_130(monkeypatch, capsys):
-    import tactstiff.__main__ as cli
+    import tactstiff.cli.app as cli
 
     def interrupted(args):
         raise KeyboardInterrupt

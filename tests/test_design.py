@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from tactstiff import budget, design
+from tactstiff import budget, design, design_localisation
 from tactstiff.params import FINGERTIP, MM
 from tactstiff.simulation import max_stable_stiffness
 from tactstiff.studies.design import (
@@ -142,7 +142,7 @@ def test_the_hold_error_lowers_or_keeps_the_success():
     # error is left out, so the touch error is counted once
     from tactstiff.simulation import ArraySensor, hold_error
 
-    sensor = ArraySensor(design._array(8, 8), design.sensor_model(8, 8))
+    sensor = ArraySensor(design_localisation.design_array(8, 8), design.sensor_model(8, 8))
     h = hold_error(25.0, replicates=design.HOLD_REPLICATES, sensor=sensor)
     assert deflection == pytest.approx(h.deflection_predicted_deg, abs=0.02)
     assert deflection == pytest.approx(h.bias_deg - h.estimate_error_deg, abs=1e-9)
@@ -361,10 +361,10 @@ def test_each_design_is_localised_at_its_own_calibrated_threshold():
     # the rule, recomputed: the threshold of THRESHOLDS with the smallest mean arc RMS over
     # the calibration seeds, which are apart from the evaluation seeds
     for n in (4, 8):
-        seeds = design._calibration_seeds(n, n)
-        assert not set(seeds) & set(design._seeds(n, n))
+        seeds = design_localisation._calibration_seeds(n, n)
+        assert not set(seeds) & set(design_localisation.evaluation_seeds(n, n))
         rms = {
-            t: np.mean([design._seed_errors(n, n, q, threshold=t)[0] for q in seeds])
+            t: np.mean([design_localisation.seed_errors(n, n, q, threshold=t)[0] for q in seeds])
             for t in design.THRESHOLDS
         }
         best = design.calibrated_threshold(n, n)

@@ -89,7 +89,7 @@ def test_dependencies_flow_in_memory(monkeypatch):
 
 
 def test_the_design_study_takes_the_sec52_limits_from_memory(monkeypatch):
-    from tactstiff import design
+    from tactstiff import design_rates
     from tactstiff.simulation.stability import StiffnessLimits
 
     rates = np.array([25.0, 50.0, 100.0, 200.0])
@@ -103,7 +103,7 @@ def test_the_design_study_takes_the_sec52_limits_from_memory(monkeypatch):
         computed.append((scheme, rate))
         return 1.5, 1.6
 
-    monkeypatch.setattr(design, "stiffness_limit", alone)
+    monkeypatch.setattr(design_rates, "stiffness_limit", alone)
     assert pipeline.NODES["design_tradeoff"].needs == {"limits": "stiffness_limits"}
     result = pipeline.compute("design_tradeoff", {"stiffness_limits": fake})
     assert set(computed) == {("tactile_filtered", 500.0)}  # only the servo rate is new

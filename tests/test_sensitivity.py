@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from tactstiff import budget, params
+from tactstiff import headlines as headline_terms
 from tactstiff import sensitivity as sens
 from tactstiff.params import HAND, SIMULATION
 from tactstiff.simulation.scenario import make_trials, simulate, summarize
@@ -113,7 +114,7 @@ def _stand_in_kmax(model: params.SimulationModel) -> dict[str, float]:
 
 @pytest.fixture
 def fast(monkeypatch):
-    monkeypatch.setattr(sens, "_kmax_headlines", _stand_in_kmax)
+    monkeypatch.setattr(headline_terms, "_kmax_headlines", _stand_in_kmax)
 
 
 PAIR = ["SIMULATION.b_theta", "SIMULATION.finger_damping"]

@@ -5,7 +5,7 @@ import pytest
 
 from tactstiff import grasp, simulation
 from tactstiff.simulation import _closed_forms, generate
-from tactstiff.tactile import sensor
+from tactstiff.tactile import forward
 
 SCHEMES = ["none", "tactile_filtered", "tactile_interpolated", "model", "perfect"]
 
@@ -27,10 +27,10 @@ def test_generated_tip_forces_equal_eq4():
 def test_generated_flamant_cdf_equals_the_fast_form():
     for x in np.linspace(-20, 20, 41):
         assert _closed_forms.kernel_cdf(x, 2.4)[0] == pytest.approx(
-            sensor._kernel_cdf(x, 2.4), abs=1e-14
+            forward.kernel_cdf(x, 2.4), abs=1e-14
         )
         assert _closed_forms.kernel(x, 2.4)[0] == pytest.approx(
-            sensor._kernel_numeric().kernel(x, 2.4), rel=1e-12
+            forward.kernel_numeric().kernel(x, 2.4), rel=1e-12
         )
 
 
@@ -102,10 +102,10 @@ def test_engine_is_checked():
 def test_held_grasp_loop_agrees_with_the_numpy_reference():
     """The period-map analysis's loop (physics first, then the controller), noisy, every
     tactile scheme: the compiled loop and the numpy controller give the same trace."""
-    from tactstiff.simulation import stability
+    from tactstiff.simulation import hold, sensing
 
-    m = stability.hold_model()
-    with stability._session():
+    m = hold.hold_model()
+    with hold.session():
         runs = []
         for engine in ("compiled", "numpy"):
             trials = simulation.make_trials(
@@ -115,10 +115,10 @@ def test_held_grasp_loop_agrees_with_the_numpy_reference():
                 seed=[1, 2, 3],
                 model=m,
             )
-            s, c = stability._start(trials, m, stability.SCAN)
+            s, c = hold._start(trials, m, sensing.SCAN)
             gens = [np.random.default_rng(k) for k in (1, 2, 3)]
             trace = np.empty((400, 3))
-            failed = stability._run(s, c, trials, m, 0, 400, gens=gens, trace=trace, engine=engine)
+            failed = hold.run_ticks(s, c, trials, m, 0, 400, gens=gens, trace=trace, engine=engine)
             runs.append((trace, failed, s.theta.copy(), c.theta_est.copy(), c.command.copy()))
     (t1, f1, th1, e1, c1), (t2, f2, th2, e2, c2) = runs
     np.testing.assert_allclose(th1, th2, rtol=0, atol=1e-11)

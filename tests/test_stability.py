@@ -9,6 +9,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
+from tactstiff.params import SIMULATION
 from tactstiff.simulation import sensing, stability
 from tactstiff.studies import stability as study
 
@@ -79,7 +80,7 @@ def test_interpolated_falls_with_the_rate_and_the_stick_spring_is_why(limits):
     j25, j200 = _j(limits, 25.0), _j(limits, 200.0)
     assert limits.k_unstable[B, j200] < limits.k_max[B, j25]
     sens = stability.stick_spring_sensitivity()  # 1e4, 2e4 (the model), 4e4 N/m
-    assert sens.values[1] == stability.SIMULATION.tangential_stiffness
+    assert sens.values[1] == SIMULATION.tangential_stiffness
     b25, b200 = sens.k_max[:, 0, 0], sens.k_max[:, 0, 1]
     # a stiffer stick spring raises the 200 Hz limit and closes the gap to 25 Hz
     assert (np.diff(b200) > 0).all()
@@ -95,7 +96,7 @@ def test_integration_step_is_converged():
     # no bracket moves by more than one 5 % step, and (c) stays near the one-axis servo limit
     from dataclasses import replace
 
-    fine = replace(stability.SIMULATION, dt=stability.STABILITY_DT / 2)
+    fine = replace(SIMULATION, dt=stability.STABILITY_DT / 2)
     lim = stability.max_stable_stiffness(SCHEMES[B:], (25.0,), model=fine)
     base = stability.max_stable_stiffness(SCHEMES[B:], (25.0,))
     steps = np.abs(np.log(lim.k_max / base.k_max)) / np.log(stability.BRACKET_RATIO)

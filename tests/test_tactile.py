@@ -13,7 +13,7 @@ from tactstiff import friction, tactile
 from tactstiff.__main__ import main
 from tactstiff.params import FINGERTIP, MM, TACTILE_ARRAY, TACTILE_MODEL
 from tactstiff.tactile import analysis as tactile_analysis
-from tactstiff.tactile import sensor as tactile_sensor
+from tactstiff.tactile import forward as tactile_forward
 
 Z = FINGERTIP.cover_thickness / MM  # 2.4 mm
 P = TACTILE_ARRAY.pitch / MM  # 2 mm
@@ -40,9 +40,9 @@ def test_kernel_integrals_are_consistent():
     assert sp.simplify(sp.diff(dv.kernel_cdf_antiderivative, dv.x) - dv.kernel_cdf) == 0
     assert sp.limit(dv.kernel_cdf, dv.x, sp.oo) == 1
     x = np.linspace(-30, 30, 601)
-    cdf = tactile_sensor._kernel_numeric().kernel_cdf
-    np.testing.assert_allclose(tactile_sensor._kernel_cdf(x, Z), cdf(x=x, z=Z), atol=1e-14)
-    kern = tactile_sensor._kernel_numeric().kernel
+    cdf = tactile_forward.kernel_numeric().kernel_cdf
+    np.testing.assert_allclose(tactile_forward.kernel_cdf(x, Z), cdf(x=x, z=Z), atol=1e-14)
+    kern = tactile_forward.kernel_numeric().kernel
     np.testing.assert_allclose(kern(u=x, z=Z), flamant(x), rtol=1e-14)
 
 
@@ -231,7 +231,7 @@ def test_plain_centroid_at_array_centre_exact_and_edge_truncation_bias():
     frame = tactile.render_frame(x0, 0.0, 1e-4, noise=False)
     est = tactile.locate_centroid(frame, model=LINE)
     d = TACTILE_ARRAY.rows / 2 * P
-    cdf = tactile_sensor._kernel_cdf
+    cdf = tactile_forward.kernel_cdf
     k = np.arange(1, 20001) * P  # missing element centres beyond the edges, distance from D
     missing = []
     for x in x0:

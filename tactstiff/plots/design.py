@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import textwrap
 from functools import partial
-from typing import TYPE_CHECKING
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -14,11 +13,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
-from .style import style
-
-if TYPE_CHECKING:
-    from ..studies.design import DesignTradeoff
-    from ..studies.design_robustness import DesignRobustness
+from .style import StudyResult, style
 
 COLOURS = {"paper": "#1a1a1a", "improved": "#6a3d9a"}
 """Line colour of each electronics."""
@@ -46,7 +41,7 @@ def _label(electronics: str, readout: str) -> str:
     return f"{electronics} electronics, {readout.replace('_', '-')} read-out"
 
 
-def plot_design_tradeoff(result: DesignTradeoff, ax: Axes | None = None) -> Figure:
+def plot_design_tradeoff(result: StudyResult, ax: Axes | None = None) -> Figure:
     """Elements per side against update rate: P(success) as a filled map, the stiffness
     limit as contours, each electronics' scan-time curve with its arrays, the Pareto front
     and the paper's array marked.
@@ -143,7 +138,7 @@ def _inverse(scale: float, x):
         return scale / np.asarray(x, dtype=float)
 
 
-def _success_map(fig: Figure, ax: Axes, result: DesignTradeoff, designs: list[dict]) -> list:
+def _success_map(fig: Figure, ax: Axes, result: StudyResult, designs: list[dict]) -> list:
     """The lower 95 % bound of P(success) of each square array as a column over the rates."""
     square = {d["rows"]: d for d in designs if d["rows"] == d["cols"]}
     sides = np.array(sorted(square), dtype=float)
@@ -170,7 +165,7 @@ def _success_map(fig: Figure, ax: Axes, result: DesignTradeoff, designs: list[di
     ]
 
 
-def _stiffness_contours(ax: Axes, result: DesignTradeoff) -> list:
+def _stiffness_contours(ax: Axes, result: StudyResult) -> list:
     """K_max of the map's scheme: constant from each of the map's rates to the next; the
     values on a right-hand axis at those rates."""
     smap = result.stiffness_map
@@ -204,7 +199,7 @@ def _stiffness_contours(ax: Axes, result: DesignTradeoff) -> list:
     ]
 
 
-def _curves(ax: Axes, result: DesignTradeoff, designs: list[dict]) -> list:
+def _curves(ax: Axes, result: StudyResult, designs: list[dict]) -> list:
     """Each electronics' scan-time curve, with its computed arrays (filled: meets)."""
     handles = []
     for name, (n, rate) in result.curves.items():
@@ -241,7 +236,7 @@ def _curves(ax: Axes, result: DesignTradeoff, designs: list[dict]) -> list:
     return handles
 
 
-def _reference(ax: Axes, result: DesignTradeoff) -> list:
+def _reference(ax: Axes, result: StudyResult) -> list:
     """Mark the configured array with the paper's and the improved electronics."""
     rows, cols = result.reference
     marked = False
@@ -300,7 +295,7 @@ def _reference(ax: Axes, result: DesignTradeoff) -> list:
     ]
 
 
-def _caption(result: DesignTradeoff) -> str:
+def _caption(result: StudyResult) -> str:
     p = result.parameters
     ref = p.get("reference_array", {})
     name, pitch = result.reference_name, float(ref.get("pitch_mm", 2.0))
@@ -352,7 +347,7 @@ KNOB_TITLES = {
 """Panel title of each knob."""
 
 
-def plot_design_robustness(result: DesignRobustness, ax: Axes | None = None) -> Figure:
+def plot_design_robustness(result: StudyResult, ax: Axes | None = None) -> Figure:
     """One panel per knob: P(inserted) (lower 95 % bound) against elements per side for each
     setting, the nominal in grey and the target dashed; a last panel summarises the smallest
     array that meets at every setting.

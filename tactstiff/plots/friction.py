@@ -2,21 +2,16 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from .style import style
-
-if TYPE_CHECKING:
-    from ..studies.friction import OrientationUncertainty
+from .style import StudyResult, style
 
 
 def plot_orientation_uncertainty(
-    result: OrientationUncertainty, ax: Axes | None = None, *, close: bool = False
+    result: StudyResult, ax: Axes | None = None, *, close: bool = False
 ) -> Figure:
     """Figure 2: limiting object orientation vs friction coefficient, per d/r_f (eqs 1-2).
 

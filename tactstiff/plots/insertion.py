@@ -7,7 +7,6 @@ to five decimals (:func:`_num`, :func:`_prob`).
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -15,10 +14,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
-from .style import style
-
-if TYPE_CHECKING:
-    from ..studies.insertion import InsertionSuccess, TipError
+from .style import StudyResult, style
 
 MM = 1e3
 """Metres to millimetres."""
@@ -52,7 +48,7 @@ def _power_of_ten(n: int) -> str:
     return f"$10^{{{k}}}$" if 10**k == n else f"{n:d}"
 
 
-def plot_tip_error(result: TipError, ax: Axes | None = None) -> Figure:
+def plot_tip_error(result: StudyResult, ax: Axes | None = None) -> Figure:
     """Sec. 5.2: ``L sin(theta)`` with the chamfer band, the entry and wedging limits, the
     paper's 6 deg / 4.7 mm point, and per budget case its three verdicts: the worst-case
     total (filled marker), the root-sum-square total (open marker) and the Monte Carlo
@@ -180,7 +176,7 @@ def plot_tip_error(result: TipError, ax: Axes | None = None) -> Figure:
     return ax.figure
 
 
-def _zoom(ax: Axes, result: TipError, points: list) -> None:
+def _zoom(ax: Axes, result: StudyResult, points: list) -> None:
     """Linear inset around the chamfer allowance with the cases whose totals lie near it."""
     xs = np.concatenate([p[0] for p in points])
     ys = np.concatenate([p[1] for p in points])
@@ -207,7 +203,7 @@ def _zoom(ax: Axes, result: TipError, points: list) -> None:
     ax.indicate_inset_zoom(inset, edgecolor="0.4")
 
 
-def plot_insertion_success(result: InsertionSuccess, ax: Sequence[Axes] | None = None) -> Figure:
+def plot_insertion_success(result: StudyResult, ax: Sequence[Axes] | None = None) -> Figure:
     """Sec. 5.2: Monte Carlo probability that a grasp does not insert, ``1 - P(success)``.
 
     Drawn on a log axis, so that the tactile cases (success above 99 %) stay distinguishable,
@@ -312,7 +308,7 @@ def plot_insertion_success(result: InsertionSuccess, ax: Sequence[Axes] | None =
     return fig
 
 
-def _plot_causes(ax: Axes, result: InsertionSuccess) -> None:
+def _plot_causes(ax: Axes, result: StudyResult) -> None:
     """Stacked shares of ``1 - P(success)`` by cause per tactile case (in units of 10^-3),
     with the total's bootstrap interval and the bias's sensitivity."""
     cases = list(result.causes)

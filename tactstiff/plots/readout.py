@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -12,10 +11,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.ticker import FixedLocator, NullLocator
 
-from .style import style
-
-if TYPE_CHECKING:
-    from ..studies.readout import ReadoutModel
+from .style import StudyResult, style
 
 COLOURS = {
     ("paper", "serial"): "#1a1a1a",
@@ -77,7 +73,7 @@ def _label(electronics: str, readout: str) -> str:
     return f"{electronics} electronics, {readout.replace('_', '-')}"
 
 
-def plot_readout_model(result: ReadoutModel, ax: Sequence[Axes] | None = None) -> Figure:
+def plot_readout_model(result: StudyResult, ax: Sequence[Axes] | None = None) -> Figure:
     """Update rate and read-out noise against elements per side under the two models.
 
     (a) The update rate of each electronics and read-out, coupled (solid: the element

@@ -3,17 +3,13 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
 
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from .style import style
-
-if TYPE_CHECKING:
-    from ..studies.simulation import GraspNoTactile, GraspTactile, GraspTrial, LiveGrasp
+from .style import StudyResult, style
 
 
 def _deg(x: float, digits: int = 2) -> str:
@@ -38,7 +34,7 @@ def _grasp_axes(axes: Sequence[Axes] | None, ratios: Sequence[float]) -> list[Ax
     return axes
 
 
-def _draw_events(result: GraspTrial, ax: Axes, offsets: dict[str, tuple[float, float]]) -> None:
+def _draw_events(result: StudyResult, ax: Axes, offsets: dict[str, tuple[float, float]]) -> None:
     """The paper's numbered events, each label offset (points) clear of the traces."""
     for label, (te, ye) in result.events.items():
         ax.annotate(
@@ -54,7 +50,7 @@ def _draw_events(result: GraspTrial, ax: Axes, offsets: dict[str, tuple[float, f
         )
 
 
-def _draw_phases(result: GraspTrial, axes: Sequence[Axes]) -> None:
+def _draw_phases(result: StudyResult, axes: Sequence[Axes]) -> None:
     """Light spans for the lift and the rotation on every panel."""
     ph = result.phase_s
     for a in axes:
@@ -62,7 +58,7 @@ def _draw_phases(result: GraspTrial, axes: Sequence[Axes]) -> None:
         a.axvspan(ph["rotation_start"], ph["rotation_end"], color="C0", alpha=0.06, lw=0)
 
 
-def _draw_orientation(result: GraspTrial, ax: Axes) -> None:
+def _draw_orientation(result: StudyResult, ax: Axes) -> None:
     t = result.time_s
     ph = result.phase_s
     for x0, x1, name in (
@@ -85,7 +81,7 @@ def _draw_orientation(result: GraspTrial, ax: Axes) -> None:
     ax.set_ylabel("peg orientation\nfrom vertical (deg)")
 
 
-def _draw_force(result: GraspTrial, axf: Axes) -> Axes:
+def _draw_force(result: StudyResult, axf: Axes) -> Axes:
     """Grasp force (left axis) and the friction-cone use of the more loaded contact (right)."""
     t = result.time_s
     axf.plot(t, result.grasp_force_n, color="C2", label="grasp force")
@@ -112,7 +108,7 @@ def _draw_force(result: GraspTrial, axf: Axes) -> Axes:
 
 
 def plot_grasp_trial(
-    result: LiveGrasp, ax: Sequence[Axes] | None = None, *, close: bool = False
+    result: StudyResult, ax: Sequence[Axes] | None = None, *, close: bool = False
 ) -> Figure:
     """One grasp-lift-rotate trial of any scheme (Sec. 5.1-5.2; the chapter 04 explorer).
 
@@ -155,7 +151,7 @@ def plot_grasp_trial(
     return ax.figure
 
 
-def plot_grasp_no_tactile(result: GraspNoTactile, ax: Sequence[Axes] | None = None) -> Figure:
+def plot_grasp_no_tactile(result: StudyResult, ax: Sequence[Axes] | None = None) -> Figure:
     """Figure 5 (Sec. 5.1): desired, calculated and actual orientation without tactile sensing.
 
     Panels, top to bottom: the paper's traces and the same grasp at four times the
@@ -250,7 +246,7 @@ def plot_grasp_no_tactile(result: GraspNoTactile, ax: Sequence[Axes] | None = No
     return ax.figure
 
 
-def plot_grasp_tactile(result: GraspTactile, ax: Sequence[Axes] | None = None) -> Figure:
+def plot_grasp_tactile(result: StudyResult, ax: Sequence[Axes] | None = None) -> Figure:
     """Figure 6 (Sec. 5.1): the same task with tactile sensing, scheme (a) at the run's
     tactile rate (the paper's 25 Hz).
 

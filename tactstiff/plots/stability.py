@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -11,10 +10,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from ..setup import current
-from .style import style
-
-if TYPE_CHECKING:
-    from ..studies.stability import StiffnessVsRate
+from .style import StudyResult, style
 
 _MARKERS = ("o", "s", "^")
 
@@ -36,7 +32,7 @@ def _rate_axis(ax: Axes, rates: np.ndarray) -> None:
     ax.set_xlabel("tactile update rate (Hz)")
 
 
-def plot_stiffness_vs_rate(result: StiffnessVsRate, ax: Sequence[Axes] | None = None) -> Figure:
+def plot_stiffness_vs_rate(result: StudyResult, ax: Sequence[Axes] | None = None) -> Figure:
     """Sec. 5.2: the largest stable rotational stiffness and the jitter vs the tactile rate.
 
     Left: each scheme's bracketed limit (bars from the largest stable to the smallest unstable

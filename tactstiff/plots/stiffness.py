@@ -2,17 +2,12 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from .style import style
-
-if TYPE_CHECKING:
-    from ..studies.stiffness import SerialFingerCoupling, StiffnessCoupling, StiffnessErrorEntries
+from .style import StudyResult, style
 
 _E_ROWS = ("fx", "fy", r"\tau", "fz")
 _E_COLS = ("x", "y", r"\theta", "1")
@@ -35,7 +30,7 @@ def _axes_array(ax, shape: tuple[int, ...]) -> np.ndarray:
 
 
 def plot_stiffness_error_entries(
-    result: StiffnessErrorEntries, ax: Axes | np.ndarray | None = None, *, close: bool = False
+    result: StudyResult, ax: Axes | np.ndarray | None = None, *, close: bool = False
 ) -> Figure:
     """Sec. 3.2: entries of E vs actual tilt, both conventions, with the printed matrix (eq 11).
 
@@ -136,9 +131,7 @@ def plot_stiffness_error_entries(
     return fig
 
 
-def plot_stiffness_coupling(
-    result: StiffnessCoupling, ax: Axes | np.ndarray | None = None
-) -> Figure:
+def plot_stiffness_coupling(result: StudyResult, ax: Axes | np.ndarray | None = None) -> Figure:
     """Sec. 3.2: parasitic torque and grasp-force change in ``K_act = E K_obj`` (eq 11).
 
     A 2 x 2 grid: translation (left) and rotation (right), torque (top) and grasp-force
@@ -203,9 +196,7 @@ def plot_stiffness_coupling(
     return fig
 
 
-def plot_serial_finger_coupling(
-    result: SerialFingerCoupling, ax: Axes | np.ndarray | None = None
-) -> Figure:
+def plot_serial_finger_coupling(result: StudyResult, ax: Axes | np.ndarray | None = None) -> Figure:
     """Sec. 3.2: a serial 2R finger couples the translational forces (top rows of E - I).
 
     Left: force per force (rows ``f_x``, ``f_y``) in %; right: force per torque (column

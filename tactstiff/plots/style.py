@@ -4,11 +4,17 @@ from __future__ import annotations
 
 import contextlib
 from collections.abc import Iterator
+from typing import Any
 
 import matplotlib as mpl
 from matplotlib.figure import Figure
 
-__all__ = ["STYLE", "Figure", "style"]  # Figure: the return type of every plot, for type hints
+__all__ = ["STYLE", "Figure", "StudyResult", "style"]  # Figure: every plot's return type
+
+StudyResult = Any
+"""What a plot draws: a study's frozen result (each plot's docstring names its class in
+:mod:`tactstiff.studies`). Plots do not import the studies, not even for type checking: a
+result's ``.plot()`` calls its plot, so an import back would close a cycle."""
 
 STYLE = {
     "figure.figsize": (6.4, 4.4),

@@ -6,7 +6,6 @@ Each ``plot_*`` draws a result of :mod:`tactstiff.studies.tactile` and computes 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
 
 import matplotlib as mpl
 import matplotlib.pyplot as plt
@@ -18,17 +17,7 @@ from matplotlib.patches import Patch, Rectangle, Wedge
 
 from ..params import MM
 from ..setup import current
-from .style import style
-
-if TYPE_CHECKING:
-    from ..studies.tactile import (
-        TactileBias,
-        TactileErrorPosition,
-        TactileErrorSweeps,
-        TactileFrames,
-        TactileGeometry,
-        TactileSchemes,
-    )
+from .style import StudyResult, style
 
 
 def tactile_labels() -> dict[str, str]:
@@ -84,7 +73,7 @@ def _axes(ax: Axes | Sequence[Axes] | np.ndarray, shape: tuple[int, ...]) -> np.
     return axes
 
 
-def plot_tactile_geometry(result: TactileGeometry, ax: AxesArg = None) -> Figure:
+def plot_tactile_geometry(result: StudyResult, ax: AxesArg = None) -> Figure:
     """Sec. 4.2: the array to scale on the covered fingertip, and unrolled with a contact.
 
     Left: cross-section in the grasp plane (core, sensing layer, cover) with a flat face
@@ -207,9 +196,7 @@ def plot_tactile_geometry(result: TactileGeometry, ax: AxesArg = None) -> Figure
     return fig
 
 
-def plot_tactile_frames(
-    result: TactileFrames, ax: AxesArg = None, *, close: bool = False
-) -> Figure:
+def plot_tactile_frames(result: StudyResult, ax: AxesArg = None, *, close: bool = False) -> Figure:
     """Sec. 4.2: one contact seen as taxels: ideal element forces, raw ADC counts, corrected.
 
     The raw frame shows the per-element gain and offset spread; the corrected frame (the
@@ -282,7 +269,7 @@ def plot_tactile_frames(
     return fig
 
 
-def plot_tactile_bias(result: TactileBias, ax: Axes | None = None) -> Figure:
+def plot_tactile_bias(result: StudyResult, ax: Axes | None = None) -> Figure:
     """Sec. 4.2: periodic plain-centroid bias on an infinite array, model vs closed form.
 
     Parameters
@@ -326,7 +313,7 @@ def plot_tactile_bias(result: TactileBias, ax: Axes | None = None) -> Figure:
     return fig
 
 
-def plot_tactile_error_position(result: TactileErrorPosition, ax: AxesArg = None) -> Figure:
+def plot_tactile_error_position(result: StudyResult, ax: AxesArg = None) -> Figure:
     """Sec. 4.2: localisation error per scheme vs true position, across and past the array.
 
     Top: noiseless error (sub-pitch bias and edge effects); bottom: RMS with read-out noise.
@@ -385,7 +372,7 @@ def plot_tactile_error_position(result: TactileErrorPosition, ax: AxesArg = None
     return fig
 
 
-def plot_tactile_error_sweeps(result: TactileErrorSweeps, ax: AxesArg = None) -> Figure:
+def plot_tactile_error_sweeps(result: StudyResult, ax: AxesArg = None) -> Figure:
     """Sec. 4.2: noisy RMS arc error per scheme vs threshold, grasp force and noise level.
 
     Parameters
@@ -454,7 +441,7 @@ def plot_tactile_error_sweeps(result: TactileErrorSweeps, ax: AxesArg = None) ->
     return fig
 
 
-def plot_tactile_schemes(result: TactileSchemes, ax: AxesArg = None) -> Figure:
+def plot_tactile_schemes(result: StudyResult, ax: AxesArg = None) -> Figure:
     """Sec. 4.2: scheme comparison, RMS and bound of the arc and tilt error, noise off and on.
 
     Bars per scheme (noiseless, hatched: with read-out noise; solid: RMS; pale: the bound,

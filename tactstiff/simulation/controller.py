@@ -27,11 +27,18 @@ from .. import validation as v
 from ..params import SimulationModel, TactileArray
 from ..setup import current
 from ..tactile.sensor import line_contact_frames
-from .physics import POSITION_LIMIT_M, State, check_model, scalar, theta_from_clockwise_deg
+from .physics import (
+    DIVERGED_TILT_RAD,
+    POSITION_LIMIT_M,
+    State,
+    check_model,
+    scalar,
+    theta_from_clockwise_deg,
+)
 from .sensing import SCAN, SENSING, ScanTiming, Sensing, filter_gain, frame_due, is_tactile
 
 if TYPE_CHECKING:
-    from .scenario import Trials
+    from .trials import Trials
 
 __all__ = [
     "FINAL_HOLD",
@@ -589,8 +596,12 @@ def _record_rows(j, s, normal, c: ControllerState, trials, idx) -> np.ndarray:
     rows = setup.tactile_array.rows
     t, t_prev = j / servo, (j - 1) / servo
     rate = trials.tactile_rate[idx]
-    arc = tactile.arc_mm_of_angle_rad(np.clip(s.theta[idx], -1.5, 1.5), fingertip)
-    arc_prev = tactile.arc_mm_of_angle_rad(np.clip(c.prev[_P_THETA, idx], -1.5, 1.5), fingertip)
+    arc = tactile.arc_mm_of_angle_rad(
+        np.clip(s.theta[idx], -DIVERGED_TILT_RAD, DIVERGED_TILT_RAD), fingertip
+    )
+    arc_prev = tactile.arc_mm_of_angle_rad(
+        np.clip(c.prev[_P_THETA, idx], -DIVERGED_TILT_RAD, DIVERGED_TILT_RAD), fingertip
+    )
     now = np.array([arc, normal[0, idx], normal[1, idx]])
     before = np.array([arc_prev, c.prev[_P_NORMAL.start, idx], c.prev[_P_NORMAL.start + 1, idx]])
     offsets = c.scan.row_offsets(rows)

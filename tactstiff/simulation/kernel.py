@@ -36,6 +36,11 @@ from ..tactile import sensor as _sensor
 from ._closed_forms import kernel, kernel_cdf, tip_forces
 from .controller import FRAME_FIELDS, SQUEEZE_SETTLE_S, ControllerState, Mode
 from .physics import (
+    DIVERGED_RATE_RAD_S,
+    DIVERGED_TILT_RAD,
+    DIVERGED_TIP_TRAVEL_M,
+    HOLD_DIVERGED_TILT_RAD,
+    HOLD_DIVERGED_TIP_TRAVEL_M,
     OUT_NORMAL,
     OUT_POINT,
     OUT_SIZE,
@@ -487,7 +492,7 @@ def _scan(i, tick, st, cs, settings, q, array, normal, z, zrow, zused, frame):
     servo = q[Q_SERVO]
     rate = settings[3][i]
     t, t_prev = tick / servo, (tick - 1) / servo
-    arc = min(max(theta[i], -1.5), 1.5) * q[Q_RS] * 1e3
+    arc = min(max(theta[i], -DIVERGED_TILT_RAD), DIVERGED_TILT_RAD) * q[Q_RS] * 1e3
     arc_prev = min(max(prev[0, i], -1.5), 1.5) * q[Q_RS] * 1e3
     now = (arc, normal[0, i], normal[1, i])
     before = (arc_prev, prev[1, i], prev[2, i])
@@ -704,13 +709,14 @@ def _record(i, row, est, des, lift, st, mu, p, out, rec):
 @njit(cache=True, error_model="numpy")
 def _diverged(i, st, start):
     """Whether trial ``i`` left the valid range (non-finite, spinning or flung away; the
-    check of :func:`.scenario._restore_diverged`)."""
+    check of :func:`.runs._restore_diverged`)."""
     com, theta, omega, tip = st[0], st[2], st[3], st[4]
     ok = math.isfinite(theta[i]) and math.isfinite(com[0, i]) and math.isfinite(com[1, i])
-    ok = ok and abs(theta[i]) < 1.5 and abs(omega[i]) < 1e3
+    ok = ok and abs(theta[i]) < DIVERGED_TILT_RAD and abs(omega[i]) < DIVERGED_RATE_RAD_S
     for f in range(2):
         for x in range(2):
-            ok = ok and math.isfinite(tip[f, x, i]) and abs(tip[f, x, i] - start[4][f, x, i]) < 0.5
+            travel = abs(tip[f, x, i] - start[4][f, x, i])
+            ok = ok and math.isfinite(tip[f, x, i]) and travel < DIVERGED_TIP_TRAVEL_M
     return not ok
 
 
@@ -796,7 +802,7 @@ def hold_ticks(
     failed, trace,
 ) -> None:  # fmt: skip
     """Servo ticks ``tick0 .. tick1 - 1`` of a held grasp, physics first (the loop of the
-    period-map analysis, :func:`.stability._run`).
+    period-map analysis, :func:`.hold.run_ticks`).
 
     Each tick: the physics' substeps; a trial that left the valid range (non-finite,
     ``|theta| >= 1`` rad, spinning, or a tip 5 cm from its start) is put back to ``start``
@@ -818,10 +824,11 @@ def hold_ticks(
                 i, sub, st[0], st[1], st[2], st[3], st[4], st[5], st[6], st[7], cs[17], mu, p,
                 normal, out,
             )  # fmt: skip
-            ok = math.isfinite(theta[i]) and abs(theta[i]) < 1.0 and abs(omega[i]) < 1e3
+            ok = math.isfinite(theta[i]) and abs(theta[i]) < HOLD_DIVERGED_TILT_RAD
+            ok = ok and abs(omega[i]) < DIVERGED_RATE_RAD_S
             for f in range(2):
                 for x in range(2):
-                    ok = ok and abs(tip[f, x, i] - start[4][f, x, i]) < 0.05
+                    ok = ok and abs(tip[f, x, i] - start[4][f, x, i]) < HOLD_DIVERGED_TIP_TRAVEL_M
             if not ok:
                 _restore(i, st, start, normal)
                 if failed[i] > limit:

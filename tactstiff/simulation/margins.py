@@ -40,7 +40,7 @@ from .physics import (
 )
 
 if TYPE_CHECKING:
-    from .scenario import Run
+    from .runs import Run
 
 __all__ = [
     "FrictionMargin",

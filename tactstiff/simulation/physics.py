@@ -502,6 +502,24 @@ POSITION_LIMIT_M = 1.0
 """Largest coordinate of a tip centre or contact point the checks accept, m (the hand's
 workspace is a few centimetres; beyond this the geometry's products could overflow)."""
 
+DIVERGED_TILT_RAD = 1.5
+"""A trial whose peg tilts further than this, rad (86 deg), has left the model's range: both
+engines stop it as diverged (the grasp geometry assumes the peg upright within the tips)."""
+
+DIVERGED_RATE_RAD_S = 1e3
+"""A trial whose peg spins faster than this, rad/s, has diverged (both engines)."""
+
+DIVERGED_TIP_TRAVEL_M = 0.5
+"""A trial whose tip moved further than this from its start, m, was flung away (both
+engines; the hand's workspace is a few centimetres)."""
+
+HOLD_DIVERGED_TILT_RAD = 1.0
+"""The held-grasp loop of the stability analysis stops a trial past this tilt, rad: the
+linear hold model no longer describes it."""
+
+HOLD_DIVERGED_TIP_TRAVEL_M = 0.05
+"""The held-grasp loop stops a trial whose tip moved further than this from its start, m."""
+
 
 def check_model(name: str, m: object) -> SimulationModel:
     """``m`` itself if it is a :class:`~tactstiff.params.SimulationModel`.

@@ -32,7 +32,8 @@ from ..params import Insertion, Peg, SimulationModel
 from ..setup import current, per_setup
 from .controller import FINAL_HOLD, unchecked_phase_times
 from .outcomes import trial_outcomes
-from .scenario import make_trials, simulate, trial_seed
+from .runs import simulate
+from .trials import make_trials, trial_seed
 
 SEEDS = 32
 """Noisy trials per gain."""

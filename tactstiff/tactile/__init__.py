@@ -3,20 +3,26 @@
 Split by concept; every public name is re-exported here, so ``from tactstiff import tactile;
 tactile.render_frame(...)`` works as before:
 
-- :mod:`tactstiff.tactile.sensor`: array geometry, the sympy derivations (:func:`derivation`,
-  :func:`kernel_derivation`), the Hertz + Flamant forward model (:func:`ideal_frame`,
-  :func:`render_frame`), read-out and two-load calibration, the per-finger sensors.
+- :mod:`tactstiff.tactile.checks`: the argument checks shared by the modules below and the
+  bounds they enforce (:func:`max_contact_force_n`, Hertz's range).
+- :mod:`tactstiff.tactile.forward`: array geometry, the sympy derivations (:func:`derivation`,
+  :func:`kernel_derivation`) and the Hertz + Flamant forward model (:func:`ideal_frame`).
+- :mod:`tactstiff.tactile.sensor`: read-out and two-load calibration, the per-finger sensors
+  and the full chain (:func:`render_frame`); it re-exports the names of ``checks`` and
+  ``forward``.
 - :mod:`tactstiff.tactile.localisation`: :class:`ContactEstimate`, the ``locate_*`` schemes
   (:data:`SCHEMES`, :func:`locate`) and orientation from touch (Sec. 3.3,
   :func:`orientation_from_touch`).
-- :mod:`tactstiff.tactile.analysis`: error analysis (:func:`localisation_errors`,
-  :func:`orientation_error_from_touch`, :func:`scheme_comparison`,
+- :mod:`tactstiff.tactile.analysis`: error analysis, re-exporting :mod:`.trials`
+  (:func:`random_contacts`), :mod:`.touch` (:func:`orientation_error_from_touch`, the bound of
+  its error), :mod:`.errors` (:func:`localisation_errors`, :func:`scheme_comparison`,
   :func:`contact_angle_sigma_deg`, the sweeps :func:`error_vs_position` and
-  :func:`error_sweeps`) and the centroid's closed-form bias and noise.
+  :func:`error_sweeps`) and :mod:`.bias` (the centroid's closed-form bias and noise).
 
-The modules depend one way: ``sensor`` <- ``localisation`` <- ``analysis``. The analysis names
-are loaded on first access, so importing the package (or :mod:`.localisation`) does not
-import :mod:`.analysis`.
+The modules depend one way: ``checks`` <- ``forward`` <- ``sensor`` <- ``localisation``, and
+the analysis modules on them, ``trials`` <- ``touch`` <- ``errors`` (``bias`` beside them);
+``analysis`` only re-exports. The analysis names are loaded on first access, so importing the
+package (or :mod:`.localisation`) does not import :mod:`.analysis`.
 """
 
 from __future__ import annotations
