@@ -99,6 +99,7 @@ __all__ = [
     "between",
     "claim",
     "evaluate",
+    "evaluate_all",
     "holds",
     "markdown",
     "registry",
@@ -585,13 +586,57 @@ def evaluate(claims: Iterable[Claim] | None = None) -> list[Evaluation]:
     return out
 
 
+def _as_json(value: object) -> object:
+    """A claim's value as JSON (a number, a flag or text; anything else as None: the table
+    shows the text, which says the value)."""
+    if isinstance(value, (bool, int, float, str)):
+        return value
+    item = getattr(value, "item", None)
+    if callable(item) and getattr(value, "size", 0) == 1:
+        return _as_json(item())
+    return None
+
+
+def evaluate_all() -> list[Evaluation]:
+    """:func:`evaluate` of every claim, kept per setup in this process and on disk beside the
+    derivations (a plain ``.npz`` holding JSON, keyed by the package's sources and the setup's
+    parameters: :func:`tactstiff.codegen.disk_cached`). So the overview notebook, the README
+    table and the report reuse the claims the tests computed instead of computing them again.
+    A value that is not a number, a flag or text comes back as None (its text says it)."""
+    return list(_evaluate_all())
+
+
+@per_setup
+def _evaluate_all() -> tuple[Evaluation, ...]:
+    import json
+
+    import numpy as np
+
+    from .codegen import disk_cached
+    from .io import read_npz, write_npz
+
+    def save(path, evaluations) -> None:
+        rows = [[e.claim.id, _as_json(e.value), e.text, e.passes, e.judged] for e in evaluations]
+        write_npz(path, table=np.array(json.dumps(rows)))
+
+    def load(path) -> tuple[Evaluation, ...]:
+        rows = json.loads(str(read_npz(path)["table"]))
+        by_id = {c.id: c for c in registry()}
+        if [r[0] for r in rows] != list(by_id):
+            raise ValueError("the cached claims are not this registry's")
+        return tuple(Evaluation(by_id[i], v, t, bool(p), bool(j)) for i, v, t, p, j in rows)
+
+    return disk_cached("claims", lambda: tuple(evaluate()), save, load)
+
+
 def _cell(text: str) -> str:
     return str(text).replace("|", "\\|").replace("\n", " ")
 
 
 def markdown(evaluations: Iterable[Evaluation] | None = None) -> str:
-    """The claims table in Markdown, as the README, the overview and the report show it."""
-    evaluations = list(evaluate() if evaluations is None else evaluations)
+    """The claims table in Markdown, as the README, the overview and the report show it
+    (default: :func:`evaluate_all`)."""
+    evaluations = list(evaluate_all() if evaluations is None else evaluations)
     header = [
         "| Sec. | quantity | paper | tactstiff | criterion | verdict | over the plausible box "
         "| how |",
@@ -640,7 +685,7 @@ def summary(evaluations: Iterable[Evaluation]) -> str:
 
 def text_table(evaluations: Iterable[Evaluation] | None = None) -> str:
     """The claims as plain text, one claim per line (``python -m tactstiff claims``)."""
-    evaluations = evaluate() if evaluations is None else evaluations
+    evaluations = evaluate_all() if evaluations is None else evaluations
     lines = []
     for e in evaluations:
         c = e.claim

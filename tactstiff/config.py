@@ -735,8 +735,9 @@ def paper() -> Config:
 
 def from_setup(setup) -> Config:
     """The configuration that describes a setup built in code (:class:`tactstiff.setup.Setup`):
-    each key read back from the parameter it sets. Its ``exact`` is False when the setup
-    differs from the paper's in a parameter no key reaches, so it is never taken for the
+    each key read back from the parameter it sets, checked by the rules of a file (ranges and
+    cross-key rules: ``ValueError`` naming the key). Its ``exact`` is False when the setup
+    differs from the paper's only in parameters no key reaches, so it is never taken for the
     paper's."""
     base = paper()
     values = {section: dict(keys) for section, keys in base.values.items()}
@@ -752,9 +753,10 @@ def from_setup(setup) -> Config:
         section: {k: v for k, v in keys.items() if v != base.values[section][k]}
         for section, keys in values.items()
     }
-    described = not any(overrides.values())
-    exact = not (described and not setup.is_paper)
-    return Config(values, overrides, "<setup built in code>", exact=exact)
+    # the same range and cross-key rules as a file: a setup built in code is checked once, here
+    checked = from_mapping(overrides, "Setup")
+    exact = any(checked.overrides.values()) or setup.is_paper
+    return Config(checked.values, checked.overrides, "<setup built in code>", exact=exact)
 
 
 def _toml_value(value) -> str:

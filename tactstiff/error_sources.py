@@ -285,7 +285,7 @@ def friction_limited_tilt(mu: float | None = None, *, peg: Peg | None = None) ->
         mu = float(v.nonnegative("mu", v.scalar("mu", mu)))
     if mu is None:
         if s.contact.friction is None:
-            mu, src = paper_finger_friction(handle_width=d), "mu for the paper's 10 deg bound"
+            mu, src = paper_finger_friction(width=d), "mu for the paper's 10 deg bound"
         else:
             mu, src = friction.configured_friction(), "the configured fingertip friction"
     else:
@@ -294,17 +294,15 @@ def friction_limited_tilt(mu: float | None = None, *, peg: Peg | None = None) ->
     return Sourced(float(tilt), f"friction.limiting_orientation(mu={float(mu):.3f}), {src}")
 
 
-def paper_finger_friction(
-    *, handle_width: float | None = None, tip_radius: float | None = None
-) -> float:
+def paper_finger_friction(*, width: float | None = None, tip_radius: float | None = None) -> float:
     """Finger-handle friction that makes Figure 2's limit the paper's 10 deg (Sec. 5.1).
 
     The paper states the 10 deg prediction but not ``mu``; inverting eqs 1-2
-    (:func:`tactstiff.friction.friction_for_orientation`) for the handle width and the tip
-    radius (default: the setup in force, :func:`tactstiff.setup.current`; the paper's 20 mm
-    handle and 15.7 mm tips give 0.453).
+    (:func:`tactstiff.friction.friction_for_orientation`) for the handle width ``width`` and
+    the tip radius ``tip_radius``, m (default: the setup in force,
+    :func:`tactstiff.setup.current`; the paper's 20 mm handle and 15.7 mm tips give 0.453).
     """
-    return friction.paper_bound_friction(handle_width, tip_radius)
+    return friction.paper_bound_friction(width, tip_radius)
 
 
 def hold_terms(

@@ -219,7 +219,7 @@ def limiting_orientation(
 
 
 def friction_for_orientation(
-    xi_deg: ArrayLike, width: ArrayLike, tip_radius: ArrayLike
+    tilt_deg: ArrayLike, width: ArrayLike, tip_radius: ArrayLike
 ) -> float | np.ndarray:
     """Smallest friction coefficient that holds a tilt ``xi`` (inverse of eq 1 at equality).
 
@@ -227,8 +227,8 @@ def friction_for_orientation(
 
     Parameters
     ----------
-    xi_deg : float or array_like
-        Object tilt from the horizontal grasp line, degrees, in (-90, 90).
+    tilt_deg : float or array_like
+        Object tilt ``xi`` from the horizontal grasp line, degrees, in (-90, 90).
     width, tip_radius : float or array_like
         As in :func:`limiting_orientation`.
 
@@ -237,14 +237,14 @@ def friction_for_orientation(
     float or numpy.ndarray
         The friction coefficient at which ``xi`` is the limiting orientation.
     """
-    xi = np.radians(np.abs(v.in_open_interval("xi_deg", xi_deg, -90.0, 90.0)))
-    v.broadcast(xi_deg=xi, width=width, tip_radius=tip_radius)
+    xi = np.radians(np.abs(v.in_open_interval("tilt_deg", tilt_deg, -90.0, 90.0)))
+    v.broadcast(tilt_deg=xi, width=width, tip_radius=tip_radius)
     rho = _ratio(width, tip_radius)
     return v.scalar_or_array(np.asarray(_numeric().mu_min(xi=xi, rho=rho), dtype=float))
 
 
 def grasp_force_angle(
-    xi_deg: ArrayLike, width: ArrayLike, tip_radius: ArrayLike
+    tilt_deg: ArrayLike, width: ArrayLike, tip_radius: ArrayLike
 ) -> float | np.ndarray:
     """Angle of the grasp force below the horizontal, in degrees (eq 2).
 
@@ -253,8 +253,8 @@ def grasp_force_angle(
 
     Parameters
     ----------
-    xi_deg : float or array_like
-        Object tilt from the horizontal grasp line, degrees, in (-90, 90).
+    tilt_deg : float or array_like
+        Object tilt ``xi`` from the horizontal grasp line, degrees, in (-90, 90).
     width, tip_radius : float or array_like
         As in :func:`limiting_orientation`.
 
@@ -263,16 +263,14 @@ def grasp_force_angle(
     float or numpy.ndarray
         ``phi`` in degrees.
     """
-    xi = np.radians(v.in_open_interval("xi_deg", xi_deg, -90.0, 90.0))
-    v.broadcast(xi_deg=xi, width=width, tip_radius=tip_radius)
+    xi = np.radians(v.in_open_interval("tilt_deg", tilt_deg, -90.0, 90.0))
+    v.broadcast(tilt_deg=xi, width=width, tip_radius=tip_radius)
     rho = _ratio(width, tip_radius)
     phi = _numeric().phi(xi=xi, rho=rho)
     return v.scalar_or_array(np.degrees(np.asarray(phi, dtype=float)))
 
 
-def paper_bound_friction(
-    handle_width: float | None = None, tip_radius: float | None = None
-) -> float:
+def paper_bound_friction(width: float | None = None, tip_radius: float | None = None) -> float:
     """Friction coefficient at which eqs 1-2 give the paper's 10 deg bound (Sec. 5.1).
 
     The paper states the "maximum orientation angle error of 10 degrees predicted by Figure 2"
@@ -282,7 +280,7 @@ def paper_bound_friction(
 
     Parameters
     ----------
-    handle_width, tip_radius : float, optional
+    width, tip_radius : float, optional
         Object width ``d`` and fingertip radius ``r_f``, m (default: the peg and fingertip of
         the setup in force (:func:`tactstiff.setup.current`)).
 
@@ -293,9 +291,9 @@ def paper_bound_friction(
     from .params import PAPER
 
     s = current()
-    d = s.peg.handle_width if handle_width is None else v.scalar("handle_width", handle_width)
+    d = s.peg.handle_width if width is None else v.scalar("width", width)
     r_f = s.fingertip.contact_radius if tip_radius is None else v.scalar("tip_radius", tip_radius)
-    v.length("handle_width", d)
+    v.length("width", d)
     v.length("tip_radius", r_f, allow_zero=True)
     return float(friction_for_orientation(PAPER.predicted_max_tilt_deg, d, r_f))
 

@@ -466,7 +466,12 @@ def grasp_map_transpose(p1: ArrayLike, p2: ArrayLike, cc: ArrayLike | None = Non
 
 
 def tip_forces(
-    f_obj: ArrayLike, p1: ArrayLike, p2: ArrayLike, cc: ArrayLike | None = None
+    f_obj: ArrayLike,
+    p1: ArrayLike,
+    p2: ArrayLike,
+    cc: ArrayLike | None = None,
+    *,
+    check: bool = True,
 ) -> np.ndarray:
     """Tip forces ``f_tip = G^T f_obj`` (eq 4).
 
@@ -480,11 +485,20 @@ def tip_forces(
     cc : array_like, shape (..., 2), optional
         Centre of compliance, m (default the origin).
 
+    check : bool
+        Validate the arguments (a person's call). False for a caller that holds float arrays
+        of the stated shapes already, such as the simulation's servo tick (``cc`` given).
+
     Returns
     -------
     numpy.ndarray, shape (..., 4)
         ``[f1x, f1y, f2x, f2y]``, N.
     """
+    if not check:
+        f_x, f_y, tau, f_z = np.moveaxis(f_obj, -1, 0)
+        points = {"x1": p1[..., 0], "y1": p1[..., 1], "x2": p2[..., 0], "y2": p2[..., 1]}
+        centre = {"cx": cc[..., 0], "cy": cc[..., 1]}
+        return _tip_forces_numeric()(f_x=f_x, f_y=f_y, tau=tau, f_z=f_z, **points, **centre)[..., 0]
     f_obj = v.trailing_shape("f_obj", v.bounded("f_obj", f_obj, MAX_FORCE, "N"), (4,))
     f_x, f_y, tau, f_z = np.moveaxis(f_obj, -1, 0)
     product = _tip_forces_numeric()(f_x=f_x, f_y=f_y, tau=tau, f_z=f_z, **_grasp_args(p1, p2, cc))
@@ -524,7 +538,7 @@ class GraspGeometry(NamedTuple):
     c2: np.ndarray
 
 
-def grasp_geometry(xi_deg: ArrayLike, tip_radius: ArrayLike, width: ArrayLike) -> GraspGeometry:
+def grasp_geometry(tilt_deg: ArrayLike, tip_radius: ArrayLike, width: ArrayLike) -> GraspGeometry:
     """Contacts and tip centres of a width-``d`` object tilted by ``xi`` (Sec. 2, Fig. 1).
 
     From :func:`tactstiff.friction.derivation`: tip centres ``(-+a, 0)``,
@@ -532,8 +546,8 @@ def grasp_geometry(xi_deg: ArrayLike, tip_radius: ArrayLike, width: ArrayLike) -
 
     Parameters
     ----------
-    xi_deg : float or array_like
-        Object tilt, degrees, counter-clockwise positive, in (-90, 90).
+    tilt_deg : float or array_like
+        Object tilt ``xi``, degrees, counter-clockwise positive, in (-90, 90).
     tip_radius, width : float or array_like
         ``r_f``, 0 or in [1e-12, 1e6], and ``d`` in [1e-12, 1e6], m.
 
@@ -542,10 +556,10 @@ def grasp_geometry(xi_deg: ArrayLike, tip_radius: ArrayLike, width: ArrayLike) -
     GraspGeometry
         Arrays of shape (..., 2).
     """
-    xi = np.radians(v.in_open_interval("xi_deg", xi_deg, -90.0, 90.0))
+    xi = np.radians(v.in_open_interval("tilt_deg", tilt_deg, -90.0, 90.0))
     r_f = v.length("tip_radius", tip_radius, allow_zero=True)
     d = v.length("width", width)
-    xi, r_f, d = v.broadcast(xi_deg=xi, tip_radius=r_f, width=d)
+    xi, r_f, d = v.broadcast(tilt_deg=xi, tip_radius=r_f, width=d)
     numeric = _contacts_numeric()
     pts = numeric.contacts(xi=xi, r_f=r_f, d=d)
     a = np.asarray(numeric.half_span(xi=xi, r_f=r_f, d=d), dtype=float)

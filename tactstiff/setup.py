@@ -111,6 +111,9 @@ class Setup:
                     f"Setup.{f.name} must be a tactstiff.params.{kind.__name__} "
                     f"(got {type(value).__name__})"
                 )
+        paper_parts = tuple(f.default for f in fields(self) if f.name != "config")
+        if self.config is None and self.parameters() != paper_parts:
+            _described(self)  # the ranges and cross-key rules of a configuration, once
 
     @property
     def configuration(self) -> Config:

@@ -320,11 +320,11 @@ def _serial_E(xi, xi_c, r_f, d, cc, linkage: FingerLinkage) -> np.ndarray:
 
 
 def stiffness_error(
-    xi_deg: ArrayLike,
+    tilt_deg: ArrayLike,
     tip_radius: ArrayLike,
     width: ArrayLike,
     *,
-    xi_calc_deg: ArrayLike = 0.0,
+    assumed_tilt_deg: ArrayLike = 0.0,
     finger: str = "parallel",
     convention: str = "rigid",
     cc: ArrayLike | None = None,
@@ -334,15 +334,16 @@ def stiffness_error(
 
     Parameters
     ----------
-    xi_deg : float or array_like
-        Actual object tilt, degrees, in (-90, 90) (counter-clockwise positive for ``rigid``,
-        clockwise for ``paper``, as the paper; at the default CC the rigid E is the same in
-        both).
+    tilt_deg : float or array_like
+        Actual object tilt ``xi``, degrees, in (-90, 90) (counter-clockwise positive for
+        ``rigid``, clockwise for ``paper``, as the paper; at the default CC the rigid E is the
+        same in both).
     tip_radius, width : float or array_like
         Fingertip radius ``r_f``, 0 or in [1e-12, 1e6] m, and object width ``d`` in
         [1e-12, 1e6] m.
-    xi_calc_deg : float or array_like
-        Tilt the controller assumes, degrees (0: no tactile information, Sec. 3.2).
+    assumed_tilt_deg : float or array_like
+        Tilt the controller assumes, ``xi_calc``, degrees (0: no tactile information,
+        Sec. 3.2).
     finger : {"parallel", "serial"}
         Parallel-linkage finger (tip translates, Sec. 4.1) or serial 2R finger (tip rotates
         with the distal link, the contact location enters J).
@@ -372,12 +373,12 @@ def stiffness_error(
     linkage = current().finger_linkage if linkage is None else linkage
     v.one_of("finger", finger, FINGERS)
     v.one_of("convention", convention, CONVENTIONS)
-    xi = np.radians(v.in_open_interval("xi_deg", xi_deg, -90.0, 90.0))
-    xi_c = np.radians(v.in_open_interval("xi_calc_deg", xi_calc_deg, -90.0, 90.0))
+    xi = np.radians(v.in_open_interval("tilt_deg", tilt_deg, -90.0, 90.0))
+    xi_c = np.radians(v.in_open_interval("assumed_tilt_deg", assumed_tilt_deg, -90.0, 90.0))
     r_f = v.length("tip_radius", tip_radius, allow_zero=True)
     d = v.length("width", width)
     c = as_points("cc", (0.0, 0.0) if cc is None else cc)
-    v.broadcast(xi_deg=xi, xi_calc_deg=xi_c, tip_radius=r_f, width=d, cc=c[..., 0])
+    v.broadcast(tilt_deg=xi, assumed_tilt_deg=xi_c, tip_radius=r_f, width=d, cc=c[..., 0])
     if convention == "paper":
         if finger != "parallel":
             raise ValueError(
@@ -395,7 +396,7 @@ def stiffness_error(
 
 
 def actual_stiffness(
-    K_obj: ArrayLike, xi_deg: ArrayLike, tip_radius: ArrayLike, width: ArrayLike, **kwargs
+    K_obj: ArrayLike, tilt_deg: ArrayLike, tip_radius: ArrayLike, width: ArrayLike, **kwargs
 ) -> np.ndarray:
     """``K_act = E K_obj`` (eq 11), shape (..., 4, 4), SI.
 
@@ -404,7 +405,7 @@ def actual_stiffness(
     K_obj : array_like, shape (..., 4, 4)
         Desired stiffness at the CC, acting on ``dx_obj = [x, y, theta, 1]`` (m, m, rad, -):
         N/m, N/rad, N m/m, ..., with the grasp-force set-point (N) in the last column.
-    xi_deg, tip_radius, width, **kwargs
+    tilt_deg, tip_radius, width, **kwargs
         As in :func:`stiffness_error`.
 
     Returns
@@ -414,13 +415,13 @@ def actual_stiffness(
     K = v.as_real("K_obj", K_obj)
     if K.shape[-2:] != (4, 4):
         raise ValueError(f"K_obj must have shape (..., 4, 4) (got {K.shape})")
-    return stiffness_error(xi_deg, tip_radius, width, **kwargs) @ K
+    return stiffness_error(tilt_deg, tip_radius, width, **kwargs) @ K
 
 
 def restoring_wrench(
     K_obj: ArrayLike,
     displacement: ArrayLike,
-    xi_deg: ArrayLike,
+    tilt_deg: ArrayLike,
     tip_radius: ArrayLike,
     width: ArrayLike,
     **kwargs,
@@ -433,7 +434,7 @@ def restoring_wrench(
         Desired stiffness (see :func:`actual_stiffness`).
     displacement : array_like, shape (..., 4)
         ``dx_obj = [x, y, theta, 1]``: CC location error in m and rad, and the constant 1.
-    xi_deg, tip_radius, width, **kwargs
+    tilt_deg, tip_radius, width, **kwargs
         As in :func:`stiffness_error`.
 
     Returns
@@ -446,7 +447,7 @@ def restoring_wrench(
         raise ValueError(
             f"displacement must have shape (..., 4): [x, y, theta, 1] (got {dx.shape})"
         )
-    K_act = actual_stiffness(K_obj, xi_deg, tip_radius, width, **kwargs)
+    K_act = actual_stiffness(K_obj, tilt_deg, tip_radius, width, **kwargs)
     return np.einsum("...ij,...j->...i", K_act, dx)
 
 

@@ -228,7 +228,7 @@ def test_paper_finger_friction_is_the_simulation_default():
     assert mu == default_mu()
     assert (
         budget.paper_finger_friction(
-            handle_width=SIMULATION.handle_width, tip_radius=SIMULATION.tip_radius
+            width=SIMULATION.handle_width, tip_radius=SIMULATION.tip_radius
         )
         == default_mu()
     )

@@ -110,3 +110,17 @@ def test_the_committed_sensitivity_study_is_of_the_current_box():
     assert set(study["headlines"]) == set(sensitivity.HEADLINES)
     # the stick spring carries (b) at 200 Hz, as the departure's cause says
     assert study["headlines"]["kmax_b_200"]["top"][0] == "SIMULATION.tangential_stiffness"
+
+
+def test_the_kept_evaluations_are_the_computed_ones():
+    """evaluate_all() (kept on disk for the overview notebook and the README) gives the same
+    texts and verdicts as evaluate(), whether computed or read back from its file."""
+    from tactstiff import codegen
+
+    fresh = [(e.claim.id, e.text, e.verdict) for e in claims.evaluate()]
+    kept = [(e.claim.id, e.text, e.verdict) for e in claims.evaluate_all()]
+    path = codegen.result_cache_path("claims")
+    assert path is None or path.is_file()  # written beside the derivations
+    claims._evaluate_all.cache_clear()  # the next call reads the file back
+    read_back = [(e.claim.id, e.text, e.verdict) for e in claims.evaluate_all()]
+    assert kept == fresh and read_back == fresh

@@ -98,7 +98,7 @@ def error_panel():
 def _E(tilt, assumed, convention):
     ex = params.STIFFNESS_EXAMPLE
     return stiffness.stiffness_error(
-        tilt, ex.tip_radius, ex.width, xi_calc_deg=assumed, convention=convention
+        tilt, ex.tip_radius, ex.width, assumed_tilt_deg=assumed, convention=convention
     )
 
 
@@ -158,7 +158,7 @@ def test_stiffness_error_sliders(error_panel):
     assert _slider(error_panel, "tip_radius_mm")[2] == 15.0
     assert _slider(error_panel, "width_mm")[2] == 20.0
     n = error_panel.update(tip_radius_mm=10.0, width_mm=30.0)
-    E = stiffness.stiffness_error(10.0, 10e-3, 30e-3, xi_calc_deg=2.0, convention="rigid")
+    E = stiffness.stiffness_error(10.0, 10e-3, 30e-3, assumed_tilt_deg=2.0, convention="rigid")
     np.testing.assert_allclose(n["E"], E, atol=1e-15)
     error_panel.update(tip_radius_mm=15.0, width_mm=20.0)
     assert "(deg)" in error_panel.controls["tilt_deg"].description

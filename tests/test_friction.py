@@ -137,9 +137,9 @@ def test_invalid_input_names_the_argument(kwargs, name):
 
 @pytest.mark.parametrize("xi", [90.0, -90.0, 120.0, np.nan])
 def test_tilt_without_equilibrium_is_rejected(xi):
-    with pytest.raises(ValueError, match="xi_deg"):
+    with pytest.raises(ValueError, match=r"^tilt_deg"):
         friction.grasp_force_angle(xi, 2.0, 1.0)
-    with pytest.raises(ValueError, match="xi_deg"):
+    with pytest.raises(ValueError, match=r"^tilt_deg"):
         friction.friction_for_orientation(xi, 2.0, 1.0)
 
 

@@ -38,7 +38,7 @@ SPECS = [
     Spec(budget.friction_limited_tilt, {"mu": MU}),
     Spec(
         budget.paper_finger_friction,
-        {"handle_width": reals(5e-3, 0.1), "tip_radius": reals(1e-3, 0.05)},
+        {"width": reals(5e-3, 0.1), "tip_radius": reals(1e-3, 0.05)},
     ),
     Spec(
         budget.allowable_localisation_error,

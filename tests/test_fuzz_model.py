@@ -55,16 +55,16 @@ SPECS = [
     ),
     Spec(
         friction.friction_for_orientation,
-        {"xi_deg": arrays_of(reals(-80, 80)), "width": LENGTH, "tip_radius": LENGTH},
+        {"tilt_deg": arrays_of(reals(-80, 80)), "width": LENGTH, "tip_radius": LENGTH},
         check=_in_range(0, np.inf),
     ),
     Spec(
         friction.grasp_force_angle,
-        {"xi_deg": arrays_of(reals(-80, 80)), "width": LENGTH, "tip_radius": LENGTH},
+        {"tilt_deg": arrays_of(reals(-80, 80)), "width": LENGTH, "tip_radius": LENGTH},
     ),
     Spec(
         friction.paper_bound_friction,
-        {"handle_width": LENGTH, "tip_radius": LENGTH},
+        {"width": LENGTH, "tip_radius": LENGTH},
         check=_in_range(0, np.inf),
     ),
     # Sec. 3
@@ -79,7 +79,7 @@ SPECS = [
         {"f_tip": st.just(np.array([0.0, 1.0, 0.0, -1.0])), "p1": POINT, "p2": POINT},
         check=_shape(4),
     ),
-    Spec(grasp.grasp_geometry, {"xi_deg": TILT, "tip_radius": LENGTH, "width": LENGTH}),
+    Spec(grasp.grasp_geometry, {"tilt_deg": TILT, "tip_radius": LENGTH, "width": LENGTH}),
     Spec(
         grasp.finger_forward_kinematics,
         {"q": st.tuples(reals(-2, 2), reals(-2, 2)).map(np.array), "finger": FINGER},
@@ -97,10 +97,10 @@ SPECS = [
     Spec(
         stiffness.stiffness_error,
         {
-            "xi_deg": TILT,
+            "tilt_deg": TILT,
             "tip_radius": LENGTH,
             "width": LENGTH,
-            "xi_calc_deg": reals(-30, 30),
+            "assumed_tilt_deg": reals(-30, 30),
             "finger": FINGER,
             "convention": st.sampled_from(["rigid", "paper"]),
         },
@@ -111,7 +111,7 @@ SPECS = [
         stiffness.actual_stiffness,
         {
             "K_obj": st.just(np.diag([500.0, 500.0, 1.0])),
-            "xi_deg": TILT,
+            "tilt_deg": TILT,
             "tip_radius": LENGTH,
             "width": LENGTH,
         },
@@ -121,7 +121,7 @@ SPECS = [
         {
             "K_obj": st.just(np.diag([500.0, 500.0, 1.0])),
             "displacement": st.just(np.array([1e-3, 0.0, 0.01])),
-            "xi_deg": TILT,
+            "tilt_deg": TILT,
             "tip_radius": LENGTH,
             "width": LENGTH,
         },

@@ -101,7 +101,7 @@ def test_grasp_geometry_contacts_and_centres():
     [
         (lambda: grasp.grasp_map([0.01, 0.0], [0.01, 0.0]), "coincide"),
         (lambda: grasp.grasp_map([0.01, 0.0, 1.0], [0.0, 0.0]), "p1 must have shape"),
-        (lambda: grasp.grasp_geometry(90, 0.015, 0.02), "xi_deg"),
+        (lambda: grasp.grasp_geometry(90, 0.015, 0.02), "^tilt_deg"),
         (lambda: grasp.finger_jacobian([0.3, 0.3], "parallel"), "singularity"),
         (lambda: grasp.finger_jacobian([0.3, 0.0], "serial"), "singularity"),
         (lambda: grasp.finger_inverse_kinematics([0.0, 0.5], side=1), "reach"),
@@ -215,3 +215,12 @@ def test_import_runs_no_sympy_derivation_and_tip_forces_only_the_grasp_map():
         "assert all(c.cache_info().currsize == 0 for c in caches[1:2] + caches[3:])"
     )
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_unchecked_tip_forces_are_the_checked_ones():
+    """check=False (the servo tick's call) skips the validation, not the arithmetic."""
+    rng = np.random.default_rng(0)
+    f_obj, p1, p2, cc = (rng.normal(size=(7, n)) for n in (4, 2, 2, 2))
+    np.testing.assert_array_equal(
+        grasp.tip_forces(f_obj, p1, p2, cc, check=False), grasp.tip_forces(f_obj, p1, p2, cc)
+    )

@@ -110,7 +110,7 @@ def test_broadcast_mismatch_names_both_arguments(call, message):
         (lambda: stiffness.stiffness_error(5.0, 0.015, 1e-308), r"width must be a length in"),
         (lambda: stiffness.in_length_unit(np.eye(4), [1e-3, 1e-2]), r"metres_per_unit must be a"),
         (lambda: friction.limiting_orientation(1.0, 1e-308, 1.0), r"tip_radius / width must be"),
-        (lambda: friction.paper_bound_friction(np.nan), r"handle_width must not be NaN"),
+        (lambda: friction.paper_bound_friction(np.nan), r"^width must not be NaN"),
         (lambda: insertion.max_entry_tilt(0.0127, 1e-5, small_angle=[]), r"small_angle must be"),
         (lambda: insertion.check_insertion(np.array([1.0, 2.0])), r"tilt_deg must be a single"),
         (lambda: budget.budget_totals(float("nan")), r"rows must be a list"),
@@ -423,7 +423,7 @@ def test_a_broadcast_too_large_for_memory_is_refused():
         (lambda: __import__("tactstiff.design").design.analysable_rates("500"), "servo_rate_hz"),
         (lambda: __import__("tactstiff.design").design.analysable_rates(0.0), "servo_rate_hz"),
         # a width of 9.2e18 m passed; every other length stops at 1e6
-        (lambda: budget.paper_finger_friction(handle_width=np.uint64(2**63)), "handle_width"),
+        (lambda: budget.paper_finger_friction(width=np.uint64(2**63)), "width"),
     ],
 )
 def test_a_fresh_list_of_bad_numbers_is_one_named_error(call, name):

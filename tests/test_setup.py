@@ -162,3 +162,18 @@ def test_no_module_assigns_into_its_own_or_another_modules_globals():
                 ):
                     found.append(f"{where} {t.value.id}.{t.attr} =")
     assert found == []
+
+
+def test_a_setup_built_in_code_is_checked_once_by_the_rules_of_a_file():
+    """Ranges and cross-key rules of a configuration, naming the key: the check at the
+    boundary, so the computations inside need not repeat it."""
+    from dataclasses import replace
+
+    with pytest.raises(ValueError, match=r"Setup: \[hand\] servo_rate_hz must be a number in"):
+        setup.PAPER_SETUP.replace(hand=replace(params.HAND, servo_rate=-5.0))
+    tiny_tip = replace(params.FINGERTIP, core_diameter=5e-3)  # a 5.5 mm tip under a 16 mm array
+    with pytest.raises(ValueError, match="the array does not fit on the tip"):
+        setup.PAPER_SETUP.replace(fingertip=tiny_tip)
+    # a part no key reaches is not the paper's either
+    heavier = setup.PAPER_SETUP.replace(simulation=replace(params.SIMULATION, gravity=9.0))
+    assert not heavier.is_paper and not heavier.configuration.is_paper

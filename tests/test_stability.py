@@ -190,9 +190,9 @@ def test_seeds_come_from_the_trial_identity(jitter):
 def test_common_random_numbers_across_gains():
     # the same replicate draws the same noise at every gain: at one gain listed twice the
     # trials are identical, at two gains they share their seeds
-    twice = stability.jitter(("tactile_filtered",), (25.0,), gains=(0.06, 0.06), replicates=3)
+    twice = stability.jitter(("tactile_filtered",), (25.0,), k_theta=(0.06, 0.06), replicates=3)
     np.testing.assert_allclose(twice.rms_deg[..., 0, :], twice.rms_deg[..., 1, :], rtol=1e-9)
-    two = stability.jitter(("tactile_filtered",), (25.0,), gains=(0.06, 0.1), replicates=3)
+    two = stability.jitter(("tactile_filtered",), (25.0,), k_theta=(0.06, 0.1), replicates=3)
     np.testing.assert_array_equal(two.seeds[..., 0, :], two.seeds[..., 1, :])
     np.testing.assert_allclose(two.rms_deg[..., 0, :], twice.rms_deg[..., 0, :], rtol=1e-9)
     assert not np.allclose(two.rms_deg[..., 1, :], two.rms_deg[..., 0, :], rtol=1e-3)

@@ -22,7 +22,7 @@ def E_np(xi, xi_c, r_f, d, cc):
     [
         (lambda: stiffness.stiffness_error(5, 0.015, 0.0), "width must be a length in"),
         (lambda: stiffness.stiffness_error(5, 0.015, -0.02), "width must be a length in"),
-        (lambda: stiffness.stiffness_error(90, 0.015, 0.02), "xi_deg"),
+        (lambda: stiffness.stiffness_error(90, 0.015, 0.02), "^tilt_deg"),
         (lambda: stiffness.stiffness_error(5, -0.015, 0.02), "tip_radius"),
         (lambda: stiffness.stiffness_error(5, 0.015, 0.02, convention="x"), "convention"),
         (lambda: stiffness.stiffness_error(5, 0.015, 0.02, finger="x"), "finger"),
@@ -66,7 +66,7 @@ def test_rigid_closed_form_matches_numpy_over_grid():
 def test_rigid_general_assumed_tilt_matches_numpy():
     for xi, xi_c in ((5.0, 2.0), (-10.0, 7.0), (20.0, -3.0)):
         for cc in ((0.0, 0.0), (0.003, 0.02)):
-            E = stiffness.stiffness_error(xi, 0.015, 0.02, xi_calc_deg=xi_c, cc=cc)
+            E = stiffness.stiffness_error(xi, 0.015, 0.02, assumed_tilt_deg=xi_c, cc=cc)
             np.testing.assert_allclose(
                 E, E_np(xi, xi_c, 0.015, 0.02, np.array(cc)), atol=1e-12, rtol=0
             )
@@ -78,7 +78,13 @@ def test_rigid_general_assumed_tilt_matches_numpy():
 def test_E_is_identity_when_actual_equals_calculated(convention, finger):
     xi = np.array([-12.0, 0.0, 5.0, 17.0])
     E = stiffness.stiffness_error(
-        xi, 0.015, 0.02, xi_calc_deg=xi, finger=finger, convention=convention, cc=(0.002, -0.004)
+        xi,
+        0.015,
+        0.02,
+        assumed_tilt_deg=xi,
+        finger=finger,
+        convention=convention,
+        cc=(0.002, -0.004),
     )
     np.testing.assert_allclose(E, np.broadcast_to(np.eye(4), E.shape), atol=1e-12)
 

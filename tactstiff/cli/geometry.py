@@ -45,7 +45,7 @@ def _cmd_stiffness_error(args) -> str:
         args.tilt,
         tip * unit,
         d * unit,
-        xi_calc_deg=args.assumed_tilt,
+        assumed_tilt_deg=args.assumed_tilt,
         finger=finger,
         convention=args.convention,
     )
@@ -154,8 +154,8 @@ def add_parsers(sub) -> None:
     p.set_defaults(
         func=_cmd_stiffness_error,
         api_flags={
-            "xi_deg": "--tilt",
-            "xi_calc_deg": "--assumed-tilt",
+            "tilt_deg": "--tilt",
+            "assumed_tilt_deg": "--assumed-tilt",
             "tip_radius and width": "--tip-radius and --width",
             "tip_radius": "--tip-radius",
             "width": "--width",

@@ -154,7 +154,7 @@ def _cmd_readme(args) -> str:
 def _cmd_claims(args) -> str:
     from .. import claims
 
-    evaluations = claims.evaluate()
+    evaluations = claims.evaluate_all()
     if args.markdown:
         return claims.markdown(evaluations).rstrip("\n")
     return claims.text_table(evaluations) + "\n" + claims.summary(evaluations)

@@ -844,7 +844,7 @@ def controller_tick(
             m.contact_threshold + (m.grasp_force - m.contact_threshold) * rise,
         ]
     )  # eq 7 with grasp-force and gravity compensation
-    f_tip = grasp.tip_forces(wrench.T, p1.T, p2.T, cc.T).T.reshape(2, 2, -1)  # eq 4
+    f_tip = grasp.tip_forces(wrench.T, p1.T, p2.T, cc.T, check=False).T.reshape(2, 2, -1)  # eq 4
 
     # approach: both fingers close on position targets at the approach speed
     half = approach_half_span(t, m)

@@ -269,41 +269,42 @@ def _spectrum(item: tuple, steps, jac, ticks: int, resid: float, x) -> tuple:
     )
 
 
-def predict(gain: float, known: list) -> np.ndarray:
-    """Initial guess of the equilibrium at ``gain`` from the equilibria ``(gain, x)`` found:
-    linear in ``1 / gain`` (the estimate's offset is a torque over the stiffness) through the
-    two nearest (extrapolating at most 1.5 intervals), or the nearest alone."""
+def predict(k_theta: float, known: list) -> np.ndarray:
+    """Initial guess of the equilibrium at the rotational stiffness ``k_theta``, N m/rad, from
+    the equilibria ``(gain, x)`` found: linear in ``1 / gain`` (the estimate's offset is a
+    torque over the stiffness) through the two nearest (extrapolating at most 1.5 intervals),
+    or the nearest alone."""
     latest = dict(known)  # one equilibrium per gain, the last found
-    near = sorted(latest.items(), key=lambda gx: abs(np.log(gx[0] / gain)))[:2]
-    if len(near) < 2 or near[0][0] == gain:
+    near = sorted(latest.items(), key=lambda gx: abs(np.log(gx[0] / k_theta)))[:2]
+    if len(near) < 2 or near[0][0] == k_theta:
         return near[0][1]
     (g1, x1), (g2, x2) = near
-    w = np.clip((1 / gain - 1 / g1) / (1 / g2 - 1 / g1), -1.5, 2.5)
+    w = np.clip((1 / k_theta - 1 / g1) / (1 / g2 - 1 / g1), -1.5, 2.5)
     return x1 + w * (x2 - x1)
 
 
-def sweep(pairs: list, gains: np.ndarray, model, scan) -> tuple:
-    """:func:`growth` of every pair at every gain. The two lowest gains run first, one after
-    the other (the first from the warm-up); every other gain then starts from the
-    equilibrium predicted linearly in ``1 / gain`` from those two (:func:`predict`), all in
-    one batch."""
-    order = np.argsort(gains)
+def sweep(pairs: list, k_theta: np.ndarray, model, scan) -> tuple:
+    """:func:`growth` of every pair at every rotational stiffness of ``k_theta``, N m/rad. The
+    two lowest gains run first, one after the other (the first from the warm-up); every other
+    gain then starts from the equilibrium predicted linearly in ``1 / gain`` from those two
+    (:func:`predict`), all in one batch."""
+    order = np.argsort(k_theta)
     warm_up(pairs, model, scan)
     known = [[(WARMUP_GAIN, warm_vector(s, r, model, scan))] for s, r in pairs]
-    res: list = [[None] * gains.size for _ in pairs]
-    levels = [[j] for j in order[:2]] + ([list(order[2:])] if gains.size > 2 else [])
+    res: list = [[None] * k_theta.size for _ in pairs]
+    levels = [[j] for j in order[:2]] + ([list(order[2:])] if k_theta.size > 2 else [])
     for level in levels:
         items, guesses, where = [], [], []
         for i in range(len(pairs)):
             for j in level:
-                items.append((*pairs[i], float(gains[j])))
-                guesses.append(predict(float(gains[j]), known[i]))
+                items.append((*pairs[i], float(k_theta[j])))
+                guesses.append(predict(float(k_theta[j]), known[i]))
                 where.append((i, j))
         out = growth(items, guesses, model, scan)
         for (i, j), o in zip(where, out, strict=True):
             res[i][j] = o
             if o[4] <= EQUILIBRIUM_TOLERANCE:
-                known[i].append((float(gains[j]), o[5]))
+                known[i].append((float(k_theta[j]), o[5]))
     return res, known
 
 
@@ -317,7 +318,7 @@ def _checked_gains(scheme: str, rate: float, gains: ArrayLike) -> np.ndarray:
 def loop_growth(
     scheme: str,
     rate: float,
-    gains: ArrayLike,
+    k_theta: ArrayLike,
     *,
     model: SimulationModel | None = None,
     scan: ScanTiming = SCAN,
@@ -339,7 +340,7 @@ def loop_growth(
         A name of :data:`SCHEMES`.
     rate : float
         Tactile rate, Hz (its period with the servo must divide :func:`warmup_ticks`).
-    gains : array_like
+    k_theta : array_like
         Rotational stiffness, N m/rad.
     model : SimulationModel, optional
         The model before :func:`hold_model` (default: the setup in force
@@ -352,7 +353,7 @@ def loop_growth(
     LoopGrowth
     """
     model = current().simulation if model is None else model
-    gains = _checked_gains(scheme, rate, gains)
+    gains = _checked_gains(scheme, rate, k_theta)
     with session():
         res, _ = sweep([(scheme, float(rate))], gains, model, scan)
     cols = np.array([o[:5] for o in res[0]]).T
@@ -413,7 +414,7 @@ class HoldResponse:
 def hold_response(
     scheme: str,
     rate: float,
-    gains: ArrayLike,
+    k_theta: ArrayLike,
     *,
     tilt_deg: float = 1e-3,
     duration: float = 4.0,
@@ -435,7 +436,7 @@ def hold_response(
         A name of :data:`SCHEMES`.
     rate : float
         Tactile rate, Hz.
-    gains : array_like
+    k_theta : array_like
         Rotational stiffness, N m/rad.
     tilt_deg : float
         Initial tilt of the peg away from its equilibrium, degrees.
@@ -452,7 +453,7 @@ def hold_response(
     HoldResponse
     """
     model = current().simulation if model is None else model
-    gains = _checked_gains(scheme, rate, gains)
+    gains = _checked_gains(scheme, rate, k_theta)
     servo, warm_ticks = servo_rate(), warmup_ticks()
     with session():
         res, _ = sweep([(scheme, float(rate))], gains, model, scan)

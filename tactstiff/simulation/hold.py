@@ -199,7 +199,7 @@ def hold_model(model: SimulationModel | None = None) -> SimulationModel:
 def step_response(
     schemes: str | ArrayLike,
     rates: ArrayLike,
-    gains: ArrayLike,
+    k_theta: ArrayLike,
     *,
     step_deg: float = STEP_DEG,
     duration: float = 2.5,
@@ -216,8 +216,8 @@ def step_response(
         Sensing scheme names (:data:`~.sensing.SENSING`).
     rates : array_like
         Tactile scan rates, Hz.
-    gains : array_like
-        Rotational stiffness, N m/rad. ``schemes``, ``rates``, ``gains`` and ``replicate``
+    k_theta : array_like
+        Rotational stiffness, N m/rad. ``schemes``, ``rates``, ``k_theta`` and ``replicate``
         broadcast to one trial axis.
     step_deg : float
         Initial tilt, degrees.
@@ -240,7 +240,7 @@ def step_response(
     """
     model = current().simulation if model is None else model
     m = hold_model(model)
-    b = np.broadcast_arrays(np.asarray(schemes, dtype=object), rates, gains, replicate)
+    b = np.broadcast_arrays(np.asarray(schemes, dtype=object), rates, k_theta, replicate)
     names, rates, gains, reps = (np.asarray(x).ravel() for x in b)
     seeds = [
         noise_seed(str(n), float(r), int(q)) for n, r, q in zip(names, rates, reps, strict=True)

@@ -125,7 +125,7 @@ class Jitter:
 def jitter(
     schemes: tuple[str, ...] = SCHEMES,
     rates: ArrayLike = RATES_HZ,
-    gains: ArrayLike | None = None,
+    k_theta: ArrayLike | None = None,
     replicates: int = JITTER_SEEDS,
     *,
     first_replicate: int = 0,
@@ -144,7 +144,7 @@ def jitter(
         Scheme names.
     rates : array_like
         Tactile rates, Hz.
-    gains : array_like, optional
+    k_theta : array_like, optional
         Rotational stiffness, N m/rad; each must be stable for every scheme and rate
         (default: :func:`jitter_gains`, those of the setup in force
         (:func:`tactstiff.setup.current`)).
@@ -162,7 +162,7 @@ def jitter(
     -------
     Jitter
     """
-    gains = jitter_gains() if gains is None else gains
+    gains = jitter_gains() if k_theta is None else k_theta
     model = current().simulation if model is None else model
     schemes = tuple(one_of("scheme", s, SCHEMES) for s in schemes)
     rates = np.atleast_1d(np.asarray(rates, dtype=float))
@@ -176,7 +176,7 @@ def jitter(
         eq = growth(combos, guesses, model, scan)
         if not all(o[0] < 1.0 for o in eq):
             bad = [c for c, o in zip(combos, eq, strict=True) if not o[0] < 1.0]
-            raise ValueError(f"the jitter gains must be stable; unstable: {bad}")
+            raise ValueError(f"k_theta must be stable at every scheme and rate; unstable: {bad}")
         return _noisy_hold(
             schemes, rates, gains, replicates, first_replicate, combos, eq, model, scan
         )

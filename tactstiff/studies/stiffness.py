@@ -167,7 +167,7 @@ def stiffness_error_entries(
 
     def error(tilt, convention):
         return stiffness.stiffness_error(
-            tilt, ex.tip_radius, ex.width, xi_calc_deg=assumed, convention=convention
+            tilt, ex.tip_radius, ex.width, assumed_tilt_deg=assumed, convention=convention
         )
 
     E = {c: error(xi, c) for c in stiffness.CONVENTIONS}
