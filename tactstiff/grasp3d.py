@@ -1,0 +1,332 @@
+"""N fingers in 3D: contact wrenches, friction cones, the grasp matrix and force closure, and
+the friction-limited orientation of two opposed rounded fingertips (Secs 2 and 3.1 beyond the
+paper's planar two-fingered hand).
+
+A contact ``i`` at ``p_i`` (m, from the object's reference point) pushes along its unit normal
+``n_i`` (into the object). Its contact frame is ``(n_i, t1_i, t2_i)``. A *point contact with
+friction* transmits a force ``f_i = c_n n + c_1 t1 + c_2 t2`` with ``sqrt(c_1^2 + c_2^2) <= mu
+c_n``; a *soft finger* also a torque ``c_t n`` about the normal with ``|c_t| <= mu_t c_n``. The
+object wrench is ``w = G c`` with the grasp matrix ``G = [G_1 ... G_N]`` (6 x 3N or 6 x 4N),
+each block the wrenches ``[f; p x f]`` of the frame's unit components (:func:`derivation`,
+sympy; the numeric blocks are generated from it). Restricted to the plane and two fingers,
+``G`` in world components is the package's net-wrench map (:func:`tactstiff.grasp.net_wrench_map`).
+
+Friction-limited orientation (Sec. 2): two opposed rounded tips (radius ``r_f``, closing along
+the grasp axis ``x``) squeeze an object between parallel faces ``d`` apart. After a rotation
+``R`` of the object the grasp line lies in the plane of the axis and the rotated face normal
+``R e_x``, so equilibrium depends only on the angle ``beta`` between them: the grasp holds
+while ``beta <= xi_max`` (eqs 1-2). About an axis ``a`` by ``theta``,
+``cos beta = cos theta + (1 - cos theta) a_x^2`` (Rodrigues), so the largest tilt is
+``theta_max = acos((cos xi_max - a_x^2) / (1 - a_x^2))``: eqs 1-2 for an axis normal to the
+grasp axis, and no limit about the grasp axis itself (every rotation about it is an
+equilibrium; a soft finger's torsional friction resists a torque there but bounds no angle).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+
+import numpy as np
+import sympy as sp
+from numpy.typing import ArrayLike
+
+from . import validation as v
+from .codegen import NumericFunctions, lambdify_named
+
+CONTACT_MODELS = ("point", "soft")
+"""Contact models: point contact with friction (3 wrench columns), soft finger (4)."""
+
+CONE_EDGES = 8
+"""Edges of the polyhedral friction cone inscribed in the circular one (force closure)."""
+
+MAX_CONTACTS = 64
+"""Most contacts a grasp may have (the LP grows with them)."""
+
+
+@dataclass(frozen=True)
+class Grasp3DDerivation:
+    """The symbolic objects of the 3D contact model (:func:`derivation`)."""
+
+    p: sp.Matrix
+    n: sp.Matrix
+    t1: sp.Matrix
+    t2: sp.Matrix
+    point_block: sp.Matrix
+    soft_block: sp.Matrix
+    theta: sp.Symbol
+    axis_x: sp.Symbol
+    xi_max: sp.Symbol
+    cos_beta: sp.Expr
+    theta_max: sp.Expr
+
+
+@cache
+def derivation() -> Grasp3DDerivation:
+    """Derive the contact blocks of ``G`` and the opposed-finger tilt limit symbolically.
+
+    Returns
+    -------
+    Grasp3DDerivation
+        ``point_block`` (6 x 3) and ``soft_block`` (6 x 4): the object wrenches ``[f; p x f]``
+        of the unit normal and tangential forces (and the unit torque about the normal);
+        ``cos_beta`` the cosine of the angle between the grasp axis and the rotated face
+        normal; ``theta_max`` the largest rotation about an axis with ``x`` component
+        ``axis_x`` at which the grasp still holds (eqs 1-2 at ``beta = xi_max``).
+    """
+    p = sp.Matrix(sp.symbols("p_x p_y p_z", real=True))
+    n = sp.Matrix(sp.symbols("n_x n_y n_z", real=True))
+    t1 = sp.Matrix(sp.symbols("t1_x t1_y t1_z", real=True))
+    t2 = sp.Matrix(sp.symbols("t2_x t2_y t2_z", real=True))
+
+    def wrench(force: sp.Matrix) -> sp.Matrix:
+        return sp.Matrix.vstack(force, p.cross(force))
+
+    point = sp.Matrix.hstack(wrench(n), wrench(t1), wrench(t2))
+    soft = sp.Matrix.hstack(point, sp.Matrix.vstack(sp.zeros(3, 1), n))
+    theta, axis_x, xi_max = sp.symbols("theta a_x xi_max", real=True)
+    e_x = sp.Matrix([1, 0, 0])
+    a = sp.Matrix([axis_x, *sp.symbols("a_y a_z", real=True)])
+    # Rodrigues: e_x . R(a, theta) e_x for a unit axis a
+    rotated = (
+        e_x * sp.cos(theta) + a.cross(e_x) * sp.sin(theta) + a * (a.dot(e_x)) * (1 - sp.cos(theta))
+    )
+    cos_beta = sp.expand(e_x.dot(rotated))
+    limit = sp.solve(sp.Eq(cos_beta.subs(sp.cos(theta), sp.Symbol("C")), sp.cos(xi_max)), "C")[0]
+    return Grasp3DDerivation(
+        p, n, t1, t2, point, soft, theta, axis_x, xi_max, cos_beta, sp.acos(sp.simplify(limit))
+    )
+
+
+@cache
+def _numeric() -> NumericFunctions:
+    dv = derivation()
+    args = {
+        **{f"p_{c}": s for c, s in zip("xyz", dv.p, strict=True)},
+        **{f"n_{c}": s for c, s in zip("xyz", dv.n, strict=True)},
+        **{f"t1_{c}": s for c, s in zip("xyz", dv.t1, strict=True)},
+        **{f"t2_{c}": s for c, s in zip("xyz", dv.t2, strict=True)},
+    }
+    return lambdify_named(
+        {"point_block": dv.point_block, "soft_block": dv.soft_block},
+        args,
+        docs={
+            "point_block": "a point contact's grasp-matrix block (6 x 3)",
+            "soft_block": "a soft finger's grasp-matrix block (6 x 4)",
+        },
+    )
+
+
+@cache
+def _tilt_numeric() -> NumericFunctions:
+    dv = derivation()
+    return lambdify_named(
+        {"theta_max": dv.theta_max},
+        {"a_x": dv.axis_x, "xi_max": dv.xi_max},
+        docs={"theta_max": "largest tilt about an axis of the opposed grasp (eqs 1-2 in 3D)"},
+    )
+
+
+def contact_frames(normals: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Unit normals and two unit tangents completing each right-handed contact frame.
+
+    Parameters
+    ----------
+    normals : array_like, shape (N, 3)
+        Contact normals (any length > 0; normalised here).
+
+    Returns
+    -------
+    n, t1, t2 : numpy.ndarray, shape (N, 3)
+        ``t1`` normal to ``n`` and to the coordinate axis least aligned with it; ``t2 = n x t1``.
+    """
+    n = v.shaped("normals", normals, (None, 3))
+    length = np.linalg.norm(n, axis=1)
+    if not (length > 1e-12).all():
+        raise ValueError("normals must be nonzero vectors")
+    n = n / length[:, None]
+    least = np.eye(3)[np.argmin(np.abs(n), axis=1)]
+    t1 = np.cross(n, least)
+    t1 /= np.linalg.norm(t1, axis=1)[:, None]
+    return n, t1, np.cross(n, t1)
+
+
+def _contacts(points: ArrayLike, normals: ArrayLike):
+    p = v.shaped("points", points, (None, 3))
+    n, t1, t2 = contact_frames(normals)
+    if p.shape != n.shape:
+        raise ValueError(f"points (shape {p.shape}) and normals (shape {n.shape}) must match")
+    if not 1 <= p.shape[0] <= MAX_CONTACTS:
+        raise ValueError(f"a grasp has 1 to {MAX_CONTACTS} contacts (got {p.shape[0]})")
+    v.bounded("points", p, 1e6, "m")
+    return p, n, t1, t2
+
+
+def grasp_matrix(points: ArrayLike, normals: ArrayLike, model: str = "point") -> np.ndarray:
+    """The grasp matrix ``G``: contact force components to the object wrench ``[f; tau]``.
+
+    Parameters
+    ----------
+    points : array_like, shape (N, 3)
+        Contact points, m, from the object's reference point (the wrench's torque is about it).
+    normals : array_like, shape (N, 3)
+        Contact normals into the object.
+    model : {"point", "soft"}
+        Point contact with friction (columns ``c_n, c_1, c_2`` per contact) or soft finger (and
+        ``c_t``, the torque about the normal).
+
+    Returns
+    -------
+    numpy.ndarray, shape (6, 3N) or (6, 4N)
+        Rows ``f_x, f_y, f_z, tau_x, tau_y, tau_z`` (N, N m).
+    """
+    v.one_of("model", model, CONTACT_MODELS)
+    p, n, t1, t2 = _contacts(points, normals)
+    block = getattr(_numeric(), f"{model}_block")
+    blocks = []
+    for i in range(p.shape[0]):
+        kw = {
+            f"{name}_{c}": vec[i, k]
+            for name, vec in (("p", p), ("n", n), ("t1", t1), ("t2", t2))
+            for k, c in enumerate("xyz")
+        }
+        blocks.append(np.asarray(block(**kw), dtype=float))
+    return np.hstack(blocks)
+
+
+@dataclass(frozen=True)
+class ForceClosure:
+    """Whether a grasp is force closure, and why (:func:`force_closure`).
+
+    Attributes
+    ----------
+    holds : bool
+        True when the contacts resist every object wrench (with the inscribed cones).
+    margin : float
+        The largest smallest edge weight of a squeeze that balances (0 when none does).
+    reason : str
+        One line: why it holds or not.
+    """
+
+    holds: bool
+    margin: float
+    reason: str
+
+
+def force_closure(
+    points: ArrayLike,
+    normals: ArrayLike,
+    mu: float,
+    model: str = "point",
+    torsion: float = 0.0,
+    edges: int = CONE_EDGES,
+) -> ForceClosure:
+    """Force closure of a grasp with friction, by linear programming on inscribed cones.
+
+    The grasp is force closure when the wrenches of the cone edges span all six directions and
+    a squeeze with every edge strictly positive balances (``G_e lambda = 0``, ``lambda > 0``):
+    the classic test (Murray, Li and Sastry, *A Mathematical Introduction to Robotic
+    Manipulation*, 1994, sec. 5.3). The cones are the pyramids inscribed in the circular ones,
+    so a grasp found closed is closed.
+
+    Parameters
+    ----------
+    points, normals, model
+        As in :func:`grasp_matrix`.
+    mu : float
+        Coulomb friction coefficient, >= 0.
+    torsion : float
+        A soft finger's torsional friction coefficient ``mu_t``, m (``|c_t| <= mu_t c_n``).
+    edges : int
+        Edges of each inscribed pyramid, 3 to 64.
+
+    Returns
+    -------
+    ForceClosure
+    """
+    from scipy.optimize import linprog
+
+    v.one_of("model", model, CONTACT_MODELS)
+    mu = float(v.nonnegative("mu", v.scalar("mu", mu)))
+    torsion = float(v.nonnegative("torsion", v.scalar("torsion", torsion)))
+    edges = v.integer("edges", edges, 3, 64)
+    p, n, t1, t2 = _contacts(points, normals)
+    angles = 2 * np.pi * np.arange(edges) / edges
+    columns = []
+    for i in range(p.shape[0]):
+        for a in angles:
+            f = n[i] + mu * (np.cos(a) * t1[i] + np.sin(a) * t2[i])
+            columns.append(np.concatenate([f, np.cross(p[i], f)]))
+        if model == "soft":
+            for s in (1.0, -1.0):
+                columns.append(np.concatenate([n[i], np.cross(p[i], n[i]) + s * torsion * n[i]]))
+    wrenches = np.array(columns).T  # (6, M)
+    rank = int(np.linalg.matrix_rank(wrenches, tol=1e-9 * max(1.0, np.abs(wrenches).max())))
+    if rank < 6:
+        return ForceClosure(
+            False,
+            0.0,
+            f"the contact wrenches span {rank} of the 6 directions: some object "
+            "motion meets no resistance (more contacts, friction or a soft finger)",
+        )
+    m = wrenches.shape[1]
+    # variables: lambda (m), d; maximise d s.t. W lambda = 0, sum lambda = 1, lambda_j >= d
+    cost = np.zeros(m + 1)
+    cost[-1] = -1.0
+    a_eq = np.vstack([np.hstack([wrenches, np.zeros((6, 1))]), np.append(np.ones(m), 0.0)])
+    b_eq = np.append(np.zeros(6), 1.0)
+    a_ub = np.hstack([-np.eye(m), np.ones((m, 1))])
+    res = linprog(
+        cost,
+        A_ub=a_ub,
+        b_ub=np.zeros(m),
+        A_eq=a_eq,
+        b_eq=b_eq,
+        bounds=[(0, None)] * m + [(None, None)],
+    )
+    margin = float(-res.fun) if res.status == 0 else 0.0
+    if margin > 1e-9 / m:
+        return ForceClosure(True, margin, "a squeeze inside every friction cone balances")
+    return ForceClosure(
+        False,
+        0.0,
+        f"no squeeze balances inside the friction cones (mu = {mu:g}): the fingers cannot press "
+        "without pushing the object away",
+    )
+
+
+def opposed_tilt_limit_deg(
+    mu: ArrayLike, width: ArrayLike, tip_radius: ArrayLike, axis: ArrayLike
+) -> float | np.ndarray:
+    """Largest rotation of a squeezed object about ``axis`` held by friction, degrees.
+
+    Two opposed rounded tips close along ``x`` on parallel faces ``width`` apart (Sec. 2 in
+    3D): ``theta_max = acos((cos xi_max - a_x^2) / (1 - a_x^2))`` with ``xi_max`` of eqs 1-2
+    (:func:`tactstiff.friction.limiting_orientation`) and ``a_x`` the axis's ``x`` component.
+
+    Parameters
+    ----------
+    mu, width, tip_radius : float or array_like
+        As in :func:`tactstiff.friction.limiting_orientation` (same length unit).
+    axis : array_like, shape (3,)
+        The rotation axis (any length > 0).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        Degrees; ``inf`` where no rotation about the axis leaves the cones (the grasp axis).
+    """
+    from .friction import limiting_orientation
+
+    a = v.shaped("axis", axis, (3,))
+    length = float(np.linalg.norm(a))
+    if not length > 1e-12:
+        raise ValueError("axis must be a nonzero vector")
+    a_x = a[0] / length
+    xi = np.radians(np.asarray(limiting_orientation(mu, width, tip_radius), dtype=float))
+    if 1.0 - a_x**2 < 1e-15:
+        return v.scalar_or_array(np.full(np.shape(xi), np.inf))
+    cos_limit = (np.cos(xi) - a_x**2) / (1.0 - a_x**2)
+    with np.errstate(invalid="ignore"):
+        theta = np.degrees(np.asarray(_tilt_numeric().theta_max(a_x=a_x, xi_max=xi), dtype=float))
+    return v.scalar_or_array(np.where(cos_limit <= -1.0, np.inf, theta))

@@ -1,0 +1,133 @@
+"""N fingers in 3D (tactstiff.grasp3d) against vector-built wrenches, the planar package and a
+direct search over rotations."""
+
+import math
+
+import numpy as np
+import pytest
+import sympy as sp
+from scipy.optimize import brentq
+from scipy.spatial.transform import Rotation
+
+from tactstiff import friction, grasp, grasp3d
+
+
+def _random_contacts(rng, n):
+    points = rng.normal(scale=0.02, size=(n, 3))
+    normals = rng.normal(size=(n, 3))
+    return points, normals
+
+
+@pytest.mark.parametrize("model", grasp3d.CONTACT_MODELS)
+def test_the_grasp_matrix_is_the_sum_of_the_contact_wrenches(model):
+    """G c against sum_i [f_i; p_i x f_i (+ c_t n_i)] built from vectors."""
+    rng = np.random.default_rng(1)
+    points, normals = _random_contacts(rng, 4)
+    G = grasp3d.grasp_matrix(points, normals, model)
+    width = 3 if model == "point" else 4
+    assert G.shape == (6, width * 4)
+    c = rng.normal(size=(4, width))
+    n, t1, t2 = grasp3d.contact_frames(normals)
+    wrench = np.zeros(6)
+    for i in range(4):
+        f = c[i, 0] * n[i] + c[i, 1] * t1[i] + c[i, 2] * t2[i]
+        torque = np.cross(points[i], f) + (c[i, 3] * n[i] if model == "soft" else 0.0)
+        wrench += np.concatenate([f, torque])
+    np.testing.assert_allclose(G @ c.ravel(), wrench, rtol=0, atol=1e-15)
+
+
+def test_contact_frames_are_right_handed_and_orthonormal():
+    n, t1, t2 = grasp3d.contact_frames(np.random.default_rng(2).normal(size=(20, 3)))
+    for a, b in ((n, t1), (n, t2), (t1, t2)):
+        np.testing.assert_allclose(np.einsum("ij,ij->i", a, b), 0.0, atol=1e-15)
+    np.testing.assert_allclose(np.cross(n, t1), t2, atol=1e-15)
+
+
+def test_in_the_plane_with_two_fingers_it_is_the_packages_net_wrench_map():
+    """World force components (x, y of each contact), rows f_x, f_y, tau_z: exactly
+    :func:`tactstiff.grasp.net_wrench_map` (counter-clockwise torque, about the origin)."""
+    p1, p2 = np.array([-0.021, 0.003]), np.array([0.019, -0.004])
+    normals = np.array([[1.0, 0.2, 0.0], [-1.0, 0.1, 0.0]])
+    points = np.array([[*p1, 0.0], [*p2, 0.0]])
+    G = grasp3d.grasp_matrix(points, normals)
+    n, t1, t2 = grasp3d.contact_frames(normals)
+    frames = [np.column_stack([n[i], t1[i], t2[i]]) for i in range(2)]
+    # world components = frame @ contact components, so G_world = G @ blockdiag(frame^T)
+    to_contact = np.zeros((6, 6))
+    for i, f in enumerate(frames):
+        to_contact[3 * i : 3 * i + 3, 3 * i : 3 * i + 3] = f.T
+    G_world = G @ to_contact
+    planar = grasp.net_wrench_map(sp.Matrix(p1), sp.Matrix(p2), sp.Matrix([0.0, 0.0]))
+    planar = np.array(planar.evalf(), dtype=float)
+    rows, cols = [0, 1, 5], [0, 1, 3, 4]
+    np.testing.assert_allclose(G_world[np.ix_(rows, cols)], planar, rtol=0, atol=1e-15)
+
+
+@pytest.mark.parametrize(
+    ("mu", "d", "r_f"), [(0.4531603404, 20, 15.7), (1.0, 20, 20), (0.2, 5, 30)]
+)
+def test_the_opposed_limit_about_an_axis_normal_to_the_grasp_axis_is_eqs_1_and_2(mu, d, r_f):
+    paper = friction.limiting_orientation(mu, d, r_f)
+    for axis in ([0, 0, 1], [0, 1, 0], [0, 0.6, -0.8]):
+        assert grasp3d.opposed_tilt_limit_deg(mu, d, r_f, axis) == pytest.approx(paper, abs=1e-12)
+    assert grasp3d.opposed_tilt_limit_deg(mu, d, r_f, [2.0, 0, 0]) == math.inf  # the grasp axis
+
+
+def _cone_angle(rotation, d, r_f):
+    """Angle between the grasp line and the rotated face normal, from vectors (Sec. 2 in 3D)."""
+    e_x = np.array([1.0, 0.0, 0.0])
+    n = rotation.apply(e_x)
+    a = (d / 2 + r_f) / n[0]  # the tips close until the faces are d apart along n
+    r12 = 2 * a * e_x - 2 * r_f * n  # p2 - p1 with p1 = -a e_x + r_f n, p2 = a e_x - r_f n
+    return math.atan2(np.linalg.norm(np.cross(r12, n)), r12 @ n)
+
+
+def test_the_opposed_limit_about_any_axis_matches_a_direct_search_over_rotations():
+    rng = np.random.default_rng(5)
+    mu, d, r_f = 0.45, 20.0, 15.7
+    for _ in range(6):
+        axis = rng.normal(size=3)
+        axis /= np.linalg.norm(axis)
+        closed = grasp3d.opposed_tilt_limit_deg(mu, d, r_f, axis)
+
+        def excess(theta_deg, axis=axis):
+            rot = Rotation.from_rotvec(np.radians(theta_deg) * axis)
+            return _cone_angle(rot, d, r_f) - math.atan(mu)
+
+        if math.isinf(closed):
+            assert excess(89.0) < 0
+            continue
+        assert excess(closed - 1e-3) < 0 < excess(closed + 1e-3)
+        assert brentq(excess, 1e-6, closed + 5, xtol=1e-13) == pytest.approx(closed, abs=1e-9)
+
+
+def test_two_opposed_point_contacts_are_not_force_closure_and_say_why():
+    points, normals = [[-0.02, 0, 0], [0.02, 0, 0]], [[1, 0, 0], [-1, 0, 0]]
+    point = grasp3d.force_closure(points, normals, 0.5)
+    assert not point.holds and "5 of the 6 directions" in point.reason
+    soft = grasp3d.force_closure(points, normals, 0.5, model="soft", torsion=0.005)
+    assert soft.holds and soft.margin > 0
+
+
+def test_a_tripod_on_a_cylinder_is_force_closure_with_friction_only():
+    """Three contacts 120 deg apart on a 20 mm cylinder: closed at mu = 0.5; frictionless, the
+    three normals meet on the axis and nothing resists sliding along it."""
+    u = np.array([[math.cos(a), math.sin(a), 0.0] for a in (0, 2 * math.pi / 3, 4 * math.pi / 3)])
+    assert grasp3d.force_closure(0.01 * u, -u, 0.5).holds
+    frictionless = grasp3d.force_closure(0.01 * u, -u, 0.0)
+    assert not frictionless.holds and "directions" in frictionless.reason
+
+
+@pytest.mark.parametrize(
+    ("call", "name"),
+    [
+        (lambda: grasp3d.grasp_matrix([[0, 0, 0]], [[0, 0, 0]]), "normals"),
+        (lambda: grasp3d.grasp_matrix([[0, 0, 0]], [[1, 0, 0], [0, 1, 0]]), "points"),
+        (lambda: grasp3d.grasp_matrix([[0, 0, 0]], [[1, 0, 0]], "rigid"), "model"),
+        (lambda: grasp3d.force_closure([[0, 0, 0]], [[1, 0, 0]], -1.0), "mu"),
+        (lambda: grasp3d.opposed_tilt_limit_deg(0.5, 20, 15.7, [0, 0, 0]), "axis"),
+    ],
+)
+def test_bad_input_is_one_named_error(call, name):
+    with pytest.raises(ValueError, match=name):
+        call()
