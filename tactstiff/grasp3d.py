@@ -24,6 +24,7 @@ equilibrium; a soft finger's torsional friction resists a torque there but bound
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cache
 
@@ -330,3 +331,174 @@ def opposed_tilt_limit_deg(
     with np.errstate(invalid="ignore"):
         theta = np.degrees(np.asarray(_tilt_numeric().theta_max(a_x=a_x, xi_max=xi), dtype=float))
     return v.scalar_or_array(np.where(cos_limit <= -1.0, np.inf, theta))
+
+
+# --- the friction-limited tilt of N fingers (Sec. 2 generalised) ---------------------------
+
+
+def opposed_contacts(width: float, tip_radius: float):
+    """Contacts of two rounded tips closing along ``x`` on parallel faces ``width`` apart.
+
+    Returns ``contacts(R) -> (points, normals)``: after the object (faces normal to ``x``,
+    centred on the origin) is rotated by ``R`` (3 x 3), each tip closes along ``x`` until it
+    touches its face; the contacts and the normals into the object (same length unit).
+    """
+    d = float(v.length("width", v.scalar("width", width)))
+    r_f = float(v.length("tip_radius", v.scalar("tip_radius", tip_radius), allow_zero=True))
+
+    def contacts(rotation: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        n = rotation @ np.array([1.0, 0.0, 0.0])
+        a = (d / 2 + r_f) / n[0]
+        c1, c2 = np.array([-a, 0.0, 0.0]), np.array([a, 0.0, 0.0])
+        return np.array([c1 + r_f * n, c2 - r_f * n]), np.array([n, -n])
+
+    return contacts
+
+
+def ring_contacts(cylinder_radius: float, tip_radius: float, fingers: int = 3):
+    """Contacts of ``fingers`` rounded tips spaced evenly around a cylinder (axis ``z``).
+
+    Returns ``contacts(R) -> (points, normals)``: after the cylinder is rotated by ``R`` about
+    its centre, each tip closes along its radial line (in the ``xy`` plane) until it touches
+    the surface; the contacts and the normals into the cylinder (same length unit).
+    """
+    radius = float(v.length("cylinder_radius", v.scalar("cylinder_radius", cylinder_radius)))
+    r_f = float(v.length("tip_radius", v.scalar("tip_radius", tip_radius), allow_zero=True))
+    count = v.integer("fingers", fingers, 2, MAX_CONTACTS)
+    angles = 2 * np.pi * np.arange(count) / count
+    radial = np.column_stack([np.cos(angles), np.sin(angles), np.zeros(count)])
+
+    def contacts(rotation: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        k = rotation @ np.array([0.0, 0.0, 1.0])
+        along = radial @ k
+        off_axis = radial - along[:, None] * k  # each radial direction off the cylinder axis
+        reach = np.linalg.norm(off_axis, axis=1)
+        out = off_axis / reach[:, None]
+        centres = ((radius + r_f) / reach)[:, None] * radial
+        return centres - r_f * out, -out
+
+    return contacts
+
+
+@dataclass(frozen=True)
+class TiltLimit:
+    """The friction-limited tilt about one axis, certified between two bounds, degrees.
+
+    Attributes
+    ----------
+    low : float
+        The grasp holds at every tilt up to it with the pyramids inscribed in the cones (so it
+        holds with the circular cones).
+    high : float
+        Beyond it no squeeze balances even with the circumscribed pyramids (so none does with
+        the circular cones); ``inf`` when none was found up to the search's end.
+    """
+
+    low: float
+    high: float
+
+    @property
+    def value(self) -> float:
+        """The middle of the bracket, degrees."""
+        return 0.5 * (self.low + self.high)
+
+
+def _balances(points: np.ndarray, normals: np.ndarray, mu: float, edges: int) -> bool:
+    """Whether a squeeze (every normal component >= 1) balances inside pyramids of ``mu``."""
+    from scipy.optimize import linprog
+
+    _, n, t1, t2 = points, *contact_frames(normals)
+    angles = 2 * np.pi * np.arange(edges) / edges
+    columns, owner = [], []
+    for i in range(points.shape[0]):
+        for a in angles:
+            f = n[i] + mu * (np.cos(a) * t1[i] + np.sin(a) * t2[i])
+            columns.append(np.concatenate([f, np.cross(points[i], f)]))
+            owner.append(i)
+    wrenches = np.array(columns).T
+    owner = np.array(owner)
+    # the normal component of contact i is the sum of its edge weights: each >= 1
+    a_ub = -np.array([(owner == i).astype(float) for i in range(points.shape[0])])
+    res = linprog(
+        np.zeros(len(owner)),
+        A_ub=a_ub,
+        b_ub=-np.ones(points.shape[0]),
+        A_eq=wrenches,
+        b_eq=np.zeros(6),
+        bounds=[(0, None)] * len(owner),
+    )
+    return res.status == 0
+
+
+def tilt_limit_deg(
+    contacts,
+    mu: float,
+    axis: ArrayLike,
+    *,
+    edges: int = 64,
+    search_deg: float = 89.0,
+    step_deg: float = 0.5,
+    tolerance_deg: float = 1e-6,
+) -> TiltLimit:
+    """Largest rotation about ``axis`` at which a squeezed grasp still holds, certified.
+
+    At each tilt the grasp holds when a squeeze with every finger pressing balances the object
+    with every contact force inside its friction cone (Sec. 2: ``psi >= phi + xi`` for two
+    fingers). The cone is bracketed by the inscribed and the circumscribed pyramid of
+    ``edges`` sides (linear programs), and each bound found by bisection from no tilt, so the
+    exact limit lies in ``[low, high]`` (up to ``tolerance_deg``). The bound is the first loss
+    of equilibrium tilting away from the grasped pose, on a grid of ``step_deg`` refined by
+    bisection (a narrower window of equilibrium inside one step would be missed).
+
+    Parameters
+    ----------
+    contacts : callable
+        ``contacts(R) -> (points, normals)`` for a rotation matrix ``R``
+        (:func:`opposed_contacts`, :func:`ring_contacts`).
+    mu : float
+        Coulomb friction coefficient, > 0.
+    axis : array_like, shape (3,)
+        Rotation axis (any length > 0).
+    edges : int
+        Sides of the pyramids, 4 to 256.
+    search_deg, step_deg, tolerance_deg : float
+        Largest tilt searched, degrees, in (0, 89.9]; the grid step and the bisection
+        tolerance, degrees.
+
+    Returns
+    -------
+    TiltLimit
+    """
+    from scipy.spatial.transform import Rotation
+
+    mu = float(v.positive("mu", v.scalar("mu", mu)))
+    a = v.shaped("axis", axis, (3,))
+    if not np.linalg.norm(a) > 1e-12:
+        raise ValueError("axis must be a nonzero vector")
+    a = a / np.linalg.norm(a)
+    edges = v.integer("edges", edges, 4, 256)
+    top = float(v.in_open_interval("search_deg", v.scalar("search_deg", search_deg), 0.0, 89.91))
+    tol = float(v.positive("tolerance_deg", v.scalar("tolerance_deg", tolerance_deg)))
+    step = float(v.in_open_interval("step_deg", v.scalar("step_deg", step_deg), 0.0, top))
+
+    def holds(theta_deg: float, cone_mu: float) -> bool:
+        rotation = Rotation.from_rotvec(np.radians(theta_deg) * a).as_matrix()
+        points, normals = contacts(rotation)
+        return _balances(np.asarray(points, float), np.asarray(normals, float), cone_mu, edges)
+
+    def bound(cone_mu: float) -> float:
+        if not holds(0.0, cone_mu):
+            return 0.0
+        # the first tilt on a grid that no longer holds, then bisection inside that step: the
+        # held set need not be an interval (far out, a degenerate pose can balance again)
+        grid = np.arange(step, top + step / 2, step)
+        failing = next((float(t) for t in grid if not holds(float(t), cone_mu)), None)
+        if failing is None:
+            return math.inf
+        lo, hi = failing - step, failing
+        while hi - lo > tol:
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if holds(mid, cone_mu) else (lo, mid)
+        return lo
+
+    return TiltLimit(bound(mu), bound(mu / math.cos(math.pi / edges)))

@@ -131,3 +131,59 @@ def test_a_tripod_on_a_cylinder_is_force_closure_with_friction_only():
 def test_bad_input_is_one_named_error(call, name):
     with pytest.raises(ValueError, match=name):
         call()
+
+
+def test_the_lp_bracket_of_two_opposed_fingers_holds_eqs_1_and_2():
+    """The general N-finger search, for two fingers, brackets the closed form of Sec. 2."""
+    limit = grasp3d.tilt_limit_deg(grasp3d.opposed_contacts(20.0, 15.7), 0.45, [0, 0, 1])
+    paper = friction.limiting_orientation(0.45, 20.0, 15.7)
+    assert limit.low - 1e-5 <= paper <= limit.high and limit.high - limit.low < 0.02
+
+
+def _exact_cone_margin(points, normals, mu):
+    """max over balancing squeezes (sum of normal components 1) of min_i (mu c_n - |c_t|):
+    exact circular cones, a concave maximisation over the null space of G (SLSQP), so
+    independent of the linear programs on pyramids."""
+    from scipy.optimize import minimize
+
+    G = grasp3d.grasp_matrix(points, normals)
+    _, s, vt = np.linalg.svd(G)
+    null = vt[np.sum(s > 1e-12 * s[0]) :].T  # (3N, k)
+    k = points.shape[0]
+
+    def components(y):
+        return (null @ y).reshape(k, 3)
+
+    def margin(y):
+        c = components(y)
+        return np.min(mu * c[:, 0] - np.hypot(c[:, 1], c[:, 2]))
+
+    normal_sum = {"type": "eq", "fun": lambda y: components(y)[:, 0].sum() - 1.0}
+    best = -np.inf
+    for start in np.random.default_rng(0).normal(size=(8, null.shape[1])):
+        res = minimize(lambda y: -margin(y), start, constraints=[normal_sum], method="SLSQP")
+        if res.success or res.status in (8, 9):
+            best = max(best, margin(res.x))
+    return best
+
+
+def test_a_tripod_on_a_cylinder_tilts_furthest_about_an_axis_through_a_finger():
+    """Three 15.7 mm tips 120 deg apart on a 20 mm cylinder at mu = 0.5: about the cylinder's
+    axis the grasp is free; the tilt limit is 3-fold symmetric and mirror symmetric, worst
+    (11.0 deg) about the axis normal to a finger's radial line; an exact-cone computation
+    holds just inside the bracket and fails just outside it."""
+    ring = grasp3d.ring_contacts(10.0, 15.7, 3)
+    assert grasp3d.tilt_limit_deg(ring, 0.5, [0, 0, 1]).low == math.inf
+
+    def about(azimuth_deg):
+        a = math.radians(azimuth_deg)
+        return grasp3d.tilt_limit_deg(ring, 0.5, [math.cos(a), math.sin(a), 0.0])
+
+    worst, best, mirrored = about(30.0), about(0.0), about(60.0)
+    assert worst.value == pytest.approx(11.016, abs=0.01) and best.value > worst.value + 2
+    assert mirrored.low == pytest.approx(best.low, abs=1e-5)
+    axis = np.array([math.cos(math.radians(30)), math.sin(math.radians(30)), 0.0])
+    for theta, inside in ((worst.low - 0.05, True), (worst.high + 0.05, False)):
+        rotation = Rotation.from_rotvec(math.radians(theta) * axis).as_matrix()
+        points, normals = ring(rotation)
+        assert (_exact_cone_margin(points, normals, 0.5) > 0) == inside, theta
