@@ -62,6 +62,56 @@ def hand_tilt() -> Value:
     )
 
 
+def opposed_3d_reduction() -> Value:
+    """Sec. 2 in 3D: the opposed-finger limit about axes normal to the grasp axis against
+    eqs 1-2, over a grid of friction and width-to-radius ratios."""
+    import numpy as np
+
+    from . import friction, grasp3d
+
+    worst = 0.0
+    for mu in (0.1, 0.4531603404, 1.0, 2.0):
+        for ratio in (0.2, 1.0, 20 / 15.7, 5.0):
+            paper = friction.limiting_orientation(mu, ratio, 1.0)
+            for axis in ((0, 0, 1), (0, 1, 0), (0, np.sqrt(0.5), np.sqrt(0.5))):
+                worst = max(
+                    worst, abs(grasp3d.opposed_tilt_limit_deg(mu, ratio, 1.0, axis) - paper)
+                )
+    free = grasp3d.opposed_tilt_limit_deg(0.45, 20.0, 15.7, (1, 0, 0))
+    return Value(
+        worst,
+        f"largest |3D − eqs 1-2| {worst:.1e} deg over 48 cases; about the grasp axis: {free} "
+        "(free)",
+    )
+
+
+def grasp_matrix_planar_reduction() -> Value:
+    """Sec. 3.1 in 3D: the 3D grasp matrix restricted to the plane and two fingers against
+    the package's net-wrench map (eq 4's first rows)."""
+    import numpy as np
+    import sympy as sp
+
+    from . import grasp, grasp3d
+
+    rng = np.random.default_rng(7)
+    worst = 0.0
+    for _ in range(20):
+        p = rng.normal(scale=0.02, size=(2, 2))
+        normals = np.column_stack([rng.normal(size=(2, 2)), np.zeros(2)])
+        points = np.column_stack([p, np.zeros(2)])
+        G = grasp3d.grasp_matrix(points, normals)
+        n, t1, t2 = grasp3d.contact_frames(normals)
+        to_contact = np.zeros((6, 6))
+        for i in range(2):
+            to_contact[3 * i : 3 * i + 3, 3 * i : 3 * i + 3] = np.column_stack(
+                [n[i], t1[i], t2[i]]
+            ).T
+        planar = grasp.net_wrench_map(sp.Matrix(p[0]), sp.Matrix(p[1]), sp.Matrix([0.0, 0.0]))
+        diff = (G @ to_contact)[np.ix_([0, 1, 5], [0, 1, 3, 4])] - np.array(planar, dtype=float)
+        worst = max(worst, float(np.abs(diff).max()))
+    return Value(worst, f"largest |G − A| {worst:.1e} over 20 random two-finger grasps")
+
+
 def mu_for_bound() -> Value:
     """Sec. 5.1: eqs 1-2 at the friction giving Figure 2's bound."""
     from . import friction

@@ -25,6 +25,7 @@ equilibrium; a soft finger's torsional friction resists a torque there but bound
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache
 
@@ -34,6 +35,9 @@ from numpy.typing import ArrayLike
 
 from . import validation as v
 from .codegen import NumericFunctions, lambdify_named
+
+ContactsOfPose = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
+"""``contacts(R) -> (points, normals)``: a grasp's contacts after the object is rotated by ``R``."""
 
 CONTACT_MODELS = ("point", "soft")
 """Contact models: point contact with friction (3 wrench columns), soft finger (4)."""
@@ -336,7 +340,7 @@ def opposed_tilt_limit_deg(
 # --- the friction-limited tilt of N fingers (Sec. 2 generalised) ---------------------------
 
 
-def opposed_contacts(width: float, tip_radius: float):
+def opposed_contacts(width: float, tip_radius: float) -> ContactsOfPose:
     """Contacts of two rounded tips closing along ``x`` on parallel faces ``width`` apart.
 
     Returns ``contacts(R) -> (points, normals)``: after the object (faces normal to ``x``,
@@ -355,7 +359,7 @@ def opposed_contacts(width: float, tip_radius: float):
     return contacts
 
 
-def ring_contacts(cylinder_radius: float, tip_radius: float, fingers: int = 3):
+def ring_contacts(cylinder_radius: float, tip_radius: float, fingers: int = 3) -> ContactsOfPose:
     """Contacts of ``fingers`` rounded tips spaced evenly around a cylinder (axis ``z``).
 
     Returns ``contacts(R) -> (points, normals)``: after the cylinder is rotated by ``R`` about
@@ -431,7 +435,7 @@ def _balances(points: np.ndarray, normals: np.ndarray, mu: float, edges: int) ->
 
 
 def tilt_limit_deg(
-    contacts,
+    contacts: ContactsOfPose,
     mu: float,
     axis: ArrayLike,
     *,
