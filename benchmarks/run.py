@@ -70,6 +70,9 @@ def summary() -> str:
 
 def main() -> int:
     sys.path.insert(0, str(HERE))
+    # the benchmarks `from run import report`: run as a script this module is __main__, so
+    # make that import find it (else their verdicts land in a second copy and go uncounted)
+    sys.modules.setdefault("run", sys.modules[__name__])
     for path in sorted(HERE.glob("bench_*.py")):
         print(f"{path.stem}:", flush=True)
         spec = importlib.util.spec_from_file_location(path.stem, path)

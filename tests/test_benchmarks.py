@@ -37,3 +37,22 @@ def test_each_line_says_pass_or_miss_and_the_summary_counts(capsys, monkeypatch)
     assert lines[0].split()[0] == "pass" and lines[1].split()[0] == "MISS"
     assert lines[2].split()[0] == "untargeted"
     assert run.summary().startswith("2 targets: 1 met, 1 missed (too slow).")
+
+
+def test_the_summary_of_make_bench_counts_the_benchmarks_verdicts(tmp_path):
+    """Run as a script, run.py is __main__ while the benchmarks import `run`: their verdicts
+    went to a second copy and the summary read "0 targets"."""
+    import shutil
+    import subprocess
+    import sys
+
+    shutil.copy(_SPEC.origin, tmp_path / "run.py")
+    (tmp_path / "bench_fake.py").write_text(
+        "from run import report\n\n\ndef main():\n"
+        '    report("quick", 10.0, "ms", "(target < 20 ms)")\n'
+        '    report("slow", 30.0, "ms", "(target < 20 ms)")\n'
+    )
+    out = subprocess.run(
+        [sys.executable, str(tmp_path / "run.py")], capture_output=True, text=True, check=True
+    ).stdout
+    assert "2 targets: 1 met, 1 missed (slow)." in out
