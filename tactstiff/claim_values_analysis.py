@@ -112,6 +112,26 @@ def grasp_matrix_planar_reduction() -> Value:
     return Value(worst, f"largest |G − A| {worst:.1e} over 20 random two-finger grasps")
 
 
+def stiffness_error_3d_reduction() -> Value:
+    """Sec. 3.2 in 3D: the 7 x 7 E of two fingers restricted to the plane against the
+    package's 4 x 4 E (rigid convention) over tilts and geometries."""
+    import numpy as np
+
+    from . import grasp, grasp3d, stiffness
+
+    worst = 0.0
+    keep = [0, 1, 5, 6]
+    for tilt in (-10.0, -5.0, 2.0, 5.0, 10.0):
+        for r_f, d in ((0.015, 0.02), (0.0157, 0.02), (0.005, 0.04)):
+            act, calc = grasp.grasp_geometry(tilt, r_f, d), grasp.grasp_geometry(0.0, r_f, d)
+            pa = np.column_stack([np.array([act.p1, act.p2]), np.zeros(2)])
+            pc = np.column_stack([np.array([calc.p1, calc.p2]), np.zeros(2)])
+            E7 = grasp3d.stiffness_error_3d(pa, pc, squeeze=True)
+            planar = stiffness.stiffness_error(tilt, r_f, d)
+            worst = max(worst, float(np.abs(E7[np.ix_(keep, keep)] - planar).max()))
+    return Value(worst, f"largest |E_3D − E| {worst:.1e} over 15 tilted grasps (rigid)")
+
+
 def mu_for_bound() -> Value:
     """Sec. 5.1: eqs 1-2 at the friction giving Figure 2's bound."""
     from . import friction

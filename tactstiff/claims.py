@@ -55,6 +55,7 @@ from .claim_values_analysis import (
     opposed_3d_reduction,
     point_contact,
     settled_within_bound,
+    stiffness_error_3d_reduction,
     tilt_range,
     top_rows,
     touch_tilt,
@@ -178,6 +179,17 @@ def _registry(setup: Setup) -> tuple[Claim, ...]:
             criterion=below(1e-15, "", "largest |G − A| (N, N m)"),
             compute=grasp_matrix_planar_reduction,
             how="`grasp3d.grasp_matrix(points, normals)`",
+            kind="model",
+        ),
+        Claim(
+            id="sec3.2-3d-E-reduction",
+            section="3.2 (beyond)",
+            quantity="the 3D stiffness error of two fingers, E = M_act M_calc^+ with the grasp "
+            "force, restricted to the plane",
+            paper="the 4x4 E of eq 11 (rigid convention)",
+            criterion=below(1e-12, "", "largest |E_3D − E|"),
+            compute=stiffness_error_3d_reduction,
+            how="`grasp3d.stiffness_error_3d(points_act, points_calc, squeeze=True)`",
             kind="model",
         ),
         Claim(

@@ -506,3 +506,74 @@ def tilt_limit_deg(
         return lo
 
     return TiltLimit(bound(mu), bound(mu / math.cos(math.pi / edges)))
+
+
+# --- the stiffness error of N fingers (Sec. 3.2 generalised) -------------------------------
+
+
+def world_grasp_matrix(points: ArrayLike) -> np.ndarray:
+    """``G`` in world force components: ``[f; tau]`` from the tip forces ``[f_1 ... f_N]``.
+
+    Parameters
+    ----------
+    points : array_like, shape (N, 3)
+        Contact points, m, from the centre of compliance.
+
+    Returns
+    -------
+    numpy.ndarray, shape (6, 3N)
+        Blocks ``[I; [p_i]x]`` (the cross-product matrix of each contact point).
+    """
+    p = v.shaped("points", points, (None, 3))
+    if not 1 <= p.shape[0] <= MAX_CONTACTS:
+        raise ValueError(f"a grasp has 1 to {MAX_CONTACTS} contacts (got {p.shape[0]})")
+    blocks = []
+    for q in p:
+        cross = np.array([[0.0, -q[2], q[1]], [q[2], 0.0, -q[0]], [-q[1], q[0], 0.0]])
+        blocks.append(np.vstack([np.eye(3), cross]))
+    return np.hstack(blocks)
+
+
+def squeeze_coordinate(points: ArrayLike) -> np.ndarray:
+    """The grasp (internal) force of two fingers, ``f_z = (f_1 - f_2) . u / 2`` (eq 8), as a
+    row over the tip forces; ``u`` the unit vector from contact 1 to contact 2. Shape (1, 6)."""
+    p = v.shaped("points", points, (2, 3))
+    u = (p[1] - p[0]) / np.linalg.norm(p[1] - p[0])
+    return np.concatenate([u, -u])[None, :] / 2
+
+
+def stiffness_error_3d(
+    points_act: ArrayLike, points_calc: ArrayLike, *, squeeze: bool = False
+) -> np.ndarray:
+    """The stiffness error ``E`` (eq 11) of N translating fingertips in 3D: ``K_act = E K_obj``.
+
+    The controller maps the commanded object wrench to the tip forces with the calculated
+    contacts (the least-norm tip forces, ``G_calc^+``: no internal force is commanded by a
+    wrench) and the fingers apply them at the actual contacts:
+    ``E = G_act G_calc^+`` (6 x 6). With ``squeeze`` (two fingers), the grasp force ``f_z`` of
+    eq 8 is a seventh coordinate, ``E = M_act M_calc^+`` with ``M = [G; f_z]`` (7 x 7), whose
+    rows and columns ``f_x, f_y, tau_z, f_z`` in the plane are the package's 4 x 4 E
+    (:func:`tactstiff.stiffness.stiffness_error_from_contacts`, rigid convention).
+
+    Parameters
+    ----------
+    points_act, points_calc : array_like, shape (N, 3)
+        Actual and calculated contact points, m, from the centre of compliance.
+    squeeze : bool
+        Add the two-finger grasp force as a coordinate.
+
+    Returns
+    -------
+    numpy.ndarray, shape (6, 6) or (7, 7)
+        Rows and columns ``f_x, f_y, f_z, tau_x, tau_y, tau_z`` (and ``f_z`` of the grasp).
+    """
+    act, calc = world_grasp_matrix(points_act), world_grasp_matrix(points_calc)
+    if act.shape != calc.shape:
+        raise ValueError(
+            f"points_act ({act.shape[1] // 3} contacts) and points_calc "
+            f"({calc.shape[1] // 3}) must have the same contacts"
+        )
+    if squeeze:
+        act = np.vstack([act, squeeze_coordinate(points_act)])
+        calc = np.vstack([calc, squeeze_coordinate(points_calc)])
+    return act @ np.linalg.pinv(calc)

@@ -187,3 +187,62 @@ def test_a_tripod_on_a_cylinder_tilts_furthest_about_an_axis_through_a_finger():
         rotation = Rotation.from_rotvec(math.radians(theta) * axis).as_matrix()
         points, normals = ring(rotation)
         assert (_exact_cone_margin(points, normals, 0.5) > 0) == inside, theta
+
+
+@pytest.mark.parametrize(
+    ("tilt", "r_f", "d"), [(5.0, 0.015, 0.02), (-8.0, 0.0157, 0.02), (3.0, 0.01, 0.04)]
+)
+def test_in_the_plane_with_two_fingers_the_3d_E_is_the_packages_4x4(tilt, r_f, d):
+    """Rows and columns f_x, f_y, tau_z and the grasp force f_z of the 7 x 7 E: the package's
+    rigid-convention E (eq 11) entry by entry."""
+    from tactstiff import stiffness
+
+    act, calc = grasp.grasp_geometry(tilt, r_f, d), grasp.grasp_geometry(0.0, r_f, d)
+
+    def in_3d(g):
+        return np.column_stack([np.array([g.p1, g.p2]), np.zeros(2)])
+
+    E7 = grasp3d.stiffness_error_3d(in_3d(act), in_3d(calc), squeeze=True)
+    planar = stiffness.stiffness_error(tilt, r_f, d)
+    keep = [0, 1, 5, 6]
+    np.testing.assert_allclose(E7[np.ix_(keep, keep)], planar, rtol=0, atol=1e-12)
+
+
+def _restoring_wrench(points_act, points_calc, commanded):
+    """The wrench the fingers apply for a commanded one, from vectors: the least-norm tip
+    forces solving sum f_i = f, sum p_calc_i x f_i = tau (numpy lstsq on equations built
+    with np.cross), applied at the actual contacts."""
+    n = points_calc.shape[0]
+    rows = []
+    for axis in np.eye(3):  # sum of forces along each axis
+        rows.append(np.concatenate([axis] * n))
+    for axis in np.eye(3):  # torque about each axis: (p x f) . e = f . (e x p)
+        rows.append(np.concatenate([np.cross(axis, p) for p in points_calc]))
+    forces = np.linalg.lstsq(np.array(rows), commanded, rcond=None)[0].reshape(n, 3)
+    torque = sum(np.cross(p, f) for p, f in zip(points_act, forces, strict=True))
+    return np.concatenate([forces.sum(axis=0), torque])
+
+
+def test_the_tripods_E_at_a_5_deg_error_matches_finite_differences_of_the_restoring_wrench():
+    """A 20 mm cylinder in three 15.7 mm tips, the estimate 5 deg off about the worst axis:
+    E against central differences of the wrench the fingers apply (K_obj = I); the error
+    couples only the torques (translating tips: the forces are exact)."""
+    ring = grasp3d.ring_contacts(0.010, 0.0157, 3)
+    axis = np.array([math.cos(math.pi / 6), math.sin(math.pi / 6), 0.0])
+    actual, _ = ring(Rotation.from_rotvec(math.radians(5) * axis).as_matrix())
+    calculated, _ = ring(np.eye(3))
+    E = grasp3d.stiffness_error_3d(actual, calculated)
+    h = 1e-3
+    fd = np.column_stack(
+        [
+            (
+                _restoring_wrench(actual, calculated, h * e)
+                - _restoring_wrench(actual, calculated, -h * e)
+            )
+            / (2 * h)
+            for e in np.eye(6)
+        ]
+    )
+    np.testing.assert_allclose(E, fd, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(E[:3], np.eye(6)[:3], atol=1e-12)
+    assert np.abs(E[3:, 3:] - np.eye(3)).max() > 0.01  # the torques are corrupted
