@@ -12,7 +12,7 @@ import argparse
 import sys
 
 from ..setup import current
-from . import control, geometry, outputs, touch
+from . import control, geometry, multifinger, outputs, touch
 from .arguments import UsageError
 from .outputs import DataMismatch
 
@@ -38,6 +38,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     # in the order of `tactstiff --help`
     geometry.add_parsers(sub)
+    multifinger.add_parsers(sub)
     touch.add_parsers(sub)
     control.add_parsers(sub)
     outputs.add_parsers(sub)
