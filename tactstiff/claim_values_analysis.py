@@ -129,7 +129,25 @@ def stiffness_error_3d_reduction() -> Value:
             E7 = grasp3d.stiffness_error_3d(pa, pc, squeeze=True)
             planar = stiffness.stiffness_error(tilt, r_f, d)
             worst = max(worst, float(np.abs(E7[np.ix_(keep, keep)] - planar).max()))
-    return Value(worst, f"largest |E_3D − E| {worst:.1e} over 15 tilted grasps (rigid)")
+            (qa, ha), (qc, hc) = _paper_pair(tilt, r_f, d), _paper_pair(0.0, r_f, d)
+            E7 = grasp3d.stiffness_error_3d(qa, qc, internal=(ha, hc))
+            clockwise = np.diag([1.0, 1.0, -1.0, 1.0])
+            paper = stiffness.stiffness_error(tilt, r_f, d, convention="paper")
+            E = clockwise @ E7[np.ix_(keep, keep)] @ clockwise
+            worst = max(worst, float(np.abs(E - paper).max()))
+    return Value(worst, f"largest |E_3D − E| {worst:.1e} over 15 tilted grasps, both conventions")
+
+
+def _paper_pair(tilt_deg: float, r_f: float, d: float):
+    """The paper convention's contacts in 3D (finger 1 on the right, the pair moved by finger
+    1's contact error r_f (e_x - n)) and its squeeze row (finger 1 along its face normal)."""
+    import numpy as np
+
+    t = np.radians(tilt_deg)
+    n = np.array([np.cos(t), -np.sin(t)])
+    shift = r_f * (np.array([1.0, 0.0]) - n)
+    a1, a2 = np.array([d / 2, 0.0]) + shift, np.array([-d / 2, 0.0]) + shift
+    return np.array([[*a1, 0.0], [*a2, 0.0]]), np.array([[-n[0], -n[1], 0, 0, 0, 0]])
 
 
 def mu_for_bound() -> Value:

@@ -186,7 +186,7 @@ def _registry(setup: Setup) -> tuple[Claim, ...]:
             section="3.2 (beyond)",
             quantity="the 3D stiffness error of two fingers, E = M_act M_calc^+ with the grasp "
             "force, restricted to the plane",
-            paper="the 4x4 E of eq 11 (rigid convention)",
+            paper="the 4x4 E of eq 11 (both conventions; the printed matrix)",
             criterion=below(1e-12, "", "largest |E_3D − E|"),
             compute=stiffness_error_3d_reduction,
             how="`grasp3d.stiffness_error_3d(points_act, points_calc, squeeze=True)`",

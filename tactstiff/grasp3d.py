@@ -543,7 +543,11 @@ def squeeze_coordinate(points: ArrayLike) -> np.ndarray:
 
 
 def stiffness_error_3d(
-    points_act: ArrayLike, points_calc: ArrayLike, *, squeeze: bool = False
+    points_act: ArrayLike,
+    points_calc: ArrayLike,
+    *,
+    squeeze: bool = False,
+    internal: tuple[ArrayLike, ArrayLike] | None = None,
 ) -> np.ndarray:
     """The stiffness error ``E`` (eq 11) of N translating fingertips in 3D: ``K_act = E K_obj``.
 
@@ -561,11 +565,15 @@ def stiffness_error_3d(
         Actual and calculated contact points, m, from the centre of compliance.
     squeeze : bool
         Add the two-finger grasp force as a coordinate.
+    internal : tuple of two array_like, shape (m, 3N), optional
+        Other internal-force coordinates, rows over the tip forces, actual and calculated
+        (e.g. the paper's convention, finger 1's squeeze along its face normal); instead of
+        ``squeeze``.
 
     Returns
     -------
-    numpy.ndarray, shape (6, 6) or (7, 7)
-        Rows and columns ``f_x, f_y, f_z, tau_x, tau_y, tau_z`` (and ``f_z`` of the grasp).
+    numpy.ndarray, shape (6 + m, 6 + m)
+        Rows and columns ``f_x, f_y, f_z, tau_x, tau_y, tau_z`` (and the internal forces).
     """
     act, calc = world_grasp_matrix(points_act), world_grasp_matrix(points_calc)
     if act.shape != calc.shape:
@@ -573,7 +581,16 @@ def stiffness_error_3d(
             f"points_act ({act.shape[1] // 3} contacts) and points_calc "
             f"({calc.shape[1] // 3}) must have the same contacts"
         )
+    if squeeze and internal is not None:
+        raise ValueError("give squeeze or internal, not both")
     if squeeze:
-        act = np.vstack([act, squeeze_coordinate(points_act)])
-        calc = np.vstack([calc, squeeze_coordinate(points_calc)])
+        internal = (squeeze_coordinate(points_act), squeeze_coordinate(points_calc))
+    if internal is not None:
+        rows = [
+            v.shaped(name, h, (None, act.shape[1]))
+            for name, h in zip(("internal[0]", "internal[1]"), internal, strict=True)
+        ]
+        if rows[0].shape != rows[1].shape:
+            raise ValueError("internal[0] and internal[1] must have the same shape")
+        act, calc = np.vstack([act, rows[0]]), np.vstack([calc, rows[1]])
     return act @ np.linalg.pinv(calc)

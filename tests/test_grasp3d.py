@@ -246,3 +246,32 @@ def test_the_tripods_E_at_a_5_deg_error_matches_finite_differences_of_the_restor
     np.testing.assert_allclose(E, fd, rtol=0, atol=1e-12)
     np.testing.assert_allclose(E[:3], np.eye(6)[:3], atol=1e-12)
     assert np.abs(E[3:, 3:] - np.eye(3)).max() > 0.01  # the torques are corrupted
+
+
+def _paper_pair(tilt_deg, r_f, d):
+    """The paper convention's contacts (Sec. 3.2): finger 1 on the right, the pair moved by
+    finger 1's contact error r_f (e_x - n), and f_z finger 1's squeeze along its face normal
+    (clockwise tilt)."""
+    t = math.radians(tilt_deg)
+    n = np.array([math.cos(t), -math.sin(t)])
+    shift = r_f * (np.array([1.0, 0.0]) - n)
+    a1, a2 = np.array([d / 2, 0.0]) + shift, np.array([-d / 2, 0.0]) + shift
+    return np.array([[*a1, 0.0], [*a2, 0.0]]), np.array([[-n[0], -n[1], 0, 0, 0, 0]])
+
+
+def test_with_the_papers_convention_the_3d_E_gives_the_printed_matrix():
+    """The printed 4 x 4 of Sec. 3.2 (r_f = 1.5 cm, d = 2 cm, 5 deg): the 3D E with the paper
+    convention's contacts and squeeze coordinate, its torque clockwise, is the package's paper
+    E to 1e-12 and the printed entries to their 3 decimals (cm)."""
+    from tactstiff import stiffness
+
+    (pa, ha), (pc, hc) = _paper_pair(5.0, 0.015, 0.02), _paper_pair(0.0, 0.015, 0.02)
+    E7 = grasp3d.stiffness_error_3d(pa, pc, internal=(ha, hc))
+    keep, clockwise = [0, 1, 5, 6], np.diag([1.0, 1.0, -1.0, 1.0])
+    E = clockwise @ E7[np.ix_(keep, keep)] @ clockwise
+    paper = stiffness.stiffness_error(5.0, 0.015, 0.02, convention="paper")
+    np.testing.assert_allclose(E, paper, rtol=0, atol=1e-12)
+    printed = np.array(
+        [[1, 0, 0, 0], [0, 1, 0, 0], [0.131, -0.006, 1, 0], [0, 0.044, -0.044, 0.996]]
+    )
+    np.testing.assert_allclose(stiffness.in_length_unit(E, 0.01), printed, atol=5e-4)
