@@ -62,6 +62,12 @@ def hand_tilt() -> Value:
     )
 
 
+def _bound(worst: float, tolerance: float) -> str:
+    """A difference at rounding level as the bound it meets (the digits of a rounding error
+    differ between processors, so the text states the bound, not them)."""
+    return f"< {tolerance:.0e}" if worst < tolerance else f"= {worst:.1e}"
+
+
 def opposed_3d_reduction() -> Value:
     """Sec. 2 in 3D: the opposed-finger limit about axes normal to the grasp axis against
     eqs 1-2, over a grid of friction and width-to-radius ratios."""
@@ -80,8 +86,8 @@ def opposed_3d_reduction() -> Value:
     free = grasp3d.opposed_tilt_limit_deg(0.45, 20.0, 15.7, (1, 0, 0))
     return Value(
         worst,
-        f"largest |3D − eqs 1-2| {worst:.1e} deg over 48 cases; about the grasp axis: {free} "
-        "(free)",
+        f"|3D − eqs 1-2| {_bound(worst, 1e-12)} deg over 48 cases; about the grasp axis: "
+        f"{free} (free)",
     )
 
 
@@ -109,7 +115,7 @@ def grasp_matrix_planar_reduction() -> Value:
         planar = grasp.net_wrench_map(sp.Matrix(p[0]), sp.Matrix(p[1]), sp.Matrix([0.0, 0.0]))
         diff = (G @ to_contact)[np.ix_([0, 1, 5], [0, 1, 3, 4])] - np.array(planar, dtype=float)
         worst = max(worst, float(np.abs(diff).max()))
-    return Value(worst, f"largest |G − A| {worst:.1e} over 20 random two-finger grasps")
+    return Value(worst, f"|G − A| {_bound(worst, 1e-15)} over 20 random two-finger grasps")
 
 
 def stiffness_error_3d_reduction() -> Value:
@@ -135,7 +141,9 @@ def stiffness_error_3d_reduction() -> Value:
             paper = stiffness.stiffness_error(tilt, r_f, d, convention="paper")
             E = clockwise @ E7[np.ix_(keep, keep)] @ clockwise
             worst = max(worst, float(np.abs(E - paper).max()))
-    return Value(worst, f"largest |E_3D − E| {worst:.1e} over 15 tilted grasps, both conventions")
+    return Value(
+        worst, f"|E_3D − E| {_bound(worst, 1e-12)} over 15 tilted grasps, both conventions"
+    )
 
 
 def _paper_pair(tilt_deg: float, r_f: float, d: float):

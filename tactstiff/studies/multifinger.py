@@ -12,11 +12,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .. import grasp3d
 from .. import validation as v
+
+if TYPE_CHECKING:
+    from ..plots.style import Figure
 
 AZIMUTHS = 7
 """Tilt axes searched in the plane of the fingers, over one period of the ring's symmetry."""
@@ -45,6 +49,10 @@ class RingGrasp:
     E : (6, 6) numpy.ndarray
         The stiffness error at that error (rows and columns ``f_x, f_y, f_z, tau_x, tau_y,
         tau_z``; SI).
+    sweep_deg : (S,) numpy.ndarray
+        Orientation errors about the worst axis, deg (0.5 to 10).
+    deviation : (S,) numpy.ndarray
+        The largest ``|E - I|`` entry at each (the torque-torque block; SI, dimensionless).
     """
 
     fingers: int
@@ -56,6 +64,15 @@ class RingGrasp:
     limits: tuple[grasp3d.TiltLimit, ...]
     error_deg: float
     E: np.ndarray
+    sweep_deg: np.ndarray
+    deviation: np.ndarray
+
+    def plot(self, ax=None) -> Figure:
+        """The tilt limits against the axis and the stiffness error against the orientation
+        error (:func:`tactstiff.plots.multifinger.plot_ring_grasp`)."""
+        from ..plots.multifinger import plot_ring_grasp
+
+        return plot_ring_grasp(self, ax)
 
     @property
     def worst(self) -> tuple[float, grasp3d.TiltLimit]:
@@ -115,10 +132,24 @@ def ring_grasp(
     worst = azimuths[int(np.argmin([lim.value for lim in limits]))]
     from scipy.spatial.transform import Rotation
 
-    tilted = Rotation.from_rotvec(math.radians(error) * _axis(worst)).as_matrix()
-    E = grasp3d.stiffness_error_3d(ring(tilted)[0], points)
+    def stiffness_error(error_deg: float) -> np.ndarray:
+        tilted = Rotation.from_rotvec(math.radians(error_deg) * _axis(worst)).as_matrix()
+        return grasp3d.stiffness_error_3d(ring(tilted)[0], points)
+
+    sweep = np.linspace(0.5, 10.0, 20)
+    deviation = np.array([np.abs(stiffness_error(e) - np.eye(6)).max() for e in sweep])
     return RingGrasp(
-        fingers, float(cylinder_radius), float(tip_radius), mu, closure, azimuths, limits, error, E
+        fingers,
+        float(cylinder_radius),
+        float(tip_radius),
+        mu,
+        closure,
+        azimuths,
+        limits,
+        error,
+        stiffness_error(error),
+        sweep,
+        deviation,
     )
 
 
