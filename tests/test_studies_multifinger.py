@@ -1,5 +1,7 @@
 """N fingers around a cylinder (tactstiff.studies.multifinger) and its command."""
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -42,3 +44,17 @@ def test_the_command_prints_the_study_and_refuses_two_fingers(tripod, capsys):
     assert main(["grasp3d", "--fingers", "2", "--mu", "0.5"]) == 2
     err = capsys.readouterr().err
     assert "not force closure" in err and err.count("\n") == 1
+
+
+def test_four_fingers_around_a_cylinder_hold_longest_about_a_diagonal():
+    """Four tips 90 deg apart (mu = 0.5): force closure; the tilt limit grows from the axis
+    through two opposed fingers (0 deg, where the other two fingers' radial lines are normal
+    to it: the same 11.01 deg as the tripod's worst axis, set by such a finger) to the
+    diagonal (45 deg, 18.4 deg)."""
+    four = ring_grasp(fingers=4, mu=0.5)
+    assert four.closure.holds
+    azimuth, worst = four.worst
+    assert azimuth == 0.0 and four.best[0] == pytest.approx(45.0)
+    limits = [lim.low for lim in four.limits]
+    assert all(a < b for a, b in itertools.pairwise(limits))
+    assert worst.low == pytest.approx(11.0095, abs=1e-3) and four.best[1].value > 18.0
