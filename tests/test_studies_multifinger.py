@@ -49,8 +49,8 @@ def test_the_command_prints_the_study_and_refuses_two_fingers(tripod, capsys):
 def test_four_fingers_around_a_cylinder_hold_longest_about_a_diagonal():
     """Four tips 90 deg apart (mu = 0.5): force closure; the tilt limit grows from the axis
     through two opposed fingers (0 deg, where the other two fingers' radial lines are normal
-    to it: the same 11.01 deg as the tripod's worst axis, set by such a finger) to the
-    diagonal (45 deg, 18.4 deg)."""
+    to it; 11.01 deg, as about the tripod's worst axis, where a finger's radial line is also
+    normal to the axis) to the diagonal (45 deg, 18.4 deg)."""
     four = ring_grasp(fingers=4, mu=0.5)
     assert four.closure.holds
     azimuth, worst = four.worst
