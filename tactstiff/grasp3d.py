@@ -256,13 +256,9 @@ def force_closure(
     torsion = float(v.nonnegative("torsion", v.scalar("torsion", torsion)))
     edges = v.integer("edges", edges, 3, 64)
     p, n, t1, t2 = _contacts(points, normals)
-    angles = 2 * np.pi * np.arange(edges) / edges
-    columns = []
-    for i in range(p.shape[0]):
-        for a in angles:
-            f = n[i] + mu * (np.cos(a) * t1[i] + np.sin(a) * t2[i])
-            columns.append(np.concatenate([f, np.cross(p[i], f)]))
-        if model == "soft":
+    columns = list(_edge_wrenches(p, n, t1, t2, mu, edges).T)
+    if model == "soft":
+        for i in range(p.shape[0]):
             for s in (1.0, -1.0):
                 columns.append(np.concatenate([n[i], np.cross(p[i], n[i]) + s * torsion * n[i]]))
     wrenches = np.array(columns).T  # (6, M)
@@ -407,20 +403,24 @@ class TiltLimit:
         return 0.5 * (self.low + self.high)
 
 
+def _edge_wrenches(p, n, t1, t2, mu: float, edges: int) -> np.ndarray:
+    """The object wrenches ``[f; p x f]`` of each contact's friction-pyramid edges
+    ``f = n + mu (cos a t1 + sin a t2)``, contact by contact: shape (6, N edges)."""
+    angles = 2 * np.pi * np.arange(edges) / edges
+    columns = []
+    for i in range(p.shape[0]):
+        for a in angles:
+            f = n[i] + mu * (np.cos(a) * t1[i] + np.sin(a) * t2[i])
+            columns.append(np.concatenate([f, np.cross(p[i], f)]))
+    return np.array(columns).T
+
+
 def _balances(points: np.ndarray, normals: np.ndarray, mu: float, edges: int) -> bool:
     """Whether a squeeze (every normal component >= 1) balances inside pyramids of ``mu``."""
     from scipy.optimize import linprog
 
-    _, n, t1, t2 = points, *contact_frames(normals)
-    angles = 2 * np.pi * np.arange(edges) / edges
-    columns, owner = [], []
-    for i in range(points.shape[0]):
-        for a in angles:
-            f = n[i] + mu * (np.cos(a) * t1[i] + np.sin(a) * t2[i])
-            columns.append(np.concatenate([f, np.cross(points[i], f)]))
-            owner.append(i)
-    wrenches = np.array(columns).T
-    owner = np.array(owner)
+    wrenches = _edge_wrenches(points, *contact_frames(normals), mu, edges)
+    owner = np.repeat(np.arange(points.shape[0]), edges)
     # the normal component of contact i is the sum of its edge weights: each >= 1
     a_ub = -np.array([(owner == i).astype(float) for i in range(points.shape[0])])
     res = linprog(
